@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.25)
+project(anguilla VERSION 0.1.0 LANGUAGES CXX)
+
+# Anguilla: a runtime that swims the robotic eel REEL II.
+# Layout (fixed): runtime/<concept>, drivers/<concept>, idl/, scripts/, tests/.
+# Every runtime/ and drivers/ folder is one library target named anguilla_<folder>.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ANGUILLA_BUILD_TESTS "Build the unit and integration tests" ON)
+option(ANGUILLA_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+if(ANGUILLA_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
+if(ANGUILLA_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Warnings as errors on the project's own code only (third-party headers are SYSTEM).
+add_library(anguilla_warnings INTERFACE)
+target_compile_options(anguilla_warnings INTERFACE -Wall -Wextra -Werror)
+
+# anguilla_add_library(<folder-name> SOURCES ... DEPS ...): the one way a folder
+# becomes a library target. Headers sit beside the sources and are included as
+# "<top>/<folder>/<file>.h", e.g. #include "runtime/model/eel_model.h".
+function(anguilla_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(anguilla_${name} STATIC ${ARG_SOURCES})
+    target_include_directories(anguilla_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(anguilla_${name} PUBLIC ${ARG_DEPS} PRIVATE anguilla_warnings)
+  else()
+    add_library(anguilla_${name} INTERFACE)
+    target_include_directories(anguilla_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(anguilla_${name} INTERFACE ${ARG_DEPS})
+  endif()
+endfunction()
+
+# anguilla_add_test(<name> SOURCES ... DEPS ... [LABELS ...]): a GoogleTest binary
+# registered with CTest.
+function(anguilla_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main anguilla_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+  if(ARG_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+endfunction()
+
+# The layout, in dependency order (dependencies point one way: model <- gait <- ...).
+set(ANGUILLA_FOLDERS
+  runtime/model
+  runtime/gait
+  runtime/app
+)
+foreach(folder IN LISTS ANGUILLA_FOLDERS)
+  add_subdirectory(${folder})
+endforeach()
+
+# tests/ holds unit, integration and uml tests and the benchmarks (tests/benchmarks).
+add_subdirectory(tests)
+if(ANGUILLA_SCRATCH)
+  add_subdirectory(scratch)
+endif()

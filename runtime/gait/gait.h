@@ -1,0 +1,48 @@
+#pragma once
+/// \file
+/// A gait: periodic joint velocities in the Fourier basis, and its simulation.
+
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "runtime/gait/fourier_basis.h"
+#include "runtime/model/eel_parameters.h"
+
+namespace anguilla::gait {
+
+/// Periodic joint velocities u(t) = sum alpha_k e_k(t) for `joints` joints (fourier_basis.h).
+struct Gait {
+  FourierBasis basis{5, 6.283185307179586};
+  int joints = 4;
+  Eigen::VectorXd alpha = Eigen::VectorXd::Zero(40);
+
+  /// Cost int_0^T |u|^2 dt = |alpha|^2 (energy spent by the joint actuators per period).
+  double cost() const { return alpha.squaredNorm(); }
+  Eigen::VectorXd velocity(double t) const { return basis.velocity(alpha, joints, t); }
+  /// Throws std::invalid_argument if alpha's size does not match or holds NaN/inf.
+  void validate() const;
+};
+
+/// How a gait is integrated.
+struct SimulationOptions {
+  int periods = 1;
+  /// RK4 steps per period. For the REEL II defaults (T = 2 pi) the drag makes the momentum
+  /// equation stiff: 32 steps are unstable, 64 err ~5e-4, 128 ~2e-5, 256 ~1e-6 against the
+  /// adaptive reference (tests/unit/model/integrators_test.cpp checks the 16x law).
+  int steps_per_period = 128;
+  /// Reference run: adaptive step-doubling RK4 at 1e-12 instead of fixed-step RK4.
+  bool adaptive = false;
+};
+
+using StateObserver = std::function<void(double t, const Eigen::VectorXd& z)>;
+
+/// z(periods * T) from z0 under the gait. `observer` sees every step (RK4) or accepted step.
+Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& gait,
+                              const Eigen::VectorXd& z0, const SimulationOptions& options = {},
+                              const StateObserver& observer = {});
+
+/// The rest state at the origin with shape r0: z = (0, 0, 0, 0, 0, 0, r0).
+Eigen::VectorXd rest_state(const model::EelParameters& params, const Eigen::VectorXd& r0);
+
+}  // namespace anguilla::gait

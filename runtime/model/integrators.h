@@ -1,0 +1,108 @@
+#pragma once
+/// \file
+/// Integrators for zdot = F(t, z).
+///
+/// - rk4_step / integrate_rk4: classical fixed-step fourth-order Runge-Kutta, templated on the
+///   state vector so that ceres::Jet states pass through (the basis solver differentiates the
+///   discrete map). Global error O(h^4).
+/// - integrate_adaptive: step-doubling RK4 with local Richardson extrapolation (fifth order)
+///   and error control on every component, for reference runs at tolerances near 1e-12.
+///
+/// `Rhs` is any callable rhs(double t, const Vector& z, Vector& zdot).
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace anguilla::model {
+
+template <typename Vector, typename Rhs>
+void rk4_step(const Rhs& rhs, double t, double h, Vector& z) {
+  Vector k1 = z, k2 = z, k3 = z, k4 = z;
+  rhs(t, z, k1);
+  Vector tmp = z + (0.5 * h) * k1;
+  rhs(t + 0.5 * h, tmp, k2);
+  tmp = z + (0.5 * h) * k2;
+  rhs(t + 0.5 * h, tmp, k3);
+  tmp = z + h * k3;
+  rhs(t + h, tmp, k4);
+  z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+/// Integrates from t0 to t1 in `steps` equal RK4 steps; `observer(t, z)` (optional) sees the
+/// initial state and the state after every step.
+template <typename Vector, typename Rhs>
+Vector integrate_rk4(const Rhs& rhs, Vector z, double t0, double t1, int steps,
+                     const std::function<void(double, const Vector&)>& observer = {}) {
+  if (steps < 1) throw std::invalid_argument(fmt::format("rk4: steps = {} must be >= 1", steps));
+  const double h = (t1 - t0) / steps;
+  if (observer) observer(t0, z);
+  for (int k = 0; k < steps; ++k) {
+    const double t = t0 + k * h;
+    rk4_step(rhs, t, h, z);
+    if (observer) observer(t0 + (k + 1) * h, z);
+  }
+  return z;
+}
+
+struct AdaptiveOptions {
+  double abs_tol = 1e-12;
+  double rel_tol = 1e-12;
+  double initial_step = 1e-3;
+  double min_step = 1e-12;
+  long max_steps = 10'000'000;
+};
+
+struct AdaptiveStats {
+  long accepted = 0;
+  long rejected = 0;
+};
+
+/// Adaptive step-doubling RK4 from t0 to t1 (double states). Throws std::runtime_error if the
+/// step falls below min_step or max_steps is exceeded (a stiff or blown-up system).
+template <typename Vector, typename Rhs>
+Vector integrate_adaptive(const Rhs& rhs, Vector z, double t0, double t1,
+                          const AdaptiveOptions& options = {}, AdaptiveStats* stats = nullptr,
+                          const std::function<void(double, const Vector&)>& observer = {}) {
+  AdaptiveStats local;
+  AdaptiveStats& st = stats ? *stats : local;
+  double t = t0;
+  double h = std::min(options.initial_step, t1 - t0);
+  if (observer) observer(t, z);
+  while (t < t1) {
+    if (st.accepted + st.rejected > options.max_steps)
+      throw std::runtime_error(fmt::format("adaptive integrator: more than {} steps at t = {}",
+                                           options.max_steps, t));
+    h = std::min(h, t1 - t);
+    Vector full = z;
+    rk4_step(rhs, t, h, full);
+    Vector half = z;
+    rk4_step(rhs, t, 0.5 * h, half);
+    rk4_step(rhs, t + 0.5 * h, 0.5 * h, half);
+    // Local error of `half` is (half - full) / 15 for a fourth-order method.
+    double err = 0.0;
+    for (int i = 0; i < z.size(); ++i) {
+      const double scale = options.abs_tol + options.rel_tol * std::abs(half[i]);
+      err = std::max(err, std::abs(half[i] - full[i]) / 15.0 / scale);
+    }
+    if (err <= 1.0 || h <= options.min_step) {
+      if (h <= options.min_step && err > 1.0)
+        throw std::runtime_error(
+            fmt::format("adaptive integrator: step {} below minimum at t = {}", h, t));
+      t += h;
+      z = half + (half - full) / 15.0;  // Richardson extrapolation: fifth order
+      ++st.accepted;
+      if (observer) observer(t, z);
+    } else {
+      ++st.rejected;
+    }
+    const double factor = err == 0.0 ? 4.0 : 0.9 * std::pow(err, -0.2);
+    h *= std::clamp(factor, 0.2, 4.0);
+  }
+  return z;
+}
+
+}  // namespace anguilla::model
