@@ -1,0 +1,14 @@
+#pragma once
+/// \file
+/// The `anguilla` command's subcommands. Each lives in its own <name>_command.cpp and adds
+/// itself to the top-level CLI11 app; main.cpp calls every add_*_command in order.
+/// A subcommand reports bad input by throwing (std::invalid_argument, std::runtime_error):
+/// main prints "anguilla <sub>: error: <what>" and exits with 1; usage errors exit with 2.
+
+#include <CLI/CLI.hpp>
+
+namespace anguilla::app {
+
+void add_gait_command(CLI::App& app);
+
+}  // namespace anguilla::app

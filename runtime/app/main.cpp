@@ -1,0 +1,24 @@
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "runtime/app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "anguilla: runtime for the robotic eel REEL II (gaits, missions, CAN joints, DDS bus)",
+      "anguilla"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "anguilla 0.1.0");
+  anguilla::app::add_gait_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "anguilla: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
