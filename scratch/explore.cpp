@@ -1,34 +1,19 @@
 #include <cstdio>
-#include <numbers>
-#include "runtime/gait/gait.h"
-#include "runtime/model/link_kinematics.h"
+#include <chrono>
+#include "runtime/gait/basis_solver.h"
+#include "runtime/gait/gait_flow_autodiff.h"
+#include "runtime/gait/travelling_wave.h"
 using namespace anguilla;
-int main(int argc, char** argv) {
+int main() {
   model::EelParameters p;
-  gait::Gait g;
-  g.alpha.setZero();
-  const double a = std::numbers::pi / 6;
-  Eigen::VectorXd psi0(4);
-  for (int k = 0; k < 4; ++k) {
-    double ph = k * std::numbers::pi / 2;
-    // psi = a sin(t - ph); u_psi = a cos(t - ph) = a cos t cos ph + a sin t sin ph
-    double sa = a * std::sqrt(std::numbers::pi) * std::sin(ph);
-    double ca = a * std::sqrt(std::numbers::pi) * std::cos(ph);
-    double sign = k < 2 ? -1 : 1;
-    g.alpha[k * 10 + 0] = sign * sa;
-    g.alpha[k * 10 + 5] = sign * ca;
-    psi0[k] = -a * std::sin(ph);
+  auto wave = gait::travelling_wave(p, gait::Primitive::kForward, 5, 2 * M_PI);
+  auto z0 = gait::rest_state(p, wave.shape0);
+  gait::GaitFlow flow(p, wave.gait.basis, 1, 128);
+  auto zf = flow.end_state(wave.gait.alpha, z0);
+  for (double g0 : {10.0, 1e3, 1e5}) for (double fac : {10.0, 100.0}) for (double ftol : {1e-6, 1e-8, 1e-10, 1e-12}) {
+    gait::SolveOptions o; o.gamma_initial = g0; o.gamma_factor = fac; o.function_tolerance = ftol;
+    gait::BasisSolver solver(p, wave.gait.basis, o);
+    auto r = solver.solve(z0, zf, wave.gait.alpha);
+    printf("g0 %g fac %g ftol %g: J=%.7f err=%.3g it=%d t=%.1f ms stages %zu\n", g0, fac, ftol, r.j, r.terminal_error, r.iterations, r.time_s*1e3, r.stages.size());
   }
-  Eigen::VectorXd r0(4);
-  model::joint_angles_from_relative(p, psi0.data(), r0.data());
-  auto z0 = gait::rest_state(p, r0);
-  for (int steps : {32, 64, 128, 256, 512}) {
-    gait::SimulationOptions o; o.steps_per_period = steps;
-    auto z = gait::simulate_gait(p, g, z0, o);
-    printf("%4d:", steps); for (int i = 0; i < 10; ++i) printf(" %.10f", z[i]); printf("\n");
-  }
-  gait::SimulationOptions o; o.adaptive = true;
-  auto z = gait::simulate_gait(p, g, z0, o);
-  printf("adap:"); for (int i = 0; i < 10; ++i) printf(" %.10f", z[i]); printf("\n");
-  printf("J=%f\n", g.cost());
 }

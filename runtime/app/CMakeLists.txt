@@ -1,6 +1,8 @@
 anguilla_add_library(app
-  SOURCES gait_command.cpp
+  SOURCES cli_common.cpp gait_command.cpp gait_study_command.cpp
   DEPS anguilla_gait CLI11::CLI11 spdlog::spdlog yaml-cpp)
+# Last-resort location of scripts/ (plot_gait.py) when the binary is not in <repo>/<build>/bin.
+target_compile_definitions(anguilla_app PRIVATE ANGUILLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(anguilla main.cpp)
 target_link_libraries(anguilla PRIVATE anguilla_app anguilla_warnings)

@@ -1,0 +1,264 @@
+#include "runtime/gait/basis_solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/SVD>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "runtime/model/eel_parameters.h"
+
+namespace anguilla::gait {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Residuals [alpha; sqrt(gamma) W (z(nT) - z_f)], one parameter block alpha.
+class PenaltyCost final : public ceres::CostFunction {
+ public:
+  PenaltyCost(GaitFlow* flow, const Eigen::VectorXd& z0, const Eigen::VectorXd& target,
+              const Eigen::VectorXd& weights, double gamma)
+      : flow_(flow), z0_(z0), target_(target), scaled_weights_(std::sqrt(gamma) * weights) {
+    set_num_residuals(flow->alpha_dim() + flow->state_dim());
+    mutable_parameter_block_sizes()->push_back(flow->alpha_dim());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const int na = flow_->alpha_dim();
+    const int n = flow_->state_dim();
+    const Eigen::Map<const Eigen::VectorXd> alpha(parameters[0], na);
+    Eigen::VectorXd end;
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    if (want_jacobian) {
+      flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
+    } else {
+      end = flow_->end_state(alpha, z0_);
+    }
+    if (!end.allFinite()) return false;  // Ceres shrinks the step
+    const Eigen::VectorXd error = BasisSolver::state_error(end, target_);
+    Eigen::Map<Eigen::VectorXd> res(residuals, na + n);
+    res.head(na) = alpha;
+    res.tail(n) = scaled_weights_.cwiseProduct(error);
+    if (want_jacobian) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(
+          jacobians[0], na + n, na);
+      jac.topRows(na).setIdentity();
+      jac.bottomRows(n) = scaled_weights_.asDiagonal() * jacobian_;
+    }
+    return true;
+  }
+
+ private:
+  GaitFlow* flow_;
+  Eigen::VectorXd z0_, target_, scaled_weights_;
+  mutable Eigen::MatrixXd jacobian_;
+};
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const double* alpha, int na, double gamma, int* iterations,
+                   Clock::time_point start,
+                   const std::function<void(const SolveProgress&)>& progress)
+      : alpha_(alpha), na_(na), gamma_(gamma), iterations_(iterations), start_(start),
+        progress_(progress) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (summary.iteration > 0) ++*iterations_;
+    if (progress_) {
+      const double j = Eigen::Map<const Eigen::VectorXd>(alpha_, na_).squaredNorm();
+      const double e = std::sqrt(std::max(0.0, 2.0 * summary.cost - j) / gamma_);
+      progress_({"penalty", gamma_, *iterations_, j, e, seconds_since(start_)});
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const double* alpha_;
+  int na_;
+  double gamma_;
+  int* iterations_;
+  Clock::time_point start_;
+  const std::function<void(const SolveProgress&)>& progress_;
+};
+
+}  // namespace
+
+double wrap_angle(double a) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  a = std::fmod(a, kTwoPi);
+  if (a <= -std::numbers::pi) a += kTwoPi;
+  if (a > std::numbers::pi) a -= kTwoPi;
+  return a;
+}
+
+Eigen::VectorXd BasisSolver::state_error(const Eigen::VectorXd& z,
+                                         const Eigen::VectorXd& z_target) {
+  Eigen::VectorXd e = z - z_target;
+  e[model::state_index::kTheta] = wrap_angle(e[model::state_index::kTheta]);
+  return e;
+}
+
+BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis& basis,
+                         const SolveOptions& options)
+    : params_(params),
+      basis_(basis),
+      options_(options),
+      flow_(params, basis, options.periods, options.steps_per_period) {
+  const int n = params_.state_dim();
+  if (options_.weights.size() == 0) options_.weights = Eigen::VectorXd::Ones(n);
+  if (options_.weights.size() != n)
+    throw std::invalid_argument(
+        fmt::format("weights have {} entries, expected {}", options_.weights.size(), n));
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(options_.weights[i]) || options_.weights[i] < 0.0)
+      throw std::invalid_argument(
+          fmt::format("weight[{}] = {} must be finite and >= 0", i, options_.weights[i]));
+  auto positive = [](const char* name, double v) {
+    if (!std::isfinite(v) || v <= 0.0)
+      throw std::invalid_argument(fmt::format("{} = {} must be finite and > 0", name, v));
+  };
+  positive("tolerance", options_.tolerance);
+  positive("gamma_initial", options_.gamma_initial);
+  positive("time_limit_s", options_.time_limit_s);
+  if (!(options_.gamma_factor > 1.0))
+    throw std::invalid_argument(
+        fmt::format("gamma_factor = {} must be > 1", options_.gamma_factor));
+}
+
+SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                               const Eigen::VectorXd& alpha0,
+                               const std::function<void(const SolveProgress&)>& progress) {
+  const auto start = Clock::now();
+  const int n = params_.state_dim();
+  const int na = flow_.alpha_dim();
+  const int s = params_.shape_dim();
+  auto check = [&](const char* name, const Eigen::VectorXd& v, int size) {
+    if (v.size() != size)
+      throw std::invalid_argument(
+          fmt::format("{} has {} entries, expected {}", name, v.size(), size));
+    for (int i = 0; i < size; ++i)
+      if (!std::isfinite(v[i]))
+        throw std::invalid_argument(fmt::format("{}[{}] = {} is not finite", name, i, v[i]));
+  };
+  check("z0", z0, n);
+  check("z_target", z_target, n);
+  if (alpha0.size() != 0) check("alpha0", alpha0, na);
+  const Eigen::VectorXd& w = options_.weights;
+  for (int j = 0; j < s; ++j) {
+    const int i = model::state_index::kR + j;
+    const double gap = z_target[i] - z0[i];
+    if (w[i] > 0.0 && std::abs(gap) > 1e-9)
+      throw std::invalid_argument(fmt::format(
+          "target joint angle r[{}] = {} differs from the start {} by {}: periodic basis inputs "
+          "return the shape after every period, so no gait reaches it",
+          j, z_target[i], z0[i], gap));
+  }
+
+  SolveReport report;
+  report.alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
+  auto evaluate = [&](const Eigen::VectorXd& alpha) {
+    report.end_state = flow_.end_state(alpha, z0);
+    report.component_error = state_error(report.end_state, z_target);
+    report.terminal_error = w.cwiseProduct(report.component_error).norm();
+    report.j = alpha.squaredNorm();
+  };
+  evaluate(report.alpha);
+  auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
+
+  // Penalty stages with warm starts. The first stage always runs: a warm start that already
+  // meets the target (the paper's setting) is feasible but not optimal.
+  double gamma = options_.gamma_initial;
+  const bool exact = options_.exact_finish_gamma > 0.0;
+  for (bool first = true; first || (report.terminal_error > options_.tolerance && !out_of_time());
+       first = false) {
+    if (!first && exact && gamma > options_.exact_finish_gamma) break;
+    if (!first && gamma > options_.gamma_max) break;
+    Eigen::VectorXd alpha = report.alpha;
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    problem.AddResidualBlock(new PenaltyCost(&flow_, z0, z_target, w, gamma), nullptr,
+                             alpha.data());
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options_.max_iterations_per_stage;
+    so.function_tolerance = options_.function_tolerance;
+    so.gradient_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-12;
+    so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
+    so.logging_type = ceres::SILENT;
+    so.update_state_every_iteration = true;
+    int stage_iterations = 0;
+    ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start, progress);
+    so.callbacks.push_back(&callback);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!alpha.allFinite()) break;
+    report.alpha = alpha;
+    evaluate(report.alpha);
+    report.iterations += stage_iterations;
+    report.gamma = gamma;
+    report.stages.push_back({gamma, report.j, report.terminal_error, stage_iterations});
+    gamma *= options_.gamma_factor;
+  }
+
+  // Exact finish: minimum-norm Gauss-Newton steps onto W (z(nT) - z_f) = 0.
+  if (exact && report.terminal_error > options_.tolerance) {
+    std::vector<int> rows;
+    for (int i = 0; i < n; ++i)
+      if (w[i] > 0.0 && (i < model::state_index::kR)) rows.push_back(i);
+    const int k = static_cast<int>(rows.size());
+    Eigen::VectorXd end;
+    Eigen::MatrixXd jac;
+    int exact_iterations = 0;
+    for (int it = 0; it < 30 && report.terminal_error > options_.tolerance && !out_of_time();
+         ++it) {
+      flow_.end_state_and_jacobian(report.alpha, z0, &end, &jac);
+      const Eigen::VectorXd e = state_error(end, z_target);
+      Eigen::MatrixXd a(k, na);
+      Eigen::VectorXd c(k);
+      for (int r = 0; r < k; ++r) {
+        a.row(r) = w[rows[r]] * jac.row(rows[r]);
+        c[r] = w[rows[r]] * e[rows[r]];
+      }
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      svd.setThreshold(1e-10);
+      const Eigen::VectorXd next = svd.solve(a * report.alpha - c);
+      if (!next.allFinite()) break;
+      report.alpha = next;
+      evaluate(report.alpha);
+      ++exact_iterations;
+      ++report.iterations;
+      if (progress)
+        progress({"exact", 0.0, report.iterations, report.j, report.terminal_error,
+                  seconds_since(start)});
+    }
+    report.stages.push_back({0.0, report.j, report.terminal_error, exact_iterations});
+  }
+
+  report.time_s = seconds_since(start);
+  report.success = report.terminal_error <= options_.tolerance;
+  if (report.success) {
+    report.message = fmt::format("reached the target: terminal error {:.3g} <= {:.3g}, J = {:.6g}",
+                                 report.terminal_error, options_.tolerance, report.j);
+  } else {
+    report.message = fmt::format(
+        "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "
+        "iterations{} (returning the best gait found, J = {:.6g})",
+        report.terminal_error, options_.tolerance, report.time_s, report.iterations,
+        out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s) : "",
+        report.j);
+  }
+  return report;
+}
+
+}  // namespace anguilla::gait

@@ -1,0 +1,117 @@
+#pragma once
+/// \file
+/// The Basis Algorithm (Cortés, Martínez, Ostrowski, McIsaac): near-optimal gaits as truncated
+/// Fourier series, by penalised least squares on the end state.
+///
+/// Problem P(N, gamma): minimise over alpha in R^N
+///   J_gamma(alpha) = |alpha|^2 + gamma |W (z(n T; alpha) - z_f)|^2
+/// with Ceres (Levenberg-Marquardt, dense QR) on the residual vector
+///   [alpha; sqrt(gamma) W (z(nT) - z_f)]   (heading error wrapped to (-pi, pi]).
+/// gamma rises by `gamma_factor` from `gamma_initial`, each stage warm-started from the last,
+/// until the terminal error |W (z(nT) - z_f)| is at most `tolerance`. The optional finish
+/// replaces the last penalty stages by the exact terminal constraint: minimum-norm
+/// Gauss-Newton steps alpha <- alpha - J^+ (J alpha - ... ) onto z(nT) = z_f, whose fixed
+/// points are the KKT points of min |alpha|^2 s.t. W (z(nT) - z_f) = 0.
+///
+/// Example:
+///   BasisSolver solver(params, FourierBasis(5, 2 * pi), {});
+///   SolveReport r = solver.solve(z0, z_target, wave.gait.alpha);
+///   if (!r.success) std::cerr << r.message;   // r.alpha is still the best gait found
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "runtime/gait/fourier_basis.h"
+#include "runtime/gait/gait_flow.h"
+#include "runtime/model/eel_parameters.h"
+
+namespace anguilla::gait {
+
+struct SolveOptions {
+  int periods = 1;
+  int steps_per_period = 128;
+  /// Stages 1e3, 1e5 then the exact finish: measured fastest on the paper problem (41 vs 107
+  /// iterations from gamma = 10) with the same J to 2e-6.
+  double gamma_initial = 1e3;
+  double gamma_factor = 100.0;
+  double gamma_max = 1e10;
+  /// Terminal error |W (z(nT) - z_f)| to reach.
+  double tolerance = 1e-6;
+  /// Switch to the exact terminal constraint once gamma reaches this (0: penalty only).
+  double exact_finish_gamma = 1e5;
+  int max_iterations_per_stage = 100;
+  /// Ceres' relative cost-change stop per stage. Gauss-Newton converges only linearly here
+  /// (it ignores the end state's curvature times the multipliers), so a tight value costs many
+  /// iterations for J digits nobody uses; 1e-6 leaves J within ~2e-6 relative of 1e-12's.
+  double function_tolerance = 1e-6;
+  /// Wall-clock cap for the whole solve [s]; past it the best gait so far is returned with
+  /// success = false.
+  double time_limit_s = 30.0;
+  /// Per-component weights W (state_dim entries, >= 0; empty = all ones). A zero leaves that
+  /// component of the end state free.
+  Eigen::VectorXd weights;
+};
+
+/// One line of progress: after every Ceres iteration and every exact-finish step.
+struct SolveProgress {
+  std::string phase;  ///< "penalty" or "exact"
+  double gamma;
+  int iteration;      ///< overall
+  double cost_j;      ///< |alpha|^2
+  double terminal_error;
+  double elapsed_s;
+};
+
+struct SolveStage {
+  double gamma;  ///< 0 for the exact finish
+  double j;
+  double terminal_error;
+  int iterations;
+};
+
+struct SolveReport {
+  bool success = false;
+  std::string message;
+  Eigen::VectorXd alpha;
+  double j = 0.0;                      ///< |alpha|^2
+  double terminal_error = 0.0;         ///< |W (z(nT) - z_f)|
+  Eigen::VectorXd component_error;     ///< z(nT) - z_f per component (heading wrapped)
+  Eigen::VectorXd end_state;           ///< z(nT)
+  int iterations = 0;
+  double gamma = 0.0;                  ///< last penalty weight used
+  double time_s = 0.0;
+  std::vector<SolveStage> stages;
+};
+
+class BasisSolver {
+ public:
+  BasisSolver(const model::EelParameters& params, const FourierBasis& basis,
+              const SolveOptions& options);
+
+  /// Solves P(N, gamma) from z0 towards z_target, starting from alpha0 (empty: zeros).
+  /// Throws std::invalid_argument for malformed input (sizes, NaN, a target shape different
+  /// from z0's: basis inputs always return the shape). Unreachable targets are not thrown:
+  /// they come back with success = false and the best gait found.
+  SolveReport solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                    const Eigen::VectorXd& alpha0,
+                    const std::function<void(const SolveProgress&)>& progress = {});
+
+  GaitFlow& flow() { return flow_; }
+
+  /// z - z_target with the heading wrapped to (-pi, pi].
+  static Eigen::VectorXd state_error(const Eigen::VectorXd& z, const Eigen::VectorXd& z_target);
+
+ private:
+  model::EelParameters params_;
+  FourierBasis basis_;
+  SolveOptions options_;
+  GaitFlow flow_;
+};
+
+/// Wraps an angle to (-pi, pi].
+double wrap_angle(double a);
+
+}  // namespace anguilla::gait

@@ -1,0 +1,166 @@
+#include "runtime/gait/gait_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace anguilla::gait {
+
+using nlohmann::json;
+
+json to_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+Eigen::VectorXd vector_from_json(const json& j, const std::string& what) {
+  if (!j.is_array()) throw std::invalid_argument(fmt::format("{} must be an array of numbers", what));
+  Eigen::VectorXd v(j.size());
+  for (size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_number())
+      throw std::invalid_argument(fmt::format("{}[{}] = {} is not a number", what, i, j[i].dump()));
+    v[i] = j[i].get<double>();
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(fmt::format("{}[{}] = {} is not finite", what, i, v[i]));
+  }
+  return v;
+}
+
+json model_to_json(const model::EelParameters& p) {
+  return {{"n_links", p.n_links},   {"body_link", p.body()},    {"half_length", p.half_length},
+          {"mass", p.mass},         {"inertia", p.inertia},     {"mu_perp", p.mu_perp},
+          {"mu_par", p.mu_par},     {"drag", model::to_string(p.drag)}};
+}
+
+model::EelParameters model_from_json(const json& j) {
+  model::EelParameters p;
+  if (!j.is_object()) throw std::invalid_argument("model must be an object");
+  auto number = [&](const char* key, double& out) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number())
+      throw std::invalid_argument(fmt::format("model.{} = {} is not a number", key, j[key].dump()));
+    out = j[key].get<double>();
+  };
+  auto integer = [&](const char* key, int& out) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number_integer())
+      throw std::invalid_argument(fmt::format("model.{} = {} is not an integer", key, j[key].dump()));
+    out = j[key].get<int>();
+  };
+  integer("n_links", p.n_links);
+  integer("body_link", p.body_link);
+  number("half_length", p.half_length);
+  number("mass", p.mass);
+  number("inertia", p.inertia);
+  number("mu_perp", p.mu_perp);
+  number("mu_par", p.mu_par);
+  if (j.contains("drag")) {
+    if (!j["drag"].is_string())
+      throw std::invalid_argument(fmt::format("model.drag = {} is not a string", j["drag"].dump()));
+    p.drag = model::drag_law_from_string(j["drag"].get<std::string>());
+  }
+  p.validate();
+  return p;
+}
+
+json to_json(const GaitFile& f) {
+  json j = {{"alpha", to_json(f.gait.alpha)},
+            {"harmonics", f.gait.basis.harmonics()},
+            {"period", f.gait.basis.period()},
+            {"z0", to_json(f.z0)},
+            {"z_target", to_json(f.z_target)},
+            {"zT", to_json(f.zT)},
+            {"j", f.j},
+            {"terminal_error", f.terminal_error},
+            {"success", f.success},
+            {"message", f.message},
+            {"periods", f.periods},
+            {"steps_per_period", f.steps_per_period},
+            {"weights", to_json(f.weights)},
+            {"component_error", to_json(f.component_error)},
+            {"iterations", f.iterations},
+            {"solve_time_s", f.solve_time_s},
+            {"gamma", f.gamma},
+            {"j_wave", f.j_wave},
+            {"model", model_to_json(f.params)}};
+  if (!f.primitive.empty()) j["primitive"] = f.primitive;
+  if (f.wave_alpha.size() > 0) j["wave"] = {{"alpha", to_json(f.wave_alpha)}, {"z0", to_json(f.wave_z0)}};
+  return j;
+}
+
+GaitFile gait_file_from_json(const json& j) {
+  if (!j.is_object()) throw std::invalid_argument("a gait file is a JSON object");
+  auto need = [&](const char* key) -> const json& {
+    if (!j.contains(key)) throw std::invalid_argument(fmt::format("gait file has no \"{}\"", key));
+    return j[key];
+  };
+  GaitFile f;
+  f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
+  const json& harmonics = need("harmonics");
+  if (!harmonics.is_number_integer())
+    throw std::invalid_argument(fmt::format("harmonics = {} is not an integer", harmonics.dump()));
+  const json& period = need("period");
+  if (!period.is_number()) throw std::invalid_argument(fmt::format("period = {} is not a number", period.dump()));
+  f.gait.basis = FourierBasis(harmonics.get<int>(), period.get<double>());
+  f.gait.joints = f.params.shape_dim();
+  f.gait.alpha = vector_from_json(need("alpha"), "alpha");
+  f.gait.validate();
+  f.z0 = vector_from_json(need("z0"), "z0");
+  if (f.z0.size() != f.params.state_dim())
+    throw std::invalid_argument(
+        fmt::format("z0 has {} entries, expected {}", f.z0.size(), f.params.state_dim()));
+  if (j.contains("z_target")) f.z_target = vector_from_json(j["z_target"], "z_target");
+  if (j.contains("zT")) f.zT = vector_from_json(j["zT"], "zT");
+  if (j.contains("weights")) f.weights = vector_from_json(j["weights"], "weights");
+  if (j.contains("component_error")) f.component_error = vector_from_json(j["component_error"], "component_error");
+  if (j.contains("periods")) f.periods = j["periods"].get<int>();
+  if (f.periods < 1) throw std::invalid_argument(fmt::format("periods = {} must be >= 1", f.periods));
+  if (j.contains("steps_per_period")) f.steps_per_period = j["steps_per_period"].get<int>();
+  if (j.contains("primitive")) f.primitive = j["primitive"].get<std::string>();
+  f.j = j.value("j", f.gait.cost());
+  f.terminal_error = j.value("terminal_error", 0.0);
+  f.success = j.value("success", true);
+  f.message = j.value("message", std::string());
+  f.iterations = j.value("iterations", 0);
+  f.solve_time_s = j.value("solve_time_s", 0.0);
+  f.gamma = j.value("gamma", 0.0);
+  f.j_wave = j.value("j_wave", 0.0);
+  if (j.contains("wave")) {
+    const json& w = j["wave"];
+    if (!w.is_object() || !w.contains("alpha") || !w.contains("z0"))
+      throw std::invalid_argument("wave must be an object with alpha and z0");
+    f.wave_alpha = vector_from_json(w["alpha"], "wave.alpha");
+    f.wave_z0 = vector_from_json(w["z0"], "wave.z0");
+    if (f.wave_alpha.size() != f.gait.alpha.size() || f.wave_z0.size() != f.z0.size())
+      throw std::invalid_argument("wave.alpha / wave.z0 sizes do not match alpha / z0");
+  }
+  return f;
+}
+
+GaitFile read_gait_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(fmt::format("{}: cannot open the gait file", path));
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(fmt::format("{}: not valid JSON: {}", path, e.what()));
+  }
+  try {
+    return gait_file_from_json(j);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+void write_gait_file(const std::string& path, const GaitFile& file) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write the gait file", path));
+  out << to_json(file).dump(2) << "\n";
+  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+}  // namespace anguilla::gait

@@ -1,0 +1,56 @@
+#pragma once
+/// \file
+/// The gait file (JSON), written by `anguilla gait solve`, read by `gait simulate`/`gait plot`
+/// and the mission runtime. Fields (README "Gait file"):
+///   alpha          joint-major coefficients (fourier_basis.h), 2F per joint
+///   harmonics      F
+///   period         T
+///   z0             start state [x, y, theta, px, py, ptheta, phi1, phi2, phi4, phi5]
+///   z_target       target state (components with weight 0 are free)
+///   zT             z(periods T) of the gait from z0
+///   j              |alpha|^2
+///   terminal_error |W (zT - z_target)|
+/// and further: success, message, primitive, periods, steps_per_period, weights,
+/// component_error, iterations, solve_time_s, gamma, j_wave, wave {alpha, z0}, model.
+
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "runtime/gait/gait.h"
+#include "runtime/model/eel_parameters.h"
+
+namespace anguilla::gait {
+
+struct GaitFile {
+  Gait gait;
+  model::EelParameters params;
+  std::string primitive;  ///< may be empty
+  int periods = 1;
+  int steps_per_period = 128;
+  Eigen::VectorXd z0, z_target, zT, weights, component_error;
+  double j = 0.0, terminal_error = 0.0, j_wave = 0.0, gamma = 0.0, solve_time_s = 0.0;
+  int iterations = 0;
+  /// The reference travelling wave (plots compare against it); empty when unknown.
+  Eigen::VectorXd wave_alpha, wave_z0;
+  bool success = true;
+  std::string message;
+};
+
+nlohmann::json to_json(const Eigen::VectorXd& v);
+/// Reads a numeric array; throws std::invalid_argument naming `what` and the bad entry.
+Eigen::VectorXd vector_from_json(const nlohmann::json& j, const std::string& what);
+
+nlohmann::json model_to_json(const model::EelParameters& params);
+model::EelParameters model_from_json(const nlohmann::json& j);
+
+nlohmann::json to_json(const GaitFile& file);
+/// Throws std::invalid_argument naming the field that is missing or malformed.
+GaitFile gait_file_from_json(const nlohmann::json& j);
+
+/// File I/O; errors name the path (and the JSON parser's line and column).
+GaitFile read_gait_file(const std::string& path);
+void write_gait_file(const std::string& path, const GaitFile& file);
+
+}  // namespace anguilla::gait

@@ -1,0 +1,160 @@
+#include "runtime/gait/gait_flow.h"
+
+#include <array>
+#include <stdexcept>
+
+#include <ceres/jet.h>
+#include <fmt/format.h>
+
+#include "runtime/model/reduced_dynamics.h"
+
+namespace anguilla::gait {
+
+namespace {
+// Directions differentiated per Jet pass. 12 covers theta, p (3), r (4), u (4) of REEL II in
+// one pass; longer chains take several passes.
+constexpr int kChunk = 12;
+using Jet = ceres::Jet<double, kChunk>;
+}  // namespace
+
+void state_derivative_and_jacobians(const model::EelParameters& params, const double* z,
+                                    const double* u, double* zdot, Eigen::MatrixXd* f_z,
+                                    Eigen::MatrixXd* f_u) {
+  const int n = params.state_dim();
+  const int s = params.shape_dim();
+  // Direction d < n - 2 is state entry d + 2 (theta, p, r); the rest are the inputs.
+  const int directions = (n - 2) + s;
+  f_z->setZero(n, n);
+  f_u->setZero(n, s);
+  std::array<Jet, model::kMaxLinks + 5> zj;
+  std::array<Jet, model::kMaxLinks - 1> uj;
+  std::array<Jet, model::kMaxLinks + 5> dj;
+  for (int first = 0; first < directions; first += kChunk) {
+    for (int i = 0; i < n; ++i) {
+      zj[i] = Jet(z[i]);
+      const int d = i - 2 - first;
+      if (i >= 2 && d >= 0 && d < kChunk) zj[i].v[d] = 1.0;
+    }
+    for (int j = 0; j < s; ++j) {
+      uj[j] = Jet(u[j]);
+      const int d = (n - 2) + j - first;
+      if (d >= 0 && d < kChunk) uj[j].v[d] = 1.0;
+    }
+    model::state_derivative(params, zj.data(), uj.data(), dj.data());
+    for (int i = 0; i < n; ++i) {
+      if (first == 0) zdot[i] = dj[i].a;
+      for (int d = 0; d < kChunk && first + d < directions; ++d) {
+        const int dir = first + d;
+        if (dir < n - 2) {
+          (*f_z)(i, dir + 2) = dj[i].v[d];
+        } else {
+          (*f_u)(i, dir - (n - 2)) = dj[i].v[d];
+        }
+      }
+    }
+  }
+}
+
+GaitFlow::GaitFlow(const model::EelParameters& params, const FourierBasis& basis, int periods,
+                   int steps_per_period)
+    : params_(params),
+      basis_(basis),
+      joints_(params.shape_dim()),
+      periods_(periods),
+      steps_(steps_per_period) {
+  params_.validate();
+  if (periods < 1) throw std::invalid_argument(fmt::format("periods = {} must be >= 1", periods));
+  if (steps_per_period < 8)
+    throw std::invalid_argument(
+        fmt::format("steps_per_period = {} must be >= 8", steps_per_period));
+  h_ = basis_.period() / steps_;
+  basis_table_.resize((2 * steps_ + 1) * basis_.per_joint());
+  for (int k = 0; k <= 2 * steps_; ++k)
+    basis_.values(0.5 * h_ * k, basis_table_.data() + k * basis_.per_joint());
+}
+
+void GaitFlow::joint_velocity(const Eigen::VectorXd& alpha, int half_step, double* u) const {
+  const int m = basis_.per_joint();
+  const double* phi = basis_at(half_step);
+  for (int j = 0; j < joints_; ++j) {
+    double sum = 0.0;
+    for (int k = 0; k < m; ++k) sum += alpha[j * m + k] * phi[k];
+    u[j] = sum;
+  }
+}
+
+Eigen::VectorXd GaitFlow::end_state(const Eigen::VectorXd& alpha,
+                                    const Eigen::VectorXd& z0) const {
+  using Vec = model::StateVector<double>;
+  const int n = state_dim();
+  if (alpha.size() != alpha_dim() || z0.size() != n)
+    throw std::invalid_argument(fmt::format("gait flow: alpha {} (expected {}), z0 {} (expected {})",
+                                            alpha.size(), alpha_dim(), z0.size(), n));
+  Vec z = z0;
+  Vec k[4], tmp(n);
+  for (auto& v : k) v.resize(n);
+  double u[3][model::kMaxLinks];
+  for (int period = 0; period < periods_; ++period) {
+    for (int step = 0; step < steps_; ++step) {
+      joint_velocity(alpha, 2 * step, u[0]);
+      joint_velocity(alpha, 2 * step + 1, u[1]);
+      joint_velocity(alpha, 2 * step + 2, u[2]);
+      model::state_derivative(params_, z.data(), u[0], k[0].data());
+      tmp = z + 0.5 * h_ * k[0];
+      model::state_derivative(params_, tmp.data(), u[1], k[1].data());
+      tmp = z + 0.5 * h_ * k[1];
+      model::state_derivative(params_, tmp.data(), u[1], k[2].data());
+      tmp = z + h_ * k[2];
+      model::state_derivative(params_, tmp.data(), u[2], k[3].data());
+      z += (h_ / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+    }
+  }
+  return Eigen::VectorXd(z);
+}
+
+void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+                                      Eigen::VectorXd* end, Eigen::MatrixXd* jacobian) {
+  const int n = state_dim();
+  const int na = alpha_dim();
+  const int m = basis_.per_joint();
+  if (alpha.size() != na || z0.size() != n)
+    throw std::invalid_argument(fmt::format("gait flow: alpha {} (expected {}), z0 {} (expected {})",
+                                            alpha.size(), na, z0.size(), n));
+  Eigen::VectorXd z = z0, zs(n), k[4];
+  for (auto& v : k) v.resize(n);
+  sens_.setZero(n, na);
+  sens_stage_.resize(n, na);
+  for (auto& d : dk_) d.resize(n, na);
+  double u[3][model::kMaxLinks];
+  static constexpr double kStageShift[4] = {0.0, 0.5, 0.5, 1.0};
+  static constexpr int kStageHalfStep[4] = {0, 1, 1, 2};
+  for (int period = 0; period < periods_; ++period) {
+    for (int step = 0; step < steps_; ++step) {
+      for (int q = 0; q < 3; ++q) joint_velocity(alpha, 2 * step + q, u[q]);
+      for (int stage = 0; stage < 4; ++stage) {
+        const double c = kStageShift[stage] * h_;
+        if (stage == 0) {
+          zs = z;
+          sens_stage_ = sens_;
+        } else {
+          zs = z + c * k[stage - 1];
+          sens_stage_ = sens_ + c * dk_[stage - 1];
+        }
+        const int half = 2 * step + kStageHalfStep[stage];
+        state_derivative_and_jacobians(params_, zs.data(), u[kStageHalfStep[stage]],
+                                       k[stage].data(), &jz_, &ju_);
+        // dK = F_z dz (x, y columns of F_z are zero) + F_u du/dalpha (block per joint).
+        dk_[stage].noalias() = jz_.rightCols(n - 2) * sens_stage_.bottomRows(n - 2);
+        const Eigen::Map<const Eigen::RowVectorXd> phi(basis_at(half), m);
+        for (int j = 0; j < joints_; ++j)
+          dk_[stage].middleCols(j * m, m).noalias() += ju_.col(j) * phi;
+      }
+      z += (h_ / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+      sens_ += (h_ / 6.0) * (dk_[0] + 2.0 * dk_[1] + 2.0 * dk_[2] + dk_[3]);
+    }
+  }
+  *end = z;
+  *jacobian = sens_;
+}
+
+}  // namespace anguilla::gait

@@ -1,0 +1,50 @@
+#pragma once
+/// \file
+/// Primitives: a target (distance, angle, periods) and the current state become a basis
+/// problem (z0, z_f, weights) with the primitive's travelling wave as reference and warm start.
+///
+/// Directions are taken in the body link's frame at the start (eel_parameters.h):
+/// - forward  --distance D: the body link centre moves D along its heading towards the head
+///   (-x of the body frame); D < 0 swims tail first. Heading kept.
+/// - turn     --angle A: the heading changes by A [rad] (counter-clockwise positive), the
+///   body link centre stays.
+/// - parallel --distance D: the centre moves D along +y of the body frame, heading kept.
+/// Pose-only targets leave the end momentum free (weight 0) and the shape returns by itself.
+/// With `target_from_wave` (the paper's setting) z_f is the wave's own end state, all
+/// components weighted.
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "runtime/gait/basis_solver.h"
+#include "runtime/gait/travelling_wave.h"
+
+namespace anguilla::gait {
+
+struct PrimitiveRequest {
+  Primitive primitive = Primitive::kForward;
+  std::optional<double> distance;  ///< forward, parallel
+  std::optional<double> angle;     ///< turn [rad]
+  bool target_from_wave = false;
+  int periods = 1;
+  int harmonics = 5;
+  double period = 6.283185307179586;
+  int steps_per_period = 128;
+  /// Start state; empty = at rest at the origin in the wave's initial shape.
+  Eigen::VectorXd z0;
+};
+
+struct PrimitiveProblem {
+  TravellingWave wave;
+  Eigen::VectorXd z0;
+  Eigen::VectorXd z_target;
+  Eigen::VectorXd weights;
+  Eigen::VectorXd wave_end_state;  ///< the wave played from z0
+};
+
+/// Builds the problem; throws std::invalid_argument naming a missing, extra or bad value.
+PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
+                                        const PrimitiveRequest& request);
+
+}  // namespace anguilla::gait
