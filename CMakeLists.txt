@@ -82,6 +82,7 @@ endforeach()
 
 # tests/ holds unit, integration and uml tests and the benchmarks (tests/benchmarks).
 add_subdirectory(tests)
-if(ANGUILLA_SCRATCH)
+# A developer's private experiments (not in the repository).
+if(ANGUILLA_SCRATCH AND EXISTS ${PROJECT_SOURCE_DIR}/scratch/CMakeLists.txt)
   add_subdirectory(scratch)
 endif()

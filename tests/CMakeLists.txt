@@ -3,6 +3,7 @@
 # benchmarks/ holds the Google Benchmark targets.
 if(ANGUILLA_BUILD_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(integration)
 endif()
 if(ANGUILLA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -3,8 +3,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
@@ -98,12 +98,11 @@ int run_solve(const SolveArgs& a) {
   options.weights = problem.weights;
   gait::BasisSolver solver(params, problem.wave.gait.basis, options);
   Progress progress("gait solve");
-  const gait::SolveReport report =
-      solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha,
-                   [&](const gait::SolveProgress& p) {
-                     progress(fmt::format("{} gamma {:.0e} iteration {}: J {:.5f}, terminal error {:.3g}",
-                                          p.phase, p.gamma, p.iteration, p.cost_j, p.terminal_error));
-                   });
+  const gait::SolveReport report = solver.solve(
+      problem.z0, problem.z_target, problem.wave.gait.alpha, [&](const gait::SolveProgress& p) {
+        progress(fmt::format("{} gamma {:.0e} iteration {}: J {:.5f}, terminal error {:.3g}",
+                             p.phase, p.gamma, p.iteration, p.cost_j, p.terminal_error));
+      });
 
   gait::GaitFile file;
   file.gait = gait::Gait{problem.wave.gait.basis, params.shape_dim(), report.alpha};
@@ -131,9 +130,8 @@ int run_solve(const SolveArgs& a) {
     print_json(gait::to_json(file));
   } else {
     std::printf("%s: %s\n", a.primitive.c_str(), report.message.c_str());
-    std::printf("J wave %.5f -> J %.5f, terminal error %.3g, %d iterations, %.1f ms\n",
-                file.j_wave, report.j, report.terminal_error, report.iterations,
-                1e3 * report.time_s);
+    std::printf("J wave %.5f -> J %.5f, terminal error %.3g, %d iterations, %.1f ms\n", file.j_wave,
+                report.j, report.terminal_error, report.iterations, 1e3 * report.time_s);
     std::printf("z0       = %s\nz_target = %s\nzT       = %s\n", format_vector(problem.z0).c_str(),
                 format_vector(problem.z_target).c_str(), format_vector(report.end_state).c_str());
     if (!a.output.empty()) std::printf("wrote %s\n", a.output.c_str());
@@ -166,7 +164,8 @@ void run_simulate(const SimulateArgs& a) {
       row.insert(row.begin(), t);
       samples.push_back(row);
     };
-  const Eigen::VectorXd zT = gait::simulate_gait(file.params, file.gait, file.z0, options, observer);
+  const Eigen::VectorXd zT =
+      gait::simulate_gait(file.params, file.gait, file.z0, options, observer);
   if (a.json) {
     json out = {{"alpha", gait::to_json(file.gait.alpha)},
                 {"harmonics", file.gait.basis.harmonics()},
@@ -188,15 +187,18 @@ void run_simulate(const SimulateArgs& a) {
 }  // namespace
 
 void add_gait_command(CLI::App& app) {
-  CLI::App* gait = app.add_subcommand("gait", "Travelling waves and optimal gaits (Basis Algorithm)");
+  CLI::App* gait =
+      app.add_subcommand("gait", "Travelling waves and optimal gaits (Basis Algorithm)");
   gait->require_subcommand(1);
 
   auto wave_args = std::make_shared<WaveArgs>();
-  CLI::App* wave = gait->add_subcommand("wave", "A primitive's travelling wave: alpha, z0 and z(T)");
+  CLI::App* wave =
+      gait->add_subcommand("wave", "A primitive's travelling wave: alpha, z0 and z(T)");
   wave->add_option("--primitive", wave_args->primitive, "forward | turn | parallel")
       ->check(CLI::IsMember({"forward", "turn", "parallel"}))
       ->capture_default_str();
-  wave->add_option("--harmonics", wave_args->harmonics, "F: harmonics per joint")->capture_default_str();
+  wave->add_option("--harmonics", wave_args->harmonics, "F: harmonics per joint")
+      ->capture_default_str();
   wave->add_option("--period", wave_args->period, "T")->capture_default_str();
   wave->add_option("--periods", wave_args->periods, "Periods to simulate")->capture_default_str();
   wave->add_flag("--reverse", wave_args->reverse,
@@ -212,15 +214,18 @@ void add_gait_command(CLI::App& app) {
       ->capture_default_str();
   solve->add_option("--distance", solve_args->distance,
                     "forward: towards the head; parallel: towards +y of the body frame");
-  solve->add_option("--angle", solve_args->angle, "turn: heading change [rad], counter-clockwise +");
+  solve->add_option("--angle", solve_args->angle,
+                    "turn: heading change [rad], counter-clockwise +");
   solve->add_flag("--target-from-wave", solve_args->target_from_wave,
                   "The paper's setting: z_f = the wave's own state after the periods");
   solve->add_option("--periods", solve_args->periods, "Periods of the gait")->capture_default_str();
   solve->add_option("--harmonics", solve_args->harmonics, "F")->capture_default_str();
   solve->add_option("--period", solve_args->period, "T")->capture_default_str();
   solve->add_option("--steps", solve_args->steps, "RK4 steps per period")->capture_default_str();
-  solve->add_option("--tolerance", solve_args->tolerance, "Terminal error to reach")->capture_default_str();
-  solve->add_option("--time-limit", solve_args->time_limit, "Seconds before giving up")->capture_default_str();
+  solve->add_option("--tolerance", solve_args->tolerance, "Terminal error to reach")
+      ->capture_default_str();
+  solve->add_option("--time-limit", solve_args->time_limit, "Seconds before giving up")
+      ->capture_default_str();
   solve->add_option("--z0", solve_args->z0,
                     "Start state as a JSON array [x,y,theta,px,py,ptheta,phi1,phi2,phi4,phi5] "
                     "(default: at rest in the wave's initial shape)");
@@ -234,7 +239,9 @@ void add_gait_command(CLI::App& app) {
 
   auto sim_args = std::make_shared<SimulateArgs>();
   CLI::App* simulate = gait->add_subcommand("simulate", "Play a gait file on the model: z(T)");
-  simulate->add_option("gait", sim_args->path, "Gait file (JSON)")->required()->check(CLI::ExistingFile);
+  simulate->add_option("gait", sim_args->path, "Gait file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
   simulate->add_flag("--trajectory", sim_args->trajectory, "Also print every step [t, z...]");
   simulate->add_flag("--adaptive", sim_args->adaptive, "Reference integrator (adaptive, 1e-12)");
   simulate->add_flag("--json", sim_args->json, "Machine-readable output");

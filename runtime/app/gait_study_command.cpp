@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "runtime/app/cli_common.h"
 #include "runtime/app/gait_commands.h"
@@ -64,10 +64,13 @@ void run_paper(const PaperArgs& a) {
     print_json(out);
     return;
   }
-  std::printf("Paper reproduction (Cortés et al. sec. 5: z0 at rest, z_f = the wave's z(T), F = 5)\n");
+  std::printf(
+      "Paper reproduction (Cortés et al. sec. 5: z0 at rest, z_f = the wave's z(T), F = 5)\n");
   std::printf("%-9s %9s %9s %12s %12s %12s %8s\n", "primitive", "J wave", "J opt", "term. error",
               "paper J wave", "paper J opt", "ms");
-  auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
+  auto opt = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.4f}", *v) : std::string("-");
+  };
   for (const auto& r : rows)
     std::printf("%-9s %9.4f %9.4f %12.2e %12s %12s %8.1f\n", gait::to_string(r.primitive), r.j_wave,
                 r.j_opt, r.terminal_error, opt(r.paper_j_wave).c_str(), opt(r.paper_j_opt).c_str(),
@@ -83,7 +86,8 @@ void run_paper(const PaperArgs& a) {
   for (size_t i = 0; i < conv.size(); i += gammas.size()) {
     std::printf("%3d", conv[i].harmonics);
     for (size_t k = 0; k < gammas.size(); ++k)
-      std::printf(" %18s", fmt::format("{:.4f}/{:.1e}", conv[i + k].j, conv[i + k].terminal_error).c_str());
+      std::printf(" %18s",
+                  fmt::format("{:.4f}/{:.1e}", conv[i + k].j, conv[i + k].terminal_error).c_str());
     std::printf("\n");
   }
 }
@@ -100,7 +104,8 @@ json trajectory_json(const gait::GaitFile& file, const Eigen::VectorXd& alpha,
     t.push_back(time);
     z.push_back(gait::to_json(state));
     u.push_back(gait::to_json(g.velocity(std::fmod(time, g.basis.period()))));
-    const auto poses = model::link_poses_in_body_frame(file.params, state.data() + model::state_index::kR);
+    const auto poses =
+        model::link_poses_in_body_frame(file.params, state.data() + model::state_index::kR);
     const double c = std::cos(state[2]), s = std::sin(state[2]);
     json row = json::array();
     for (int i = 0; i < poses.n; ++i)
@@ -132,13 +137,15 @@ struct PlotArgs {
 
 void run_plot(const PlotArgs& a) {
   const gait::GaitFile file = gait::read_gait_file(a.path);
-  json data = {{"title", fmt::format("{} gait, J = {:.3f}", file.primitive.empty() ? "a" : file.primitive,
-                                     file.gait.cost())},
-               {"half_length", file.params.half_length},
-               {"series", json::array()}};
+  json data = {
+      {"title", fmt::format("{} gait, J = {:.3f}", file.primitive.empty() ? "a" : file.primitive,
+                            file.gait.cost())},
+      {"half_length", file.params.half_length},
+      {"series", json::array()}};
   data["series"].push_back(trajectory_json(file, file.gait.alpha, file.z0, "optimal"));
   if (file.wave_alpha.size() > 0)
-    data["series"].push_back(trajectory_json(file, file.wave_alpha, file.wave_z0, "travelling wave"));
+    data["series"].push_back(
+        trajectory_json(file, file.wave_alpha, file.wave_z0, "travelling wave"));
   const std::string data_path = a.output + ".json";
   std::ofstream(data_path) << data.dump();
   const std::filesystem::path script = find_script("plot_gait.py");
@@ -156,7 +163,8 @@ double median_us(int repeats, F&& f) {
   for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
     f();
-    t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+                    .count());
   }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
@@ -170,7 +178,8 @@ void run_bench(bool as_json, int repeats) {
   gait::GaitFlow flow(params, problem.wave.gait.basis, 1, request.steps_per_period);
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
-  const double sim = median_us(repeats * 10, [&] { end = flow.end_state(problem.wave.gait.alpha, problem.z0); });
+  const double sim =
+      median_us(repeats * 10, [&] { end = flow.end_state(problem.wave.gait.alpha, problem.z0); });
   const double jacobian = median_us(repeats * 4, [&] {
     flow.end_state_and_jacobian(problem.wave.gait.alpha, problem.z0, &end, &jac);
   });
@@ -190,29 +199,36 @@ void run_bench(bool as_json, int repeats) {
     return;
   }
   std::printf("medians on this machine (one thread):\n");
-  std::printf("  one-period simulation (RK4, %d steps)   %10.1f us\n", request.steps_per_period, sim);
+  std::printf("  one-period simulation (RK4, %d steps)   %10.1f us\n", request.steps_per_period,
+              sim);
   std::printf("  one Jacobian dz(T)/dalpha (sensitivities) %8.1f us\n", jacobian);
-  std::printf("  paper forward solve to 1e-6             %10.2f ms (terminal error %.2g)\n", solve / 1e3, error);
+  std::printf("  paper forward solve to 1e-6             %10.2f ms (terminal error %.2g)\n",
+              solve / 1e3, error);
 }
 
 }  // namespace
 
 void add_gait_study_commands(CLI::App* gait) {
   auto paper_args = std::make_shared<PaperArgs>();
-  CLI::App* paper = gait->add_subcommand("paper", "Reproduce the paper: optimal vs wave, and the convergence table");
+  CLI::App* paper = gait->add_subcommand(
+      "paper", "Reproduce the paper: optimal vs wave, and the convergence table");
   paper->add_flag("--json", paper_args->json, "Machine-readable output");
   paper->add_flag("--no-convergence", paper_args->skip_convergence, "Only the reproduction table");
   paper->callback([paper_args] { run_paper(*paper_args); });
 
   auto plot_args = std::make_shared<PlotArgs>();
-  CLI::App* plot = gait->add_subcommand("plot", "Plot a gait file against its travelling wave (PNG)");
-  plot->add_option("gait", plot_args->path, "Gait file (JSON)")->required()->check(CLI::ExistingFile);
+  CLI::App* plot =
+      gait->add_subcommand("plot", "Plot a gait file against its travelling wave (PNG)");
+  plot->add_option("gait", plot_args->path, "Gait file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
   plot->add_option("-o,--output", plot_args->output, "PNG to write")->capture_default_str();
   plot->callback([plot_args] { run_plot(*plot_args); });
 
   auto bench_json = std::make_shared<bool>(false);
   auto bench_repeats = std::make_shared<int>(15);
-  CLI::App* bench = gait->add_subcommand("bench", "Median times: simulation, Jacobian, paper forward solve");
+  CLI::App* bench =
+      gait->add_subcommand("bench", "Median times: simulation, Jacobian, paper forward solve");
   bench->add_flag("--json", *bench_json, "Machine-readable output");
   bench->add_option("--repeats", *bench_repeats, "Solves to time (simulations x10, Jacobians x4)")
       ->capture_default_str()

@@ -5,17 +5,17 @@
 #include <numbers>
 #include <stdexcept>
 
-#include <Eigen/SVD>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <Eigen/SVD>
 
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
 
-namespace {
+using Clock = BasisSolver::Clock;
 
-using Clock = std::chrono::steady_clock;
+namespace {
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -68,7 +68,11 @@ class ProgressCallback final : public ceres::IterationCallback {
   ProgressCallback(const double* alpha, int na, double gamma, int* iterations,
                    Clock::time_point start,
                    const std::function<void(const SolveProgress&)>& progress)
-      : alpha_(alpha), na_(na), gamma_(gamma), iterations_(iterations), start_(start),
+      : alpha_(alpha),
+        na_(na),
+        gamma_(gamma),
+        iterations_(iterations),
+        start_(start),
         progress_(progress) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
@@ -134,6 +138,103 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
         fmt::format("gamma_factor = {} must be > 1", options_.gamma_factor));
 }
 
+void BasisSolver::run_penalty_stage(double gamma, const Eigen::VectorXd& z0,
+                                    const Eigen::VectorXd& z_target, Clock::time_point start,
+                                    const ProgressFn& progress, SolveReport* report,
+                                    const std::function<void(const Eigen::VectorXd&)>& evaluate) {
+  const int na = flow_.alpha_dim();
+  Eigen::VectorXd alpha = report->alpha;
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  problem.AddResidualBlock(new PenaltyCost(&flow_, z0, z_target, options_.weights, gamma), nullptr,
+                           alpha.data());
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options_.max_iterations_per_stage;
+  so.function_tolerance = options_.function_tolerance;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
+  so.logging_type = ceres::SILENT;
+  so.update_state_every_iteration = true;
+  int stage_iterations = 0;
+  ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start, progress);
+  so.callbacks.push_back(&callback);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  report->iterations += stage_iterations;
+  report->gamma = gamma;
+  if (alpha.allFinite()) {
+    report->alpha = alpha;
+    evaluate(report->alpha);
+  }
+  report->stages.push_back({gamma, report->j, report->terminal_error, stage_iterations});
+}
+
+bool BasisSolver::exact_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                               Clock::time_point start, const ProgressFn& progress,
+                               SolveReport* report,
+                               const std::function<void(const Eigen::VectorXd&)>& evaluate) {
+  // Minimum-norm Gauss-Newton steps onto W (z(nT) - z_f) = 0 over the weighted pose and
+  // momentum rows (the shape rows are zero: the shape returns by itself). A step that does
+  // not lower the terminal error is halved up to five times; if none does, the attempt ends
+  // and the penalty point it started from is restored.
+  const int n = params_.state_dim();
+  const int na = flow_.alpha_dim();
+  const Eigen::VectorXd& w = options_.weights;
+  std::vector<int> rows;
+  for (int i = 0; i < model::state_index::kR && i < n; ++i)
+    if (w[i] > 0.0) rows.push_back(i);
+  const int k = static_cast<int>(rows.size());
+  const SolveReport before = *report;
+  Eigen::VectorXd end;
+  Eigen::MatrixXd jac;
+  int steps = 0;
+  for (int it = 0; it < 20 && report->terminal_error > options_.tolerance; ++it) {
+    if (seconds_since(start) >= options_.time_limit_s) break;
+    flow_.end_state_and_jacobian(report->alpha, z0, &end, &jac);
+    const Eigen::VectorXd e = state_error(end, z_target);
+    Eigen::MatrixXd a(k, na);
+    Eigen::VectorXd c(k);
+    for (int r = 0; r < k; ++r) {
+      a.row(r) = w[rows[r]] * jac.row(rows[r]);
+      c[r] = w[rows[r]] * e[rows[r]];
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(1e-8);
+    const Eigen::VectorXd full = svd.solve(a * report->alpha - c) - report->alpha;
+    const Eigen::VectorXd from = report->alpha;
+    const double error_before = report->terminal_error;
+    bool improved = false;
+    for (double scale = 1.0; scale > 0.02 && full.allFinite(); scale *= 0.5) {
+      evaluate(from + scale * full);
+      if (report->terminal_error < error_before) {
+        report->alpha = from + scale * full;
+        improved = true;
+        break;
+      }
+    }
+    ++steps;
+    ++report->iterations;
+    if (!improved) {
+      evaluate(from);
+      break;
+    }
+    if (progress)
+      progress({"exact", 0.0, report->iterations, report->j, report->terminal_error,
+                seconds_since(start)});
+  }
+  const bool reached = report->terminal_error <= options_.tolerance;
+  if (!reached) {
+    const int iterations = report->iterations;
+    *report = before;
+    report->iterations = iterations;
+  }
+  report->stages.push_back({0.0, report->j, report->terminal_error, steps});
+  return reached;
+}
+
 SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                                const Eigen::VectorXd& alpha0,
                                const std::function<void(const SolveProgress&)>& progress) {
@@ -165,7 +266,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
 
   SolveReport report;
   report.alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
-  auto evaluate = [&](const Eigen::VectorXd& alpha) {
+  const std::function<void(const Eigen::VectorXd&)> evaluate = [&](const Eigen::VectorXd& alpha) {
     report.end_state = flow_.end_state(alpha, z0);
     report.component_error = state_error(report.end_state, z_target);
     report.terminal_error = w.cwiseProduct(report.component_error).norm();
@@ -174,77 +275,20 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   evaluate(report.alpha);
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
 
-  // Penalty stages with warm starts. The first stage always runs: a warm start that already
-  // meets the target (the paper's setting) is feasible but not optimal.
-  double gamma = options_.gamma_initial;
+  // Penalty stages with warm starts; from exact_finish_gamma on, one attempt at the exact
+  // finish. The first stage always runs: a warm start that already meets the target (the
+  // paper's setting) is feasible but not optimal.
   const bool exact = options_.exact_finish_gamma > 0.0;
-  for (bool first = true; first || (report.terminal_error > options_.tolerance && !out_of_time());
-       first = false) {
-    if (!first && exact && gamma > options_.exact_finish_gamma) break;
-    if (!first && gamma > options_.gamma_max) break;
-    Eigen::VectorXd alpha = report.alpha;
-    ceres::Problem::Options problem_options;
-    problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    problem.AddResidualBlock(new PenaltyCost(&flow_, z0, z_target, w, gamma), nullptr,
-                             alpha.data());
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options_.max_iterations_per_stage;
-    so.function_tolerance = options_.function_tolerance;
-    so.gradient_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-12;
-    so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
-    so.logging_type = ceres::SILENT;
-    so.update_state_every_iteration = true;
-    int stage_iterations = 0;
-    ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start, progress);
-    so.callbacks.push_back(&callback);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    if (!alpha.allFinite()) break;
-    report.alpha = alpha;
-    evaluate(report.alpha);
-    report.iterations += stage_iterations;
-    report.gamma = gamma;
-    report.stages.push_back({gamma, report.j, report.terminal_error, stage_iterations});
-    gamma *= options_.gamma_factor;
-  }
-
-  // Exact finish: minimum-norm Gauss-Newton steps onto W (z(nT) - z_f) = 0.
-  if (exact && report.terminal_error > options_.tolerance) {
-    std::vector<int> rows;
-    for (int i = 0; i < n; ++i)
-      if (w[i] > 0.0 && (i < model::state_index::kR)) rows.push_back(i);
-    const int k = static_cast<int>(rows.size());
-    Eigen::VectorXd end;
-    Eigen::MatrixXd jac;
-    int exact_iterations = 0;
-    for (int it = 0; it < 30 && report.terminal_error > options_.tolerance && !out_of_time();
-         ++it) {
-      flow_.end_state_and_jacobian(report.alpha, z0, &end, &jac);
-      const Eigen::VectorXd e = state_error(end, z_target);
-      Eigen::MatrixXd a(k, na);
-      Eigen::VectorXd c(k);
-      for (int r = 0; r < k; ++r) {
-        a.row(r) = w[rows[r]] * jac.row(rows[r]);
-        c[r] = w[rows[r]] * e[rows[r]];
-      }
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-      svd.setThreshold(1e-10);
-      const Eigen::VectorXd next = svd.solve(a * report.alpha - c);
-      if (!next.allFinite()) break;
-      report.alpha = next;
-      evaluate(report.alpha);
-      ++exact_iterations;
-      ++report.iterations;
-      if (progress)
-        progress({"exact", 0.0, report.iterations, report.j, report.terminal_error,
-                  seconds_since(start)});
+  bool tried_exact = false;
+  for (double gamma = options_.gamma_initial; gamma <= options_.gamma_max;
+       gamma *= options_.gamma_factor) {
+    run_penalty_stage(gamma, z0, z_target, start, progress, &report, evaluate);
+    if (report.terminal_error <= options_.tolerance || out_of_time()) break;
+    if (exact && !tried_exact && gamma >= options_.exact_finish_gamma) {
+      tried_exact = true;
+      if (exact_finish(z0, z_target, start, progress, &report, evaluate)) break;
     }
-    report.stages.push_back({0.0, report.j, report.terminal_error, exact_iterations});
   }
-
   report.time_s = seconds_since(start);
   report.success = report.terminal_error <= options_.tolerance;
   if (report.success) {
@@ -255,8 +299,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
         "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "
         "iterations{} (returning the best gait found, J = {:.6g})",
         report.terminal_error, options_.tolerance, report.time_s, report.iterations,
-        out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s) : "",
-        report.j);
+        out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s) : "", report.j);
   }
   return report;
 }

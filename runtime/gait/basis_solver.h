@@ -18,6 +18,7 @@
 ///   SolveReport r = solver.solve(z0, z_target, wave.gait.alpha);
 ///   if (!r.success) std::cerr << r.message;   // r.alpha is still the best gait found
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -59,8 +60,8 @@ struct SolveOptions {
 struct SolveProgress {
   std::string phase;  ///< "penalty" or "exact"
   double gamma;
-  int iteration;      ///< overall
-  double cost_j;      ///< |alpha|^2
+  int iteration;  ///< overall
+  double cost_j;  ///< |alpha|^2
   double terminal_error;
   double elapsed_s;
 };
@@ -76,12 +77,12 @@ struct SolveReport {
   bool success = false;
   std::string message;
   Eigen::VectorXd alpha;
-  double j = 0.0;                      ///< |alpha|^2
-  double terminal_error = 0.0;         ///< |W (z(nT) - z_f)|
-  Eigen::VectorXd component_error;     ///< z(nT) - z_f per component (heading wrapped)
-  Eigen::VectorXd end_state;           ///< z(nT)
+  double j = 0.0;                   ///< |alpha|^2
+  double terminal_error = 0.0;      ///< |W (z(nT) - z_f)|
+  Eigen::VectorXd component_error;  ///< z(nT) - z_f per component (heading wrapped)
+  Eigen::VectorXd end_state;        ///< z(nT)
   int iterations = 0;
-  double gamma = 0.0;                  ///< last penalty weight used
+  double gamma = 0.0;  ///< last penalty weight used
   double time_s = 0.0;
   std::vector<SolveStage> stages;
 };
@@ -100,11 +101,20 @@ class BasisSolver {
                     const std::function<void(const SolveProgress&)>& progress = {});
 
   GaitFlow& flow() { return flow_; }
+  using Clock = std::chrono::steady_clock;
+  using ProgressFn = std::function<void(const SolveProgress&)>;
 
   /// z - z_target with the heading wrapped to (-pi, pi].
   static Eigen::VectorXd state_error(const Eigen::VectorXd& z, const Eigen::VectorXd& z_target);
 
  private:
+  void run_penalty_stage(double gamma, const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                         Clock::time_point start, const ProgressFn& progress, SolveReport* report,
+                         const std::function<void(const Eigen::VectorXd&)>& evaluate);
+  bool exact_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                    Clock::time_point start, const ProgressFn& progress, SolveReport* report,
+                    const std::function<void(const Eigen::VectorXd&)>& evaluate);
+
   model::EelParameters params_;
   FourierBasis basis_;
   SolveOptions options_;

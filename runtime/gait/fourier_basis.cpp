@@ -9,8 +9,7 @@
 
 namespace anguilla::gait {
 
-FourierBasis::FourierBasis(int harmonics, double period)
-    : harmonics_(harmonics), period_(period) {
+FourierBasis::FourierBasis(int harmonics, double period) : harmonics_(harmonics), period_(period) {
   if (harmonics < 1 || harmonics > 64)
     throw std::invalid_argument(fmt::format("harmonics = {}: must be in 1..64", harmonics));
   if (!std::isfinite(period) || period <= 0.0)

@@ -25,8 +25,8 @@ Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& ga
   params.validate();
   gait.validate();
   if (gait.joints != params.shape_dim())
-    throw std::invalid_argument(fmt::format("gait has {} joints, the eel has {}", gait.joints,
-                                            params.shape_dim()));
+    throw std::invalid_argument(
+        fmt::format("gait has {} joints, the eel has {}", gait.joints, params.shape_dim()));
   if (z0.size() != params.state_dim())
     throw std::invalid_argument(
         fmt::format("z0 has {} entries, expected {}", z0.size(), params.state_dim()));
@@ -46,9 +46,14 @@ Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& ga
   if (options.adaptive) {
     end = model::integrate_adaptive(rhs, start, 0.0, t1, model::AdaptiveOptions{}, nullptr, obs);
   } else {
-    end = model::integrate_rk4(rhs, start, 0.0, t1, options.periods * options.steps_per_period,
-                               obs);
+    end =
+        model::integrate_rk4(rhs, start, 0.0, t1, options.periods * options.steps_per_period, obs);
   }
+  if (!end.allFinite())
+    throw std::runtime_error(fmt::format(
+        "the simulation diverged (non-finite state after {} periods): the drag makes the "
+        "momentum equation stiff, raise steps_per_period above {}",
+        options.periods, options.steps_per_period));
   return Eigen::VectorXd(end);
 }
 

@@ -17,7 +17,8 @@ json to_json(const Eigen::VectorXd& v) {
 }
 
 Eigen::VectorXd vector_from_json(const json& j, const std::string& what) {
-  if (!j.is_array()) throw std::invalid_argument(fmt::format("{} must be an array of numbers", what));
+  if (!j.is_array())
+    throw std::invalid_argument(fmt::format("{} must be an array of numbers", what));
   Eigen::VectorXd v(j.size());
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_number())
@@ -30,9 +31,10 @@ Eigen::VectorXd vector_from_json(const json& j, const std::string& what) {
 }
 
 json model_to_json(const model::EelParameters& p) {
-  return {{"n_links", p.n_links},   {"body_link", p.body()},    {"half_length", p.half_length},
-          {"mass", p.mass},         {"inertia", p.inertia},     {"mu_perp", p.mu_perp},
-          {"mu_par", p.mu_par},     {"drag", model::to_string(p.drag)}};
+  return {{"n_links", p.n_links},         {"body_link", p.body()},
+          {"half_length", p.half_length}, {"mass", p.mass},
+          {"inertia", p.inertia},         {"mu_perp", p.mu_perp},
+          {"mu_par", p.mu_par},           {"drag", model::to_string(p.drag)}};
 }
 
 model::EelParameters model_from_json(const json& j) {
@@ -47,7 +49,8 @@ model::EelParameters model_from_json(const json& j) {
   auto integer = [&](const char* key, int& out) {
     if (!j.contains(key)) return;
     if (!j[key].is_number_integer())
-      throw std::invalid_argument(fmt::format("model.{} = {} is not an integer", key, j[key].dump()));
+      throw std::invalid_argument(
+          fmt::format("model.{} = {} is not an integer", key, j[key].dump()));
     out = j[key].get<int>();
   };
   integer("n_links", p.n_links);
@@ -87,7 +90,8 @@ json to_json(const GaitFile& f) {
             {"j_wave", f.j_wave},
             {"model", model_to_json(f.params)}};
   if (!f.primitive.empty()) j["primitive"] = f.primitive;
-  if (f.wave_alpha.size() > 0) j["wave"] = {{"alpha", to_json(f.wave_alpha)}, {"z0", to_json(f.wave_z0)}};
+  if (f.wave_alpha.size() > 0)
+    j["wave"] = {{"alpha", to_json(f.wave_alpha)}, {"z0", to_json(f.wave_z0)}};
   return j;
 }
 
@@ -103,7 +107,8 @@ GaitFile gait_file_from_json(const json& j) {
   if (!harmonics.is_number_integer())
     throw std::invalid_argument(fmt::format("harmonics = {} is not an integer", harmonics.dump()));
   const json& period = need("period");
-  if (!period.is_number()) throw std::invalid_argument(fmt::format("period = {} is not a number", period.dump()));
+  if (!period.is_number())
+    throw std::invalid_argument(fmt::format("period = {} is not a number", period.dump()));
   f.gait.basis = FourierBasis(harmonics.get<int>(), period.get<double>());
   f.gait.joints = f.params.shape_dim();
   f.gait.alpha = vector_from_json(need("alpha"), "alpha");
@@ -115,9 +120,11 @@ GaitFile gait_file_from_json(const json& j) {
   if (j.contains("z_target")) f.z_target = vector_from_json(j["z_target"], "z_target");
   if (j.contains("zT")) f.zT = vector_from_json(j["zT"], "zT");
   if (j.contains("weights")) f.weights = vector_from_json(j["weights"], "weights");
-  if (j.contains("component_error")) f.component_error = vector_from_json(j["component_error"], "component_error");
+  if (j.contains("component_error"))
+    f.component_error = vector_from_json(j["component_error"], "component_error");
   if (j.contains("periods")) f.periods = j["periods"].get<int>();
-  if (f.periods < 1) throw std::invalid_argument(fmt::format("periods = {} must be >= 1", f.periods));
+  if (f.periods < 1)
+    throw std::invalid_argument(fmt::format("periods = {} must be >= 1", f.periods));
   if (j.contains("steps_per_period")) f.steps_per_period = j["steps_per_period"].get<int>();
   if (j.contains("primitive")) f.primitive = j["primitive"].get<std::string>();
   f.j = j.value("j", f.gait.cost());

@@ -83,13 +83,13 @@ void GaitFlow::joint_velocity(const Eigen::VectorXd& alpha, int half_step, doubl
   }
 }
 
-Eigen::VectorXd GaitFlow::end_state(const Eigen::VectorXd& alpha,
-                                    const Eigen::VectorXd& z0) const {
+Eigen::VectorXd GaitFlow::end_state(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0) const {
   using Vec = model::StateVector<double>;
   const int n = state_dim();
   if (alpha.size() != alpha_dim() || z0.size() != n)
-    throw std::invalid_argument(fmt::format("gait flow: alpha {} (expected {}), z0 {} (expected {})",
-                                            alpha.size(), alpha_dim(), z0.size(), n));
+    throw std::invalid_argument(
+        fmt::format("gait flow: alpha {} (expected {}), z0 {} (expected {})", alpha.size(),
+                    alpha_dim(), z0.size(), n));
   Vec z = z0;
   Vec k[4], tmp(n);
   for (auto& v : k) v.resize(n);
@@ -118,8 +118,8 @@ void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen:
   const int na = alpha_dim();
   const int m = basis_.per_joint();
   if (alpha.size() != na || z0.size() != n)
-    throw std::invalid_argument(fmt::format("gait flow: alpha {} (expected {}), z0 {} (expected {})",
-                                            alpha.size(), na, z0.size(), n));
+    throw std::invalid_argument(fmt::format(
+        "gait flow: alpha {} (expected {}), z0 {} (expected {})", alpha.size(), na, z0.size(), n));
   Eigen::VectorXd z = z0, zs(n), k[4];
   for (auto& v : k) v.resize(n);
   sens_.setZero(n, na);

@@ -24,8 +24,8 @@ void end_state_and_jacobian_autodiff(const GaitFlow& flow, const Eigen::VectorXd
   using Jet = ceres::Jet<double, N>;
   using Vec = model::StateVector<Jet>;
   if (flow.alpha_dim() != N)
-    throw std::invalid_argument(
-        fmt::format("autodiff flow built for {} coefficients, the gait has {}", N, flow.alpha_dim()));
+    throw std::invalid_argument(fmt::format(
+        "autodiff flow built for {} coefficients, the gait has {}", N, flow.alpha_dim()));
   const int n = flow.state_dim();
   const int s = flow.params().shape_dim();
   const int m = flow.basis().per_joint();

@@ -39,9 +39,10 @@ std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
     BasisSolver solver(params, problem.wave.gait.basis, o);
     const SolveReport report = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
     if (progress)
-      progress(fmt::format("paper {}: J {:.4f} -> {:.4f}, terminal error {:.2g}, {} iterations, {:.0f} ms",
-                           to_string(r.primitive), problem.wave.gait.cost(), report.j,
-                           report.terminal_error, report.iterations, 1e3 * report.time_s));
+      progress(fmt::format(
+          "paper {}: J {:.4f} -> {:.4f}, terminal error {:.2g}, {} iterations, {:.0f} ms",
+          to_string(r.primitive), problem.wave.gait.cost(), report.j, report.terminal_error,
+          report.iterations, 1e3 * report.time_s));
     rows.push_back({r.primitive, problem.wave.gait.cost(), report.j, report.terminal_error,
                     report.success, report.time_s, report.iterations, r.j_wave, r.j_opt,
                     report.alpha});

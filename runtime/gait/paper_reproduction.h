@@ -25,7 +25,7 @@ struct PaperRow {
   int iterations;
   std::optional<double> paper_j_wave;  ///< the paper's figure, where it reports one
   std::optional<double> paper_j_opt;
-  Eigen::VectorXd alpha;               ///< the optimal gait
+  Eigen::VectorXd alpha;  ///< the optimal gait
 };
 
 struct ConvergenceRow {
@@ -39,7 +39,8 @@ using ProgressLine = std::function<void(const std::string&)>;
 
 /// Forward, turn (both reported by the paper) and parallel (not reported there).
 std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
-                                      const SolveOptions& options, const ProgressLine& progress = {});
+                                      const SolveOptions& options,
+                                      const ProgressLine& progress = {});
 
 std::vector<ConvergenceRow> convergence_study(const model::EelParameters& params,
                                               const std::vector<int>& harmonics,

@@ -22,11 +22,14 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
     if (!request.distance)
       throw std::invalid_argument(
           fmt::format("{}: needs --distance D (or --target-from-wave)", name));
-    if (request.angle) throw std::invalid_argument(fmt::format("{}: takes --distance, not --angle", name));
+    if (request.angle)
+      throw std::invalid_argument(fmt::format("{}: takes --distance, not --angle", name));
     if (!std::isfinite(*request.distance))
-      throw std::invalid_argument(fmt::format("{}: distance = {} is not finite", name, *request.distance));
+      throw std::invalid_argument(
+          fmt::format("{}: distance = {} is not finite", name, *request.distance));
   } else {
-    if (!request.angle) throw std::invalid_argument("turn: needs --angle A (or --target-from-wave)");
+    if (!request.angle)
+      throw std::invalid_argument("turn: needs --angle A (or --target-from-wave)");
     if (request.distance) throw std::invalid_argument("turn: takes --angle, not --distance");
     if (!std::isfinite(*request.angle))
       throw std::invalid_argument(fmt::format("turn: angle = {} is not finite", *request.angle));
@@ -35,17 +38,21 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
     throw std::invalid_argument(fmt::format("periods = {} must be >= 1", request.periods));
 
   const double amount = request.distance.value_or(request.angle.value_or(0.0));
-  const bool reverse = request.target_from_wave ? false
+  const bool reverse = request.target_from_wave                   ? false
                        : request.primitive == Primitive::kForward ? amount < 0.0
                        : request.primitive == Primitive::kTurn    ? amount > 0.0  // base turns cw
-                                                                  : amount > 0.0;  // base goes -y
+                                                                  : amount > 0.0;    // base goes -y
   PrimitiveProblem problem{
       travelling_wave(params, request.primitive, request.harmonics, request.period, reverse),
-      {}, {}, {}, {}};
+      {},
+      {},
+      {},
+      {}};
   const int n = params.state_dim();
   problem.z0 = request.z0.size() == 0 ? rest_state(params, problem.wave.shape0) : request.z0;
   if (problem.z0.size() != n)
-    throw std::invalid_argument(fmt::format("z0 has {} entries, expected {}", problem.z0.size(), n));
+    throw std::invalid_argument(
+        fmt::format("z0 has {} entries, expected {}", problem.z0.size(), n));
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(problem.z0[i]))
       throw std::invalid_argument(fmt::format("z0[{}] = {} is not finite", i, problem.z0[i]));

@@ -18,9 +18,12 @@ constexpr double kAmplitude = kPi / 6.0;
 
 const char* to_string(Primitive primitive) {
   switch (primitive) {
-    case Primitive::kForward: return "forward";
-    case Primitive::kTurn: return "turn";
-    case Primitive::kParallel: return "parallel";
+    case Primitive::kForward:
+      return "forward";
+    case Primitive::kTurn:
+      return "turn";
+    case Primitive::kParallel:
+      return "parallel";
   }
   return "?";
 }
@@ -69,9 +72,10 @@ TravellingWave travelling_wave(const model::EelParameters& params, Primitive pri
   const double sign = reverse && primitive != Primitive::kForward ? -1.0 : 1.0;
   const double w = 2.0 * kPi / period;
   const double c = std::sqrt(2.0 / period);  // basis normalisation (fourier_basis.h)
-  TravellingWave wave{primitive, reverse, Gait{FourierBasis(harmonics, period), s,
-                                                Eigen::VectorXd::Zero(s * 2 * harmonics)},
-                      Eigen::VectorXd::Zero(s), kAmplitude};
+  TravellingWave wave{
+      primitive, reverse,
+      Gait{FourierBasis(harmonics, period), s, Eigen::VectorXd::Zero(s * 2 * harmonics)},
+      Eigen::VectorXd::Zero(s), kAmplitude};
   std::vector<double> psi0(s), u_sin(s), u_cos(s);
   for (int k = 0; k < s; ++k) {
     // psi = c_k + a sin(w t - phi) => psi_dot = a w (cos(w t) cos(phi) + sin(w t) sin(phi)).

@@ -19,8 +19,9 @@
 ///             x and theta return exactly and the eel moves 0.84 along -y per period.
 /// `reverse` runs a primitive the other way: forward swims tail first (phi_k -> -phi_k, the
 /// wave runs tail -> head); turn and parallel are mirrored (psi -> -psi), turning
-/// counter-clockwise and moving towards +y. For n != 5 the same phase law is used per joint (forward: (k-1) pi/2;
-/// turn and parallel: front half / rear half patterns; offsets scaled to the chain).
+/// counter-clockwise and moving towards +y. For n != 5 the same phase law is used per joint
+/// (forward: (k-1) pi/2; turn and parallel: front half / rear half patterns; offsets scaled to the
+/// chain).
 
 #include <string>
 
@@ -41,9 +42,9 @@ Primitive primitive_from_string(const std::string& name);
 struct TravellingWave {
   Primitive primitive;
   bool reversed = false;
-  Gait gait;                ///< first harmonic only; alpha sized for `harmonics`
-  Eigen::VectorXd shape0;   ///< r(0) in the paper's joint convention
-  double amplitude = 0.0;   ///< a [rad]
+  Gait gait;               ///< first harmonic only; alpha sized for `harmonics`
+  Eigen::VectorXd shape0;  ///< r(0) in the paper's joint convention
+  double amplitude = 0.0;  ///< a [rad]
 };
 
 /// The wave of `primitive` in the basis (harmonics F >= 1, period T), run the other way when

@@ -7,15 +7,12 @@
 
 namespace anguilla::model {
 
-const char* to_string(DragLaw law) {
-  return law == DragLaw::kLinear ? "linear" : "quadratic";
-}
+const char* to_string(DragLaw law) { return law == DragLaw::kLinear ? "linear" : "quadratic"; }
 
 DragLaw drag_law_from_string(const std::string& name) {
   if (name == "linear") return DragLaw::kLinear;
   if (name == "quadratic") return DragLaw::kQuadratic;
-  throw std::invalid_argument(
-      fmt::format("drag law '{}' is not one of: linear, quadratic", name));
+  throw std::invalid_argument(fmt::format("drag law '{}' is not one of: linear, quadratic", name));
 }
 
 void EelParameters::validate() const {

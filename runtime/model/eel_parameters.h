@@ -35,13 +35,13 @@ const char* to_string(DragLaw law);
 DragLaw drag_law_from_string(const std::string& name);
 
 struct EelParameters {
-  int n_links = 5;          ///< number of links, n >= 3
-  int body_link = -1;       ///< index of the body link; -1 means the middle one, n / 2
-  double half_length = 1.0; ///< d: each link is 2d long
-  double mass = 1.0;        ///< m, per link
-  double inertia = 0.37;    ///< J, per link, about its centre
-  double mu_perp = 18.0;    ///< drag coefficient perpendicular to a link
-  double mu_par = 1.8;      ///< drag coefficient along a link
+  int n_links = 5;           ///< number of links, n >= 3
+  int body_link = -1;        ///< index of the body link; -1 means the middle one, n / 2
+  double half_length = 1.0;  ///< d: each link is 2d long
+  double mass = 1.0;         ///< m, per link
+  double inertia = 0.37;     ///< J, per link, about its centre
+  double mu_perp = 18.0;     ///< drag coefficient perpendicular to a link
+  double mu_par = 1.8;       ///< drag coefficient along a link
   DragLaw drag = DragLaw::kLinear;
 
   /// The body link index with -1 resolved.

@@ -74,8 +74,8 @@ Vector integrate_adaptive(const Rhs& rhs, Vector z, double t0, double t1,
   if (observer) observer(t, z);
   while (t < t1) {
     if (st.accepted + st.rejected > options.max_steps)
-      throw std::runtime_error(fmt::format("adaptive integrator: more than {} steps at t = {}",
-                                           options.max_steps, t));
+      throw std::runtime_error(
+          fmt::format("adaptive integrator: more than {} steps at t = {}", options.max_steps, t));
     h = std::min(h, t1 - t);
     Vector full = z;
     rk4_step(rhs, t, h, full);

@@ -69,8 +69,8 @@ LinkPoses<T> link_poses_in_body_frame(const EelParameters& params, const T* r) {
 
 /// S_i(r) u for every link: the time derivative of link_poses_in_body_frame along r' = u.
 template <typename T>
-LinkShapeVelocities<T> link_shape_velocities(const EelParameters& params,
-                                             const LinkPoses<T>& poses, const T* u) {
+LinkShapeVelocities<T> link_shape_velocities(const EelParameters& params, const LinkPoses<T>& poses,
+                                             const T* u) {
   using std::cos;
   using std::sin;
   const int n = params.n_links;

@@ -19,7 +19,8 @@ TEST(Integrators, AdaptiveMatchesAClosedForm) {
     zdot << -0.3 * z[0] - 2.0 * z[1], 2.0 * z[0] - 0.3 * z[1];
   };
   AdaptiveStats stats;
-  const Eigen::Vector2d z = integrate_adaptive(rhs, Eigen::Vector2d(1.0, 0.0), 0.0, 5.0, {}, &stats);
+  const Eigen::Vector2d z =
+      integrate_adaptive(rhs, Eigen::Vector2d(1.0, 0.0), 0.0, 5.0, {}, &stats);
   const double decay = std::exp(-0.3 * 5.0);
   EXPECT_NEAR(z[0], decay * std::cos(10.0), 1e-11);
   EXPECT_NEAR(z[1], decay * std::sin(10.0), 1e-11);

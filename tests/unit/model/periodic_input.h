@@ -28,7 +28,8 @@ struct PeriodicInput {
     for (int j = 0; j < joints; ++j) {
       u[j] = 0.0;
       for (int f = 1; f <= harmonics; ++f)
-        u[j] += a[j * harmonics + f - 1] * std::sin(f * t) + b[j * harmonics + f - 1] * std::cos(f * t);
+        u[j] +=
+            a[j * harmonics + f - 1] * std::sin(f * t) + b[j * harmonics + f - 1] * std::cos(f * t);
     }
   }
   void shape(double t, double* r) const {

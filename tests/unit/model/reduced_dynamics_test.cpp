@@ -1,8 +1,8 @@
 #include "runtime/model/reduced_dynamics.h"
 
-#include <Eigen/Dense>
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "runtime/model/integrators.h"
 #include "tests/unit/model/paper_chain.h"
@@ -153,7 +153,8 @@ TEST_P(AgainstEulerLagrange, BodyTrajectoryMatchesTo1e8) {
     const Vec z1 = simulate_reduced(params, in, z0, t1);
     const Eigen::Matrix<double, 6, 1> w1 = integrate_adaptive(el, w0, 0.0, t1);
     EXPECT_LT((z1.head<3>() - w1.head<3>()).norm(), 1e-8)
-        << "t=" << t1 << " reduced " << z1.head<3>().transpose() << " EL " << w1.head<3>().transpose();
+        << "t=" << t1 << " reduced " << z1.head<3>().transpose() << " EL "
+        << w1.head<3>().transpose();
     EXPECT_LT((conjugate_momentum(z1) - w1.tail<3>()).norm(), 1e-8) << "t=" << t1;
   }
 }
@@ -166,8 +167,10 @@ TEST(ReducedDynamics, MirroredGaitGivesTheMirroredPath) {
   EelParameters params;
   const testing::PeriodicInput in(4, 2, 5);
   const testing::PeriodicInput mirror = in.mirrored();
-  const Vec z = simulate_reduced(params, in, initial_state(params, in, {0, 0, 0}, {0, 0, 0}), kTwoPi);
-  const Vec zm = simulate_reduced(params, mirror, initial_state(params, mirror, {0, 0, 0}, {0, 0, 0}), kTwoPi);
+  const Vec z =
+      simulate_reduced(params, in, initial_state(params, in, {0, 0, 0}, {0, 0, 0}), kTwoPi);
+  const Vec zm =
+      simulate_reduced(params, mirror, initial_state(params, mirror, {0, 0, 0}, {0, 0, 0}), kTwoPi);
   EXPECT_NEAR(zm[0], z[0], 1e-11);
   EXPECT_NEAR(zm[1], -z[1], 1e-11);
   EXPECT_NEAR(zm[2], -z[2], 1e-11);
@@ -196,7 +199,8 @@ TEST(ReducedDynamics, ConnectionFormMatchesBodyVelocity) {
   for (int i = 0; i < 6; ++i) {
     Eigen::Matrix3d ti;
     ti << 1, 0, -poses.cy[i], 0, 1, poses.cx[i], 0, 0, 1;
-    direct += ti.transpose() * Eigen::Vector3d(params.mass, params.mass, params.inertia).asDiagonal() * ti;
+    direct += ti.transpose() *
+              Eigen::Vector3d(params.mass, params.mass, params.inertia).asDiagonal() * ti;
   }
   EXPECT_LT((direct - inertia).norm(), 1e-13);
 }

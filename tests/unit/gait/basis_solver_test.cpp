@@ -1,0 +1,148 @@
+#include "runtime/gait/basis_solver.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <Eigen/SVD>
+
+#include "runtime/gait/primitive.h"
+
+namespace anguilla::gait {
+namespace {
+
+const model::EelParameters kReel;
+
+PrimitiveProblem paper(Primitive p) {
+  PrimitiveRequest request;
+  request.primitive = p;
+  request.target_from_wave = true;
+  return make_primitive_problem(kReel, request);
+}
+
+SolveReport solve(const PrimitiveProblem& problem, SolveOptions options = {}) {
+  options.weights = problem.weights;
+  BasisSolver solver(kReel, problem.wave.gait.basis, options);
+  return solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+}
+
+// First-order optimality of min |alpha|^2 s.t. z(T; alpha) = z_f: alpha lies in the row
+// space of the constraint Jacobian A (alpha = A^T y), i.e. its component in null(A) vanishes.
+double null_space_fraction(const PrimitiveProblem& problem, const Eigen::VectorXd& alpha) {
+  GaitFlow flow(kReel, problem.wave.gait.basis, 1, 128);
+  Eigen::VectorXd end;
+  Eigen::MatrixXd jac;
+  flow.end_state_and_jacobian(alpha, problem.z0, &end, &jac);
+  const Eigen::MatrixXd a = jac.topRows(6);  // pose and momentum; the shape rows are zero
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+  const Eigen::MatrixXd null_basis = svd.matrixV().rightCols(alpha.size() - 6);
+  return (null_basis.transpose() * alpha).norm() / alpha.norm();
+}
+
+class PaperProblem : public ::testing::TestWithParam<Primitive> {};
+
+TEST_P(PaperProblem, OptimalGaitMeetsTheTargetCheaperAndIsStationary) {
+  const PrimitiveProblem problem = paper(GetParam());
+  const SolveReport report = solve(problem);
+  ASSERT_TRUE(report.success) << report.message;
+  EXPECT_LE(report.terminal_error, 1e-6);
+  // Independent re-simulation of the returned gait reaches the target.
+  GaitFlow flow(kReel, problem.wave.gait.basis, 1, 128);
+  const Eigen::VectorXd end = flow.end_state(report.alpha, problem.z0);
+  EXPECT_LE(BasisSolver::state_error(end, problem.z_target).norm(), 1e-6);
+  EXPECT_NEAR(report.j, report.alpha.squaredNorm(), 1e-12);
+  EXPECT_LT(report.j, 0.9 * problem.wave.gait.cost());
+  EXPECT_LT(null_space_fraction(problem, report.alpha), 1e-2);
+  EXPECT_GT(null_space_fraction(problem, problem.wave.gait.alpha), 0.1);  // the wave is not optimal
+}
+
+INSTANTIATE_TEST_SUITE_P(Primitives, PaperProblem,
+                         ::testing::Values(Primitive::kForward, Primitive::kTurn,
+                                           Primitive::kParallel));
+
+// Theorem 4.1's penalty: as gamma grows, J_gamma rises to J* and the terminal error falls ~1/gamma.
+TEST(BasisSolver, PenaltyErrorFallsAsOneOverGamma) {
+  const PrimitiveProblem problem = paper(Primitive::kForward);
+  Eigen::VectorXd alpha = problem.wave.gait.alpha;
+  std::vector<double> errors, costs;
+  for (double gamma : {1e4, 1e5, 1e6}) {
+    SolveOptions o;
+    o.weights = problem.weights;
+    o.gamma_initial = gamma;
+    o.gamma_max = gamma;
+    o.exact_finish_gamma = 0.0;
+    o.tolerance = 1e-300;
+    o.function_tolerance = 1e-12;
+    BasisSolver solver(kReel, problem.wave.gait.basis, o);
+    const SolveReport r = solver.solve(problem.z0, problem.z_target, alpha);
+    alpha = r.alpha;
+    errors.push_back(r.terminal_error);
+    costs.push_back(r.j);
+  }
+  for (int i = 0; i + 1 < 3; ++i) {
+    EXPECT_NEAR(errors[i] / errors[i + 1], 10.0, 1.0) << i;
+    EXPECT_LE(costs[i], costs[i + 1] + 1e-9);
+  }
+}
+
+TEST(BasisSolver, ReachesPoseTargetsOfEachPrimitive) {
+  struct Case {
+    Primitive p;
+    std::optional<double> distance, angle;
+  };
+  for (const Case& c : {Case{Primitive::kForward, 1.5, {}}, Case{Primitive::kTurn, {}, 0.8},
+                        Case{Primitive::kParallel, -0.6, {}}}) {
+    PrimitiveRequest request;
+    request.primitive = c.p;
+    request.distance = c.distance;
+    request.angle = c.angle;
+    const PrimitiveProblem problem = make_primitive_problem(kReel, request);
+    const SolveReport report = solve(problem);
+    EXPECT_TRUE(report.success) << to_string(c.p) << ": " << report.message;
+    EXPECT_LE(report.terminal_error, 1e-6);
+    EXPECT_NEAR(report.end_state[2], problem.z_target[2], 1e-6);
+  }
+}
+
+// A target beyond reach comes back as a failure with the best gait, never as a silent success.
+TEST(BasisSolver, UnreachableTargetFailsClearlyWithTheBestGait) {
+  PrimitiveRequest request;
+  request.distance = 60.0;
+  const PrimitiveProblem problem = make_primitive_problem(kReel, request);
+  SolveOptions options;
+  options.time_limit_s = 5.0;
+  const SolveReport report = solve(problem, options);
+  EXPECT_FALSE(report.success);
+  EXPECT_GT(report.terminal_error, 1.0);
+  EXPECT_NE(report.message.find("target not reached"), std::string::npos) << report.message;
+  EXPECT_TRUE(report.alpha.allFinite());
+  EXPECT_LE(report.time_s, 5.0 + 1.0);
+}
+
+TEST(BasisSolver, RejectsMalformedInputNamingIt) {
+  const PrimitiveProblem problem = paper(Primitive::kForward);
+  BasisSolver solver(kReel, problem.wave.gait.basis, {});
+  Eigen::VectorXd bad = problem.z0;
+  bad[4] = std::nan("");
+  try {
+    solver.solve(bad, problem.z_target, {});
+    FAIL() << "NaN z0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("z0[4]"), std::string::npos) << e.what();
+  }
+  Eigen::VectorXd other_shape = problem.z_target;
+  other_shape[7] += 0.1;
+  EXPECT_THROW(solver.solve(problem.z0, other_shape, {}), std::invalid_argument);
+  SolveOptions negative;
+  negative.weights = Eigen::VectorXd::Constant(10, -1.0);
+  EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, negative), std::invalid_argument);
+}
+
+TEST(WrapAngle, MapsIntoHalfOpenInterval) {
+  EXPECT_NEAR(wrap_angle(3 * std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(wrap_angle(-std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(wrap_angle(0.5 - 4 * std::numbers::pi), 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace anguilla::gait

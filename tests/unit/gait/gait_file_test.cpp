@@ -1,0 +1,89 @@
+#include "runtime/gait/gait_file.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace anguilla::gait {
+namespace {
+
+GaitFile sample() {
+  GaitFile f;
+  f.params.drag = model::DragLaw::kQuadratic;
+  f.gait = Gait{FourierBasis(3, 2.0), 4, Eigen::VectorXd::LinSpaced(24, -1.0, 1.0)};
+  f.z0 = Eigen::VectorXd::LinSpaced(10, 0.0, 0.9);
+  f.z_target = f.z0 * 2.0;
+  f.zT = f.z0 * 3.0;
+  f.weights = Eigen::VectorXd::Ones(10);
+  f.component_error = Eigen::VectorXd::Zero(10);
+  f.wave_alpha = f.gait.alpha * 0.5;
+  f.wave_z0 = f.z0;
+  f.primitive = "turn";
+  f.periods = 2;
+  f.j = f.gait.cost();
+  f.terminal_error = 3e-7;
+  return f;
+}
+
+TEST(GaitFile, RoundTripsEveryField) {
+  const GaitFile f = sample();
+  const auto path = std::filesystem::temp_directory_path() / "anguilla_gait_file_test.json";
+  write_gait_file(path.string(), f);
+  const GaitFile g = read_gait_file(path.string());
+  std::filesystem::remove(path);
+  EXPECT_EQ(g.gait.alpha, f.gait.alpha);  // exact: JSON keeps doubles round-trippable
+  EXPECT_EQ(g.gait.basis.harmonics(), 3);
+  EXPECT_EQ(g.gait.basis.period(), 2.0);
+  EXPECT_EQ(g.z0, f.z0);
+  EXPECT_EQ(g.z_target, f.z_target);
+  EXPECT_EQ(g.zT, f.zT);
+  EXPECT_EQ(g.wave_alpha, f.wave_alpha);
+  EXPECT_EQ(g.params.drag, model::DragLaw::kQuadratic);
+  EXPECT_EQ(g.primitive, "turn");
+  EXPECT_EQ(g.periods, 2);
+  EXPECT_EQ(g.terminal_error, 3e-7);
+}
+
+TEST(GaitFile, HasTheContractFieldNames) {
+  const nlohmann::json j = to_json(sample());
+  for (const char* key :
+       {"alpha", "harmonics", "period", "z0", "z_target", "zT", "j", "terminal_error"})
+    EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST(GaitFile, MalformedFilesNameTheProblem) {
+  nlohmann::json j = to_json(sample());
+  j["alpha"][3] = "x";
+  try {
+    gait_file_from_json(j);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("alpha[3]"), std::string::npos) << e.what();
+  }
+  j = to_json(sample());
+  j.erase("z0");
+  EXPECT_THROW(gait_file_from_json(j), std::invalid_argument);
+  j = to_json(sample());
+  j["alpha"].erase(0);
+  EXPECT_THROW(gait_file_from_json(j), std::invalid_argument);
+  j = to_json(sample());
+  j["model"]["mass"] = -1.0;
+  EXPECT_THROW(gait_file_from_json(j), std::invalid_argument);
+
+  const auto path = std::filesystem::temp_directory_path() / "anguilla_bad_gait.json";
+  std::ofstream(path) << "{\n  \"alpha\": [1, 2,\n";
+  try {
+    read_gait_file(path.string());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("line"), std::string::npos) << what;
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace anguilla::gait
