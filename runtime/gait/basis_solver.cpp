@@ -116,7 +116,10 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
     : params_(params),
       basis_(basis),
       options_(options),
-      flow_(params, basis, options.periods, options.steps_per_period) {
+      flow_(params, basis, options.periods, options.steps_per_period),
+      coarse_flow_(params, basis, options.periods,
+                   options.coarse_steps_per_period > 0 ? options.coarse_steps_per_period
+                                                       : options.steps_per_period) {
   const int n = params_.state_dim();
   if (options_.weights.size() == 0) options_.weights = Eigen::VectorXd::Ones(n);
   if (options_.weights.size() != n)
@@ -138,7 +141,7 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
         fmt::format("gamma_factor = {} must be > 1", options_.gamma_factor));
 }
 
-void BasisSolver::run_penalty_stage(double gamma, const Eigen::VectorXd& z0,
+void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
                                     const Eigen::VectorXd& z_target, Clock::time_point start,
                                     const ProgressFn& progress, SolveReport* report,
                                     const std::function<void(const Eigen::VectorXd&)>& evaluate) {
@@ -147,7 +150,7 @@ void BasisSolver::run_penalty_stage(double gamma, const Eigen::VectorXd& z0,
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new PenaltyCost(&flow_, z0, z_target, options_.weights, gamma), nullptr,
+  problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma), nullptr,
                            alpha.data());
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -282,7 +285,9 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   bool tried_exact = false;
   for (double gamma = options_.gamma_initial; gamma <= options_.gamma_max;
        gamma *= options_.gamma_factor) {
-    run_penalty_stage(gamma, z0, z_target, start, progress, &report, evaluate);
+    const bool coarse = exact && gamma < options_.exact_finish_gamma;
+    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report,
+                      evaluate);
     if (report.terminal_error <= options_.tolerance || out_of_time()) break;
     if (exact && !tried_exact && gamma >= options_.exact_finish_gamma) {
       tried_exact = true;

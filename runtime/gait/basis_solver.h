@@ -34,6 +34,11 @@ namespace anguilla::gait {
 struct SolveOptions {
   int periods = 1;
   int steps_per_period = 128;
+  /// RK4 steps per period for the penalty stages below exact_finish_gamma (0: the same as
+  /// steps_per_period). Those stages only warm-start the later ones, so a coarser model
+  /// (64 steps: ~5e-4 from the 128-step one) halves their cost; the final stages and the
+  /// reported error always use steps_per_period.
+  int coarse_steps_per_period = 64;
   /// Stages 1e3, 1e5 then the exact finish: measured fastest on the paper problem (41 vs 107
   /// iterations from gamma = 10) with the same J to 2e-6.
   double gamma_initial = 1e3;
@@ -108,8 +113,9 @@ class BasisSolver {
   static Eigen::VectorXd state_error(const Eigen::VectorXd& z, const Eigen::VectorXd& z_target);
 
  private:
-  void run_penalty_stage(double gamma, const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                         Clock::time_point start, const ProgressFn& progress, SolveReport* report,
+  void run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
+                         const Eigen::VectorXd& z_target, Clock::time_point start,
+                         const ProgressFn& progress, SolveReport* report,
                          const std::function<void(const Eigen::VectorXd&)>& evaluate);
   bool exact_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                     Clock::time_point start, const ProgressFn& progress, SolveReport* report,
@@ -119,6 +125,7 @@ class BasisSolver {
   FourierBasis basis_;
   SolveOptions options_;
   GaitFlow flow_;
+  GaitFlow coarse_flow_;
 };
 
 /// Wraps an angle to (-pi, pi].

@@ -1,5 +1,6 @@
 #include "runtime/gait/gait_flow.h"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 
@@ -41,16 +42,15 @@ void state_derivative_and_jacobians(const model::EelParameters& params, const do
       if (d >= 0 && d < kChunk) uj[j].v[d] = 1.0;
     }
     model::state_derivative(params, zj.data(), uj.data(), dj.data());
+    // Chunk directions [first, last): state directions map to columns 2.. of F_z, the rest to
+    // the columns of F_u.
+    const int last = std::min(directions, first + kChunk);
+    const int state_end = std::min(last, n - 2);
     for (int i = 0; i < n; ++i) {
       if (first == 0) zdot[i] = dj[i].a;
-      for (int d = 0; d < kChunk && first + d < directions; ++d) {
-        const int dir = first + d;
-        if (dir < n - 2) {
-          (*f_z)(i, dir + 2) = dj[i].v[d];
-        } else {
-          (*f_u)(i, dir - (n - 2)) = dj[i].v[d];
-        }
-      }
+      for (int dir = first; dir < state_end; ++dir) (*f_z)(i, dir + 2) = dj[i].v[dir - first];
+      for (int dir = std::max(first, n - 2); dir < last; ++dir)
+        (*f_u)(i, dir - (n - 2)) = dj[i].v[dir - first];
     }
   }
 }
@@ -120,11 +120,17 @@ void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen:
   if (alpha.size() != na || z0.size() != n)
     throw std::invalid_argument(fmt::format(
         "gait flow: alpha {} (expected {}), z0 {} (expected {})", alpha.size(), na, z0.size(), n));
+  // The sensitivity dz/dalpha is kept in two parts. Rows of g and p (kG of them): sens_g,
+  // dense. Shape rows: r_j depends only on joint j's own coefficients, so row j is stored
+  // compactly as sens_r(j, 0..2F) (the block-diagonal of dr/dalpha).
+  constexpr int kG = model::state_index::kR;
+  const int s = joints_;
   Eigen::VectorXd z = z0, zs(n), k[4];
   for (auto& v : k) v.resize(n);
-  sens_.setZero(n, na);
-  sens_stage_.resize(n, na);
-  for (auto& d : dk_) d.resize(n, na);
+  static_assert(kG == 6);
+  sens_g_.setZero(kG, na);
+  sens_r_.setZero(s, m);
+  for (auto& d : dk_g_) d.resize(kG, na);
   double u[3][model::kMaxLinks];
   static constexpr double kStageShift[4] = {0.0, 0.5, 0.5, 1.0};
   static constexpr int kStageHalfStep[4] = {0, 1, 1, 2};
@@ -133,28 +139,44 @@ void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen:
       for (int q = 0; q < 3; ++q) joint_velocity(alpha, 2 * step + q, u[q]);
       for (int stage = 0; stage < 4; ++stage) {
         const double c = kStageShift[stage] * h_;
+        const int half = 2 * step + kStageHalfStep[stage];
+        const Eigen::Map<const Eigen::RowVectorXd> phi(basis_at(half), m);
         if (stage == 0) {
           zs = z;
-          sens_stage_ = sens_;
+          stage_g_ = sens_g_;
+          stage_r_ = sens_r_;
         } else {
           zs = z + c * k[stage - 1];
-          sens_stage_ = sens_ + c * dk_[stage - 1];
+          stage_g_ = sens_g_ + c * dk_g_[stage - 1];
+          // The previous stage's dr/dalpha rate is its basis row, for every joint.
+          const Eigen::Map<const Eigen::RowVectorXd> phi_prev(
+              basis_at(2 * step + kStageHalfStep[stage - 1]), m);
+          stage_r_ = sens_r_ + c * Eigen::MatrixXd::Ones(s, 1) * phi_prev;
         }
-        const int half = 2 * step + kStageHalfStep[stage];
         state_derivative_and_jacobians(params_, zs.data(), u[kStageHalfStep[stage]],
                                        k[stage].data(), &jz_, &ju_);
-        // dK = F_z dz (x, y columns of F_z are zero) + F_u du/dalpha (block per joint).
-        dk_[stage].noalias() = jz_.rightCols(n - 2) * sens_stage_.bottomRows(n - 2);
-        const Eigen::Map<const Eigen::RowVectorXd> phi(basis_at(half), m);
-        for (int j = 0; j < joints_; ++j)
-          dk_[stage].middleCols(j * m, m).noalias() += ju_.col(j) * phi;
+        // dK_g = F_z dz + F_u du/dalpha. Columns x, y of F_z are zero; columns theta, p meet
+        // the dense part, each shape column j meets only joint j's block.
+        const Eigen::Matrix<double, kG, kG - 2> f_theta_p = jz_.block<kG, kG - 2>(0, 2);
+        dk_g_[stage].noalias() = f_theta_p.lazyProduct(stage_g_.middleRows<kG - 2>(2));
+        for (int j = 0; j < s; ++j) {
+          const Eigen::Matrix<double, kG, 1> f_r = jz_.col(kG + j).head<kG>();
+          const Eigen::Matrix<double, kG, 1> f_u = ju_.col(j).head<kG>();
+          dk_g_[stage].middleCols(j * m, m).noalias() += f_r * stage_r_.row(j) + f_u * phi;
+        }
       }
       z += (h_ / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
-      sens_ += (h_ / 6.0) * (dk_[0] + 2.0 * dk_[1] + 2.0 * dk_[2] + dk_[3]);
+      sens_g_ += (h_ / 6.0) * (dk_g_[0] + 2.0 * dk_g_[1] + 2.0 * dk_g_[2] + dk_g_[3]);
+      const Eigen::Map<const Eigen::RowVectorXd> p0(basis_at(2 * step), m);
+      const Eigen::Map<const Eigen::RowVectorXd> p1(basis_at(2 * step + 1), m);
+      const Eigen::Map<const Eigen::RowVectorXd> p2(basis_at(2 * step + 2), m);
+      sens_r_.rowwise() += (h_ / 6.0) * (p0 + 4.0 * p1 + p2);
     }
   }
   *end = z;
-  *jacobian = sens_;
+  jacobian->setZero(n, na);
+  jacobian->topRows(kG) = sens_g_;
+  for (int j = 0; j < s; ++j) jacobian->block(kG + j, j * m, 1, m) = sens_r_.row(j);
 }
 
 }  // namespace anguilla::gait

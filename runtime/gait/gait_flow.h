@@ -53,7 +53,9 @@ class GaitFlow {
   double h_;
   std::vector<double> basis_table_;
   // Work buffers for end_state_and_jacobian.
-  Eigen::MatrixXd jz_, ju_, sens_, sens_stage_, dk_[4];
+  using PoseMomentumRows = Eigen::Matrix<double, 6, Eigen::Dynamic>;  // rows of g and p
+  Eigen::MatrixXd jz_, ju_, sens_r_, stage_r_;
+  PoseMomentumRows sens_g_, stage_g_, dk_g_[4];
 };
 
 /// zdot = F(z, u) with its Jacobians F_z (state_dim x state_dim) and F_u (state_dim x s).

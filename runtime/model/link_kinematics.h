@@ -27,9 +27,11 @@ inline int link_of_joint(int joint, int body) { return joint < body ? joint : jo
 template <typename T>
 struct LinkPoses {
   int n = 0;
-  std::array<T, kMaxLinks> beta;  ///< orientation relative to the body link [rad]
-  std::array<T, kMaxLinks> cx;    ///< centre, body-frame x
-  std::array<T, kMaxLinks> cy;    ///< centre, body-frame y
+  std::array<T, kMaxLinks> beta;      ///< orientation relative to the body link [rad]
+  std::array<T, kMaxLinks> cx;        ///< centre, body-frame x
+  std::array<T, kMaxLinks> cy;        ///< centre, body-frame y
+  std::array<T, kMaxLinks> cos_beta;  ///< cos(beta), kept: every user needs it
+  std::array<T, kMaxLinks> sin_beta;
 };
 
 /// Velocities of every link in the body frame caused by the shape velocity u = rdot alone
@@ -49,30 +51,34 @@ LinkPoses<T> link_poses_in_body_frame(const EelParameters& params, const T* r) {
   const int n = params.n_links;
   const int b = params.body();
   const double d = params.half_length;
-  LinkPoses<T> poses;
-  poses.n = n;
-  poses.beta[b] = T(0.0);
-  poses.cx[b] = T(0.0);
-  poses.cy[b] = T(0.0);
+  LinkPoses<T> p;
+  p.n = n;
+  p.beta[b] = T(0.0);
+  p.cos_beta[b] = T(1.0);
+  p.sin_beta[b] = T(0.0);
+  p.cx[b] = T(0.0);
+  p.cy[b] = T(0.0);
   for (int i = b + 1; i < n; ++i) {
-    poses.beta[i] = poses.beta[i - 1] + r[joint_of_link(i, b)];
-    poses.cx[i] = poses.cx[i - 1] + d * (cos(poses.beta[i - 1]) + cos(poses.beta[i]));
-    poses.cy[i] = poses.cy[i - 1] + d * (sin(poses.beta[i - 1]) + sin(poses.beta[i]));
+    p.beta[i] = p.beta[i - 1] + r[joint_of_link(i, b)];
+    p.cos_beta[i] = cos(p.beta[i]);
+    p.sin_beta[i] = sin(p.beta[i]);
+    p.cx[i] = p.cx[i - 1] + d * (p.cos_beta[i - 1] + p.cos_beta[i]);
+    p.cy[i] = p.cy[i - 1] + d * (p.sin_beta[i - 1] + p.sin_beta[i]);
   }
   for (int i = b - 1; i >= 0; --i) {
-    poses.beta[i] = poses.beta[i + 1] + r[joint_of_link(i, b)];
-    poses.cx[i] = poses.cx[i + 1] - d * (cos(poses.beta[i + 1]) + cos(poses.beta[i]));
-    poses.cy[i] = poses.cy[i + 1] - d * (sin(poses.beta[i + 1]) + sin(poses.beta[i]));
+    p.beta[i] = p.beta[i + 1] + r[joint_of_link(i, b)];
+    p.cos_beta[i] = cos(p.beta[i]);
+    p.sin_beta[i] = sin(p.beta[i]);
+    p.cx[i] = p.cx[i + 1] - d * (p.cos_beta[i + 1] + p.cos_beta[i]);
+    p.cy[i] = p.cy[i + 1] - d * (p.sin_beta[i + 1] + p.sin_beta[i]);
   }
-  return poses;
+  return p;
 }
 
 /// S_i(r) u for every link: the time derivative of link_poses_in_body_frame along r' = u.
 template <typename T>
-LinkShapeVelocities<T> link_shape_velocities(const EelParameters& params, const LinkPoses<T>& poses,
+LinkShapeVelocities<T> link_shape_velocities(const EelParameters& params, const LinkPoses<T>& p,
                                              const T* u) {
-  using std::cos;
-  using std::sin;
   const int n = params.n_links;
   const int b = params.body();
   const double d = params.half_length;
@@ -83,17 +89,17 @@ LinkShapeVelocities<T> link_shape_velocities(const EelParameters& params, const 
   // d/dt e(beta) = beta_dot * (-sin beta, cos beta)
   for (int i = b + 1; i < n; ++i) {
     v.beta_dot[i] = v.beta_dot[i - 1] + u[joint_of_link(i, b)];
-    v.cx_dot[i] = v.cx_dot[i - 1] - d * (v.beta_dot[i - 1] * sin(poses.beta[i - 1]) +
-                                         v.beta_dot[i] * sin(poses.beta[i]));
-    v.cy_dot[i] = v.cy_dot[i - 1] + d * (v.beta_dot[i - 1] * cos(poses.beta[i - 1]) +
-                                         v.beta_dot[i] * cos(poses.beta[i]));
+    v.cx_dot[i] = v.cx_dot[i - 1] -
+                  d * (v.beta_dot[i - 1] * p.sin_beta[i - 1] + v.beta_dot[i] * p.sin_beta[i]);
+    v.cy_dot[i] = v.cy_dot[i - 1] +
+                  d * (v.beta_dot[i - 1] * p.cos_beta[i - 1] + v.beta_dot[i] * p.cos_beta[i]);
   }
   for (int i = b - 1; i >= 0; --i) {
     v.beta_dot[i] = v.beta_dot[i + 1] + u[joint_of_link(i, b)];
-    v.cx_dot[i] = v.cx_dot[i + 1] + d * (v.beta_dot[i + 1] * sin(poses.beta[i + 1]) +
-                                         v.beta_dot[i] * sin(poses.beta[i]));
-    v.cy_dot[i] = v.cy_dot[i + 1] - d * (v.beta_dot[i + 1] * cos(poses.beta[i + 1]) +
-                                         v.beta_dot[i] * cos(poses.beta[i]));
+    v.cx_dot[i] = v.cx_dot[i + 1] +
+                  d * (v.beta_dot[i + 1] * p.sin_beta[i + 1] + v.beta_dot[i] * p.sin_beta[i]);
+    v.cy_dot[i] = v.cy_dot[i + 1] -
+                  d * (v.beta_dot[i + 1] * p.cos_beta[i + 1] + v.beta_dot[i] * p.cos_beta[i]);
   }
   return v;
 }

@@ -141,8 +141,8 @@ void state_derivative(const EelParameters& params, const T* z, const T* u, T* zd
   for (int i = 0; i < poses.n; ++i) {
     const T vx = xi[0] - xi[2] * poses.cy[i] + v.cx_dot[i];
     const T vy = xi[1] + xi[2] * poses.cx[i] + v.cy_dot[i];
-    const T cb = cos(poses.beta[i]);
-    const T sb = sin(poses.beta[i]);
+    const T& cb = poses.cos_beta[i];
+    const T& sb = poses.sin_beta[i];
     const T f_par = drag_force(params.drag, params.mu_par, T(vx * cb + vy * sb));
     const T f_perp = drag_force(params.drag, params.mu_perp, T(-vx * sb + vy * cb));
     const T fx = f_par * cb - f_perp * sb;
