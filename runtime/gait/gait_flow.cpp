@@ -4,56 +4,12 @@
 #include <array>
 #include <stdexcept>
 
-#include <ceres/jet.h>
 #include <fmt/format.h>
 
 #include "runtime/model/reduced_dynamics.h"
+#include "runtime/model/reduced_dynamics_jacobian.h"
 
 namespace anguilla::gait {
-
-namespace {
-// Directions differentiated per Jet pass. 12 covers theta, p (3), r (4), u (4) of REEL II in
-// one pass; longer chains take several passes.
-constexpr int kChunk = 12;
-using Jet = ceres::Jet<double, kChunk>;
-}  // namespace
-
-void state_derivative_and_jacobians(const model::EelParameters& params, const double* z,
-                                    const double* u, double* zdot, Eigen::MatrixXd* f_z,
-                                    Eigen::MatrixXd* f_u) {
-  const int n = params.state_dim();
-  const int s = params.shape_dim();
-  // Direction d < n - 2 is state entry d + 2 (theta, p, r); the rest are the inputs.
-  const int directions = (n - 2) + s;
-  f_z->setZero(n, n);
-  f_u->setZero(n, s);
-  std::array<Jet, model::kMaxLinks + 5> zj;
-  std::array<Jet, model::kMaxLinks - 1> uj;
-  std::array<Jet, model::kMaxLinks + 5> dj;
-  for (int first = 0; first < directions; first += kChunk) {
-    for (int i = 0; i < n; ++i) {
-      zj[i] = Jet(z[i]);
-      const int d = i - 2 - first;
-      if (i >= 2 && d >= 0 && d < kChunk) zj[i].v[d] = 1.0;
-    }
-    for (int j = 0; j < s; ++j) {
-      uj[j] = Jet(u[j]);
-      const int d = (n - 2) + j - first;
-      if (d >= 0 && d < kChunk) uj[j].v[d] = 1.0;
-    }
-    model::state_derivative(params, zj.data(), uj.data(), dj.data());
-    // Chunk directions [first, last): state directions map to columns 2.. of F_z, the rest to
-    // the columns of F_u.
-    const int last = std::min(directions, first + kChunk);
-    const int state_end = std::min(last, n - 2);
-    for (int i = 0; i < n; ++i) {
-      if (first == 0) zdot[i] = dj[i].a;
-      for (int dir = first; dir < state_end; ++dir) (*f_z)(i, dir + 2) = dj[i].v[dir - first];
-      for (int dir = std::max(first, n - 2); dir < last; ++dir)
-        (*f_u)(i, dir - (n - 2)) = dj[i].v[dir - first];
-    }
-  }
-}
 
 GaitFlow::GaitFlow(const model::EelParameters& params, const FourierBasis& basis, int periods,
                    int steps_per_period)
@@ -153,8 +109,8 @@ void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen:
               basis_at(2 * step + kStageHalfStep[stage - 1]), m);
           stage_r_ = sens_r_ + c * Eigen::MatrixXd::Ones(s, 1) * phi_prev;
         }
-        state_derivative_and_jacobians(params_, zs.data(), u[kStageHalfStep[stage]],
-                                       k[stage].data(), &jz_, &ju_);
+        model::state_derivative_and_jacobians(params_, zs.data(), u[kStageHalfStep[stage]],
+                                              k[stage].data(), &jz_, &ju_);
         // dK_g = F_z dz + F_u du/dalpha. Columns x, y of F_z are zero; columns theta, p meet
         // the dense part, each shape column j meets only joint j's block.
         const Eigen::Matrix<double, kG, kG - 2> f_theta_p = jz_.block<kG, kG - 2>(0, 2);

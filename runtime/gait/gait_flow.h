@@ -6,7 +6,7 @@
 /// `periods` periods (SimulationOptions::steps_per_period steps each). The Jacobian is the
 /// exact derivative of that discrete map, computed by forward sensitivities: each RK4 stage
 /// K = F(z_s, u_s) carries dK = F_z(z_s) dz_s + F_u(z_s) du_s/dalpha, with F_z and F_u
-/// from ceres::Jet over (theta, p, r, u) (x and y never enter F). Differentiating the
+/// hand-derived (model/reduced_dynamics_jacobian.h). Differentiating the
 /// integrator with Jets over alpha gives the same numbers (gait_flow_autodiff.h, used as
 /// the test of this one); tests/benchmarks/gait_benchmark.cpp compares their speed.
 
@@ -57,10 +57,5 @@ class GaitFlow {
   Eigen::MatrixXd jz_, ju_, sens_r_, stage_r_;
   PoseMomentumRows sens_g_, stage_g_, dk_g_[4];
 };
-
-/// zdot = F(z, u) with its Jacobians F_z (state_dim x state_dim) and F_u (state_dim x s).
-void state_derivative_and_jacobians(const model::EelParameters& params, const double* z,
-                                    const double* u, double* zdot, Eigen::MatrixXd* f_z,
-                                    Eigen::MatrixXd* f_u);
 
 }  // namespace anguilla::gait
