@@ -71,6 +71,7 @@ struct SolveArgs {
   double tolerance = 1e-6;
   double time_limit = 30.0;
   std::string z0;
+  std::string weights;
   std::string output;
   bool json = false;
 };
@@ -95,7 +96,8 @@ int run_solve(const SolveArgs& a) {
   options.steps_per_period = a.steps;
   options.tolerance = a.tolerance;
   options.time_limit_s = a.time_limit;
-  options.weights = problem.weights;
+  options.weights =
+      a.weights.empty() ? problem.weights : parse_vector_option(a.weights, "--weights");
   gait::BasisSolver solver(params, problem.wave.gait.basis, options);
   Progress progress("gait solve");
   const gait::SolveReport report = solver.solve(
@@ -113,7 +115,7 @@ int run_solve(const SolveArgs& a) {
   file.z0 = problem.z0;
   file.z_target = problem.z_target;
   file.zT = report.end_state;
-  file.weights = problem.weights;
+  file.weights = options.weights;
   file.component_error = report.component_error;
   file.j = report.j;
   file.terminal_error = report.terminal_error;
@@ -229,6 +231,9 @@ void add_gait_command(CLI::App& app) {
   solve->add_option("--z0", solve_args->z0,
                     "Start state as a JSON array [x,y,theta,px,py,ptheta,phi1,phi2,phi4,phi5] "
                     "(default: at rest in the wave's initial shape)");
+  solve->add_option("--weights", solve_args->weights,
+                    "Per-component weights W as a JSON array over z (0 leaves a component free; "
+                    "default: pose only, or everything with --target-from-wave)");
   solve->add_option("-o,--output", solve_args->output, "Write the gait file here");
   solve->add_flag("--json", solve_args->json, "Machine-readable output (the gait file)");
   add_model_options(solve, &solve_args->params, &solve_args->drag);

@@ -133,6 +133,7 @@ std::filesystem::path find_script(const std::string& name) {
 struct PlotArgs {
   std::string path;
   std::string output = "gait.png";
+  bool json = false;
 };
 
 void run_plot(const PlotArgs& a) {
@@ -154,7 +155,11 @@ void run_plot(const PlotArgs& a) {
   const int rc = std::system(cmd.c_str());
   std::filesystem::remove(data_path);
   if (rc != 0) throw std::runtime_error(fmt::format("plotting failed ({}): exit {}", cmd, rc));
-  std::printf("wrote %s\n", a.output.c_str());
+  if (a.json) {
+    print_json({{"gait", a.path}, {"output", a.output}, {"series", data["series"].size()}});
+  } else {
+    std::printf("wrote %s\n", a.output.c_str());
+  }
 }
 
 template <typename F>
@@ -223,6 +228,7 @@ void add_gait_study_commands(CLI::App* gait) {
       ->required()
       ->check(CLI::ExistingFile);
   plot->add_option("-o,--output", plot_args->output, "PNG to write")->capture_default_str();
+  plot->add_flag("--json", plot_args->json, "Machine-readable output");
   plot->callback([plot_args] { run_plot(*plot_args); });
 
   auto bench_json = std::make_shared<bool>(false);
