@@ -175,14 +175,19 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::V
   report->stages.push_back({gamma, report->j, report->terminal_error, stage_iterations});
 }
 
-bool BasisSolver::exact_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                               Clock::time_point start, const ProgressFn& progress,
-                               SolveReport* report,
-                               const std::function<void(const Eigen::VectorXd&)>& evaluate) {
-  // Minimum-norm Gauss-Newton steps onto W (z(nT) - z_f) = 0 over the weighted pose and
-  // momentum rows (the shape rows are zero: the shape returns by itself). A step that does
-  // not lower the terminal error is halved up to five times; if none does, the attempt ends
-  // and the penalty point it started from is restored.
+bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                             Clock::time_point start, const ProgressFn& progress,
+                             SolveReport* report,
+                             const std::function<void(const Eigen::VectorXd&)>& evaluate) {
+  // SQP on min |alpha|^2 s.t. c(alpha) = W (z(nT) - z_f) = 0 over the weighted pose and
+  // momentum rows (the shape rows vanish: the shape returns by itself). Each iteration solves
+  // the KKT system [H A^T; A 0] [d; lambda] = [-2 alpha; -c] with A = dc/dalpha and H a damped
+  // BFGS model (Powell) of the Lagrangian's Hessian 2I + sum lambda_i d2c_i, started at 2I:
+  // the curvature term Gauss-Newton leaves out, so convergence is superlinear instead of
+  // linear. A step is accepted when it is finite and lowers the constraint error or the cost
+  // (halved up to eight times otherwise). Done when |c| <= tolerance / 10 and the KKT residual
+  // |2 alpha + A^T lambda| <= 1e-4 |alpha|. On failure the starting point is restored and the
+  // caller goes on with penalty stages.
   const int n = params_.state_dim();
   const int na = flow_.alpha_dim();
   const Eigen::VectorXd& w = options_.weights;
@@ -190,45 +195,90 @@ bool BasisSolver::exact_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   for (int i = 0; i < model::state_index::kR && i < n; ++i)
     if (w[i] > 0.0) rows.push_back(i);
   const int k = static_cast<int>(rows.size());
-  const SolveReport before = *report;
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
-  int steps = 0;
-  for (int it = 0; it < 20 && report->terminal_error > options_.tolerance; ++it) {
-    if (seconds_since(start) >= options_.time_limit_s) break;
-    flow_.end_state_and_jacobian(report->alpha, z0, &end, &jac);
-    const Eigen::VectorXd e = state_error(end, z_target);
-    Eigen::MatrixXd a(k, na);
-    Eigen::VectorXd c(k);
-    for (int r = 0; r < k; ++r) {
-      a.row(r) = w[rows[r]] * jac.row(rows[r]);
-      c[r] = w[rows[r]] * e[rows[r]];
+  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
+    if (a) {
+      flow_.end_state_and_jacobian(alpha, z0, &end, &jac);
+    } else {
+      end = flow_.end_state(alpha, z0);
     }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(1e-8);
-    const Eigen::VectorXd full = svd.solve(a * report->alpha - c) - report->alpha;
-    const Eigen::VectorXd from = report->alpha;
-    const double error_before = report->terminal_error;
-    bool improved = false;
-    for (double scale = 1.0; scale > 0.02 && full.allFinite(); scale *= 0.5) {
-      evaluate(from + scale * full);
-      if (report->terminal_error < error_before) {
-        report->alpha = from + scale * full;
-        improved = true;
+    const Eigen::VectorXd e = state_error(end, z_target);
+    c->resize(k);
+    if (a) a->resize(k, na);
+    for (int r = 0; r < k; ++r) {
+      (*c)[r] = w[rows[r]] * e[rows[r]];
+      if (a) a->row(r) = w[rows[r]] * jac.row(rows[r]);
+    }
+    return c->allFinite() && (!a || a->allFinite());
+  };
+
+  const SolveReport before = *report;
+  Eigen::VectorXd alpha = report->alpha, c, c_next, d, lambda;
+  Eigen::MatrixXd a, a_next;
+  Eigen::MatrixXd h = 2.0 * Eigen::MatrixXd::Identity(na, na);
+  Eigen::MatrixXd kkt(na + k, na + k);
+  Eigen::VectorXd rhs(na + k);
+  bool converged = false;
+  int steps = 0;
+  if (constraints(alpha, &c, &a)) {
+    for (int it = 0; it < 60; ++it) {
+      if (seconds_since(start) >= options_.time_limit_s) break;
+      kkt.setZero();
+      kkt.topLeftCorner(na, na) = h;
+      kkt.topRightCorner(na, k) = a.transpose();
+      kkt.bottomLeftCorner(k, na) = a;
+      rhs << -2.0 * alpha, -c;
+      const Eigen::VectorXd sol = kkt.partialPivLu().solve(rhs);
+      if (!sol.allFinite()) break;
+      d = sol.head(na);
+      lambda = sol.tail(k);
+      const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
+      if (c.norm() <= 0.1 * options_.tolerance && kkt_residual <= 1e-4 * alpha.norm()) {
+        converged = true;
         break;
       }
+      // Never jump further than the gait's own size (keeps the integration in range).
+      const double cap = std::max(1.0, alpha.norm());
+      if (d.norm() > cap) d *= cap / d.norm();
+      Eigen::VectorXd next;
+      bool accepted = false;
+      for (double scale = 1.0; scale > 0.003; scale *= 0.5) {
+        next = alpha + scale * d;
+        if (constraints(next, &c_next, nullptr) &&
+            (c_next.norm() <= c.norm() || next.squaredNorm() < alpha.squaredNorm())) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted || !constraints(next, &c_next, &a_next)) break;
+      // Damped BFGS update of H with the Lagrangian's gradient change at the new multipliers.
+      const Eigen::VectorXd step = next - alpha;
+      Eigen::VectorXd y = 2.0 * step + (a_next - a).transpose() * lambda;
+      const Eigen::VectorXd hs = h * step;
+      const double shs = step.dot(hs);
+      double sy = step.dot(y);
+      if (sy < 0.2 * shs) {
+        const double theta = 0.8 * shs / (shs - sy);
+        y = theta * y + (1.0 - theta) * hs;
+        sy = step.dot(y);
+      }
+      if (shs > 1e-300 && sy > 1e-300) h += y * y.transpose() / sy - hs * hs.transpose() / shs;
+      alpha = next;
+      c = c_next;
+      a = a_next;
+      ++steps;
+      ++report->iterations;
+      if (progress)
+        progress(
+            {"sqp", 0.0, report->iterations, alpha.squaredNorm(), c.norm(), seconds_since(start)});
     }
-    ++steps;
-    ++report->iterations;
-    if (!improved) {
-      evaluate(from);
-      break;
-    }
-    if (progress)
-      progress({"exact", 0.0, report->iterations, report->j, report->terminal_error,
-                seconds_since(start)});
   }
-  const bool reached = report->terminal_error <= options_.tolerance;
+  if (converged || (steps > 0 && c.allFinite())) {
+    report->alpha = alpha;
+    evaluate(report->alpha);
+  }
+  const bool reached = converged && report->terminal_error <= options_.tolerance;
   if (!reached) {
     const int iterations = report->iterations;
     *report = before;
@@ -278,20 +328,21 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   evaluate(report.alpha);
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
 
-  // Penalty stages with warm starts; from exact_finish_gamma on, one attempt at the exact
+  // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP
   // finish. The first stage always runs: a warm start that already meets the target (the
-  // paper's setting) is feasible but not optimal.
-  const bool exact = options_.exact_finish_gamma > 0.0;
-  bool tried_exact = false;
+  // paper's setting) is feasible but not optimal. Stages before the finish only steer it
+  // into a basin, so they run on the coarse model.
+  const bool sqp = options_.sqp_finish_gamma > 0.0;
+  bool tried_sqp = false;
   for (double gamma = options_.gamma_initial; gamma <= options_.gamma_max;
        gamma *= options_.gamma_factor) {
-    const bool coarse = exact && gamma < options_.exact_finish_gamma;
+    const bool coarse = sqp && !tried_sqp;
     run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report,
                       evaluate);
     if (report.terminal_error <= options_.tolerance || out_of_time()) break;
-    if (exact && !tried_exact && gamma >= options_.exact_finish_gamma) {
-      tried_exact = true;
-      if (exact_finish(z0, z_target, start, progress, &report, evaluate)) break;
+    if (sqp && !tried_sqp && gamma >= options_.sqp_finish_gamma) {
+      tried_sqp = true;
+      if (sqp_finish(z0, z_target, start, progress, &report, evaluate)) break;
     }
   }
   report.time_s = seconds_since(start);

@@ -8,10 +8,12 @@
 /// with Ceres (Levenberg-Marquardt, dense QR) on the residual vector
 ///   [alpha; sqrt(gamma) W (z(nT) - z_f)]   (heading error wrapped to (-pi, pi]).
 /// gamma rises by `gamma_factor` from `gamma_initial`, each stage warm-started from the last,
-/// until the terminal error |W (z(nT) - z_f)| is at most `tolerance`. The optional finish
-/// replaces the last penalty stages by the exact terminal constraint: minimum-norm
-/// Gauss-Newton steps alpha <- alpha - J^+ (J alpha - ... ) onto z(nT) = z_f, whose fixed
-/// points are the KKT points of min |alpha|^2 s.t. W (z(nT) - z_f) = 0.
+/// until the terminal error |W (z(nT) - z_f)| is at most `tolerance`. The finish replaces
+/// the later penalty stages by the exact terminal constraint: SQP on
+/// min |alpha|^2 s.t. W (z(nT) - z_f) = 0 with a damped BFGS Lagrangian Hessian, which
+/// converges superlinearly where the penalty's Gauss-Newton steps converge only linearly
+/// (they ignore the end state's curvature times the multipliers). If the SQP stalls, the
+/// penalty stages continue from where they were.
 ///
 /// Example:
 ///   BasisSolver solver(params, FourierBasis(5, 2 * pi), {});
@@ -34,20 +36,19 @@ namespace anguilla::gait {
 struct SolveOptions {
   int periods = 1;
   int steps_per_period = 128;
-  /// RK4 steps per period for the penalty stages below exact_finish_gamma (0: the same as
-  /// steps_per_period). Those stages only warm-start the later ones, so a coarser model
-  /// (64 steps: ~5e-4 from the 128-step one) halves their cost; the final stages and the
-  /// reported error always use steps_per_period.
+  /// RK4 steps per period for the penalty stages before the SQP finish (0: the same as
+  /// steps_per_period). Those stages only warm-start the finish, so a coarser model
+  /// (64 steps: ~5e-4 from the 128-step one) halves their cost; the finish, any later stage
+  /// and the reported error always use steps_per_period.
   int coarse_steps_per_period = 64;
-  /// Stages 1e3, 1e5 then the exact finish: measured fastest on the paper problem (41 vs 107
-  /// iterations from gamma = 10) with the same J to 2e-6.
+  /// One penalty stage at 1e3 (coarse model) steers into a basin, then the SQP finish.
   double gamma_initial = 1e3;
   double gamma_factor = 100.0;
   double gamma_max = 1e10;
   /// Terminal error |W (z(nT) - z_f)| to reach.
   double tolerance = 1e-6;
-  /// Switch to the exact terminal constraint once gamma reaches this (0: penalty only).
-  double exact_finish_gamma = 1e5;
+  /// Try the SQP finish after the stage at this gamma (0: penalty only).
+  double sqp_finish_gamma = 1e3;
   int max_iterations_per_stage = 100;
   /// Ceres' relative cost-change stop per stage. Gauss-Newton converges only linearly here
   /// (it ignores the end state's curvature times the multipliers), so a tight value costs many
@@ -63,7 +64,7 @@ struct SolveOptions {
 
 /// One line of progress: after every Ceres iteration and every exact-finish step.
 struct SolveProgress {
-  std::string phase;  ///< "penalty" or "exact"
+  std::string phase;  ///< "penalty" or "sqp"
   double gamma;
   int iteration;  ///< overall
   double cost_j;  ///< |alpha|^2
@@ -72,7 +73,7 @@ struct SolveProgress {
 };
 
 struct SolveStage {
-  double gamma;  ///< 0 for the exact finish
+  double gamma;  ///< 0 for the SQP finish
   double j;
   double terminal_error;
   int iterations;
@@ -117,9 +118,9 @@ class BasisSolver {
                          const Eigen::VectorXd& z_target, Clock::time_point start,
                          const ProgressFn& progress, SolveReport* report,
                          const std::function<void(const Eigen::VectorXd&)>& evaluate);
-  bool exact_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                    Clock::time_point start, const ProgressFn& progress, SolveReport* report,
-                    const std::function<void(const Eigen::VectorXd&)>& evaluate);
+  bool sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                  Clock::time_point start, const ProgressFn& progress, SolveReport* report,
+                  const std::function<void(const Eigen::VectorXd&)>& evaluate);
 
   model::EelParameters params_;
   FourierBasis basis_;

@@ -64,7 +64,7 @@ std::vector<ConvergenceRow> convergence_study(const model::EelParameters& params
       SolveOptions o = options;
       o.weights = problem.weights;
       o.gamma_initial = gamma;
-      o.exact_finish_gamma = 0.0;
+      o.sqp_finish_gamma = 0.0;
       o.gamma_max = gamma;
       o.tolerance = 1e-300;  // never "done" early: this is P(N, gamma) itself
       BasisSolver solver(params, problem.wave.gait.basis, o);

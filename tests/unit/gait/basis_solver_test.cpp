@@ -52,7 +52,7 @@ TEST_P(PaperProblem, OptimalGaitMeetsTheTargetCheaperAndIsStationary) {
   EXPECT_LE(BasisSolver::state_error(end, problem.z_target).norm(), 1e-6);
   EXPECT_NEAR(report.j, report.alpha.squaredNorm(), 1e-12);
   EXPECT_LT(report.j, 0.9 * problem.wave.gait.cost());
-  EXPECT_LT(null_space_fraction(problem, report.alpha), 1e-2);
+  EXPECT_LT(null_space_fraction(problem, report.alpha), 1e-3);
   EXPECT_GT(null_space_fraction(problem, problem.wave.gait.alpha), 0.1);  // the wave is not optimal
 }
 
@@ -70,7 +70,7 @@ TEST(BasisSolver, PenaltyErrorFallsAsOneOverGamma) {
     o.weights = problem.weights;
     o.gamma_initial = gamma;
     o.gamma_max = gamma;
-    o.exact_finish_gamma = 0.0;
+    o.sqp_finish_gamma = 0.0;
     o.tolerance = 1e-300;
     o.function_tolerance = 1e-12;
     BasisSolver solver(kReel, problem.wave.gait.basis, o);
