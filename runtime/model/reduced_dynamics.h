@@ -123,6 +123,25 @@ Eigen::Matrix<T, 3, 1> body_velocity(const EelParameters& params, const T* p, co
   return locked_inertia(params, poses).solve(pv - shape_momentum(params, poses, v));
 }
 
+/// The last step of state_derivative: gdot = g xi, pdot = ad*_xi p + W, rdot = u.
+template <typename T>
+void assemble_state_derivative(int shape_dim, const T& theta, const Eigen::Matrix<T, 3, 1>& xi,
+                               const Eigen::Matrix<T, 3, 1>& p,
+                               const Eigen::Matrix<T, 3, 1>& wrench, const T* u, T* zdot) {
+  using std::cos;
+  using std::sin;
+  namespace si = state_index;
+  const T ct = cos(theta);
+  const T st = sin(theta);
+  zdot[si::kX] = ct * xi[0] - st * xi[1];
+  zdot[si::kY] = st * xi[0] + ct * xi[1];
+  zdot[si::kTheta] = xi[2];
+  zdot[si::kP] = xi[2] * p[1] + wrench[0];
+  zdot[si::kP + 1] = -xi[2] * p[0] + wrench[1];
+  zdot[si::kP + 2] = xi[1] * p[0] - xi[0] * p[1] + wrench[2];
+  for (int j = 0; j < shape_dim; ++j) zdot[si::kR + j] = u[j];
+}
+
 /// zdot = f(z) + B(z) u for the state z (length params.state_dim()) and joint velocities u.
 template <typename T>
 void state_derivative(const EelParameters& params, const T* z, const T* u, T* zdot) {
@@ -152,15 +171,7 @@ void state_derivative(const EelParameters& params, const T* z, const T* u, T* zd
     wrench[2] += poses.cx[i] * fy - poses.cy[i] * fx;
   }
 
-  const T ct = cos(z[si::kTheta]);
-  const T st = sin(z[si::kTheta]);
-  zdot[si::kX] = ct * xi[0] - st * xi[1];
-  zdot[si::kY] = st * xi[0] + ct * xi[1];
-  zdot[si::kTheta] = xi[2];
-  zdot[si::kP] = xi[2] * p[1] + wrench[0];
-  zdot[si::kP + 1] = -xi[2] * p[0] + wrench[1];
-  zdot[si::kP + 2] = xi[1] * p[0] - xi[0] * p[1] + wrench[2];
-  for (int j = 0; j < params.shape_dim(); ++j) zdot[si::kR + j] = u[j];
+  assemble_state_derivative(params.shape_dim(), z[si::kTheta], xi, p, wrench, u, zdot);
 }
 
 /// Drift f(z) (linear drag: the exact affine split; quadratic drag: zdot at u = 0).

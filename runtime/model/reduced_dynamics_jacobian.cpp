@@ -85,14 +85,8 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
     wrench += Eigen::Vector3d(l.fx, l.fy, poses.cx[i] * l.fy - poses.cy[i] * l.fx);
   }
 
+  assemble_state_derivative(s, z[si::kTheta], xi, p, wrench, u, zdot);
   const double ct = std::cos(z[si::kTheta]), st = std::sin(z[si::kTheta]);
-  zdot[si::kX] = ct * xi[0] - st * xi[1];
-  zdot[si::kY] = st * xi[0] + ct * xi[1];
-  zdot[si::kTheta] = xi[2];
-  zdot[si::kP] = xi[2] * p[1] + wrench[0];
-  zdot[si::kP + 1] = -xi[2] * p[0] + wrench[1];
-  zdot[si::kP + 2] = xi[1] * p[0] - xi[0] * p[1] + wrench[2];
-  for (int j = 0; j < s; ++j) zdot[si::kR + j] = u[j];
 
   f_z->setZero(nz, nz);
   f_u->setZero(nz, s);

@@ -13,6 +13,21 @@ namespace {
 using Vec = StateVector<double>;
 constexpr double kTwoPi = 6.283185307179586;
 
+// REEL II at rest in the input's initial shape, driven by a random periodic input.
+struct EelUnderInput {
+  EelParameters params;
+  testing::PeriodicInput input;
+  Vec z0 = Vec::Zero(10);
+  EelUnderInput(int harmonics, unsigned seed) : input(4, harmonics, seed) {
+    for (int j = 0; j < 4; ++j) z0[6 + j] = input.r0[j];
+  }
+  void operator()(double t, const Vec& z, Vec& zdot) const {
+    double u[4];
+    input.velocity(t, u);
+    state_derivative(params, z.data(), u, zdot.data());
+  }
+};
+
 // The adaptive integrator against a closed form: a damped rotation.
 TEST(Integrators, AdaptiveMatchesAClosedForm) {
   auto rhs = [](double, const Eigen::Vector2d& z, Eigen::Vector2d& zdot) {
@@ -29,15 +44,9 @@ TEST(Integrators, AdaptiveMatchesAClosedForm) {
 
 // RK4 is fourth order on the eel: halving the step divides the error by ~16.
 TEST(Integrators, Rk4ErrorFallsSixteenfoldWhenTheStepHalves) {
-  EelParameters params;
-  const testing::PeriodicInput in(4, 2, 3);
-  Vec z0 = Vec::Zero(10);
-  for (int j = 0; j < 4; ++j) z0[6 + j] = in.r0[j];
-  auto rhs = [&](double t, const Vec& z, Vec& zdot) {
-    double u[4];
-    in.velocity(t, u);
-    state_derivative(params, z.data(), u, zdot.data());
-  };
+  const EelUnderInput eel(2, 3);
+  const Vec& z0 = eel.z0;
+  const auto& rhs = eel;
   const Vec reference = integrate_adaptive(rhs, z0, 0.0, kTwoPi);
   double previous = 0.0;
   for (int steps : {128, 256, 512}) {
@@ -54,15 +63,9 @@ TEST(Integrators, Rk4ErrorFallsSixteenfoldWhenTheStepHalves) {
 
 // Joint angles integrated by RK4 return exactly for periodic inputs (r(T) = r(0)).
 TEST(Integrators, ShapeReturnsAfterOnePeriod) {
-  EelParameters params;
-  const testing::PeriodicInput in(4, 5, 9);
-  Vec z0 = Vec::Zero(10);
-  for (int j = 0; j < 4; ++j) z0[6 + j] = in.r0[j];
-  auto rhs = [&](double t, const Vec& z, Vec& zdot) {
-    double u[4];
-    in.velocity(t, u);
-    state_derivative(params, z.data(), u, zdot.data());
-  };
+  const EelUnderInput eel(5, 9);
+  const Vec& z0 = eel.z0;
+  const auto& rhs = eel;
   const Vec z = integrate_rk4(rhs, z0, 0.0, kTwoPi, 128);
   EXPECT_LT((z.tail<4>() - z0.tail<4>()).norm(), 1e-13);
   // ...and half way through they have moved (the check is not vacuous).
