@@ -60,6 +60,30 @@ set -e
 [[ $rc_broken -ne 0 ]] && grep -q "broken.json" "$tmp/broken.err" && grep -q "line" "$tmp/broken.err" \
   || fail "broken gait file: $(cat "$tmp/broken.err")"
 
+# gait paper and gait bench: their JSON contracts.
+"$anguilla" gait paper --json > "$tmp/paper.json" 2> /dev/null
+"$anguilla" gait bench --json --repeats 1 > "$tmp/bench.json"
+$py - "$tmp/paper.json" "$tmp/bench.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
+rows = {r["primitive"]: r for r in p["rows"]}
+assert set(rows) == {"forward", "turn", "parallel"}, rows.keys()
+for r in rows.values():
+    for k in ("primitive", "j_wave", "j_opt", "terminal_error", "paper_j_wave", "paper_j_opt"):
+        assert k in r, k
+    assert r["terminal_error"] <= 1e-6 and r["j_opt"] < r["j_wave"], r
+assert rows["forward"]["paper_j_opt"] == 2.9 and rows["turn"]["paper_j_opt"] == 1.4414
+assert rows["parallel"]["paper_j_opt"] is None
+conv = p["convergence"]
+assert {c["harmonics"] for c in conv} == set(range(1, 8))
+assert {c["gamma"] for c in conv} == {10.0 ** e for e in range(1, 9)}
+for c in conv:
+    for k in ("harmonics", "gamma", "j", "terminal_error"):
+        assert k in c, k
+for k in ("simulate_period_us", "jacobian_us", "forward_solve_ms"):
+    assert b[k] > 0, k
+PY
+
 # --help works on every gait subcommand.
 for sub in wave solve simulate paper plot bench; do
   "$anguilla" gait $sub --help > /dev/null || fail "gait $sub --help"
