@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// Joint angle [rad] <-> drive position [counts] for one joint, from configuration.
+///
+///   counts = round(counts_per_radian * angle) + zero_offset_counts
+///   angle  = (counts - zero_offset_counts) / counts_per_radian
+/// Velocities scale without the offset (counts/s <-> rad/s). The joint angle is in the
+/// model's convention (runtime/model: the paper's phi1, phi2, phi4, phi5); a negative
+/// counts_per_radian flips a drive whose positive direction is the other way round.
+///
+/// Example: a 4096-line encoder read in quadrature behind a 100:1 gear:
+///   JointScaling s{16384 * 100 / (2 * M_PI), 0};   // ~260760 counts/rad
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace anguilla::can {
+
+struct JointScaling {
+  double counts_per_radian = 65536.0 / (2.0 * M_PI);  ///< default: 16-bit per turn, direct drive
+  std::int32_t zero_offset_counts = 0;                ///< counts at angle 0
+
+  /// Throws std::invalid_argument naming the value if counts_per_radian is 0 or not finite.
+  void validate() const {
+    if (!std::isfinite(counts_per_radian) || counts_per_radian == 0.0)
+      throw std::invalid_argument(
+          fmt::format("joint scaling: counts_per_radian = {} must be finite and non-zero",
+                      counts_per_radian));
+  }
+
+  /// Saturates at the int32 range (a drive cannot be told more than that).
+  std::int32_t to_counts(double radians) const {
+    const double c = std::round(counts_per_radian * radians) + zero_offset_counts;
+    constexpr double lo = std::numeric_limits<std::int32_t>::min();
+    constexpr double hi = std::numeric_limits<std::int32_t>::max();
+    if (!(c > lo)) return std::numeric_limits<std::int32_t>::min();
+    if (!(c < hi)) return std::numeric_limits<std::int32_t>::max();
+    return static_cast<std::int32_t>(c);
+  }
+  double to_radians(std::int32_t counts) const {
+    return (static_cast<double>(counts) - zero_offset_counts) / counts_per_radian;
+  }
+  std::int32_t to_counts_per_second(double radians_per_second) const {
+    const double c = std::round(counts_per_radian * radians_per_second);
+    if (!(c > std::numeric_limits<std::int32_t>::min())) return std::numeric_limits<std::int32_t>::min();
+    if (!(c < std::numeric_limits<std::int32_t>::max())) return std::numeric_limits<std::int32_t>::max();
+    return static_cast<std::int32_t>(c);
+  }
+  double to_radians_per_second(std::int32_t counts_per_second) const {
+    return counts_per_second / counts_per_radian;
+  }
+};
+
+}  // namespace anguilla::can

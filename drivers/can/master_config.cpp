@@ -1,0 +1,89 @@
+#include "drivers/can/master_config.h"
+
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "drivers/can/canopen_frames.h"
+
+namespace anguilla::can {
+
+MasterConfig MasterConfig::with_nodes(const std::vector<int>& node_ids) {
+  MasterConfig c;
+  for (int id : node_ids) {
+    DriveConfig d;
+    d.node_id = id;
+    c.drives.push_back(d);
+  }
+  return c;
+}
+
+void MasterConfig::validate() const {
+  if (drives.empty()) throw std::invalid_argument("master config: no drives configured");
+  std::set<int> seen;
+  for (std::size_t k = 0; k < drives.size(); ++k) {
+    const DriveConfig& d = drives[k];
+    canopen::check_node_id(d.node_id);
+    if (!seen.insert(d.node_id).second)
+      throw std::invalid_argument(fmt::format("master config: node id {} used twice", d.node_id));
+    d.scaling.validate();
+    if (!(d.min_position_rad < d.max_position_rad))
+      throw std::invalid_argument(fmt::format(
+          "master config: joint {} position limits [{}, {}] rad are empty", k,
+          d.min_position_rad, d.max_position_rad));
+  }
+  if (control_period < 100us || control_period > 1s)
+    throw std::invalid_argument(fmt::format(
+        "master config: control period {} ns not in [100 us, 1 s]", control_period.count()));
+  interpolation_period(control_period);
+  const auto hb_ms = std::chrono::duration_cast<std::chrono::milliseconds>(heartbeat_producer_time);
+  if (hb_ms.count() < 1 || hb_ms.count() > 65535 || hb_ms != heartbeat_producer_time)
+    throw std::invalid_argument(fmt::format(
+        "master config: heartbeat producer time {} ns must be whole milliseconds in 1..65535",
+        heartbeat_producer_time.count()));
+  if (heartbeat_timeout <= heartbeat_producer_time)
+    throw std::invalid_argument(fmt::format(
+        "master config: heartbeat timeout {} ms must exceed the producer time {} ms",
+        heartbeat_timeout.count() / 1'000'000, hb_ms.count()));
+  if (sdo_timeout <= Nanoseconds{0} || boot_timeout <= Nanoseconds{0})
+    throw std::invalid_argument("master config: SDO and boot timeouts must be positive");
+  if (!(max_joint_velocity > 0.0))
+    throw std::invalid_argument(
+        fmt::format("master config: max joint velocity {} rad/s must be > 0", max_joint_velocity));
+  if (!(following_error_limit >= 0.0))
+    throw std::invalid_argument(fmt::format(
+        "master config: following error limit {} rad must be >= 0", following_error_limit));
+}
+
+std::pair<std::uint8_t, std::int8_t> interpolation_period(Nanoseconds period) {
+  std::int64_t unit_ns = 1'000'000;  // 10^-3 s
+  for (int e = -3; e >= -6; --e, unit_ns /= 10) {
+    if (period.count() % unit_ns != 0) continue;
+    const std::int64_t m = period.count() / unit_ns;
+    if (m >= 1 && m <= 255) return {static_cast<std::uint8_t>(m), static_cast<std::int8_t>(e)};
+    if (m > 255) break;
+  }
+  throw std::invalid_argument(fmt::format(
+      "interpolation period {} ns is not m * 10^e s with m in 1..255, e in -3..-6",
+      period.count()));
+}
+
+std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive) {
+  const DriveConfig& d = config.drives.at(static_cast<std::size_t>(drive));
+  const auto [mantissa, exponent] = interpolation_period(config.control_period);
+  std::int32_t lo = d.scaling.to_counts(d.min_position_rad);
+  std::int32_t hi = d.scaling.to_counts(d.max_position_rad);
+  if (lo > hi) std::swap(lo, hi);  // negative counts_per_radian
+  const auto hb_ms = static_cast<std::uint32_t>(config.heartbeat_producer_time.count() / 1'000'000);
+  return {
+      {{0x6060, 0x00}, 8, 1},
+      {{0x60C2, 0x01}, mantissa, 1},
+      {{0x60C2, 0x02}, static_cast<std::uint8_t>(exponent), 1},
+      {{0x607D, 0x01}, static_cast<std::uint32_t>(lo), 4},
+      {{0x607D, 0x02}, static_cast<std::uint32_t>(hi), 4},
+      {{0x1017, 0x00}, hb_ms, 2},
+  };
+}
+
+}  // namespace anguilla::can

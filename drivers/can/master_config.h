@@ -1,0 +1,70 @@
+#pragma once
+/// \file
+/// Configuration of the CiA 402 master: which drives (node ids) actuate which joints, the
+/// control rate, supervision timeouts, joint units and limits, and the start-up SDO writes
+/// derived from it.
+///
+/// Joint k of the model (runtime/model order: phi1, phi2, phi4, phi5 for REEL II) is driven
+/// by drives[k]. Angles are radians, times are nanoseconds on the master's Clock.
+///
+/// Example (REEL II, drives 1..4 at 200 Hz):
+///   MasterConfig config = MasterConfig::with_nodes({1, 2, 3, 4});
+///   config.validate();   // throws std::invalid_argument naming the offending field
+
+#include <chrono>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "drivers/can/can_frame.h"
+#include "drivers/can/joint_scaling.h"
+#include "drivers/can/sdo_frames.h"
+
+namespace anguilla::can {
+
+using namespace std::chrono_literals;
+
+struct DriveConfig {
+  int node_id = 1;                 ///< CANopen node id, 1..127, unique on the bus
+  JointScaling scaling;
+  double min_position_rad = -1.4;  ///< software position limit, written to 0x607D:01
+  double max_position_rad = 1.4;   ///< software position limit, written to 0x607D:02
+};
+
+struct MasterConfig {
+  std::vector<DriveConfig> drives;
+  Nanoseconds control_period = 5ms;            ///< SYNC period; also 0x60C2 (interpolation)
+  Nanoseconds heartbeat_producer_time = 50ms;  ///< written to each drive's 0x1017 [ms]
+  Nanoseconds heartbeat_timeout = 150ms;       ///< consumer: no heartbeat for this long = lost
+  Nanoseconds sdo_timeout = 100ms;             ///< per expedited transfer
+  Nanoseconds boot_timeout = 3s;               ///< from start() to each node's boot-up
+  /// Largest joint speed the master commands [rad/s]: target steps are clamped to
+  /// max_joint_velocity * control_period per SYNC, so a jump in the setpoints never
+  /// becomes a jump of the joint.
+  double max_joint_velocity = 4.0;
+  /// |commanded - actual| above this [rad] while operation enabled is reported (0 = off).
+  double following_error_limit = 0.3;
+
+  /// Drives with default settings for the given node ids, in joint order.
+  static MasterConfig with_nodes(const std::vector<int>& node_ids);
+  /// Throws std::invalid_argument naming the field and its value.
+  void validate() const;
+};
+
+/// One expedited SDO write of the start-up sequence.
+struct StartupWrite {
+  canopen::OdAddress address;
+  std::uint32_t value = 0;
+  int size = 4;  ///< bytes
+};
+
+/// The start-up writes for drive `drive` in order: 0x6060 = 8 (cyclic synchronous position),
+/// 0x60C2:01/02 interpolation period (mantissa, exponent: period = m * 10^e s), 0x607D:01/02
+/// position limits [counts], 0x1017 heartbeat producer time [ms].
+std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive);
+
+/// Interpolation period as (mantissa, exponent) with period = mantissa * 10^exponent s,
+/// mantissa 1..255, exponent -3..-6. Throws std::invalid_argument if no such pair exists.
+std::pair<std::uint8_t, std::int8_t> interpolation_period(Nanoseconds period);
+
+}  // namespace anguilla::can

@@ -1,0 +1,1 @@
+anguilla_add_library(sim SOURCES DEPS anguilla_can)
