@@ -1,1 +1,10 @@
-anguilla_add_library(sim SOURCES DEPS anguilla_can)
+# drivers/sim: the simulated joint driver (CiA 402 drive emulation, servo dynamics, the eel
+# body from runtime/model, fault injection). Depends on model and can.
+anguilla_add_library(sim
+  SOURCES
+    servo_axis.cpp
+    drive_object_dictionary.cpp
+    simulated_drive.cpp
+    simulated_eel.cpp
+    simulated_joint_driver.cpp
+  DEPS anguilla_model anguilla_can)

@@ -1,0 +1,98 @@
+#include "drivers/sim/drive_object_dictionary.h"
+
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace anguilla::sim {
+
+namespace abort = can::canopen::sdo_abort;
+
+namespace {
+constexpr std::int64_t kI32Min = std::numeric_limits<std::int32_t>::min();
+constexpr std::int64_t kI32Max = std::numeric_limits<std::int32_t>::max();
+
+std::int64_t as_number(std::uint32_t raw, int size, bool is_signed) {
+  if (!is_signed) return raw;
+  if (size == 1) return static_cast<std::int8_t>(raw);
+  if (size == 2) return static_cast<std::int16_t>(raw);
+  return static_cast<std::int32_t>(raw);
+}
+}  // namespace
+
+DriveObjectDictionary::DriveObjectDictionary() {
+  add(0x1000, 0, 4, false, false, 0x00020192, 0, 0);
+  add(0x1001, 0, 1, false, false, 0, 0, 0);
+  add(0x1017, 0, 2, true, false, 0, 0, 65535);
+  add(0x1018, 0, 1, false, false, 1, 0, 0);
+  add(0x1018, 1, 4, false, false, 0x00A6A6A6, 0, 0);  // simulated vendor
+  add(0x603F, 0, 2, false, false, 0, 0, 0);
+  add(0x6040, 0, 2, true, false, 0, 0, 0xFFFF);
+  add(0x6041, 0, 2, false, false, 0, 0, 0);
+  add(0x6060, 0, 1, true, true, 0, 8, 8);
+  add(0x6061, 0, 1, false, true, 0, 0, 0);
+  add(0x6064, 0, 4, false, true, 0, 0, 0);
+  add(0x6065, 0, 4, true, false, 0x7FFFFFFF, 0, 0xFFFFFFFF);
+  add(0x606C, 0, 4, false, true, 0, 0, 0);
+  add(0x607A, 0, 4, true, true, 0, kI32Min, kI32Max);
+  add(0x607D, 0, 1, false, false, 2, 0, 0);
+  add(0x607D, 1, 4, true, true, static_cast<std::uint32_t>(kI32Min), kI32Min, kI32Max);
+  add(0x607D, 2, 4, true, true, static_cast<std::uint32_t>(kI32Max), kI32Min, kI32Max);
+  add(0x60C2, 0, 1, false, false, 2, 0, 0);
+  add(0x60C2, 1, 1, true, false, 1, 1, 255);
+  add(0x60C2, 2, 1, true, true, static_cast<std::uint8_t>(-3), -6, -3);
+}
+
+void DriveObjectDictionary::add(std::uint16_t index, std::uint8_t sub, int size, bool writable,
+                                bool is_signed, std::uint32_t value, std::int64_t min,
+                                std::int64_t max) {
+  entries_[key(index, sub)] = Entry{size, writable, is_signed, min, max, value};
+}
+
+std::uint32_t DriveObjectDictionary::read(can::canopen::OdAddress a, std::uint32_t* value,
+                                          int* size) const {
+  const auto it = entries_.find(key(a.index, a.subindex));
+  if (it == entries_.end()) {
+    const auto any = entries_.lower_bound(key(a.index, 0));
+    const bool index_exists = any != entries_.end() && (any->first >> 8) == a.index;
+    return index_exists ? abort::kNoSubindex : abort::kNoObject;
+  }
+  *value = it->second.value;
+  *size = it->second.size;
+  return 0;
+}
+
+std::uint32_t DriveObjectDictionary::write(can::canopen::OdAddress a, std::uint32_t value, int size) {
+  const auto it = entries_.find(key(a.index, a.subindex));
+  if (it == entries_.end()) {
+    std::uint32_t v = 0;
+    int s = 0;
+    return read(a, &v, &s);
+  }
+  Entry& e = it->second;
+  if (!e.writable) return abort::kReadOnly;
+  if (size != e.size) return abort::kLengthMismatch;
+  const std::int64_t n = as_number(value, size, e.is_signed);
+  if (n < e.min || n > e.max) return abort::kValueRange;
+  e.value = value;
+  return 0;
+}
+
+std::uint32_t DriveObjectDictionary::get(std::uint16_t index, std::uint8_t sub) const {
+  const auto it = entries_.find(key(index, sub));
+  if (it == entries_.end())
+    throw std::out_of_range(fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
+  return it->second.value;
+}
+
+void DriveObjectDictionary::set(std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
+  const auto it = entries_.find(key(index, sub));
+  if (it == entries_.end())
+    throw std::out_of_range(fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
+  it->second.value = value;
+}
+
+void DriveObjectDictionary::reset_communication() { set(0x1017, 0, 0); }
+
+}  // namespace anguilla::sim

@@ -1,0 +1,65 @@
+#pragma once
+/// \file
+/// The object dictionary subset a simulated CiA 402 drive serves over SDO.
+///
+/// | object    | type | access | meaning                                         |
+/// |-----------|------|--------|-------------------------------------------------|
+/// | 0x1000:00 | u32  | ro     | device type 0x00020192 (CiA 402, servo drive)   |
+/// | 0x1001:00 | u8   | ro     | error register                                  |
+/// | 0x1017:00 | u16  | rw     | heartbeat producer time [ms], 0 = off           |
+/// | 0x1018:01 | u32  | ro     | vendor id                                        |
+/// | 0x603F:00 | u16  | ro     | last error code                                  |
+/// | 0x6040:00 | u16  | rw     | controlword                                      |
+/// | 0x6041:00 | u16  | ro     | statusword                                       |
+/// | 0x6060:00 | i8   | rw     | modes of operation (only 8, CSP, is accepted)    |
+/// | 0x6061:00 | i8   | ro     | modes of operation display                       |
+/// | 0x6064:00 | i32  | ro     | position actual [counts]                         |
+/// | 0x6065:00 | u32  | rw     | following error window [counts]                  |
+/// | 0x606C:00 | i32  | ro     | velocity actual [counts/s]                       |
+/// | 0x607A:00 | i32  | rw     | target position [counts]                         |
+/// | 0x607D:01/02 | i32 | rw   | software position limits min / max [counts]      |
+/// | 0x60C2:01 | u8   | rw     | interpolation period mantissa                    |
+/// | 0x60C2:02 | i8   | rw     | interpolation period exponent (-6..-3)           |
+/// Sub-index 0 of 0x1018, 0x607D, 0x60C2 reads the highest sub-index (ro).
+///
+/// read() / write() return 0 or the CiA 301 abort code (no object 0x06020000, no sub-index
+/// 0x06090011, read only 0x06010002, length mismatch 0x06070010, value range 0x06090030).
+
+#include <cstdint>
+#include <map>
+
+#include "drivers/can/sdo_frames.h"
+
+namespace anguilla::sim {
+
+class DriveObjectDictionary {
+ public:
+  DriveObjectDictionary();
+
+  /// SDO upload: value (zero-extended) and its size in bytes.
+  std::uint32_t read(can::canopen::OdAddress a, std::uint32_t* value, int* size) const;
+  /// SDO download of `size` bytes.
+  std::uint32_t write(can::canopen::OdAddress a, std::uint32_t value, int size);
+
+  /// The drive's own access (no access or range checks); throws std::out_of_range for an
+  /// object not in the dictionary.
+  std::uint32_t get(std::uint16_t index, std::uint8_t sub = 0) const;
+  void set(std::uint16_t index, std::uint8_t sub, std::uint32_t value);
+  /// Restores the communication objects' defaults (0x1017 = 0), as NMT reset communication.
+  void reset_communication();
+
+ private:
+  struct Entry {
+    int size;
+    bool writable;
+    bool is_signed;
+    std::int64_t min, max;  ///< accepted range for writes
+    std::uint32_t value;
+  };
+  static std::uint32_t key(std::uint16_t index, std::uint8_t sub) { return (std::uint32_t{index} << 8) | sub; }
+  void add(std::uint16_t index, std::uint8_t sub, int size, bool writable, bool is_signed,
+           std::uint32_t value, std::int64_t min, std::int64_t max);
+  std::map<std::uint32_t, Entry> entries_;
+};
+
+}  // namespace anguilla::sim

@@ -1,0 +1,113 @@
+#include "drivers/sim/simulated_joint_driver.h"
+
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "drivers/can/canopen_frames.h"
+
+namespace anguilla::sim {
+
+using can::Nanoseconds;
+
+void SimulatedJointDriverConfig::validate() const {
+  body.validate();
+  if (static_cast<int>(node_ids.size()) != body.shape_dim())
+    throw std::invalid_argument(fmt::format("simulated joint driver: {} node ids for {} joints",
+                                            node_ids.size(), body.shape_dim()));
+  std::set<int> seen;
+  for (int id : node_ids) {
+    can::canopen::check_node_id(id);
+    if (!seen.insert(id).second)
+      throw std::invalid_argument(fmt::format("simulated joint driver: node id {} used twice", id));
+  }
+  servo.validate();
+  scaling.validate();
+  if (servo_period < Nanoseconds{10'000} || servo_period > Nanoseconds{100'000'000})
+    throw std::invalid_argument(fmt::format(
+        "simulated joint driver: servo period {} ns not in [10 us, 100 ms]", servo_period.count()));
+  if (!(encoder.noise_std >= 0.0) || !(encoder.resolution >= 0.0))
+    throw std::invalid_argument(fmt::format("simulated joint driver: encoder noise {} / resolution {} must be >= 0",
+                                            encoder.noise_std, encoder.resolution));
+}
+
+namespace {
+std::vector<double> zeros_for(const SimulatedJointDriverConfig& c) {
+  c.validate();
+  return std::vector<double>(c.node_ids.size(), 0.0);
+}
+}  // namespace
+
+SimulatedJointDriver::SimulatedJointDriver(can::CanChannel& channel, const can::Clock& clock,
+                                           const SimulatedJointDriverConfig& config)
+    : channel_(channel), clock_(clock), config_(config), eel_(config.body, zeros_for(config)) {
+  for (std::size_t k = 0; k < config_.node_ids.size(); ++k)
+    drives_.emplace_back(config_.node_ids[k], config_.servo, config_.scaling, config_.encoder,
+                         config_.seed + k);
+}
+
+void SimulatedJointDriver::flush() {
+  for (const can::CanFrame& f : out_)
+    if (!channel_.send(f)) ++send_failures_;
+  out_.clear();
+}
+
+void SimulatedJointDriver::power_on() {
+  for (SimulatedDrive& d : drives_) d.power_on(clock_.now(), out_);
+  flush();
+}
+
+void SimulatedJointDriver::poll() {
+  while (auto f = channel_.receive(Nanoseconds{0})) {
+    for (SimulatedDrive& d : drives_) d.on_frame(*f, clock_.now(), out_);
+    flush();  // answer at once (SYNC -> TPDOs, SDO responses)
+  }
+}
+
+void SimulatedJointDriver::step() {
+  poll();
+  const double dt = std::chrono::duration<double>(config_.servo_period).count();
+  const Nanoseconds now = clock_.now();
+  for (SimulatedDrive& d : drives_) d.step(now, dt, out_);
+  eel_.step(dt, joint_positions());
+  flush();
+}
+
+void SimulatedJointDriver::run_for(can::SteppedClock& clock, Nanoseconds duration) {
+  for (Nanoseconds t{0}; t + config_.servo_period <= duration; t += config_.servo_period) {
+    step();
+    clock.advance(config_.servo_period);
+  }
+}
+
+void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop) {
+  Nanoseconds next = clock_.now();
+  while (!stop.load()) {
+    next += config_.servo_period;
+    while (true) {
+      const Nanoseconds left = next - clock_.now();
+      if (left <= Nanoseconds{0}) break;
+      if (auto f = channel_.receive(left)) {
+        for (SimulatedDrive& d : drives_) d.on_frame(*f, clock_.now(), out_);
+        flush();
+      }
+    }
+    step();
+    if (clock_.now() - next > 100 * config_.servo_period) next = clock_.now();  // suspended: resync
+  }
+}
+
+std::vector<double> SimulatedJointDriver::joint_positions() const {
+  std::vector<double> q;
+  q.reserve(drives_.size());
+  for (const SimulatedDrive& d : drives_) q.push_back(d.position());
+  return q;
+}
+
+void SimulatedJointDriver::inject_emergency(std::size_t k, std::uint16_t code, bool enter_fault) {
+  drives_.at(k).inject_emergency(code, enter_fault, out_);
+  flush();
+}
+
+}  // namespace anguilla::sim

@@ -1,0 +1,88 @@
+#pragma once
+/// \file
+/// SimulatedJointDriver: the simulated REEL II joint hardware on a CanChannel: N
+/// SimulatedDrives (one per joint, node ids from configuration) plus the SimulatedEel they
+/// move. It stands in for the robot, in-process on a VirtualCanBus with a SteppedClock
+/// (deterministic, faster than real time) or as its own process on vcan0/can0
+/// (`anguilla sim --can vcan0`, run_realtime()).
+///
+/// Every servo period (default 1 ms) step() handles the frames received so far (a SYNC is
+/// answered at once), advances the servos and the body, and sends what the drives produced.
+///
+/// Example (in-process):
+///   SteppedClock clock;  VirtualCanBus bus(clock);
+///   auto sim_channel = bus.open("sim");
+///   SimulatedJointDriver sim(*sim_channel, clock, SimulatedJointDriverConfig{});
+///   sim.power_on();
+///   ... each control period: master.cycle(); sim.run_for(clock, 5ms);
+///   sim.drive(2).set_stuck(true);              // fault injection
+///   BodyPose truth = sim.body_pose();          // ground truth for tests
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "drivers/can/can_channel.h"
+#include "drivers/can/clock.h"
+#include "drivers/can/joint_scaling.h"
+#include "drivers/sim/servo_axis.h"
+#include "drivers/sim/simulated_drive.h"
+#include "drivers/sim/simulated_eel.h"
+
+namespace anguilla::sim {
+
+struct SimulatedJointDriverConfig {
+  std::vector<int> node_ids{1, 2, 3, 4};  ///< joint k is driven by node_ids[k]
+  ServoParameters servo;
+  can::JointScaling scaling;               ///< must match the master's
+  EncoderModel encoder;
+  model::EelParameters body = default_plant_parameters();
+  can::Nanoseconds servo_period{1'000'000};  ///< 1 ms
+  std::uint64_t seed = 1;                  ///< encoder noise draws (per drive: seed + k)
+  /// Throws std::invalid_argument naming the field and value.
+  void validate() const;
+};
+
+class SimulatedJointDriver {
+ public:
+  SimulatedJointDriver(can::CanChannel& channel, const can::Clock& clock,
+                       const SimulatedJointDriverConfig& config);
+
+  /// Every drive sends its boot-up message.
+  void power_on();
+  /// Handles every frame due now.
+  void poll();
+  /// One servo period at the clock's current time: poll, servos, body, transmit.
+  void step();
+  /// Stepped clock only: step() and advance the clock, servo period by servo period, for
+  /// `duration` (rounded down to whole servo periods).
+  void run_for(can::SteppedClock& clock, can::Nanoseconds duration);
+  /// Real time (SteadyClock): step() every servo period, answering frames as they arrive,
+  /// until `stop` becomes true.
+  void run_realtime(const std::atomic<bool>& stop);
+
+  std::size_t joint_count() const { return drives_.size(); }
+  SimulatedDrive& drive(std::size_t k) { return drives_.at(k); }
+  const SimulatedDrive& drive(std::size_t k) const { return drives_.at(k); }
+  BodyPose body_pose() const { return eel_.pose(); }
+  const SimulatedEel& body() const { return eel_; }
+  std::vector<double> joint_positions() const;
+  /// Frames the channel refused to send.
+  std::uint64_t send_failures() const { return send_failures_; }
+
+  /// Joint k's drive sends EMCY `code` now (and enters fault if enter_fault).
+  void inject_emergency(std::size_t k, std::uint16_t code, bool enter_fault);
+
+ private:
+  void flush();
+
+  can::CanChannel& channel_;
+  const can::Clock& clock_;
+  SimulatedJointDriverConfig config_;
+  std::vector<SimulatedDrive> drives_;
+  SimulatedEel eel_;
+  std::vector<can::CanFrame> out_;
+  std::uint64_t send_failures_ = 0;
+};
+
+}  // namespace anguilla::sim
