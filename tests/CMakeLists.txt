@@ -3,6 +3,8 @@
 # benchmarks/ holds the Google Benchmark targets.
 if(ANGUILLA_BUILD_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(integration)
+  add_subdirectory(uml)
 endif()
 if(ANGUILLA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

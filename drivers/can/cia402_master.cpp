@@ -99,6 +99,7 @@ void Cia402Master::send(const CanFrame& f) {
 }
 
 void Cia402Master::start() {
+  process_received();  // frames from before the start (e.g. power-on boot-ups) are stale
   started_ = true;
   bus_off_ = false;
   goal_ = cia402::PowerGoal::kDisabled;
@@ -118,7 +119,6 @@ void Cia402Master::start() {
 
 void Cia402Master::enable() {
   goal_ = cia402::PowerGoal::kOperationEnabled;
-  fault_reset_requested_ = false;
 }
 void Cia402Master::disable() { goal_ = cia402::PowerGoal::kDisabled; }
 void Cia402Master::quick_stop() { goal_ = cia402::PowerGoal::kQuickStop; }
@@ -221,7 +221,9 @@ void Cia402Master::handle_heartbeat(Node& n, const CanFrame& f) {
   j.nmt_state = hb->state;
   if (hb->state == co::NmtState::kBootUp) {
     emit(event(K::kBootUp, n, "boot-up"));
-    if (j.phase == NodePhase::kAwaitBootUp) {
+    if (j.phase == NodePhase::kAwaitBootUp || j.phase == NodePhase::kConfiguring) {
+      // (A reboot during configuration restarts it.)
+      n.sdo.clear();
       j.phase = NodePhase::kConfiguring;
       for (const StartupWrite& w : startup_writes(config_, static_cast<int>(n.joint)))
         n.sdo.enqueue(SdoTransfer::download(w.address, w.value, w.size));
@@ -230,8 +232,8 @@ void Cia402Master::handle_heartbeat(Node& n, const CanFrame& f) {
       // Rebooted behind our back: it lost its configuration.
       n.heartbeat_monitored = false;
       n.sdo.clear();
-      j.phase = NodePhase::kFailed;
       emit(event(K::kUnexpectedNmtState, n, fmt::format("rebooted while {}", to_string(j.phase))));
+      j.phase = NodePhase::kFailed;
     }
     return;
   }
@@ -400,6 +402,11 @@ void Cia402Master::cycle() {
   const Nanoseconds now = clock_.now();
   supervise(now);
   send_setpoints(now);
+  // A fault reset request stands until no drive is in fault any more.
+  fault_reset_requested_ = fault_reset_requested_ &&
+      std::any_of(joints_.begin(), joints_.end(), [](const JointFeedback& j) {
+        return j.power_state == PowerState::kFault || j.power_state == PowerState::kFaultReactionActive;
+      });
   for (Node& n : nodes_) n.answered_sync = joints_[n.joint].phase != NodePhase::kOperational;
   last_sync_time_ = clock_.now();
   send(co::encode_sync());

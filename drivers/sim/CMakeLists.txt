@@ -7,4 +7,5 @@ anguilla_add_library(sim
     simulated_drive.cpp
     simulated_eel.cpp
     simulated_joint_driver.cpp
+    in_process_joints.cpp
   DEPS anguilla_model anguilla_can)

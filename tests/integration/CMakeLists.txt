@@ -1,0 +1,9 @@
+# Whole subsystems together, in-process and stepped (deterministic, faster than real time).
+anguilla_add_test(joints_over_virtual_can_test
+  SOURCES joints_over_virtual_can_test.cpp
+  DEPS anguilla_sim
+  LABELS integration)
+anguilla_add_test(joint_faults_test
+  SOURCES joint_faults_test.cpp
+  DEPS anguilla_sim
+  LABELS integration)
