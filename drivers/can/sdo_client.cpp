@@ -51,7 +51,7 @@ std::optional<SdoResult> SdoClient::on_response(const CanFrame& f, std::string* 
     result.abort_code = r->value;
   } else if ((r->kind == K::kDownloadDone) != t.is_download) {
     if (why)
-      *why = fmt::format("SDO response of node {} for {}: {} response to an {} request", node_,
+      *why = fmt::format("SDO response of node {} for {}: {} response to a {} request", node_,
                          t.address.to_string(), t.is_download ? "upload" : "download",
                          t.is_download ? "download" : "upload");
     return std::nullopt;

@@ -64,7 +64,7 @@ void SimulatedDrive::on_frame(const CanFrame& f, Nanoseconds now, std::vector<Ca
       ++counters_.frames_rejected;
       return;
     }
-    if (nmt_ == co::NmtState::kOperational) handle_sync(out);
+    if (nmt_ == co::NmtState::kOperational) handle_sync(now, out);
     return;
   }
   if (f.id == co::cob::kSdoRx + own) {
@@ -94,7 +94,7 @@ void SimulatedDrive::handle_nmt(const CanFrame& f, Nanoseconds now, std::vector<
     case co::NmtCommand::kEnterPreOperational: nmt_ = co::NmtState::kPreOperational; break;
     case co::NmtCommand::kResetNode:
       power_ = PowerState::kSwitchOnDisabled;
-      target_ = pending_target_ = servo_.position();
+      target_ = pending_target_ = segment_start_ = servo_.position();
       target_velocity_ = 0.0;
       [[fallthrough]];
     case co::NmtCommand::kResetCommunication:
@@ -162,11 +162,11 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw) {
   const PowerState before = power_;
   power_ = can::cia402::apply_command(power_, *cmd);
   if (power_ == PowerState::kOperationEnabled && before != PowerState::kOperationEnabled) {
-    target_ = pending_target_ = servo_.position();  // enable without a jump
+    target_ = pending_target_ = segment_start_ = servo_.position();  // enable without a jump
     target_velocity_ = 0.0;
   }
   if (before == PowerState::kOperationEnabled && power_ != PowerState::kOperationEnabled) {
-    target_ = pending_target_ = servo_.position();  // quick stop / disable: hold here
+    target_ = pending_target_ = segment_start_ = servo_.position();  // quick stop / disable: hold here
     target_velocity_ = 0.0;
   }
   if (before == PowerState::kFault && power_ != PowerState::kFault) {
@@ -175,9 +175,12 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw) {
   }
 }
 
-void SimulatedDrive::handle_sync(std::vector<CanFrame>& out) {
+void SimulatedDrive::handle_sync(Nanoseconds now, std::vector<CanFrame>& out) {
   ++counters_.syncs;
   if (power_ == PowerState::kOperationEnabled) {
+    // Linear interpolation from the previous target to the new one over one period.
+    segment_start_ = target_;
+    segment_start_time_ = now;
     target_velocity_ = (pending_target_ - target_) / interpolation_period();
     target_ = pending_target_;
   }
@@ -212,7 +215,7 @@ void SimulatedDrive::update_objects() {
 
 void SimulatedDrive::enter_fault(std::uint16_t code, std::vector<CanFrame>& out) {
   power_ = PowerState::kFault;
-  target_ = pending_target_ = servo_.position();
+  target_ = pending_target_ = segment_start_ = servo_.position();
   target_velocity_ = 0.0;
   od_.set(0x603F, 0, code);
   od_.set(0x1001, 0, 0x01);  // generic error
@@ -235,7 +238,14 @@ void SimulatedDrive::inject_emergency(std::uint16_t code, bool fault, std::vecto
 void SimulatedDrive::step(Nanoseconds now, double dt, std::vector<CanFrame>& out) {
   if (!powered_) return;
   const bool following = power_ == PowerState::kOperationEnabled;
-  servo_.step(dt, target_, following ? target_velocity_ : 0.0);
+  const double since_sync = std::chrono::duration<double>(now - segment_start_time_).count() + dt;
+  const double period = interpolation_period();
+  if (following && since_sync < period) {
+    const double reference = segment_start_ + (target_ - segment_start_) * since_sync / period;
+    servo_.step(dt, reference, target_velocity_);
+  } else {
+    servo_.step(dt, target_, 0.0);
+  }
   // Following error monitoring (0x6065 window, fixed 20 ms timeout).
   const double window = std::abs(scaling_.to_radians_per_second(static_cast<std::int32_t>(od_.get(0x6065))));
   if (following && std::abs(target_ - servo_.position()) > window) {

@@ -82,7 +82,7 @@ class SimulatedDrive {
   void handle_nmt(const can::CanFrame& f, can::Nanoseconds now, std::vector<can::CanFrame>& out);
   void handle_sdo(const can::CanFrame& f, std::vector<can::CanFrame>& out);
   void handle_rpdo(const can::CanFrame& f);
-  void handle_sync(std::vector<can::CanFrame>& out);
+  void handle_sync(can::Nanoseconds now, std::vector<can::CanFrame>& out);
   void apply_controlword(std::uint16_t cw);
   void enter_fault(std::uint16_t code, std::vector<can::CanFrame>& out);
   void update_objects();
@@ -101,7 +101,9 @@ class SimulatedDrive {
   std::uint16_t last_controlword_ = 0;
   double pending_target_ = 0.0;  ///< from the last RPDO1 [rad]
   double target_ = 0.0;          ///< servo target since the last SYNC [rad]
-  double target_velocity_ = 0.0; ///< feedforward [rad/s]
+  double target_velocity_ = 0.0; ///< feedforward while interpolating [rad/s]
+  double segment_start_ = 0.0;   ///< target before the last SYNC [rad]
+  can::Nanoseconds segment_start_time_{0};
   bool powered_ = false;
   can::Nanoseconds next_heartbeat_{0};
   can::Nanoseconds following_error_since_{-1};

@@ -1,2 +1,4 @@
 add_subdirectory(model)
 add_subdirectory(gait)
+add_subdirectory(can)
+add_subdirectory(sim)

@@ -1,0 +1,199 @@
+// The master against a hand-played drive (the test's own endpoint on a VirtualCanBus).
+#include "drivers/can/cia402_master.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "drivers/can/canopen_frames.h"
+#include "drivers/can/virtual_can_bus.h"
+
+namespace anguilla::can {
+namespace {
+
+using namespace std::chrono_literals;
+namespace co = canopen;
+using Kind = MasterEvent::Kind;
+
+class MasterTest : public ::testing::Test {
+ protected:
+  MasterTest() : bus(clock), master_end(bus.open("master")), drive(bus.open("drive")),
+                 master(*master_end, clock, MasterConfig::with_nodes({5})) {}
+
+  std::vector<CanFrame> drain() {
+    std::vector<CanFrame> out;
+    while (auto f = drive->receive(0ns)) out.push_back(*f);
+    return out;
+  }
+  void cycle() {
+    master.cycle();
+    clock.advance(5ms);
+  }
+  /// Plays a drive that accepts every SDO and reports CSP, until NMT start.
+  void configure() {
+    master.start();
+    drain();
+    drive->send(co::encode_heartbeat(5, co::NmtState::kBootUp));
+    for (int c = 0; c < 20; ++c) {
+      cycle();
+      for (const CanFrame& f : drain()) {
+        if (f.id == 0x605) {
+          const auto req = co::decode_sdo_request(f, 5);
+          ASSERT_TRUE(req);
+          if (req->kind == co::SdoRequest::Kind::kDownload) {
+            writes.push_back(req->address.index);
+            drive->send(co::encode_sdo_download_done(5, req->address));
+          } else {
+            drive->send(co::encode_sdo_upload_data(5, req->address, 8, 1));
+          }
+        }
+        if (f.id == 0x000 && f.data[0] == 0x01) return;  // NMT start
+      }
+    }
+    FAIL() << "no NMT start";
+  }
+  bool has_event(Kind kind) {
+    for (const MasterEvent& e : master.take_events())
+      if (e.kind == kind) return true;
+    return false;
+  }
+
+  SteppedClock clock;
+  VirtualCanBus bus;
+  std::unique_ptr<CanChannel> master_end, drive;
+  Cia402Master master;
+  std::vector<std::uint16_t> writes;
+};
+
+TEST_F(MasterTest, StartResetsEachNodesCommunication) {
+  master.start();
+  const auto frames = drain();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].to_string(), "000#8205");
+}
+
+TEST_F(MasterTest, ConfiguresInOrderThenStartsTheNode) {
+  configure();
+  EXPECT_EQ(writes, (std::vector<std::uint16_t>{0x6060, 0x60C2, 0x60C2, 0x607D, 0x607D, 0x1017}));
+  EXPECT_EQ(master.joint(0).phase, NodePhase::kStarting);
+  EXPECT_TRUE(has_event(Kind::kConfigured));
+}
+
+TEST_F(MasterTest, HoldsTargetAtActualPositionUntilOperationEnabled) {
+  configure();
+  master.set_target_positions(std::vector<double>{1.0});
+  master.enable();
+  const std::int32_t actual = master.config().drives[0].scaling.to_counts(0.3);
+  drive->send(co::encode_status_pdo(5, {0x0250, actual}));  // switch on disabled
+  cycle();
+  bool saw_rpdo = false;
+  for (const CanFrame& f : drain()) {
+    if (f.id != 0x205) continue;
+    const auto rpdo = co::decode_control_pdo(f, 5);
+    ASSERT_TRUE(rpdo);
+    EXPECT_EQ(rpdo->controlword, 0x0006);  // shutdown: towards ready to switch on
+    EXPECT_EQ(rpdo->target_position, actual);
+    saw_rpdo = true;
+  }
+  EXPECT_TRUE(saw_rpdo);
+  EXPECT_EQ(master.joint(0).phase, NodePhase::kOperational);
+}
+
+TEST_F(MasterTest, SdoAbortFailsStartUpWithTheCode) {
+  master.start();
+  drain();
+  drive->send(co::encode_heartbeat(5, co::NmtState::kBootUp));
+  cycle();
+  const auto frames = drain();
+  ASSERT_FALSE(frames.empty());
+  drive->send(co::encode_sdo_server_abort(5, {0x6060, 0}, co::sdo_abort::kValueRange));
+  cycle();
+  bool aborted = false, failed = false;
+  for (const MasterEvent& e : master.take_events()) {
+    if (e.kind == Kind::kSdoAborted) {
+      aborted = true;
+      EXPECT_EQ(e.sdo_abort_code, co::sdo_abort::kValueRange);
+      EXPECT_NE(e.message.find("value range of parameter exceeded"), std::string::npos);
+      EXPECT_TRUE(e.message.find("0x6060:00") != std::string::npos) << e.message;
+    }
+    failed |= e.kind == Kind::kStartupFailed && e.requires_safe_stop();
+  }
+  EXPECT_TRUE(aborted);
+  EXPECT_TRUE(failed);
+  EXPECT_EQ(master.joint(0).phase, NodePhase::kFailed);
+}
+
+TEST_F(MasterTest, ModeDisplayOtherThanCspFailsStartUp) {
+  master.start();
+  drain();
+  drive->send(co::encode_heartbeat(5, co::NmtState::kBootUp));
+  for (int c = 0; c < 20; ++c) {
+    cycle();
+    for (const CanFrame& f : drain()) {
+      const auto req = co::decode_sdo_request(f, 5);
+      if (!req) continue;
+      drive->send(req->kind == co::SdoRequest::Kind::kDownload
+                      ? co::encode_sdo_download_done(5, req->address)
+                      : co::encode_sdo_upload_data(5, req->address, 1, 1));  // profile position
+    }
+  }
+  EXPECT_EQ(master.joint(0).phase, NodePhase::kFailed);
+}
+
+TEST_F(MasterTest, NoBootUpFailsAfterTheBootTimeout) {
+  master.start();
+  for (int c = 0; c < 590; ++c) cycle();  // 2.95 s < 3 s
+  EXPECT_FALSE(has_event(Kind::kStartupFailed));
+  for (int c = 0; c < 20; ++c) cycle();
+  EXPECT_EQ(master.joint(0).phase, NodePhase::kFailed);
+}
+
+TEST_F(MasterTest, MalformedAndUnexpectedFramesAreCountedAndIgnored) {
+  configure();
+  drive->send(co::encode_status_pdo(5, {0x0637, 1000}));
+  cycle();
+  const double position = master.joint(0).position;
+  ASSERT_TRUE(master.joint(0).has_position);
+  const auto rejected = master.counters().frames_rejected;
+  const auto unexpected = master.counters().frames_unexpected;
+  drive->send(CanFrame::make(0x185, {0x37, 0x06, 0xFF, 0xFF, 0xFF}));        // TPDO1 one byte short
+  drive->send(CanFrame::make(0x285, {1, 2, 3}));                             // TPDO2 short
+  drive->send(co::encode_sdo_download_done(5, {0x6060, 0}));                 // SDO out of order
+  drive->send(CanFrame::make(0x705, {0x42}));                                // heartbeat, bad state
+  drive->send(CanFrame::make(0x085, {1, 2}));                                // EMCY short
+  drive->send(co::encode_status_pdo(5, {0x0001, 999999}));                   // undefined statusword
+  drive->send(co::encode_status_pdo(9, {0x0637, 999999}));                   // node we do not own
+  drive->send(CanFrame::make(0x123, {1}));                                   // no CANopen object
+  cycle();
+  EXPECT_EQ(master.counters().frames_rejected, rejected + 6);
+  EXPECT_EQ(master.counters().frames_unexpected, unexpected + 2);
+  EXPECT_EQ(master.joint(0).position, position);
+  EXPECT_TRUE(has_event(Kind::kFrameRejected));
+}
+
+TEST_F(MasterTest, SilentOperationalDriveIsReportedByTheNextCycle) {
+  configure();
+  drive->send(co::encode_status_pdo(5, {0x0637, 0}));
+  cycle();          // operational; this cycle's SYNC is not answered
+  master.take_events();
+  cycle();
+  bool missing = false;
+  for (const MasterEvent& e : master.take_events()) missing |= e.kind == Kind::kFeedbackMissing;
+  EXPECT_TRUE(missing);
+  EXPECT_EQ(master.joint(0).missed_syncs, 1);
+}
+
+TEST_F(MasterTest, BadSetpointsAreRefusedNamingTheValue) {
+  EXPECT_THROW(master.set_target_positions(std::vector<double>{1.0, 2.0}), std::invalid_argument);
+  try {
+    master.set_target_positions(std::vector<double>{std::nan("")});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 0 target nan"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace anguilla::can

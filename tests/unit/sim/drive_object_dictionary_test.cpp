@@ -1,0 +1,43 @@
+#include "drivers/sim/drive_object_dictionary.h"
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace anguilla::sim {
+namespace {
+
+namespace abort = can::canopen::sdo_abort;
+
+TEST(DriveObjectDictionary, AbortCodesForBadAccess) {
+  DriveObjectDictionary od;
+  std::uint32_t v = 0;
+  int size = 0;
+  EXPECT_EQ(od.read({0x2000, 0}, &v, &size), abort::kNoObject);
+  EXPECT_EQ(od.read({0x607D, 3}, &v, &size), abort::kNoSubindex);
+  EXPECT_EQ(od.write({0x6041, 0}, 0, 2), abort::kReadOnly);
+  EXPECT_EQ(od.write({0x6060, 0}, 8, 2), abort::kLengthMismatch);
+  EXPECT_EQ(od.write({0x6060, 0}, 1, 1), abort::kValueRange);  // only CSP
+  EXPECT_EQ(od.write({0x60C2, 2}, static_cast<std::uint8_t>(-2), 1), abort::kValueRange);
+  EXPECT_EQ(od.write({0x2000, 0}, 0, 4), abort::kNoObject);
+}
+
+TEST(DriveObjectDictionary, WritesAndReadsBack) {
+  DriveObjectDictionary od;
+  EXPECT_EQ(od.write({0x6060, 0}, 8, 1), 0u);
+  EXPECT_EQ(od.write({0x607D, 1}, static_cast<std::uint32_t>(-5000), 4), 0u);
+  EXPECT_EQ(od.write({0x1017, 0}, 50, 2), 0u);
+  std::uint32_t v = 0;
+  int size = 0;
+  EXPECT_EQ(od.read({0x607D, 1}, &v, &size), 0u);
+  EXPECT_EQ(static_cast<std::int32_t>(v), -5000);
+  EXPECT_EQ(size, 4);
+  EXPECT_EQ(od.read({0x1000, 0}, &v, &size), 0u);
+  EXPECT_EQ(v, 0x00020192u);
+  od.reset_communication();
+  EXPECT_EQ(od.get(0x1017), 0u);
+  EXPECT_THROW(od.get(0x1234), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace anguilla::sim
