@@ -7,3 +7,7 @@ anguilla_add_test(joint_faults_test
   SOURCES joint_faults_test.cpp
   DEPS anguilla_sim
   LABELS integration)
+anguilla_add_test(malformed_frames_test
+  SOURCES malformed_frames_test.cpp
+  DEPS anguilla_sim
+  LABELS integration)
