@@ -81,7 +81,8 @@ void SimulatedJointDriver::run_for(can::SteppedClock& clock, Nanoseconds duratio
   }
 }
 
-void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop) {
+void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop,
+                                        const std::function<void()>& after_step) {
   Nanoseconds next = clock_.now();
   while (!stop.load()) {
     next += config_.servo_period;
@@ -94,6 +95,7 @@ void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop) {
       }
     }
     step();
+    if (after_step) after_step();
     if (clock_.now() - next > 100 * config_.servo_period) next = clock_.now();  // suspended: resync
   }
 }

@@ -20,6 +20,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "drivers/can/can_channel.h"
@@ -58,8 +59,9 @@ class SimulatedJointDriver {
   /// `duration` (rounded down to whole servo periods).
   void run_for(can::SteppedClock& clock, can::Nanoseconds duration);
   /// Real time (SteadyClock): step() every servo period, answering frames as they arrive,
-  /// until `stop` becomes true.
-  void run_realtime(const std::atomic<bool>& stop);
+  /// until `stop` becomes true. `after_step` (optional) runs in the same thread after each
+  /// step: the place to inject faults or read the pose without data races.
+  void run_realtime(const std::atomic<bool>& stop, const std::function<void()>& after_step = {});
 
   std::size_t joint_count() const { return drives_.size(); }
   SimulatedDrive& drive(std::size_t k) { return drives_.at(k); }

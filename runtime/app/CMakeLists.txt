@@ -1,6 +1,6 @@
 anguilla_add_library(app
-  SOURCES gait_command.cpp
-  DEPS anguilla_gait CLI11::CLI11 spdlog::spdlog yaml-cpp)
+  SOURCES gait_command.cpp sim_command.cpp
+  DEPS anguilla_gait anguilla_sim CLI11::CLI11 spdlog::spdlog yaml-cpp)
 
 add_executable(anguilla main.cpp)
 target_link_libraries(anguilla PRIVATE anguilla_app anguilla_warnings)

@@ -10,5 +10,6 @@
 namespace anguilla::app {
 
 void add_gait_command(CLI::App& app);
+void add_sim_command(CLI::App& app);
 
 }  // namespace anguilla::app

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "drivers/sim/in_process_joints.h"
-#include "tests/integration/gait_reference.h"
+#include "tests/support/gait_reference.h"
 
 namespace anguilla {
 namespace {

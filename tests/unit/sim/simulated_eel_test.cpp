@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/integration/gait_reference.h"
+#include "tests/support/gait_reference.h"
 
 namespace anguilla::sim {
 namespace {
