@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,14 @@ class CanChannel {
   virtual ~CanChannel() = default;
   /// Queues `frame` for transmission (validated first: invalid frames are refused).
   virtual bool send(const CanFrame& frame) = 0;
+  /// Queues several frames in order (one system call on SocketCAN: sendmmsg). Returns how
+  /// many were queued; it stops at the first frame that cannot be, whose reason is then in
+  /// last_error().
+  virtual std::size_t send_batch(std::span<const CanFrame> frames) {
+    std::size_t n = 0;
+    while (n < frames.size() && send(frames[n])) ++n;
+    return n;
+  }
   /// Next accepted frame within `timeout` (0 = poll), timestamped on reception.
   virtual std::optional<CanFrame> receive(Nanoseconds timeout) = 0;
   /// Replaces the receive filters (empty = accept all).

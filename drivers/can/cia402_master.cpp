@@ -88,13 +88,17 @@ std::vector<MasterEvent> Cia402Master::take_events() {
   return out;
 }
 
-void Cia402Master::send(const CanFrame& f) {
-  if (channel_.send(f)) return;
-  ++counters_.send_failures;
+void Cia402Master::send(const CanFrame& f) { send_all(std::span(&f, 1)); }
+
+void Cia402Master::send_all(std::span<const CanFrame> frames) {
+  const std::size_t sent = channel_.send_batch(frames);
+  if (sent == frames.size()) return;
+  counters_.send_failures += frames.size() - sent;
   MasterEvent e;
   e.kind = K::kSendFailed;
   e.time = clock_.now();
-  e.message = fmt::format("{}: cannot send {}: {}", channel_.name(), f.to_string(), channel_.last_error());
+  e.message = fmt::format("{}: cannot send {} ({} frames not sent): {}", channel_.name(),
+                          frames[sent].to_string(), frames.size() - sent, channel_.last_error());
   emit(std::move(e));
 }
 
@@ -375,8 +379,7 @@ void Cia402Master::supervise(Nanoseconds now) {
   }
 }
 
-void Cia402Master::send_setpoints(Nanoseconds now) {
-  (void)now;
+void Cia402Master::send_setpoints(std::vector<CanFrame>& out) {
   const double max_step = config_.max_joint_velocity * std::chrono::duration<double>(config_.control_period).count();
   for (Node& n : nodes_) {
     JointFeedback& j = joints_[n.joint];
@@ -391,7 +394,7 @@ void Cia402Master::send_setpoints(Nanoseconds now) {
     }
     const DriveConfig& d = config_.drives[n.joint];
     j.commanded_position = std::clamp(j.commanded_position, d.min_position_rad, d.max_position_rad);
-    send(co::encode_control_pdo(n.id, {cw, d.scaling.to_counts(j.commanded_position)}));
+    out.push_back(co::encode_control_pdo(n.id, {cw, d.scaling.to_counts(j.commanded_position)}));
     n.last_controlword = cw;
   }
 }
@@ -401,7 +404,11 @@ void Cia402Master::cycle() {
   if (!started_) return;
   const Nanoseconds now = clock_.now();
   supervise(now);
-  send_setpoints(now);
+  // RPDOs first, then SYNC (the drives take the targets at the SYNC), in one batch.
+  std::vector<CanFrame> frames;
+  frames.reserve(nodes_.size() + 1);
+  send_setpoints(frames);
+  frames.push_back(co::encode_sync());
   // A fault reset request stands until no drive is in fault any more.
   fault_reset_requested_ = fault_reset_requested_ &&
       std::any_of(joints_.begin(), joints_.end(), [](const JointFeedback& j) {
@@ -409,7 +416,7 @@ void Cia402Master::cycle() {
       });
   for (Node& n : nodes_) n.answered_sync = joints_[n.joint].phase != NodePhase::kOperational;
   last_sync_time_ = clock_.now();
-  send(co::encode_sync());
+  send_all(frames);
   ++counters_.syncs_sent;
 }
 

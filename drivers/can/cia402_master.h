@@ -128,8 +128,9 @@ class Cia402Master {
   void handle_sdo(Node& n, const CanFrame& f);
   void supervise(Nanoseconds now);
   void advance_startup(Node& n, Nanoseconds now);
-  void send_setpoints(Nanoseconds now);
+  void send_setpoints(std::vector<CanFrame>& out);
   void send(const CanFrame& f);
+  void send_all(std::span<const CanFrame> frames);
   void emit(MasterEvent e);
   void reject(const std::string& why);
   MasterEvent event(MasterEvent::Kind kind, const Node& n, std::string message) const;

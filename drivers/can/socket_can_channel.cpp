@@ -53,6 +53,7 @@ SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interfac
   ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask));
   const int on = 1;
   ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
+  refresh_clock_offset();
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = static_cast<int>(index);
@@ -68,74 +69,136 @@ SocketCanChannel::~SocketCanChannel() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool SocketCanChannel::send(const CanFrame& frame) {
+namespace {
+
+bool to_raw(const CanFrame& frame, can_frame& raw, std::string& error) {
   try {
     frame.validate();
   } catch (const std::invalid_argument& e) {
-    last_error_ = e.what();
+    error = e.what();
     return false;
   }
-  can_frame raw{};
+  raw = can_frame{};
   raw.can_id = frame.id;
   if (frame.is_extended) raw.can_id |= CAN_EFF_FLAG;
   if (frame.is_remote) raw.can_id |= CAN_RTR_FLAG;
   if (frame.is_error) raw.can_id |= CAN_ERR_FLAG;
   raw.len = frame.dlc;
   std::memcpy(raw.data, frame.data.data(), 8);
-  const ssize_t n = ::write(fd_, &raw, sizeof(raw));
-  if (n != static_cast<ssize_t>(sizeof(raw))) {
-    last_error_ = fmt::format("{}: write failed: {}", interface_,
-                              n < 0 ? std::strerror(errno) : "short write");
-    return false;
-  }
-  last_error_.clear();
   return true;
 }
 
-std::optional<CanFrame> SocketCanChannel::receive(Nanoseconds timeout) {
-  const std::int64_t deadline = SteadyClock().now().count() + timeout.count();
-  while (true) {
-    can_frame raw{};
-    iovec iov{&raw, sizeof(raw)};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof(control);
-    const ssize_t n = ::recvmsg(fd_, &msg, 0);
-    if (n == static_cast<ssize_t>(sizeof(raw))) {
-      CanFrame f;
-      f.is_error = raw.can_id & CAN_ERR_FLAG;
-      f.is_extended = raw.can_id & CAN_EFF_FLAG;
-      f.is_remote = raw.can_id & CAN_RTR_FLAG;
-      f.id = raw.can_id & (f.is_error ? CAN_ERR_MASK : f.is_extended ? CAN_EFF_MASK : CAN_SFF_MASK);
-      f.dlc = raw.len > 8 ? 8 : raw.len;
-      std::memcpy(f.data.data(), raw.data, 8);
-      timespec mono{}, real{};
-      clock_gettime(CLOCK_MONOTONIC, &mono);
-      clock_gettime(CLOCK_REALTIME, &real);
-      std::int64_t stamp = to_ns(mono);
-      for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
-          timespec kernel{};
-          std::memcpy(&kernel, CMSG_DATA(c), sizeof(kernel));
-          stamp = to_ns(kernel) - (to_ns(real) - to_ns(mono));
-        }
+constexpr unsigned kBatch = 32;
+
+}  // namespace
+
+bool SocketCanChannel::send(const CanFrame& frame) { return send_batch(std::span(&frame, 1)) == 1; }
+
+std::size_t SocketCanChannel::send_batch(std::span<const CanFrame> frames) {
+  std::size_t done = 0;
+  while (done < frames.size()) {
+    can_frame raw[kBatch];
+    iovec iov[kBatch];
+    mmsghdr msgs[kBatch];
+    unsigned n = 0;
+    bool invalid = false;
+    for (; n < kBatch && done + n < frames.size(); ++n) {
+      if (!to_raw(frames[done + n], raw[n], last_error_)) {
+        invalid = true;
+        break;
       }
-      f.timestamp = Nanoseconds{stamp};
-      return f;
+      iov[n] = {&raw[n], sizeof(can_frame)};
+      msgs[n] = mmsghdr{};
+      msgs[n].msg_hdr.msg_iov = &iov[n];
+      msgs[n].msg_hdr.msg_iovlen = 1;
     }
-    if (n >= 0) continue;  // not a classic frame (CAN FD is not enabled): skip
-    if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+    if (n > 0) {
+      const int sent = ::sendmmsg(fd_, msgs, n, 0);
+      if (sent < 0) {
+        last_error_ = fmt::format("{}: write failed: {}", interface_, std::strerror(errno));
+        return done;
+      }
+      done += static_cast<std::size_t>(sent);
+      if (static_cast<unsigned>(sent) < n) {
+        last_error_ = fmt::format("{}: transmit queue full after {} frames", interface_, done);
+        return done;
+      }
+    }
+    if (invalid) return done;
+  }
+  last_error_.clear();
+  return done;
+}
+
+void SocketCanChannel::refresh_clock_offset() {
+  timespec mono{}, real{};
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  clock_gettime(CLOCK_REALTIME, &real);
+  realtime_minus_monotonic_ns_ = to_ns(real) - to_ns(mono);
+  batches_since_offset_ = 0;
+}
+
+bool SocketCanChannel::read_batch() {
+  can_frame raw[kBatch];
+  iovec iov[kBatch];
+  alignas(cmsghdr) char control[kBatch][CMSG_SPACE(sizeof(timespec))];
+  mmsghdr msgs[kBatch];
+  for (unsigned i = 0; i < kBatch; ++i) {
+    iov[i] = {&raw[i], sizeof(can_frame)};
+    msgs[i] = mmsghdr{};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+    msgs[i].msg_hdr.msg_control = control[i];
+    msgs[i].msg_hdr.msg_controllen = sizeof(control[i]);
+  }
+  const int n = ::recvmmsg(fd_, msgs, kBatch, MSG_DONTWAIT, nullptr);
+  if (n <= 0) {
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
       last_error_ = fmt::format("{}: read failed: {}", interface_, std::strerror(errno));
-      return std::nullopt;
+    return false;
+  }
+  if (batches_since_offset_++ % 256 == 0) refresh_clock_offset();
+  rx_.clear();
+  rx_next_ = 0;
+  for (int i = 0; i < n; ++i) {
+    if (msgs[i].msg_len != sizeof(can_frame)) continue;  // not a classic frame (FD is off)
+    const can_frame& r = raw[i];
+    CanFrame f;
+    f.is_error = r.can_id & CAN_ERR_FLAG;
+    f.is_extended = r.can_id & CAN_EFF_FLAG;
+    f.is_remote = r.can_id & CAN_RTR_FLAG;
+    f.id = r.can_id & (f.is_error ? CAN_ERR_MASK : f.is_extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+    f.dlc = r.len > 8 ? 8 : r.len;
+    std::memcpy(f.data.data(), r.data, 8);
+    std::int64_t stamp = -1;
+    msghdr& h = msgs[i].msg_hdr;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+        timespec kernel{};
+        std::memcpy(&kernel, CMSG_DATA(c), sizeof(kernel));
+        stamp = to_ns(kernel) - realtime_minus_monotonic_ns_;
+      }
     }
-    const std::int64_t left = deadline - SteadyClock().now().count();
+    if (stamp < 0) stamp = SteadyClock().now().count();  // no kernel stamp: reception time
+    f.timestamp = Nanoseconds{stamp};
+    rx_.push_back(f);
+  }
+  return !rx_.empty();
+}
+
+std::optional<CanFrame> SocketCanChannel::receive(Nanoseconds timeout) {
+  std::int64_t deadline = -1;
+  while (true) {
+    if (rx_next_ < rx_.size()) return rx_[rx_next_++];
+    if (read_batch()) continue;
+    if (timeout.count() <= 0) return std::nullopt;
+    const std::int64_t now = SteadyClock().now().count();
+    if (deadline < 0) deadline = now + timeout.count();
+    const std::int64_t left = deadline - now;
     if (left <= 0) return std::nullopt;
     pollfd p{fd_, POLLIN, 0};
     timespec wait{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
-    ::ppoll(&p, 1, &wait, nullptr);
+    if (::ppoll(&p, 1, &wait, nullptr) == 0) return std::nullopt;  // timed out
   }
 }
 

@@ -4,15 +4,19 @@
 ///
 /// - Error frames are enabled (CAN_RAW_ERR_FILTER = every class), so bus-off, error-passive
 ///   and controller problems arrive as CanFrame::is_error frames (decode_bus_error).
-/// - The socket is non-blocking; receive(timeout) waits with poll(2).
+/// - The socket is non-blocking; receive(timeout) waits with ppoll(2). Frames are read in
+///   batches (recvmmsg, up to 32) and send_batch() writes with one sendmmsg, so a control
+///   cycle costs few system calls (they are expensive under user-mode Linux: ~70 us each).
 /// - Reception timestamps come from the kernel (SO_TIMESTAMPNS, CLOCK_REALTIME) and are
-///   converted to CLOCK_MONOTONIC (SteadyClock) by the realtime-monotonic offset read at
-///   reception, so they compare with SteadyClock::now() on the same host.
+///   converted to CLOCK_MONOTONIC (SteadyClock) by the realtime-monotonic offset, re-read
+///   every 256 batches, so they compare with SteadyClock::now() on the same host (an NTP
+///   step of the realtime clock shows until the next re-read).
 ///
 /// Example:
 ///   SocketCanChannel channel("vcan0");   // throws std::runtime_error naming the interface
 ///   channel.send(CanFrame::make(0x000, {0x01, 0x00}));   // NMT start all nodes
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +34,7 @@ class SocketCanChannel final : public CanChannel {
   SocketCanChannel& operator=(const SocketCanChannel&) = delete;
 
   bool send(const CanFrame& frame) override;
+  std::size_t send_batch(std::span<const CanFrame> frames) override;
   std::optional<CanFrame> receive(Nanoseconds timeout) override;
   /// Installs CAN_RAW_FILTER (error frames stay enabled independently of the filters).
   void set_filters(const std::vector<CanFilter>& filters) override;
@@ -40,9 +45,16 @@ class SocketCanChannel final : public CanChannel {
   int fd() const { return fd_; }
 
  private:
+  bool read_batch();  ///< recvmmsg into rx_; false if nothing was pending
+  void refresh_clock_offset();
+
   std::string interface_;
   int fd_ = -1;
   std::string last_error_;
+  std::vector<CanFrame> rx_;  ///< frames read but not yet returned
+  std::size_t rx_next_ = 0;
+  std::int64_t realtime_minus_monotonic_ns_ = 0;
+  unsigned batches_since_offset_ = 0;
 };
 
 }  // namespace anguilla::can

@@ -48,8 +48,8 @@ SimulatedJointDriver::SimulatedJointDriver(can::CanChannel& channel, const can::
 }
 
 void SimulatedJointDriver::flush() {
-  for (const can::CanFrame& f : out_)
-    if (!channel_.send(f)) ++send_failures_;
+  if (out_.empty()) return;
+  send_failures_ += out_.size() - channel_.send_batch(out_);
   out_.clear();
 }
 
@@ -67,11 +67,15 @@ void SimulatedJointDriver::poll() {
 
 void SimulatedJointDriver::step() {
   poll();
+  advance(clock_.now());
+}
+
+void SimulatedJointDriver::advance(Nanoseconds now) {
   const double dt = std::chrono::duration<double>(config_.servo_period).count();
-  const Nanoseconds now = clock_.now();
   for (SimulatedDrive& d : drives_) d.step(now, dt, out_);
   eel_.step(dt, joint_positions());
   flush();
+  ++steps_;
 }
 
 void SimulatedJointDriver::run_for(can::SteppedClock& clock, Nanoseconds duration) {
@@ -82,21 +86,30 @@ void SimulatedJointDriver::run_for(can::SteppedClock& clock, Nanoseconds duratio
 }
 
 void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop,
-                                        const std::function<void()>& after_step) {
-  Nanoseconds next = clock_.now();
+                                        const std::function<void(Nanoseconds)>& after_step) {
+  // Servo steps are due at t0 + k T. Frames are answered as they arrive while waiting; a
+  // late wake-up runs the steps that are due back to back, so simulated time keeps up with
+  // real time on a coarse scheduler (user-mode Linux). Only a stall of more than 1 s drops
+  // steps (counted in resyncs()). Clock reads are kept few: under user-mode Linux every
+  // system call costs tens of microseconds.
+  Nanoseconds next = clock_.now() + config_.servo_period;
   while (!stop.load()) {
-    next += config_.servo_period;
-    while (true) {
-      const Nanoseconds left = next - clock_.now();
-      if (left <= Nanoseconds{0}) break;
-      if (auto f = channel_.receive(left)) {
-        for (SimulatedDrive& d : drives_) d.on_frame(*f, clock_.now(), out_);
-        flush();
-      }
+    Nanoseconds now = clock_.now();
+    while (now < next) {
+      const auto f = channel_.receive(next - now);
+      if (!f) break;  // the wait reached the tick
+      for (SimulatedDrive& d : drives_) d.on_frame(*f, f->timestamp, out_);
+      flush();
+      now = clock_.now();
     }
-    step();
-    if (after_step) after_step();
-    if (clock_.now() - next > 100 * config_.servo_period) next = clock_.now();  // suspended: resync
+    now = std::max(now, next);
+    advance(next);
+    if (after_step) after_step(now);
+    next += config_.servo_period;
+    if (now - next > Nanoseconds{1'000'000'000}) {
+      next = clock_.now() + config_.servo_period;
+      ++resyncs_;
+    }
   }
 }
 

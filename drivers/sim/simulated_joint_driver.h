@@ -60,8 +60,9 @@ class SimulatedJointDriver {
   void run_for(can::SteppedClock& clock, can::Nanoseconds duration);
   /// Real time (SteadyClock): step() every servo period, answering frames as they arrive,
   /// until `stop` becomes true. `after_step` (optional) runs in the same thread after each
-  /// step: the place to inject faults or read the pose without data races.
-  void run_realtime(const std::atomic<bool>& stop, const std::function<void()>& after_step = {});
+  /// step with the step's time: the place to inject faults or read the pose without data races.
+  void run_realtime(const std::atomic<bool>& stop,
+                    const std::function<void(can::Nanoseconds now)>& after_step = {});
 
   std::size_t joint_count() const { return drives_.size(); }
   SimulatedDrive& drive(std::size_t k) { return drives_.at(k); }
@@ -71,12 +72,17 @@ class SimulatedJointDriver {
   std::vector<double> joint_positions() const;
   /// Frames the channel refused to send.
   std::uint64_t send_failures() const { return send_failures_; }
+  /// Servo steps taken (simulated time = steps * servo period).
+  std::uint64_t steps() const { return steps_; }
+  /// Times run_realtime() fell more than 1 s behind and dropped steps.
+  std::uint64_t resyncs() const { return resyncs_; }
 
   /// Joint k's drive sends EMCY `code` now (and enters fault if enter_fault).
   void inject_emergency(std::size_t k, std::uint16_t code, bool enter_fault);
 
  private:
   void flush();
+  void advance(can::Nanoseconds now);  ///< servos and body by one servo period, then transmit
 
   can::CanChannel& channel_;
   const can::Clock& clock_;
@@ -85,6 +91,8 @@ class SimulatedJointDriver {
   SimulatedEel eel_;
   std::vector<can::CanFrame> out_;
   std::uint64_t send_failures_ = 0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t resyncs_ = 0;
 };
 
 }  // namespace anguilla::sim

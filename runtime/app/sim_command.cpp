@@ -1,4 +1,5 @@
 // `anguilla sim`: the simulated joint driver as its own process on a SocketCAN interface.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -101,7 +102,11 @@ void run_sim(const SimOptions& o) {
   config.servo_period = can::Nanoseconds{static_cast<std::int64_t>(o.servo_period_us * 1000.0)};
   config.validate();
   std::vector<ScheduledFault> faults;
-  for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec));
+  for (const std::string& spec : o.faults) {
+    faults.push_back(parse_fault(spec));
+    if (std::find(o.nodes.begin(), o.nodes.end(), faults.back().node) == o.nodes.end())
+      throw std::invalid_argument(fmt::format("--fault '{}': node {} is not one of --nodes", spec, faults.back().node));
+  }
 
   can::SocketCanChannel channel(o.interface);
   can::SteadyClock clock;
@@ -116,25 +121,28 @@ void run_sim(const SimOptions& o) {
   // Faults, reports and the duration are handled between servo steps, in the driver's thread.
   const auto start = clock.now();
   auto next_report = start;
-  driver.run_realtime(g_stop, [&] {
-    const double t = std::chrono::duration<double>(clock.now() - start).count();
+  driver.run_realtime(g_stop, [&](can::Nanoseconds now) {
+    const double t = std::chrono::duration<double>(now - start).count();
     if (o.duration > 0.0 && t >= o.duration) g_stop.store(true);
     for (ScheduledFault& f : faults) {
       if (f.done || t < f.at) continue;
       f.done = true;
       apply_fault(driver, o.nodes, f);
     }
-    if (o.report_period > 0.0 && clock.now() >= next_report) {
+    if (o.report_period > 0.0 && now >= next_report) {
       next_report += can::Nanoseconds{static_cast<std::int64_t>(o.report_period * 1e9)};
       const sim::BodyPose pose = driver.body_pose();
-      std::printf("t=%.2f pose x=%.4f y=%.4f theta=%.4f joints", t, pose.x, pose.y, pose.theta);
+      std::printf("t=%.2f sim_t=%.2f pose x=%.4f y=%.4f theta=%.4f joints", t,
+                  static_cast<double>(driver.steps()) * o.servo_period_us * 1e-6, pose.x, pose.y, pose.theta);
       for (double q : driver.joint_positions()) std::printf(" %.4f", q);
       std::printf("\n");
       std::fflush(stdout);
     }
   });
-  std::fprintf(stderr, "anguilla sim: stopped (send failures %llu)\n",
-               static_cast<unsigned long long>(driver.send_failures()));
+  std::fprintf(stderr, "anguilla sim: stopped after %llu servo steps (send failures %llu, resyncs %llu)\n",
+               static_cast<unsigned long long>(driver.steps()),
+               static_cast<unsigned long long>(driver.send_failures()),
+               static_cast<unsigned long long>(driver.resyncs()));
 }
 
 }  // namespace
