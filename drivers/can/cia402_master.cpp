@@ -121,6 +121,8 @@ void Cia402Master::start() {
   }
 }
 
+void Cia402Master::send_nmt(co::NmtCommand command, int node) { send(co::encode_nmt(command, node)); }
+
 void Cia402Master::enable() {
   goal_ = cia402::PowerGoal::kOperationEnabled;
 }

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "drivers/can/can_channel.h"
+#include "drivers/can/canopen_frames.h"
 #include "drivers/can/clock.h"
 #include "drivers/can/master_config.h"
 #include "drivers/can/master_event.h"
@@ -87,6 +88,10 @@ class Cia402Master {
   Cia402Master& operator=(const Cia402Master&) = delete;
 
   void start();
+  /// Sends an NMT command to `node` (0 = every node), e.g. stop or enter pre-operational. A
+  /// node taken out of operational by it is reported (kUnexpectedNmtState) by its heartbeat:
+  /// the master only commands NMT states itself during start().
+  void send_nmt(canopen::NmtCommand command, int node = 0);
   void enable();
   void disable();
   void quick_stop();

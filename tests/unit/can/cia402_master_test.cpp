@@ -74,6 +74,22 @@ TEST_F(MasterTest, StartResetsEachNodesCommunication) {
   EXPECT_EQ(frames[0].to_string(), "000#8205");
 }
 
+TEST_F(MasterTest, SendsNmtCommandsAndReportsANodeLeavingOperational) {
+  configure();
+  drive->send(co::encode_status_pdo(5, {0x0250, 0}));
+  cycle();
+  ASSERT_EQ(master.joint(0).phase, NodePhase::kOperational);
+  drain();
+  master.send_nmt(co::NmtCommand::kEnterPreOperational, 5);
+  const auto frames = drain();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].to_string(), "000#8005");
+  drive->send(co::encode_heartbeat(5, co::NmtState::kPreOperational));
+  cycle();
+  EXPECT_TRUE(has_event(Kind::kUnexpectedNmtState));
+  EXPECT_THROW(master.send_nmt(co::NmtCommand::kStop, 200), std::invalid_argument);
+}
+
 TEST_F(MasterTest, ConfiguresInOrderThenStartsTheNode) {
   configure();
   EXPECT_EQ(writes, (std::vector<std::uint16_t>{0x6060, 0x60C2, 0x60C2, 0x607D, 0x607D, 0x1017}));

@@ -1,6 +1,7 @@
 #include "drivers/sim/simulated_drive.h"
 
 #include <chrono>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -160,6 +161,31 @@ TEST_F(DriveTest, CorruptedFramesAreOneByteShort) {
   EXPECT_EQ(r[0].dlc, 5);
   EXPECT_FALSE(co::decode_status_pdo(r[0], 3));
   EXPECT_TRUE(co::decode_velocity_pdo(r[1], 3));
+}
+
+TEST(SimulatedDriveEncoder, QuantisesAndAddsSeededNoise) {
+  auto reported = [](const EncoderModel& enc, std::uint64_t seed) {
+    SimulatedDrive d(1, ServoParameters{}, can::JointScaling{100000.0, 0}, enc, seed, 0.01234);
+    std::vector<CanFrame> out;
+    d.power_on(0ns, out);
+    d.on_frame(co::encode_nmt(co::NmtCommand::kStart, 1), 0ns, out);
+    out.clear();
+    std::vector<double> q;
+    for (int k = 0; k < 200; ++k) {
+      out.clear();
+      d.on_frame(co::encode_sync(), 0ns, out);
+      q.push_back(can::JointScaling{100000.0, 0}.to_radians(co::decode_status_pdo(out.at(0), 1)->position_actual));
+    }
+    return q;
+  };
+  for (double q : reported({0.0, 0.005}, 1)) EXPECT_NEAR(q, 0.01, 1e-9);  // 0.01234 -> 0.010
+  const auto noisy = reported({0.001, 0.0}, 7);
+  EXPECT_EQ(noisy, reported({0.001, 0.0}, 7));  // seeded
+  double mean = 0.0, var = 0.0;
+  for (double q : noisy) mean += q / noisy.size();
+  for (double q : noisy) var += (q - mean) * (q - mean) / noisy.size();
+  EXPECT_NEAR(mean, 0.01234, 0.0005);
+  EXPECT_NEAR(std::sqrt(var), 0.001, 0.0003);
 }
 
 }  // namespace
