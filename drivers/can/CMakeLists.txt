@@ -14,4 +14,5 @@ anguilla_add_library(can
     master_config.cpp
     master_event.cpp
     cia402_master.cpp
+    cia402_master_frames.cpp
   DEPS fmt::fmt Threads::Threads)

@@ -46,7 +46,7 @@ struct CanBusError {
   bool protocol_violation = false;
   bool no_ack = false;
   bool restarted = false;
-  std::uint32_t error_class = 0;    ///< the raw class bits
+  std::uint32_t error_class = 0;  ///< the raw class bits
 
   /// "bus-off, error-passive" etc.
   std::string to_string() const;

@@ -8,8 +8,8 @@ namespace anguilla::can {
 
 CanFrame CanFrame::make(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
   if (bytes.size() > 8)
-    throw std::invalid_argument(fmt::format("CAN frame 0x{:X}: {} data bytes, at most 8", id,
-                                            bytes.size()));
+    throw std::invalid_argument(
+        fmt::format("CAN frame 0x{:X}: {} data bytes, at most 8", id, bytes.size()));
   CanFrame f;
   f.id = id;
   f.dlc = static_cast<std::uint8_t>(bytes.size());

@@ -27,13 +27,13 @@ inline constexpr std::uint32_t kMaxStandardId = 0x7FF;
 inline constexpr std::uint32_t kMaxExtendedId = 0x1FFFFFFF;
 
 struct CanFrame {
-  std::uint32_t id = 0;       ///< identifier (11 or 29 bits), or error class if is_error
-  std::uint8_t dlc = 0;       ///< number of data bytes, 0..8
-  bool is_extended = false;   ///< 29-bit identifier
-  bool is_remote = false;     ///< remote transmission request (no data)
-  bool is_error = false;      ///< error frame reported by the controller/driver
+  std::uint32_t id = 0;      ///< identifier (11 or 29 bits), or error class if is_error
+  std::uint8_t dlc = 0;      ///< number of data bytes, 0..8
+  bool is_extended = false;  ///< 29-bit identifier
+  bool is_remote = false;    ///< remote transmission request (no data)
+  bool is_error = false;     ///< error frame reported by the controller/driver
   std::array<std::uint8_t, 8> data{};
-  Nanoseconds timestamp{0};   ///< reception time, monotonic clock
+  Nanoseconds timestamp{0};  ///< reception time, monotonic clock
 
   /// A standard-identifier data frame with the given bytes (at most 8; throws otherwise).
   static CanFrame make(std::uint32_t id, std::initializer_list<std::uint8_t> bytes);

@@ -14,8 +14,7 @@ bool fail(std::string* why, std::string reason) {
 }
 
 /// Common checks: a standard data frame with the given COB-ID and exactly `dlc` bytes.
-bool check_frame(const CanFrame& f, std::uint32_t id, int dlc, const char* what,
-                 std::string* why) {
+bool check_frame(const CanFrame& f, std::uint32_t id, int dlc, const char* what, std::string* why) {
   if (f.is_error || f.is_remote || f.is_extended)
     return fail(why, fmt::format("{}: {} is not a standard data frame", what, f.to_string()));
   if (f.id != id)
@@ -62,11 +61,16 @@ CobIdParts split_cob_id(std::uint32_t id) {
 
 const char* to_string(NmtCommand c) {
   switch (c) {
-    case NmtCommand::kStart: return "start";
-    case NmtCommand::kStop: return "stop";
-    case NmtCommand::kEnterPreOperational: return "enter pre-operational";
-    case NmtCommand::kResetNode: return "reset node";
-    case NmtCommand::kResetCommunication: return "reset communication";
+    case NmtCommand::kStart:
+      return "start";
+    case NmtCommand::kStop:
+      return "stop";
+    case NmtCommand::kEnterPreOperational:
+      return "enter pre-operational";
+    case NmtCommand::kResetNode:
+      return "reset node";
+    case NmtCommand::kResetCommunication:
+      return "reset communication";
   }
   return "unknown NMT command";
 }
@@ -95,10 +99,14 @@ std::optional<NmtRequest> decode_nmt(const CanFrame& f, std::string* why) {
 
 const char* to_string(NmtState s) {
   switch (s) {
-    case NmtState::kBootUp: return "boot-up";
-    case NmtState::kStopped: return "stopped";
-    case NmtState::kOperational: return "operational";
-    case NmtState::kPreOperational: return "pre-operational";
+    case NmtState::kBootUp:
+      return "boot-up";
+    case NmtState::kStopped:
+      return "stopped";
+    case NmtState::kOperational:
+      return "operational";
+    case NmtState::kPreOperational:
+      return "pre-operational";
   }
   return "unknown NMT state";
 }
@@ -157,29 +165,50 @@ std::optional<Emergency> decode_emcy(const CanFrame& f, std::string* why) {
 
 std::string describe_emcy_code(std::uint16_t code) {
   switch (code) {
-    case emcy_code::kNoError: return "error reset or no error";
-    case emcy_code::kOverCurrent: return "continuous over-current";
-    case emcy_code::kOverVoltage: return "mains over-voltage";
-    case emcy_code::kDriveTemperature: return "drive temperature";
-    case 0x8110: return "CAN overrun (objects lost)";
-    case 0x8120: return "CAN in error passive mode";
-    case emcy_code::kHeartbeatError: return "life guard or heartbeat error";
-    case 0x8140: return "recovered from bus-off";
-    case emcy_code::kFollowingError: return "following error";
-    default: break;
+    case emcy_code::kNoError:
+      return "error reset or no error";
+    case emcy_code::kOverCurrent:
+      return "continuous over-current";
+    case emcy_code::kOverVoltage:
+      return "mains over-voltage";
+    case emcy_code::kDriveTemperature:
+      return "drive temperature";
+    case 0x8110:
+      return "CAN overrun (objects lost)";
+    case 0x8120:
+      return "CAN in error passive mode";
+    case emcy_code::kHeartbeatError:
+      return "life guard or heartbeat error";
+    case 0x8140:
+      return "recovered from bus-off";
+    case emcy_code::kFollowingError:
+      return "following error";
+    default:
+      break;
   }
   switch (code >> 12) {
-    case 0x1: return fmt::format("generic error (0x{:04X})", code);
-    case 0x2: return fmt::format("current (0x{:04X})", code);
-    case 0x3: return fmt::format("voltage (0x{:04X})", code);
-    case 0x4: return fmt::format("temperature (0x{:04X})", code);
-    case 0x5: return fmt::format("device hardware (0x{:04X})", code);
-    case 0x6: return fmt::format("device software (0x{:04X})", code);
-    case 0x7: return fmt::format("additional modules (0x{:04X})", code);
-    case 0x8: return fmt::format("monitoring (0x{:04X})", code);
-    case 0x9: return fmt::format("external error (0x{:04X})", code);
-    case 0xF: return fmt::format("device specific (0x{:04X})", code);
-    default: return fmt::format("unknown error code 0x{:04X}", code);
+    case 0x1:
+      return fmt::format("generic error (0x{:04X})", code);
+    case 0x2:
+      return fmt::format("current (0x{:04X})", code);
+    case 0x3:
+      return fmt::format("voltage (0x{:04X})", code);
+    case 0x4:
+      return fmt::format("temperature (0x{:04X})", code);
+    case 0x5:
+      return fmt::format("device hardware (0x{:04X})", code);
+    case 0x6:
+      return fmt::format("device software (0x{:04X})", code);
+    case 0x7:
+      return fmt::format("additional modules (0x{:04X})", code);
+    case 0x8:
+      return fmt::format("monitoring (0x{:04X})", code);
+    case 0x9:
+      return fmt::format("external error (0x{:04X})", code);
+    case 0xF:
+      return fmt::format("device specific (0x{:04X})", code);
+    default:
+      return fmt::format("unknown error code 0x{:04X}", code);
   }
 }
 

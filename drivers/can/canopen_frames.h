@@ -32,12 +32,12 @@ void check_node_id(int node);
 namespace cob {
 inline constexpr std::uint32_t kNmt = 0x000;
 inline constexpr std::uint32_t kSync = 0x080;
-inline constexpr std::uint32_t kEmcy = 0x080;   ///< + node
-inline constexpr std::uint32_t kTpdo1 = 0x180;  ///< + node
-inline constexpr std::uint32_t kRpdo1 = 0x200;  ///< + node
-inline constexpr std::uint32_t kTpdo2 = 0x280;  ///< + node
-inline constexpr std::uint32_t kSdoTx = 0x580;  ///< + node, server (drive) -> client
-inline constexpr std::uint32_t kSdoRx = 0x600;  ///< + node, client -> server (drive)
+inline constexpr std::uint32_t kEmcy = 0x080;       ///< + node
+inline constexpr std::uint32_t kTpdo1 = 0x180;      ///< + node
+inline constexpr std::uint32_t kRpdo1 = 0x200;      ///< + node
+inline constexpr std::uint32_t kTpdo2 = 0x280;      ///< + node
+inline constexpr std::uint32_t kSdoTx = 0x580;      ///< + node, server (drive) -> client
+inline constexpr std::uint32_t kSdoRx = 0x600;      ///< + node, client -> server (drive)
 inline constexpr std::uint32_t kHeartbeat = 0x700;  ///< + node
 }  // namespace cob
 
@@ -116,15 +116,15 @@ inline constexpr std::uint16_t kFollowingError = 0x8611;
 
 // --- PDOs (cyclic synchronous position mode) ------------------------------------------------
 
-struct ControlPdo {            ///< RPDO1
+struct ControlPdo {  ///< RPDO1
   std::uint16_t controlword = 0;
   std::int32_t target_position = 0;  ///< counts
 };
-struct StatusPdo {             ///< TPDO1
+struct StatusPdo {  ///< TPDO1
   std::uint16_t statusword = 0;
   std::int32_t position_actual = 0;  ///< counts
 };
-struct VelocityPdo {           ///< TPDO2
+struct VelocityPdo {                 ///< TPDO2
   std::int32_t velocity_actual = 0;  ///< counts/s
 };
 
@@ -132,8 +132,7 @@ CanFrame encode_control_pdo(int node, const ControlPdo& pdo);
 std::optional<ControlPdo> decode_control_pdo(const CanFrame& f, int node,
                                              std::string* why = nullptr);
 CanFrame encode_status_pdo(int node, const StatusPdo& pdo);
-std::optional<StatusPdo> decode_status_pdo(const CanFrame& f, int node,
-                                           std::string* why = nullptr);
+std::optional<StatusPdo> decode_status_pdo(const CanFrame& f, int node, std::string* why = nullptr);
 CanFrame encode_velocity_pdo(int node, const VelocityPdo& pdo);
 std::optional<VelocityPdo> decode_velocity_pdo(const CanFrame& f, int node,
                                                std::string* why = nullptr);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "drivers/can/canopen_frames.h"
+#include "drivers/can/cia402_master_node.h"
 
 namespace anguilla::can {
 
@@ -20,34 +21,28 @@ constexpr std::size_t kMaxQueuedEvents = 4096;
 
 const char* to_string(NodePhase p) {
   switch (p) {
-    case NodePhase::kIdle: return "idle";
-    case NodePhase::kAwaitBootUp: return "awaiting boot-up";
-    case NodePhase::kConfiguring: return "configuring";
-    case NodePhase::kStarting: return "starting";
-    case NodePhase::kOperational: return "operational";
-    case NodePhase::kFailed: return "failed";
+    case NodePhase::kIdle:
+      return "idle";
+    case NodePhase::kAwaitBootUp:
+      return "awaiting boot-up";
+    case NodePhase::kConfiguring:
+      return "configuring";
+    case NodePhase::kStarting:
+      return "starting";
+    case NodePhase::kOperational:
+      return "operational";
+    case NodePhase::kFailed:
+      return "failed";
   }
   return "unknown";
 }
-
-struct Cia402Master::Node {
-  std::size_t joint;
-  int id;
-  SdoClient sdo;
-  Nanoseconds deadline{0};        ///< boot-up deadline while awaiting it
-  bool heartbeat_monitored = false;
-  Nanoseconds last_heartbeat{0};
-  bool answered_sync = true;      ///< TPDO1 received since the last SYNC
-  Nanoseconds latency{0};         ///< SYNC -> TPDO1 of the last answered SYNC
-  bool following_error = false;
-  std::uint16_t last_controlword = 0;
-};
 
 Cia402Master::Cia402Master(CanChannel& channel, const Clock& clock, MasterConfig config)
     : channel_(channel), clock_(clock), config_(std::move(config)) {
   config_.validate();
   for (std::size_t k = 0; k < config_.drives.size(); ++k) {
-    nodes_.push_back(Node{k, config_.drives[k].node_id, SdoClient(config_.drives[k].node_id, config_.sdo_timeout)});
+    nodes_.push_back(Node{k, config_.drives[k].node_id,
+                          SdoClient(config_.drives[k].node_id, config_.sdo_timeout)});
     joints_.emplace_back();
   }
   targets_.assign(nodes_.size(), 0.0);
@@ -121,11 +116,11 @@ void Cia402Master::start() {
   }
 }
 
-void Cia402Master::send_nmt(co::NmtCommand command, int node) { send(co::encode_nmt(command, node)); }
-
-void Cia402Master::enable() {
-  goal_ = cia402::PowerGoal::kOperationEnabled;
+void Cia402Master::send_nmt(co::NmtCommand command, int node) {
+  send(co::encode_nmt(command, node));
 }
+
+void Cia402Master::enable() { goal_ = cia402::PowerGoal::kOperationEnabled; }
 void Cia402Master::disable() { goal_ = cia402::PowerGoal::kDisabled; }
 void Cia402Master::quick_stop() { goal_ = cia402::PowerGoal::kQuickStop; }
 void Cia402Master::fault_reset() { fault_reset_requested_ = true; }
@@ -164,178 +159,22 @@ bool Cia402Master::wait_for_feedback(Nanoseconds timeout) {
   return true;
 }
 
-void Cia402Master::handle(const CanFrame& f) {
-  ++counters_.frames_received;
-  if (f.is_error) {
-    const CanBusError err = decode_bus_error(f);
-    if (err.bus_off) bus_off_ = true;
-    if (err.restarted) bus_off_ = false;
-    MasterEvent e;
-    e.kind = K::kBusError;
-    e.time = clock_.now();
-    e.bus_error = err;
-    e.message = fmt::format("{}: {}", channel_.name(), err.to_string());
-    emit(std::move(e));
-    return;
-  }
-  if (f.is_extended || f.is_remote) {
-    ++counters_.frames_unexpected;
-    return;
-  }
-  const co::CobIdParts parts = co::split_cob_id(f.id);
-  auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const Node& n) { return n.id == parts.node; });
-  if (parts.node == 0 || it == nodes_.end()) {
-    ++counters_.frames_unexpected;  // NMT/SYNC of another master, or a node we do not own
-    return;
-  }
-  Node& n = *it;
-  std::string why;
-  switch (parts.function) {
-    case co::cob::kHeartbeat: handle_heartbeat(n, f); return;
-    case co::cob::kTpdo1: handle_tpdo1(n, f); return;
-    case co::cob::kTpdo2:
-      if (auto v = co::decode_velocity_pdo(f, n.id, &why)) {
-        joints_[n.joint].velocity = config_.drives[n.joint].scaling.to_radians_per_second(v->velocity_actual);
-      } else {
-        reject(why);
-      }
-      return;
-    case co::cob::kEmcy:
-      if (auto em = co::decode_emcy(f, &why)) {
-        MasterEvent e = event(K::kEmergency, n, fmt::format("EMCY 0x{:04X} ({}), error register 0x{:02X}",
-                                                           em->error_code, co::describe_emcy_code(em->error_code),
-                                                           em->error_register));
-        e.emergency = *em;
-        emit(std::move(e));
-      } else {
-        reject(why);
-      }
-      return;
-    case co::cob::kSdoTx: handle_sdo(n, f); return;
-    default:
-      ++counters_.frames_unexpected;  // e.g. our own RPDOs echoed by another master
-      return;
-  }
-}
-
-void Cia402Master::handle_heartbeat(Node& n, const CanFrame& f) {
-  std::string why;
-  const auto hb = co::decode_heartbeat(f, &why);
-  if (!hb) return reject(why);
-  JointFeedback& j = joints_[n.joint];
-  const Nanoseconds now = clock_.now();
-  j.nmt_state = hb->state;
-  if (hb->state == co::NmtState::kBootUp) {
-    emit(event(K::kBootUp, n, "boot-up"));
-    if (j.phase == NodePhase::kAwaitBootUp || j.phase == NodePhase::kConfiguring) {
-      // (A reboot during configuration restarts it.)
-      n.sdo.clear();
-      j.phase = NodePhase::kConfiguring;
-      for (const StartupWrite& w : startup_writes(config_, static_cast<int>(n.joint)))
-        n.sdo.enqueue(SdoTransfer::download(w.address, w.value, w.size));
-      n.sdo.enqueue(SdoTransfer::upload({0x6061, 0x00}));  // modes of operation display
-    } else if (j.phase != NodePhase::kIdle) {
-      // Rebooted behind our back: it lost its configuration.
-      n.heartbeat_monitored = false;
-      n.sdo.clear();
-      emit(event(K::kUnexpectedNmtState, n, fmt::format("rebooted while {}", to_string(j.phase))));
-      j.phase = NodePhase::kFailed;
-    }
-    return;
-  }
-  n.last_heartbeat = now;
-  if (j.heartbeat_lost) {
-    j.heartbeat_lost = false;
-    emit(event(K::kHeartbeatResumed, n, "heartbeat resumed"));
-  }
-  if (j.phase == NodePhase::kStarting && hb->state == co::NmtState::kOperational) {
-    j.phase = NodePhase::kOperational;
-    emit(event(K::kNodeOperational, n, "NMT operational"));
-  } else if (j.phase == NodePhase::kOperational && hb->state != co::NmtState::kOperational) {
-    emit(event(K::kUnexpectedNmtState, n, fmt::format("heartbeat reports {}, expected operational",
-                                                      co::to_string(hb->state))));
-  }
-}
-
-void Cia402Master::handle_tpdo1(Node& n, const CanFrame& f) {
-  std::string why;
-  const auto pdo = co::decode_status_pdo(f, n.id, &why);
-  if (!pdo) return reject(why);
-  JointFeedback& j = joints_[n.joint];
-  if (j.phase != NodePhase::kOperational && j.phase != NodePhase::kStarting) {
-    return reject(fmt::format("node {}: TPDO1 while {}", n.id, to_string(j.phase)));
-  }
-  if (j.phase == NodePhase::kStarting) {
-    j.phase = NodePhase::kOperational;
-    emit(event(K::kNodeOperational, n, "first TPDO1"));
-  }
-  const auto state = cia402::decode_statusword(pdo->statusword);
-  if (!state) return reject(fmt::format("node {}: statusword 0x{:04X} is no CiA 402 state", n.id, pdo->statusword));
-  j.position = config_.drives[n.joint].scaling.to_radians(pdo->position_actual);
-  j.statusword = pdo->statusword;
-  j.has_position = true;
-  j.last_feedback_time = f.timestamp;
-  if (j.power_state != state) {
-    MasterEvent e = event(K::kPowerStateChanged, n, fmt::format("power state {}", cia402::to_string(*state)));
-    e.power_state = *state;
-    emit(std::move(e));
-    if (*state == PowerState::kFault || *state == PowerState::kFaultReactionActive) {
-      MasterEvent fe = event(K::kDriveFault, n, fmt::format("drive {}", cia402::to_string(*state)));
-      fe.power_state = *state;
-      emit(std::move(fe));
-    }
-    j.power_state = state;
-  }
-  if (!n.answered_sync) {
-    n.answered_sync = true;
-    n.latency = f.timestamp - last_sync_time_;
-    if (j.missed_syncs > 0) emit(event(K::kFeedbackResumed, n, fmt::format("feedback resumed after {} SYNCs", j.missed_syncs)));
-    j.missed_syncs = 0;
-  }
-}
-
-void Cia402Master::handle_sdo(Node& n, const CanFrame& f) {
-  std::string why;
-  const auto r = n.sdo.on_response(f, &why);
-  if (!r) return reject(why);
-  JointFeedback& j = joints_[n.joint];
-  if (r->status == SdoResult::Status::kAborted) {
-    MasterEvent e = event(K::kSdoAborted, n, fmt::format("SDO {} of {} aborted: 0x{:08X} ({})",
-                                                         r->transfer.is_download ? "write" : "read",
-                                                         r->transfer.address.to_string(), r->abort_code,
-                                                         co::describe_sdo_abort(r->abort_code)));
-    e.address = r->transfer.address;
-    e.sdo_abort_code = r->abort_code;
-    emit(std::move(e));
-    if (j.phase == NodePhase::kConfiguring) {
-      n.sdo.clear();
-      j.phase = NodePhase::kFailed;
-      emit(event(K::kStartupFailed, n, fmt::format("configuration of {} refused", r->transfer.address.to_string())));
-    }
-    return;
-  }
-  if (!r->transfer.is_download && r->transfer.address.index == 0x6061 && r->value != 8 &&
-      j.phase == NodePhase::kConfiguring) {
-    n.sdo.clear();
-    j.phase = NodePhase::kFailed;
-    emit(event(K::kStartupFailed, n, fmt::format("mode of operation display is {}, expected 8 (CSP)", r->value)));
-  }
-}
-
 void Cia402Master::advance_startup(Node& n, Nanoseconds now) {
   JointFeedback& j = joints_[n.joint];
   if (j.phase == NodePhase::kAwaitBootUp && now >= n.deadline) {
     j.phase = NodePhase::kFailed;
-    emit(event(K::kStartupFailed, n, fmt::format("no boot-up within {} ms", config_.boot_timeout.count() / 1'000'000)));
+    emit(event(K::kStartupFailed, n,
+               fmt::format("no boot-up within {} ms", config_.boot_timeout.count() / 1'000'000)));
     return;
   }
   if (j.phase != NodePhase::kConfiguring) return;
   if (auto r = n.sdo.check_timeout(now)) {
     send(n.sdo.timeout_abort_frame());
-    MasterEvent e = event(K::kSdoTimedOut, n, fmt::format("SDO {} of {} timed out after {} ms",
-                                                          r->transfer.is_download ? "write" : "read",
-                                                          r->transfer.address.to_string(),
-                                                          config_.sdo_timeout.count() / 1'000'000));
+    MasterEvent e =
+        event(K::kSdoTimedOut, n,
+              fmt::format(
+                  "SDO {} of {} timed out after {} ms", r->transfer.is_download ? "write" : "read",
+                  r->transfer.address.to_string(), config_.sdo_timeout.count() / 1'000'000));
     e.address = r->transfer.address;
     e.sdo_abort_code = r->abort_code;
     emit(std::move(e));
@@ -361,11 +200,13 @@ void Cia402Master::supervise(Nanoseconds now) {
   for (Node& n : nodes_) {
     JointFeedback& j = joints_[n.joint];
     advance_startup(n, now);
-    if (n.heartbeat_monitored && !j.heartbeat_lost && now - n.last_heartbeat > config_.heartbeat_timeout) {
+    if (n.heartbeat_monitored && !j.heartbeat_lost &&
+        now - n.last_heartbeat > config_.heartbeat_timeout) {
       j.heartbeat_lost = true;
-      emit(event(K::kHeartbeatLost, n, fmt::format("no heartbeat for {} ms (timeout {} ms)",
-                                                   (now - n.last_heartbeat).count() / 1'000'000,
-                                                   config_.heartbeat_timeout.count() / 1'000'000)));
+      emit(event(K::kHeartbeatLost, n,
+                 fmt::format("no heartbeat for {} ms (timeout {} ms)",
+                             (now - n.last_heartbeat).count() / 1'000'000,
+                             config_.heartbeat_timeout.count() / 1'000'000)));
     }
     if (j.phase == NodePhase::kOperational && !n.answered_sync) {
       if (++j.missed_syncs == 1)
@@ -375,24 +216,28 @@ void Cia402Master::supervise(Nanoseconds now) {
     const bool over = enabled && config_.following_error_limit > 0.0 &&
                       std::abs(j.commanded_position - j.position) > config_.following_error_limit;
     if (over && !n.following_error)
-      emit(event(K::kFollowingError, n, fmt::format("commanded {:.4f} rad, actual {:.4f} rad, limit {} rad",
-                                                    j.commanded_position, j.position, config_.following_error_limit)));
+      emit(event(K::kFollowingError, n,
+                 fmt::format("commanded {:.4f} rad, actual {:.4f} rad, limit {} rad",
+                             j.commanded_position, j.position, config_.following_error_limit)));
     n.following_error = over;
   }
 }
 
 void Cia402Master::send_setpoints(std::vector<CanFrame>& out) {
-  const double max_step = config_.max_joint_velocity * std::chrono::duration<double>(config_.control_period).count();
+  const double max_step =
+      config_.max_joint_velocity * std::chrono::duration<double>(config_.control_period).count();
   for (Node& n : nodes_) {
     JointFeedback& j = joints_[n.joint];
     if (j.phase != NodePhase::kOperational || !j.has_position) continue;
     const PowerState state = j.power_state.value_or(PowerState::kNotReadyToSwitchOn);
-    const std::uint16_t cw = cia402::next_controlword(state, goal_, fault_reset_requested_, n.last_controlword);
+    const std::uint16_t cw =
+        cia402::next_controlword(state, goal_, fault_reset_requested_, n.last_controlword);
     // Hold the target at the actual position until the drive follows it, then slew.
     if (state != PowerState::kOperationEnabled) {
       j.commanded_position = j.position;
     } else {
-      j.commanded_position += std::clamp(targets_[n.joint] - j.commanded_position, -max_step, max_step);
+      j.commanded_position +=
+          std::clamp(targets_[n.joint] - j.commanded_position, -max_step, max_step);
     }
     const DriveConfig& d = config_.drives[n.joint];
     j.commanded_position = std::clamp(j.commanded_position, d.min_position_rad, d.max_position_rad);
@@ -413,9 +258,10 @@ void Cia402Master::cycle() {
   frames.push_back(co::encode_sync());
   // A fault reset request stands until no drive is in fault any more.
   fault_reset_requested_ = fault_reset_requested_ &&
-      std::any_of(joints_.begin(), joints_.end(), [](const JointFeedback& j) {
-        return j.power_state == PowerState::kFault || j.power_state == PowerState::kFaultReactionActive;
-      });
+                           std::any_of(joints_.begin(), joints_.end(), [](const JointFeedback& j) {
+                             return j.power_state == PowerState::kFault ||
+                                    j.power_state == PowerState::kFaultReactionActive;
+                           });
   for (Node& n : nodes_) n.answered_sync = joints_[n.joint].phase != NodePhase::kOperational;
   last_sync_time_ = clock_.now();
   send_all(frames);
@@ -423,7 +269,8 @@ void Cia402Master::cycle() {
 }
 
 bool Cia402Master::all_operational() const {
-  return std::all_of(joints_.begin(), joints_.end(), [](const JointFeedback& j) { return j.phase == NodePhase::kOperational; });
+  return std::all_of(joints_.begin(), joints_.end(),
+                     [](const JointFeedback& j) { return j.phase == NodePhase::kOperational; });
 }
 
 bool Cia402Master::all_operation_enabled() const {

@@ -26,7 +26,8 @@
 ///   master.start();
 ///   master.enable();
 ///   for (...) { master.set_target_positions(r); master.cycle(); sim.run_for(5ms); ... }
-///   for (const MasterEvent& e : master.take_events()) if (e.requires_safe_stop()) master.quick_stop();
+///   for (const MasterEvent& e : master.take_events()) if (e.requires_safe_stop())
+///   master.quick_stop();
 
 #include <cstdint>
 #include <optional>
@@ -45,37 +46,37 @@ namespace anguilla::can {
 
 /// Where the master is with one node's start-up.
 enum class NodePhase {
-  kIdle,          ///< start() not called
+  kIdle,  ///< start() not called
   kAwaitBootUp,
-  kConfiguring,   ///< start-up SDO writes in progress
-  kStarting,      ///< NMT start sent, waiting for it to be operational
-  kOperational,   ///< NMT operational, PDOs flowing
-  kFailed,        ///< start-up failed (see events); start() again to retry
+  kConfiguring,  ///< start-up SDO writes in progress
+  kStarting,     ///< NMT start sent, waiting for it to be operational
+  kOperational,  ///< NMT operational, PDOs flowing
+  kFailed,       ///< start-up failed (see events); start() again to retry
 };
 const char* to_string(NodePhase p);
 
 /// Latest feedback of one joint (TPDO1 / TPDO2), in joint units.
 struct JointFeedback {
-  double position = 0.0;           ///< position actual [rad]
-  double velocity = 0.0;           ///< velocity actual [rad/s]
-  double commanded_position = 0.0; ///< the target sent with the last SYNC [rad]
+  double position = 0.0;            ///< position actual [rad]
+  double velocity = 0.0;            ///< velocity actual [rad/s]
+  double commanded_position = 0.0;  ///< the target sent with the last SYNC [rad]
   std::uint16_t statusword = 0;
   std::optional<cia402::PowerState> power_state;
   std::optional<canopen::NmtState> nmt_state;  ///< from the last heartbeat
   NodePhase phase = NodePhase::kIdle;
-  bool has_position = false;       ///< at least one TPDO1 received since start()
+  bool has_position = false;  ///< at least one TPDO1 received since start()
   bool heartbeat_lost = false;
-  int missed_syncs = 0;            ///< consecutive SYNCs without TPDO1
+  int missed_syncs = 0;  ///< consecutive SYNCs without TPDO1
   Nanoseconds last_feedback_time{0};
 };
 
 struct MasterCounters {
   std::uint64_t frames_received = 0;
-  std::uint64_t frames_rejected = 0;   ///< malformed or out of protocol (e.g. stray SDO)
-  std::uint64_t frames_unexpected = 0; ///< COB-IDs the master does not consume
+  std::uint64_t frames_rejected = 0;    ///< malformed or out of protocol (e.g. stray SDO)
+  std::uint64_t frames_unexpected = 0;  ///< COB-IDs the master does not consume
   std::uint64_t syncs_sent = 0;
   std::uint64_t send_failures = 0;
-  std::uint64_t events_dropped = 0;    ///< events not taken before the queue filled up
+  std::uint64_t events_dropped = 0;  ///< events not taken before the queue filled up
 };
 
 class Cia402Master {

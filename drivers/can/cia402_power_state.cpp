@@ -4,58 +4,90 @@ namespace anguilla::can::cia402 {
 
 const char* to_string(PowerState s) {
   switch (s) {
-    case PowerState::kNotReadyToSwitchOn: return "not ready to switch on";
-    case PowerState::kSwitchOnDisabled: return "switch on disabled";
-    case PowerState::kReadyToSwitchOn: return "ready to switch on";
-    case PowerState::kSwitchedOn: return "switched on";
-    case PowerState::kOperationEnabled: return "operation enabled";
-    case PowerState::kQuickStopActive: return "quick stop active";
-    case PowerState::kFaultReactionActive: return "fault reaction active";
-    case PowerState::kFault: return "fault";
+    case PowerState::kNotReadyToSwitchOn:
+      return "not ready to switch on";
+    case PowerState::kSwitchOnDisabled:
+      return "switch on disabled";
+    case PowerState::kReadyToSwitchOn:
+      return "ready to switch on";
+    case PowerState::kSwitchedOn:
+      return "switched on";
+    case PowerState::kOperationEnabled:
+      return "operation enabled";
+    case PowerState::kQuickStopActive:
+      return "quick stop active";
+    case PowerState::kFaultReactionActive:
+      return "fault reaction active";
+    case PowerState::kFault:
+      return "fault";
   }
   return "unknown";
 }
 
 const char* to_string(Command c) {
   switch (c) {
-    case Command::kShutdown: return "shutdown";
-    case Command::kSwitchOn: return "switch on";
-    case Command::kEnableOperation: return "enable operation";
-    case Command::kDisableVoltage: return "disable voltage";
-    case Command::kQuickStop: return "quick stop";
-    case Command::kFaultReset: return "fault reset";
+    case Command::kShutdown:
+      return "shutdown";
+    case Command::kSwitchOn:
+      return "switch on";
+    case Command::kEnableOperation:
+      return "enable operation";
+    case Command::kDisableVoltage:
+      return "disable voltage";
+    case Command::kQuickStop:
+      return "quick stop";
+    case Command::kFaultReset:
+      return "fault reset";
   }
   return "unknown";
 }
 
 std::optional<PowerState> decode_statusword(std::uint16_t sw) {
   switch (sw & 0x4F) {
-    case 0x00: return PowerState::kNotReadyToSwitchOn;
-    case 0x40: return PowerState::kSwitchOnDisabled;
-    case 0x0F: return PowerState::kFaultReactionActive;
-    case 0x08: return PowerState::kFault;
-    default: break;
+    case 0x00:
+      return PowerState::kNotReadyToSwitchOn;
+    case 0x40:
+      return PowerState::kSwitchOnDisabled;
+    case 0x0F:
+      return PowerState::kFaultReactionActive;
+    case 0x08:
+      return PowerState::kFault;
+    default:
+      break;
   }
   switch (sw & 0x6F) {
-    case 0x21: return PowerState::kReadyToSwitchOn;
-    case 0x23: return PowerState::kSwitchedOn;
-    case 0x27: return PowerState::kOperationEnabled;
-    case 0x07: return PowerState::kQuickStopActive;
-    default: return std::nullopt;
+    case 0x21:
+      return PowerState::kReadyToSwitchOn;
+    case 0x23:
+      return PowerState::kSwitchedOn;
+    case 0x27:
+      return PowerState::kOperationEnabled;
+    case 0x07:
+      return PowerState::kQuickStopActive;
+    default:
+      return std::nullopt;
   }
 }
 
 std::uint16_t encode_statusword(PowerState s) {
   using namespace statusword;
   switch (s) {
-    case PowerState::kNotReadyToSwitchOn: return 0x0000;
-    case PowerState::kSwitchOnDisabled: return 0x0040;
-    case PowerState::kReadyToSwitchOn: return 0x0021 | kVoltageEnabled;
-    case PowerState::kSwitchedOn: return 0x0023 | kVoltageEnabled;
-    case PowerState::kOperationEnabled: return 0x0027 | kVoltageEnabled;
-    case PowerState::kQuickStopActive: return 0x0007 | kVoltageEnabled;
-    case PowerState::kFaultReactionActive: return 0x000F | kVoltageEnabled;
-    case PowerState::kFault: return 0x0008;
+    case PowerState::kNotReadyToSwitchOn:
+      return 0x0000;
+    case PowerState::kSwitchOnDisabled:
+      return 0x0040;
+    case PowerState::kReadyToSwitchOn:
+      return 0x0021 | kVoltageEnabled;
+    case PowerState::kSwitchedOn:
+      return 0x0023 | kVoltageEnabled;
+    case PowerState::kOperationEnabled:
+      return 0x0027 | kVoltageEnabled;
+    case PowerState::kQuickStopActive:
+      return 0x0007 | kVoltageEnabled;
+    case PowerState::kFaultReactionActive:
+      return 0x000F | kVoltageEnabled;
+    case PowerState::kFault:
+      return 0x0008;
   }
   return 0;
 }
@@ -73,12 +105,18 @@ std::optional<Command> decode_controlword(std::uint16_t cw, std::uint16_t previo
 
 std::uint16_t encode_controlword(Command c) {
   switch (c) {
-    case Command::kShutdown: return controlword::kShutdown;
-    case Command::kSwitchOn: return controlword::kSwitchOn;
-    case Command::kEnableOperation: return controlword::kEnableOperation;
-    case Command::kDisableVoltage: return controlword::kDisableVoltage;
-    case Command::kQuickStop: return controlword::kQuickStop;
-    case Command::kFaultReset: return controlword::kFaultReset;
+    case Command::kShutdown:
+      return controlword::kShutdown;
+    case Command::kSwitchOn:
+      return controlword::kSwitchOn;
+    case Command::kEnableOperation:
+      return controlword::kEnableOperation;
+    case Command::kDisableVoltage:
+      return controlword::kDisableVoltage;
+    case Command::kQuickStop:
+      return controlword::kQuickStop;
+    case Command::kFaultReset:
+      return controlword::kFaultReset;
   }
   return 0;
 }
@@ -92,23 +130,25 @@ PowerState apply_command(PowerState state, Command command) {
     case S::kSwitchOnDisabled:
       return command == C::kShutdown ? S::kReadyToSwitchOn : state;  // T2
     case S::kReadyToSwitchOn:
-      if (command == C::kSwitchOn) return S::kSwitchedOn;                                 // T3
-      if (command == C::kEnableOperation) return S::kOperationEnabled;                    // T3+T4
-      if (command == C::kDisableVoltage || command == C::kQuickStop) return S::kSwitchOnDisabled;  // T7
+      if (command == C::kSwitchOn) return S::kSwitchedOn;               // T3
+      if (command == C::kEnableOperation) return S::kOperationEnabled;  // T3+T4
+      if (command == C::kDisableVoltage || command == C::kQuickStop)
+        return S::kSwitchOnDisabled;  // T7
       return state;
     case S::kSwitchedOn:
       if (command == C::kEnableOperation) return S::kOperationEnabled;  // T4
       if (command == C::kShutdown) return S::kReadyToSwitchOn;          // T6
-      if (command == C::kDisableVoltage || command == C::kQuickStop) return S::kSwitchOnDisabled;  // T10
+      if (command == C::kDisableVoltage || command == C::kQuickStop)
+        return S::kSwitchOnDisabled;  // T10
       return state;
     case S::kOperationEnabled:
-      if (command == C::kSwitchOn) return S::kSwitchedOn;            // T5 (disable operation)
-      if (command == C::kShutdown) return S::kReadyToSwitchOn;       // T8
+      if (command == C::kSwitchOn) return S::kSwitchedOn;              // T5 (disable operation)
+      if (command == C::kShutdown) return S::kReadyToSwitchOn;         // T8
       if (command == C::kDisableVoltage) return S::kSwitchOnDisabled;  // T9
-      if (command == C::kQuickStop) return S::kQuickStopActive;       // T11
+      if (command == C::kQuickStop) return S::kQuickStopActive;        // T11
       return state;
     case S::kQuickStopActive:
-      if (command == C::kDisableVoltage) return S::kSwitchOnDisabled;  // T12
+      if (command == C::kDisableVoltage) return S::kSwitchOnDisabled;   // T12
       if (command == C::kEnableOperation) return S::kOperationEnabled;  // T16
       return state;
     case S::kFaultReactionActive:
@@ -136,12 +176,17 @@ std::uint16_t next_controlword(PowerState state, PowerGoal goal, bool fault_rese
     case PowerGoal::kOperationEnabled:
       switch (state) {
         case S::kNotReadyToSwitchOn:
-        case S::kSwitchOnDisabled: return cw::kShutdown;
-        case S::kReadyToSwitchOn: return cw::kSwitchOn;
+        case S::kSwitchOnDisabled:
+          return cw::kShutdown;
+        case S::kReadyToSwitchOn:
+          return cw::kSwitchOn;
         case S::kSwitchedOn:
-        case S::kOperationEnabled: return cw::kEnableOperation;
-        case S::kQuickStopActive: return cw::kDisableVoltage;  // restart from the bottom
-        default: return cw::kDisableVoltage;
+        case S::kOperationEnabled:
+          return cw::kEnableOperation;
+        case S::kQuickStopActive:
+          return cw::kDisableVoltage;  // restart from the bottom
+        default:
+          return cw::kDisableVoltage;
       }
   }
   return cw::kDisableVoltage;

@@ -27,9 +27,8 @@ struct JointScaling {
   /// Throws std::invalid_argument naming the value if counts_per_radian is 0 or not finite.
   void validate() const {
     if (!std::isfinite(counts_per_radian) || counts_per_radian == 0.0)
-      throw std::invalid_argument(
-          fmt::format("joint scaling: counts_per_radian = {} must be finite and non-zero",
-                      counts_per_radian));
+      throw std::invalid_argument(fmt::format(
+          "joint scaling: counts_per_radian = {} must be finite and non-zero", counts_per_radian));
   }
 
   /// Saturates at the int32 range (a drive cannot be told more than that).
@@ -46,8 +45,10 @@ struct JointScaling {
   }
   std::int32_t to_counts_per_second(double radians_per_second) const {
     const double c = std::round(counts_per_radian * radians_per_second);
-    if (!(c > std::numeric_limits<std::int32_t>::min())) return std::numeric_limits<std::int32_t>::min();
-    if (!(c < std::numeric_limits<std::int32_t>::max())) return std::numeric_limits<std::int32_t>::max();
+    if (!(c > std::numeric_limits<std::int32_t>::min()))
+      return std::numeric_limits<std::int32_t>::min();
+    if (!(c < std::numeric_limits<std::int32_t>::max()))
+      return std::numeric_limits<std::int32_t>::max();
     return static_cast<std::int32_t>(c);
   }
   double to_radians_per_second(std::int32_t counts_per_second) const {

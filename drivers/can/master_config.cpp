@@ -29,9 +29,9 @@ void MasterConfig::validate() const {
       throw std::invalid_argument(fmt::format("master config: node id {} used twice", d.node_id));
     d.scaling.validate();
     if (!(d.min_position_rad < d.max_position_rad))
-      throw std::invalid_argument(fmt::format(
-          "master config: joint {} position limits [{}, {}] rad are empty", k,
-          d.min_position_rad, d.max_position_rad));
+      throw std::invalid_argument(
+          fmt::format("master config: joint {} position limits [{}, {}] rad are empty", k,
+                      d.min_position_rad, d.max_position_rad));
   }
   if (control_period < 100us || control_period > 1s)
     throw std::invalid_argument(fmt::format(
@@ -43,9 +43,9 @@ void MasterConfig::validate() const {
         "master config: heartbeat producer time {} ns must be whole milliseconds in 1..65535",
         heartbeat_producer_time.count()));
   if (heartbeat_timeout <= heartbeat_producer_time)
-    throw std::invalid_argument(fmt::format(
-        "master config: heartbeat timeout {} ms must exceed the producer time {} ms",
-        heartbeat_timeout.count() / 1'000'000, hb_ms.count()));
+    throw std::invalid_argument(
+        fmt::format("master config: heartbeat timeout {} ms must exceed the producer time {} ms",
+                    heartbeat_timeout.count() / 1'000'000, hb_ms.count()));
   if (sdo_timeout <= Nanoseconds{0} || boot_timeout <= Nanoseconds{0})
     throw std::invalid_argument("master config: SDO and boot timeouts must be positive");
   if (!(max_joint_velocity > 0.0))
@@ -64,9 +64,9 @@ std::pair<std::uint8_t, std::int8_t> interpolation_period(Nanoseconds period) {
     if (m >= 1 && m <= 255) return {static_cast<std::uint8_t>(m), static_cast<std::int8_t>(e)};
     if (m > 255) break;
   }
-  throw std::invalid_argument(fmt::format(
-      "interpolation period {} ns is not m * 10^e s with m in 1..255, e in -3..-6",
-      period.count()));
+  throw std::invalid_argument(
+      fmt::format("interpolation period {} ns is not m * 10^e s with m in 1..255, e in -3..-6",
+                  period.count()));
 }
 
 std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive) {

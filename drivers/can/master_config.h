@@ -25,7 +25,7 @@ namespace anguilla::can {
 using namespace std::chrono_literals;
 
 struct DriveConfig {
-  int node_id = 1;                 ///< CANopen node id, 1..127, unique on the bus
+  int node_id = 1;  ///< CANopen node id, 1..127, unique on the bus
   JointScaling scaling;
   double min_position_rad = -1.4;  ///< software position limit, written to 0x607D:01
   double max_position_rad = 1.4;   ///< software position limit, written to 0x607D:02

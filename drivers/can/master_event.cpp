@@ -25,24 +25,42 @@ bool MasterEvent::requires_safe_stop() const {
 const char* to_string(MasterEvent::Kind kind) {
   using K = MasterEvent::Kind;
   switch (kind) {
-    case K::kBootUp: return "boot-up";
-    case K::kConfigured: return "configured";
-    case K::kNodeOperational: return "node operational";
-    case K::kStartupFailed: return "start-up failed";
-    case K::kSdoAborted: return "SDO aborted";
-    case K::kSdoTimedOut: return "SDO timed out";
-    case K::kHeartbeatLost: return "heartbeat lost";
-    case K::kHeartbeatResumed: return "heartbeat resumed";
-    case K::kUnexpectedNmtState: return "unexpected NMT state";
-    case K::kFeedbackMissing: return "feedback missing";
-    case K::kFeedbackResumed: return "feedback resumed";
-    case K::kEmergency: return "emergency";
-    case K::kPowerStateChanged: return "power state changed";
-    case K::kDriveFault: return "drive fault";
-    case K::kFollowingError: return "following error";
-    case K::kBusError: return "bus error";
-    case K::kSendFailed: return "send failed";
-    case K::kFrameRejected: return "frame rejected";
+    case K::kBootUp:
+      return "boot-up";
+    case K::kConfigured:
+      return "configured";
+    case K::kNodeOperational:
+      return "node operational";
+    case K::kStartupFailed:
+      return "start-up failed";
+    case K::kSdoAborted:
+      return "SDO aborted";
+    case K::kSdoTimedOut:
+      return "SDO timed out";
+    case K::kHeartbeatLost:
+      return "heartbeat lost";
+    case K::kHeartbeatResumed:
+      return "heartbeat resumed";
+    case K::kUnexpectedNmtState:
+      return "unexpected NMT state";
+    case K::kFeedbackMissing:
+      return "feedback missing";
+    case K::kFeedbackResumed:
+      return "feedback resumed";
+    case K::kEmergency:
+      return "emergency";
+    case K::kPowerStateChanged:
+      return "power state changed";
+    case K::kDriveFault:
+      return "drive fault";
+    case K::kFollowingError:
+      return "following error";
+    case K::kBusError:
+      return "bus error";
+    case K::kSendFailed:
+      return "send failed";
+    case K::kFrameRejected:
+      return "frame rejected";
   }
   return "unknown";
 }

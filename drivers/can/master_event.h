@@ -21,16 +21,16 @@ namespace anguilla::can {
 
 struct MasterEvent {
   enum class Kind {
-    kBootUp,             ///< a node sent its boot-up message
-    kConfigured,         ///< start-up SDO writes done, NMT start sent
-    kNodeOperational,    ///< first feedback / heartbeat in NMT operational
-    kStartupFailed,      ///< no boot-up in time, or an SDO of the start-up failed
-    kSdoAborted,         ///< abort code in sdo_abort_code, object in address
+    kBootUp,           ///< a node sent its boot-up message
+    kConfigured,       ///< start-up SDO writes done, NMT start sent
+    kNodeOperational,  ///< first feedback / heartbeat in NMT operational
+    kStartupFailed,    ///< no boot-up in time, or an SDO of the start-up failed
+    kSdoAborted,       ///< abort code in sdo_abort_code, object in address
     kSdoTimedOut,
-    kHeartbeatLost,      ///< no heartbeat for the configured consumer timeout
+    kHeartbeatLost,  ///< no heartbeat for the configured consumer timeout
     kHeartbeatResumed,
-    kUnexpectedNmtState, ///< heartbeat reports a state the master did not command
-    kFeedbackMissing,    ///< no TPDO1 answered the last SYNC (drive silent / bus-off / lost)
+    kUnexpectedNmtState,  ///< heartbeat reports a state the master did not command
+    kFeedbackMissing,     ///< no TPDO1 answered the last SYNC (drive silent / bus-off / lost)
     kFeedbackResumed,
     kEmergency,          ///< EMCY received, decoded in `emergency`
     kPowerStateChanged,  ///< statusword shows a new state (`power_state`)

@@ -11,7 +11,8 @@ namespace anguilla::can {
 SdoClient::SdoClient(int node, Nanoseconds timeout) : node_(node), timeout_(timeout) {
   canopen::check_node_id(node);
   if (timeout.count() <= 0)
-    throw std::invalid_argument(fmt::format("SDO client: timeout {} ns must be > 0", timeout.count()));
+    throw std::invalid_argument(
+        fmt::format("SDO client: timeout {} ns must be > 0", timeout.count()));
 }
 
 void SdoClient::enqueue(const SdoTransfer& t) { queue_.push_back(t); }
@@ -22,18 +23,18 @@ std::optional<CanFrame> SdoClient::next_request(Nanoseconds now) {
   queue_.pop_front();
   deadline_ = now + timeout_;
   last_address_ = in_flight_->address;
-  return in_flight_->is_download
-             ? canopen::encode_sdo_download(node_, in_flight_->address, in_flight_->value,
-                                            in_flight_->size)
-             : canopen::encode_sdo_upload(node_, in_flight_->address);
+  return in_flight_->is_download ? canopen::encode_sdo_download(node_, in_flight_->address,
+                                                                in_flight_->value, in_flight_->size)
+                                 : canopen::encode_sdo_upload(node_, in_flight_->address);
 }
 
 std::optional<SdoResult> SdoClient::on_response(const CanFrame& f, std::string* why) {
   const auto r = canopen::decode_sdo_response(f, node_, why);
   if (!r) return std::nullopt;
   if (!in_flight_) {
-    if (why) *why = fmt::format("SDO response of node {} for {} with no transfer in flight", node_,
-                                r->address.to_string());
+    if (why)
+      *why = fmt::format("SDO response of node {} for {} with no transfer in flight", node_,
+                         r->address.to_string());
     return std::nullopt;
   }
   const SdoTransfer t = *in_flight_;

@@ -10,8 +10,7 @@ namespace anguilla::can::canopen {
 
 namespace {
 
-CanFrame sdo_frame(std::uint32_t base, int node, std::uint8_t cs, OdAddress a,
-                   std::uint32_t data) {
+CanFrame sdo_frame(std::uint32_t base, int node, std::uint8_t cs, OdAddress a, std::uint32_t data) {
   check_node_id(node);
   CanFrame f;
   f.id = base + static_cast<std::uint32_t>(node);
@@ -54,20 +53,34 @@ std::string OdAddress::to_string() const { return fmt::format("0x{:04X}:{:02X}",
 
 std::string describe_sdo_abort(std::uint32_t code) {
   switch (code) {
-    case sdo_abort::kToggleBit: return "toggle bit not alternated";
-    case sdo_abort::kTimeout: return "SDO protocol timed out";
-    case sdo_abort::kInvalidCommand: return "client/server command specifier not valid or unknown";
-    case sdo_abort::kUnsupportedAccess: return "unsupported access to an object";
-    case sdo_abort::kWriteOnly: return "attempt to read a write only object";
-    case sdo_abort::kReadOnly: return "attempt to write a read only object";
-    case sdo_abort::kNoObject: return "object does not exist in the object dictionary";
-    case sdo_abort::kLengthMismatch: return "data type does not match, length of service parameter does not match";
-    case sdo_abort::kNoSubindex: return "sub-index does not exist";
-    case sdo_abort::kValueRange: return "value range of parameter exceeded";
-    case sdo_abort::kGeneral: return "general error";
-    case sdo_abort::kCannotStore: return "data cannot be transferred or stored to the application";
-    case sdo_abort::kCannotStoreDeviceState: return "data cannot be transferred or stored because of the present device state";
-    default: return fmt::format("unknown abort code 0x{:08X}", code);
+    case sdo_abort::kToggleBit:
+      return "toggle bit not alternated";
+    case sdo_abort::kTimeout:
+      return "SDO protocol timed out";
+    case sdo_abort::kInvalidCommand:
+      return "client/server command specifier not valid or unknown";
+    case sdo_abort::kUnsupportedAccess:
+      return "unsupported access to an object";
+    case sdo_abort::kWriteOnly:
+      return "attempt to read a write only object";
+    case sdo_abort::kReadOnly:
+      return "attempt to write a read only object";
+    case sdo_abort::kNoObject:
+      return "object does not exist in the object dictionary";
+    case sdo_abort::kLengthMismatch:
+      return "data type does not match, length of service parameter does not match";
+    case sdo_abort::kNoSubindex:
+      return "sub-index does not exist";
+    case sdo_abort::kValueRange:
+      return "value range of parameter exceeded";
+    case sdo_abort::kGeneral:
+      return "general error";
+    case sdo_abort::kCannotStore:
+      return "data cannot be transferred or stored to the application";
+    case sdo_abort::kCannotStoreDeviceState:
+      return "data cannot be transferred or stored because of the present device state";
+    default:
+      return fmt::format("unknown abort code 0x{:08X}", code);
   }
 }
 
@@ -77,7 +90,9 @@ CanFrame encode_sdo_download(int node, OdAddress a, std::uint32_t value, int siz
   return sdo_frame(cob::kSdoRx, node, cs, a, masked(value, size));
 }
 
-CanFrame encode_sdo_upload(int node, OdAddress a) { return sdo_frame(cob::kSdoRx, node, 0x40, a, 0); }
+CanFrame encode_sdo_upload(int node, OdAddress a) {
+  return sdo_frame(cob::kSdoRx, node, 0x40, a, 0);
+}
 
 CanFrame encode_sdo_client_abort(int node, OdAddress a, std::uint32_t code) {
   return sdo_frame(cob::kSdoRx, node, 0x80, a, code);
@@ -114,14 +129,15 @@ std::optional<SdoResponse> decode_sdo_response(const CanFrame& f, int node, std:
     r.value = masked(data, r.size);
   } else {
     if (why)
-      *why = fmt::format("SDO response of node {}: unsupported command specifier 0x{:02X}", node, cs);
+      *why =
+          fmt::format("SDO response of node {}: unsupported command specifier 0x{:02X}", node, cs);
     return std::nullopt;
   }
   return r;
 }
 
-std::optional<SdoRequest> decode_sdo_request(const CanFrame& f, int node,
-                                             std::uint32_t* abort_code, std::string* why) {
+std::optional<SdoRequest> decode_sdo_request(const CanFrame& f, int node, std::uint32_t* abort_code,
+                                             std::string* why) {
   if (abort_code) *abort_code = 0;
   if (!check_sdo_frame(f, cob::kSdoRx + static_cast<std::uint32_t>(node), why)) return std::nullopt;
   SdoRequest r;
@@ -140,7 +156,8 @@ std::optional<SdoRequest> decode_sdo_request(const CanFrame& f, int node,
   } else {
     if (abort_code) *abort_code = sdo_abort::kInvalidCommand;
     if (why)
-      *why = fmt::format("SDO request to node {}: unsupported command specifier 0x{:02X}", node, cs);
+      *why =
+          fmt::format("SDO request to node {}: unsupported command specifier 0x{:02X}", node, cs);
     return std::nullopt;
   }
   return r;

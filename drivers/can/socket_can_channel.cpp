@@ -35,8 +35,7 @@ std::int64_t to_ns(const timespec& ts) {
 
 SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interface_(interface_name) {
   if (interface_name.empty() || interface_name.size() >= IFNAMSIZ)
-    throw std::runtime_error(
-        fmt::format("SocketCAN: invalid interface name '{}'", interface_name));
+    throw std::runtime_error(fmt::format("SocketCAN: invalid interface name '{}'", interface_name));
   fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0)
     throw std::runtime_error(fmt::format(
@@ -197,7 +196,8 @@ std::optional<CanFrame> SocketCanChannel::receive(Nanoseconds timeout) {
     const std::int64_t left = deadline - now;
     if (left <= 0) return std::nullopt;
     pollfd p{fd_, POLLIN, 0};
-    timespec wait{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
+    timespec wait{static_cast<time_t>(left / 1'000'000'000),
+                  static_cast<long>(left % 1'000'000'000)};
     if (::ppoll(&p, 1, &wait, nullptr) == 0) return std::nullopt;  // timed out
   }
 }

@@ -81,9 +81,8 @@ class VirtualEndpoint final : public CanChannel {
     }
     std::lock_guard lock(bus_->mutex);
     ++bus_->sent;
-    if (bus_->options.loss_probability > 0.0 &&
-        std::uniform_real_distribution<double>(0.0, 1.0)(bus_->rng) <
-            bus_->options.loss_probability) {
+    if (bus_->options.loss_probability > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(
+                                                    bus_->rng) < bus_->options.loss_probability) {
       ++bus_->lost;
       return true;  // lost on the wire: the sender cannot tell
     }

@@ -63,7 +63,8 @@ std::uint32_t DriveObjectDictionary::read(can::canopen::OdAddress a, std::uint32
   return 0;
 }
 
-std::uint32_t DriveObjectDictionary::write(can::canopen::OdAddress a, std::uint32_t value, int size) {
+std::uint32_t DriveObjectDictionary::write(can::canopen::OdAddress a, std::uint32_t value,
+                                           int size) {
   const auto it = entries_.find(key(a.index, a.subindex));
   if (it == entries_.end()) {
     std::uint32_t v = 0;
@@ -82,14 +83,16 @@ std::uint32_t DriveObjectDictionary::write(can::canopen::OdAddress a, std::uint3
 std::uint32_t DriveObjectDictionary::get(std::uint16_t index, std::uint8_t sub) const {
   const auto it = entries_.find(key(index, sub));
   if (it == entries_.end())
-    throw std::out_of_range(fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
+    throw std::out_of_range(
+        fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
   return it->second.value;
 }
 
 void DriveObjectDictionary::set(std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
   const auto it = entries_.find(key(index, sub));
   if (it == entries_.end())
-    throw std::out_of_range(fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
+    throw std::out_of_range(
+        fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
   it->second.value = value;
 }
 

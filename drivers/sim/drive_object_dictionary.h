@@ -56,7 +56,9 @@ class DriveObjectDictionary {
     std::int64_t min, max;  ///< accepted range for writes
     std::uint32_t value;
   };
-  static std::uint32_t key(std::uint16_t index, std::uint8_t sub) { return (std::uint32_t{index} << 8) | sub; }
+  static std::uint32_t key(std::uint16_t index, std::uint8_t sub) {
+    return (std::uint32_t{index} << 8) | sub;
+  }
   void add(std::uint16_t index, std::uint8_t sub, int size, bool writable, bool is_signed,
            std::uint32_t value, std::int64_t min, std::int64_t max);
   std::map<std::uint32_t, Entry> entries_;

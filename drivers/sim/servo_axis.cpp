@@ -20,7 +20,8 @@ void ServoParameters::validate() const {
   positive(max_torque, "max_torque");
 }
 
-ServoAxis::ServoAxis(const ServoParameters& p, double initial_position) : p_(p), q_(initial_position) {
+ServoAxis::ServoAxis(const ServoParameters& p, double initial_position)
+    : p_(p), q_(initial_position) {
   p_.validate();
 }
 

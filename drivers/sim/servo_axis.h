@@ -14,11 +14,11 @@
 namespace anguilla::sim {
 
 struct ServoParameters {
-  double inertia = 0.02;        ///< J [kg m^2], joint plus reflected rotor inertia
-  double bandwidth_hz = 15.0;   ///< position loop natural frequency [Hz]
-  double damping_ratio = 1.0;   ///< zeta
-  double max_velocity = 3.0;    ///< [rad/s]
-  double max_torque = 10.0;     ///< [N m]
+  double inertia = 0.02;       ///< J [kg m^2], joint plus reflected rotor inertia
+  double bandwidth_hz = 15.0;  ///< position loop natural frequency [Hz]
+  double damping_ratio = 1.0;  ///< zeta
+  double max_velocity = 3.0;   ///< [rad/s]
+  double max_torque = 10.0;    ///< [N m]
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
 };

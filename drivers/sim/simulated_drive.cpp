@@ -19,8 +19,9 @@ constexpr Nanoseconds kFollowingErrorTimeout{20'000'000};  // 0x6066 equivalent,
 constexpr double kDefaultFollowingErrorWindow = 0.35;      // [rad]
 }  // namespace
 
-SimulatedDrive::SimulatedDrive(int node, const ServoParameters& servo, const can::JointScaling& scaling,
-                               const EncoderModel& encoder, std::uint64_t seed, double initial_position)
+SimulatedDrive::SimulatedDrive(int node, const ServoParameters& servo,
+                               const can::JointScaling& scaling, const EncoderModel& encoder,
+                               std::uint64_t seed, double initial_position)
     : node_(node),
       servo_params_(servo),
       servo_(servo, initial_position),
@@ -31,7 +32,9 @@ SimulatedDrive::SimulatedDrive(int node, const ServoParameters& servo, const can
   co::check_node_id(node);
   scaling_.validate();
   pending_target_ = initial_position;
-  od_.set(0x6065, 0, static_cast<std::uint32_t>(std::abs(scaling_.to_counts_per_second(kDefaultFollowingErrorWindow))));
+  od_.set(0x6065, 0,
+          static_cast<std::uint32_t>(
+              std::abs(scaling_.to_counts_per_second(kDefaultFollowingErrorWindow))));
   update_objects();
 }
 
@@ -89,9 +92,15 @@ void SimulatedDrive::handle_nmt(const CanFrame& f, Nanoseconds now, std::vector<
   }
   if (req->node != 0 && req->node != node_) return;
   switch (req->command) {
-    case co::NmtCommand::kStart: nmt_ = co::NmtState::kOperational; break;
-    case co::NmtCommand::kStop: nmt_ = co::NmtState::kStopped; break;
-    case co::NmtCommand::kEnterPreOperational: nmt_ = co::NmtState::kPreOperational; break;
+    case co::NmtCommand::kStart:
+      nmt_ = co::NmtState::kOperational;
+      break;
+    case co::NmtCommand::kStop:
+      nmt_ = co::NmtState::kStopped;
+      break;
+    case co::NmtCommand::kEnterPreOperational:
+      nmt_ = co::NmtState::kPreOperational;
+      break;
     case co::NmtCommand::kResetNode:
       power_ = PowerState::kSwitchOnDisabled;
       target_ = pending_target_ = segment_start_ = servo_.position();
@@ -114,7 +123,8 @@ void SimulatedDrive::handle_sdo(const CanFrame& f, std::vector<CanFrame>& out) {
   const co::OdAddress a{co::get_u16(&f.data[1]), f.data[3]};
   if (!req) {
     ++counters_.frames_rejected;
-    if (abort_code != 0 && f.dlc == 8) transmit(co::encode_sdo_server_abort(node_, a, abort_code), out);
+    if (abort_code != 0 && f.dlc == 8)
+      transmit(co::encode_sdo_server_abort(node_, a, abort_code), out);
     return;
   }
   if (req->kind == co::SdoRequest::Kind::kAbort) return;  // client gave up; nothing in flight
@@ -128,14 +138,18 @@ void SimulatedDrive::handle_sdo(const CanFrame& f, std::vector<CanFrame>& out) {
     std::uint32_t value = 0;
     int size = 0;
     const std::uint32_t code = od_.read(a, &value, &size);
-    transmit(code ? co::encode_sdo_server_abort(node_, a, code) : co::encode_sdo_upload_data(node_, a, value, size), out);
+    transmit(code ? co::encode_sdo_server_abort(node_, a, code)
+                  : co::encode_sdo_upload_data(node_, a, value, size),
+             out);
     return;
   }
   std::uint32_t code = od_.write(a, req->value, req->size);
   if (code == 0 && a.index == 0x6040) apply_controlword(static_cast<std::uint16_t>(req->value));
   if (code == 0 && a.index == 0x6060) od_.set(0x6061, 0, req->value);
   if (code == 0 && a.index == 0x1017) next_heartbeat_ = Nanoseconds{0};
-  transmit(code ? co::encode_sdo_server_abort(node_, a, code) : co::encode_sdo_download_done(node_, a), out);
+  transmit(
+      code ? co::encode_sdo_server_abort(node_, a, code) : co::encode_sdo_download_done(node_, a),
+      out);
 }
 
 void SimulatedDrive::handle_rpdo(const CanFrame& f) {
@@ -148,7 +162,8 @@ void SimulatedDrive::handle_rpdo(const CanFrame& f) {
   if (power_ == PowerState::kOperationEnabled) {
     const auto lo = static_cast<std::int32_t>(od_.get(0x607D, 1));
     const auto hi = static_cast<std::int32_t>(od_.get(0x607D, 2));
-    const std::int32_t counts = std::clamp(pdo->target_position, std::min(lo, hi), std::max(lo, hi));
+    const std::int32_t counts =
+        std::clamp(pdo->target_position, std::min(lo, hi), std::max(lo, hi));
     pending_target_ = scaling_.to_radians(counts);
     od_.set(0x607A, 0, static_cast<std::uint32_t>(counts));
   }
@@ -166,7 +181,8 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw) {
     target_velocity_ = 0.0;
   }
   if (before == PowerState::kOperationEnabled && power_ != PowerState::kOperationEnabled) {
-    target_ = pending_target_ = segment_start_ = servo_.position();  // quick stop / disable: hold here
+    target_ = pending_target_ = segment_start_ =
+        servo_.position();  // quick stop / disable: hold here
     target_velocity_ = 0.0;
   }
   if (before == PowerState::kFault && power_ != PowerState::kFault) {
@@ -192,7 +208,8 @@ void SimulatedDrive::handle_sync(Nanoseconds now, std::vector<CanFrame>& out) {
 
 std::int32_t SimulatedDrive::reported_position_counts() {
   double q = servo_.position();
-  if (encoder_.noise_std > 0.0) q += std::normal_distribution<double>(0.0, encoder_.noise_std)(rng_);
+  if (encoder_.noise_std > 0.0)
+    q += std::normal_distribution<double>(0.0, encoder_.noise_std)(rng_);
   if (encoder_.resolution > 0.0) q = std::round(q / encoder_.resolution) * encoder_.resolution;
   return scaling_.to_counts(q);
 }
@@ -247,7 +264,8 @@ void SimulatedDrive::step(Nanoseconds now, double dt, std::vector<CanFrame>& out
     servo_.step(dt, target_, 0.0);
   }
   // Following error monitoring (0x6065 window, fixed 20 ms timeout).
-  const double window = std::abs(scaling_.to_radians_per_second(static_cast<std::int32_t>(od_.get(0x6065))));
+  const double window =
+      std::abs(scaling_.to_radians_per_second(static_cast<std::int32_t>(od_.get(0x6065))));
   if (following && std::abs(target_ - servo_.position()) > window) {
     if (following_error_since_.count() < 0) following_error_since_ = now;
     if (now - following_error_since_ >= kFollowingErrorTimeout) {

@@ -34,8 +34,8 @@
 namespace anguilla::sim {
 
 struct EncoderModel {
-  double noise_std = 0.0;       ///< white noise on reported positions [rad], 0 = off
-  double resolution = 0.0;      ///< quantisation step of reported positions [rad], 0 = counts only
+  double noise_std = 0.0;   ///< white noise on reported positions [rad], 0 = off
+  double resolution = 0.0;  ///< quantisation step of reported positions [rad], 0 = counts only
 };
 
 struct DriveCounters {
@@ -62,7 +62,10 @@ class SimulatedDrive {
   void set_heartbeat_dropped(bool dropped) { drop_heartbeat_ = dropped; }
   void set_stuck(bool stuck) { servo_.set_stuck(stuck); }
   /// refuse = true: every SDO request is aborted with 0x08000022; silent = true: unanswered.
-  void set_sdo_refused(bool refuse, bool silent = false) { refuse_sdo_ = refuse; silent_sdo_ = silent; }
+  void set_sdo_refused(bool refuse, bool silent = false) {
+    refuse_sdo_ = refuse;
+    silent_sdo_ = silent;
+  }
   void set_bus_off(bool off) { bus_off_ = off; }
   void corrupt_next_frames(int n) { corrupt_frames_ = n; }
   /// Sends EMCY `code` now; with enter_fault the drive goes to fault (servo holds).
@@ -99,10 +102,10 @@ class SimulatedDrive {
   can::canopen::NmtState nmt_ = can::canopen::NmtState::kBootUp;
   can::cia402::PowerState power_ = can::cia402::PowerState::kSwitchOnDisabled;
   std::uint16_t last_controlword_ = 0;
-  double pending_target_ = 0.0;  ///< from the last RPDO1 [rad]
-  double target_ = 0.0;          ///< servo target since the last SYNC [rad]
-  double target_velocity_ = 0.0; ///< feedforward while interpolating [rad/s]
-  double segment_start_ = 0.0;   ///< target before the last SYNC [rad]
+  double pending_target_ = 0.0;   ///< from the last RPDO1 [rad]
+  double target_ = 0.0;           ///< servo target since the last SYNC [rad]
+  double target_velocity_ = 0.0;  ///< feedforward while interpolating [rad/s]
+  double segment_start_ = 0.0;    ///< target before the last SYNC [rad]
   can::Nanoseconds segment_start_time_{0};
   bool powered_ = false;
   can::Nanoseconds next_heartbeat_{0};

@@ -29,12 +29,14 @@ SimulatedEel::SimulatedEel(const model::EelParameters& params, std::span<const d
 void SimulatedEel::step(double dt, std::span<const double> joint_angles) {
   const int s = params_.shape_dim();
   if (static_cast<int>(joint_angles.size()) != s)
-    throw std::invalid_argument(fmt::format("simulated eel: {} joint angles for {} joints",
-                                            joint_angles.size(), s));
-  if (!(dt > 0.0)) throw std::invalid_argument(fmt::format("simulated eel: step {} s must be > 0", dt));
+    throw std::invalid_argument(
+        fmt::format("simulated eel: {} joint angles for {} joints", joint_angles.size(), s));
+  if (!(dt > 0.0))
+    throw std::invalid_argument(fmt::format("simulated eel: step {} s must be > 0", dt));
   model::ShapeVector<double> u(s);
   for (int j = 0; j < s; ++j) u[j] = (joint_angles[j] - z_[si::kR + j]) / dt;
-  const auto rhs = [&](double, const model::StateVector<double>& z, model::StateVector<double>& zdot) {
+  const auto rhs = [&](double, const model::StateVector<double>& z,
+                       model::StateVector<double>& zdot) {
     model::state_derivative(params_, z.data(), u.data(), zdot.data());
   };
   model::rk4_step(rhs, t_, dt, z_);

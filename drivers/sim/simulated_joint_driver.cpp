@@ -28,8 +28,9 @@ void SimulatedJointDriverConfig::validate() const {
     throw std::invalid_argument(fmt::format(
         "simulated joint driver: servo period {} ns not in [10 us, 100 ms]", servo_period.count()));
   if (!(encoder.noise_std >= 0.0) || !(encoder.resolution >= 0.0))
-    throw std::invalid_argument(fmt::format("simulated joint driver: encoder noise {} / resolution {} must be >= 0",
-                                            encoder.noise_std, encoder.resolution));
+    throw std::invalid_argument(
+        fmt::format("simulated joint driver: encoder noise {} / resolution {} must be >= 0",
+                    encoder.noise_std, encoder.resolution));
 }
 
 namespace {

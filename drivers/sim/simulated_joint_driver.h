@@ -35,11 +35,11 @@ namespace anguilla::sim {
 struct SimulatedJointDriverConfig {
   std::vector<int> node_ids{1, 2, 3, 4};  ///< joint k is driven by node_ids[k]
   ServoParameters servo;
-  can::JointScaling scaling;               ///< must match the master's
+  can::JointScaling scaling;  ///< must match the master's
   EncoderModel encoder;
   model::EelParameters body = default_plant_parameters();
   can::Nanoseconds servo_period{1'000'000};  ///< 1 ms
-  std::uint64_t seed = 1;                  ///< encoder noise draws (per drive: seed + k)
+  std::uint64_t seed = 1;                    ///< encoder noise draws (per drive: seed + k)
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
 };

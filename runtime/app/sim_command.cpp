@@ -4,13 +4,13 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <set>
 #include <stdexcept>
 #include <string>
-#include <set>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "drivers/can/clock.h"
 #include "drivers/can/socket_can_channel.h"
@@ -49,40 +49,54 @@ struct ScheduledFault {
   bool done = false;
 };
 
-constexpr const char* kFaultKinds = "drop-heartbeat, stuck, refuse-sdo, bus-off, corrupt, emcy, fault";
+constexpr const char* kFaultKinds =
+    "drop-heartbeat, stuck, refuse-sdo, bus-off, corrupt, emcy, fault";
 
 ScheduledFault parse_fault(const std::string& spec) {
   const auto colon = spec.find(':');
   const auto at = spec.find('@');
   if (colon == std::string::npos || at == std::string::npos || at < colon)
-    throw std::invalid_argument(fmt::format("--fault '{}': expected <kind>:<node>@<seconds>", spec));
+    throw std::invalid_argument(
+        fmt::format("--fault '{}': expected <kind>:<node>@<seconds>", spec));
   ScheduledFault f;
   f.kind = spec.substr(0, colon);
-  static const std::set<std::string> kinds{"drop-heartbeat", "stuck", "refuse-sdo", "bus-off", "corrupt", "emcy", "fault"};
+  static const std::set<std::string> kinds{"drop-heartbeat", "stuck", "refuse-sdo", "bus-off",
+                                           "corrupt",        "emcy",  "fault"};
   if (!kinds.count(f.kind))
-    throw std::invalid_argument(fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec, f.kind, kFaultKinds));
+    throw std::invalid_argument(
+        fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec, f.kind, kFaultKinds));
   try {
     f.node = std::stoi(spec.substr(colon + 1, at - colon - 1));
     f.at = std::stod(spec.substr(at + 1));
   } catch (const std::exception&) {
     throw std::invalid_argument(fmt::format("--fault '{}': node and time must be numbers", spec));
   }
-  if (!(f.at >= 0.0)) throw std::invalid_argument(fmt::format("--fault '{}': time {} s must be >= 0", spec, f.at));
+  if (!(f.at >= 0.0))
+    throw std::invalid_argument(fmt::format("--fault '{}': time {} s must be >= 0", spec, f.at));
   return f;
 }
 
-void apply_fault(sim::SimulatedJointDriver& driver, const std::vector<int>& nodes, const ScheduledFault& f) {
+void apply_fault(sim::SimulatedJointDriver& driver, const std::vector<int>& nodes,
+                 const ScheduledFault& f) {
   std::size_t k = 0;
   while (k < nodes.size() && nodes[k] != f.node) ++k;
-  if (k == nodes.size()) throw std::invalid_argument(fmt::format("--fault: node {} is not simulated", f.node));
+  if (k == nodes.size())
+    throw std::invalid_argument(fmt::format("--fault: node {} is not simulated", f.node));
   sim::SimulatedDrive& d = driver.drive(k);
-  if (f.kind == "drop-heartbeat") d.set_heartbeat_dropped(true);
-  else if (f.kind == "stuck") d.set_stuck(true);
-  else if (f.kind == "refuse-sdo") d.set_sdo_refused(true);
-  else if (f.kind == "bus-off") d.set_bus_off(true);
-  else if (f.kind == "corrupt") d.corrupt_next_frames(10);
-  else if (f.kind == "emcy") driver.inject_emergency(k, can::canopen::emcy_code::kDriveTemperature, false);
-  else if (f.kind == "fault") driver.inject_emergency(k, can::canopen::emcy_code::kOverCurrent, true);
+  if (f.kind == "drop-heartbeat")
+    d.set_heartbeat_dropped(true);
+  else if (f.kind == "stuck")
+    d.set_stuck(true);
+  else if (f.kind == "refuse-sdo")
+    d.set_sdo_refused(true);
+  else if (f.kind == "bus-off")
+    d.set_bus_off(true);
+  else if (f.kind == "corrupt")
+    d.corrupt_next_frames(10);
+  else if (f.kind == "emcy")
+    driver.inject_emergency(k, can::canopen::emcy_code::kDriveTemperature, false);
+  else if (f.kind == "fault")
+    driver.inject_emergency(k, can::canopen::emcy_code::kOverCurrent, true);
   std::fprintf(stderr, "anguilla sim: injected %s on node %d\n", f.kind.c_str(), f.node);
 }
 
@@ -98,14 +112,16 @@ void run_sim(const SimOptions& o) {
   config.body.drag = model::drag_law_from_string(o.drag);
   config.seed = o.seed;
   if (!(o.servo_period_us >= 10.0 && o.servo_period_us <= 100000.0))
-    throw std::invalid_argument(fmt::format("--servo-period-us {} not in [10, 100000]", o.servo_period_us));
+    throw std::invalid_argument(
+        fmt::format("--servo-period-us {} not in [10, 100000]", o.servo_period_us));
   config.servo_period = can::Nanoseconds{static_cast<std::int64_t>(o.servo_period_us * 1000.0)};
   config.validate();
   std::vector<ScheduledFault> faults;
   for (const std::string& spec : o.faults) {
     faults.push_back(parse_fault(spec));
     if (std::find(o.nodes.begin(), o.nodes.end(), faults.back().node) == o.nodes.end())
-      throw std::invalid_argument(fmt::format("--fault '{}': node {} is not one of --nodes", spec, faults.back().node));
+      throw std::invalid_argument(
+          fmt::format("--fault '{}': node {} is not one of --nodes", spec, faults.back().node));
   }
 
   can::SocketCanChannel channel(o.interface);
@@ -115,8 +131,8 @@ void run_sim(const SimOptions& o) {
   std::signal(SIGTERM, request_stop);
   driver.power_on();
   std::fprintf(stderr, "anguilla sim: %zu drives (nodes %s) on %s, servo %.0f us, %s drag\n",
-               o.nodes.size(), fmt::format("{}", fmt::join(o.nodes, ",")).c_str(), o.interface.c_str(),
-               o.servo_period_us, o.drag.c_str());
+               o.nodes.size(), fmt::format("{}", fmt::join(o.nodes, ",")).c_str(),
+               o.interface.c_str(), o.servo_period_us, o.drag.c_str());
 
   // Faults, reports and the duration are handled between servo steps, in the driver's thread.
   const auto start = clock.now();
@@ -133,13 +149,15 @@ void run_sim(const SimOptions& o) {
       next_report += can::Nanoseconds{static_cast<std::int64_t>(o.report_period * 1e9)};
       const sim::BodyPose pose = driver.body_pose();
       std::printf("t=%.2f sim_t=%.2f pose x=%.4f y=%.4f theta=%.4f joints", t,
-                  static_cast<double>(driver.steps()) * o.servo_period_us * 1e-6, pose.x, pose.y, pose.theta);
+                  static_cast<double>(driver.steps()) * o.servo_period_us * 1e-6, pose.x, pose.y,
+                  pose.theta);
       for (double q : driver.joint_positions()) std::printf(" %.4f", q);
       std::printf("\n");
       std::fflush(stdout);
     }
   });
-  std::fprintf(stderr, "anguilla sim: stopped after %llu servo steps (send failures %llu, resyncs %llu)\n",
+  std::fprintf(stderr,
+               "anguilla sim: stopped after %llu servo steps (send failures %llu, resyncs %llu)\n",
                static_cast<unsigned long long>(driver.steps()),
                static_cast<unsigned long long>(driver.send_failures()),
                static_cast<unsigned long long>(driver.resyncs()));
@@ -154,22 +172,37 @@ void add_sim_command(CLI::App& app) {
   cmd->footer(
       "Answers a CiA 402 master (e.g. the runtime) on the interface like the robot's four drives: "
       "NMT, SDO, SYNC-driven PDOs, heartbeat, EMCY. Prints the simulated eel's ground-truth pose "
-      "every --report-period seconds. Example: anguilla sim --can vcan0 --fault drop-heartbeat:2@3");
-  cmd->add_option("--can", o->interface, "CAN interface (SocketCAN), e.g. vcan0 or can0")->required();
+      "every --report-period seconds. Example: anguilla sim --can vcan0 --fault "
+      "drop-heartbeat:2@3");
+  cmd->add_option("--can", o->interface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
+      ->required();
   cmd->add_option("--nodes", o->nodes, "node ids of the joints' drives, in joint order")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--counts-per-radian", o->counts_per_radian, "drive position units per radian")->capture_default_str();
-  cmd->add_option("--servo-period-us", o->servo_period_us, "servo and physics step [us]")->capture_default_str();
-  cmd->add_option("--bandwidth-hz", o->bandwidth_hz, "position loop natural frequency [Hz]")->capture_default_str();
-  cmd->add_option("--max-velocity", o->max_velocity, "joint velocity limit [rad/s]")->capture_default_str();
+  cmd->add_option("--counts-per-radian", o->counts_per_radian, "drive position units per radian")
+      ->capture_default_str();
+  cmd->add_option("--servo-period-us", o->servo_period_us, "servo and physics step [us]")
+      ->capture_default_str();
+  cmd->add_option("--bandwidth-hz", o->bandwidth_hz, "position loop natural frequency [Hz]")
+      ->capture_default_str();
+  cmd->add_option("--max-velocity", o->max_velocity, "joint velocity limit [rad/s]")
+      ->capture_default_str();
   cmd->add_option("--max-torque", o->max_torque, "joint torque limit [N m]")->capture_default_str();
-  cmd->add_option("--encoder-noise", o->encoder_noise, "std. dev. of encoder noise [rad]")->capture_default_str();
-  cmd->add_option("--encoder-resolution", o->encoder_resolution, "encoder quantisation [rad], 0 = counts")->capture_default_str();
-  cmd->add_option("--drag", o->drag, "drag law of the simulated body: linear or quadratic")->capture_default_str();
-  cmd->add_option("--duration", o->duration, "stop after this many seconds (0 = until SIGINT/SIGTERM)")->capture_default_str();
-  cmd->add_option("--report-period", o->report_period, "seconds between pose reports on stdout (0 = off)")->capture_default_str();
-  cmd->add_option("--fault", o->faults, fmt::format("schedule a fault <kind>:<node>@<seconds>; kinds: {}", kFaultKinds));
+  cmd->add_option("--encoder-noise", o->encoder_noise, "std. dev. of encoder noise [rad]")
+      ->capture_default_str();
+  cmd->add_option("--encoder-resolution", o->encoder_resolution,
+                  "encoder quantisation [rad], 0 = counts")
+      ->capture_default_str();
+  cmd->add_option("--drag", o->drag, "drag law of the simulated body: linear or quadratic")
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration,
+                  "stop after this many seconds (0 = until SIGINT/SIGTERM)")
+      ->capture_default_str();
+  cmd->add_option("--report-period", o->report_period,
+                  "seconds between pose reports on stdout (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--fault", o->faults,
+                  fmt::format("schedule a fault <kind>:<node>@<seconds>; kinds: {}", kFaultKinds));
   cmd->add_option("--seed", o->seed, "seed of the encoder noise")->capture_default_str();
   cmd->callback([o] { run_sim(*o); });
 }

@@ -21,7 +21,8 @@ class JointFaults : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(joints.bring_up());
     for (int c = 0; c < 100; ++c) gait_cycle();
-    for (const MasterEvent& e : joints.master.take_events()) ASSERT_FALSE(e.requires_safe_stop()) << e.message;
+    for (const MasterEvent& e : joints.master.take_events())
+      ASSERT_FALSE(e.requires_safe_stop()) << e.message;
   }
   void gait_cycle() {
     joints.master.set_target_positions(testing::travelling_wave_joint_angles(t_));
@@ -30,7 +31,8 @@ class JointFaults : public ::testing::Test {
   }
   /// Runs gait cycles until an event of `kind` (for `node`, 0 = any) appears; returns the
   /// time from `since` to its detection, or nullopt after max_cycles.
-  std::optional<can::Nanoseconds> detect(Kind kind, int node, can::Nanoseconds since, int max_cycles = 400) {
+  std::optional<can::Nanoseconds> detect(Kind kind, int node, can::Nanoseconds since,
+                                         int max_cycles = 400) {
     for (int c = 0; c < max_cycles; ++c) {
       gait_cycle();
       for (const MasterEvent& e : joints.master.take_events()) {
@@ -100,7 +102,8 @@ TEST_F(JointFaults, StuckJointIsReportedAsFollowingError) {
   EXPECT_GT(*dt, 300ms);
   const auto& j = joints.master.joint(3);
   EXPECT_LE(std::abs(j.commanded_position - j.position),
-            joints.master.config().following_error_limit + joints.master.config().max_joint_velocity * 0.005);
+            joints.master.config().following_error_limit +
+                joints.master.config().max_joint_velocity * 0.005);
 }
 
 TEST_F(JointFaults, RefusedSdoFailsStartUpOfThatNodeOnly) {
@@ -134,7 +137,8 @@ TEST_F(JointFaults, UnansweredSdoTimesOut) {
   for (int c = 0; c < 100; ++c) {
     joints.cycle();
     for (const MasterEvent& e : joints.master.take_events()) {
-      if (e.kind == Kind::kConfigured && e.node == 2 && first_request.count() < 0) first_request = e.time;
+      if (e.kind == Kind::kConfigured && e.node == 2 && first_request.count() < 0)
+        first_request = e.time;
       if (e.kind == Kind::kSdoTimedOut) {
         EXPECT_EQ(e.node, 1);
         EXPECT_EQ(e.sdo_abort_code, can::canopen::sdo_abort::kTimeout);

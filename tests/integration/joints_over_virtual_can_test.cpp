@@ -32,11 +32,13 @@ TEST(JointsOverVirtualCan, BringsFourDrivesToOperationEnabled) {
     const auto& od = joints.sim.drive(k).object_dictionary();
     EXPECT_EQ(od.get(0x6060), 8u);
     EXPECT_EQ(od.get(0x6061), 8u);
-    EXPECT_EQ(od.get(0x60C2, 1), 5u);                                  // 5 * 10^-3 s
+    EXPECT_EQ(od.get(0x60C2, 1), 5u);  // 5 * 10^-3 s
     EXPECT_EQ(static_cast<std::int8_t>(od.get(0x60C2, 2)), -3);
-    EXPECT_EQ(od.get(0x1017), 50u);                                    // ms
-    EXPECT_EQ(static_cast<std::int32_t>(od.get(0x607D, 1)), d.scaling.to_counts(d.min_position_rad));
-    EXPECT_EQ(static_cast<std::int32_t>(od.get(0x607D, 2)), d.scaling.to_counts(d.max_position_rad));
+    EXPECT_EQ(od.get(0x1017), 50u);  // ms
+    EXPECT_EQ(static_cast<std::int32_t>(od.get(0x607D, 1)),
+              d.scaling.to_counts(d.min_position_rad));
+    EXPECT_EQ(static_cast<std::int32_t>(od.get(0x607D, 2)),
+              d.scaling.to_counts(d.max_position_rad));
     EXPECT_EQ(joints.sim.drive(k).power_state(), can::cia402::PowerState::kOperationEnabled);
     EXPECT_EQ(joints.sim.drive(k).nmt_state(), can::canopen::NmtState::kOperational);
   }
@@ -53,18 +55,22 @@ TEST(JointsOverVirtualCan, StreamedGaitIsTrackedAndTheEelSwims) {
     const double t = c * period;
     joints.master.set_target_positions(testing::travelling_wave_joint_angles(t));
     joints.cycle();
-    for (const MasterEvent& e : joints.master.take_events()) ASSERT_FALSE(e.requires_safe_stop()) << e.message;
+    for (const MasterEvent& e : joints.master.take_events())
+      ASSERT_FALSE(e.requires_safe_stop()) << e.message;
     if (t < 1.0) continue;  // slewing onto the gait from rest
     // Feedback answers the SYNC of this cycle; it tracks the gait a period or two behind.
     const auto lagged = testing::travelling_wave_joint_angles(t - period);
     for (std::size_t k = 0; k < 4; ++k) {
-      worst_feedback_error = std::max(worst_feedback_error, std::abs(joints.master.joint(k).position - lagged[k]));
-      worst_truth_error = std::max(worst_truth_error, std::abs(joints.sim.drive(k).position() - lagged[k]));
+      worst_feedback_error =
+          std::max(worst_feedback_error, std::abs(joints.master.joint(k).position - lagged[k]));
+      worst_truth_error =
+          std::max(worst_truth_error, std::abs(joints.sim.drive(k).position() - lagged[k]));
     }
   }
-  std::printf("worst tracking error: feedback %.5f rad, true joint %.5f rad; pose (%.3f, %.3f, %.3f)\n",
-              worst_feedback_error, worst_truth_error, joints.sim.body_pose().x, joints.sim.body_pose().y,
-              joints.sim.body_pose().theta);
+  std::printf(
+      "worst tracking error: feedback %.5f rad, true joint %.5f rad; pose (%.3f, %.3f, %.3f)\n",
+      worst_feedback_error, worst_truth_error, joints.sim.body_pose().x, joints.sim.body_pose().y,
+      joints.sim.body_pose().theta);
   // Gait speed <= pi/6 rad/s; a 15 Hz servo lags it by well under 0.02 rad.
   EXPECT_LT(worst_feedback_error, 0.02);
   EXPECT_LT(worst_truth_error, 0.02);
@@ -86,7 +92,8 @@ TEST(JointsOverVirtualCan, JointsHoldStillUntilEnabledAndNeverJump) {
   double previous = 0.0, fastest = 0.0;
   for (int c = 0; c < 200; ++c) {
     joints.cycle();
-    fastest = std::max(fastest, std::abs(joints.master.joint(0).commanded_position - previous) / 0.005);
+    fastest =
+        std::max(fastest, std::abs(joints.master.joint(0).commanded_position - previous) / 0.005);
     previous = joints.master.joint(0).commanded_position;
   }
   EXPECT_LE(fastest, joints.master.config().max_joint_velocity + 1e-9);

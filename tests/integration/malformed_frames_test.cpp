@@ -44,7 +44,8 @@ TEST(MalformedFrames, AreRejectedWithoutCrashOrMotion) {
     for (int k = 0; k < 20; ++k) {
       can::CanFrame f;
       const std::uint32_t base = bases[rng() % 8];
-      f.id = rng() % 5 == 0 ? rng() % 0x800 : (base == 0 || base == 0x080 ? base : base + 1 + rng() % 4);
+      f.id = rng() % 5 == 0 ? rng() % 0x800
+                            : (base == 0 || base == 0x080 ? base : base + 1 + rng() % 4);
       f.dlc = static_cast<std::uint8_t>(rng() % 9);
       for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
       if (well_formed(f)) continue;

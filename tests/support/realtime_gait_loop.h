@@ -42,14 +42,14 @@ inline Percentiles percentiles(std::vector<double> v) {
 }
 
 struct GaitRunReport {
-  std::vector<double> sync_jitter_us;   ///< signed, per cycle
-  std::vector<double> latency_us;       ///< cycles where every drive answered in time
-  std::vector<double> master_cpu_us;    ///< per cycle
-  double worst_tracking_error = 0.0;    ///< |feedback - gait(t - T)| after the first second [rad]
-  std::vector<double> tracking_error;   ///< per cycle with fresh feedback, worst joint [rad]
+  std::vector<double> sync_jitter_us;  ///< signed, per cycle
+  std::vector<double> latency_us;      ///< cycles where every drive answered in time
+  std::vector<double> master_cpu_us;   ///< per cycle
+  double worst_tracking_error = 0.0;   ///< |feedback - gait(t - T)| after the first second [rad]
+  std::vector<double> tracking_error;  ///< per cycle with fresh feedback, worst joint [rad]
   int cycles = 0;
-  int late_feedback = 0;                ///< cycles without every TPDO1 within 0.8 T
-  int overruns = 0;                     ///< cycles skipped because the loop woke too late
+  int late_feedback = 0;  ///< cycles without every TPDO1 within 0.8 T
+  int overruns = 0;       ///< cycles skipped because the loop woke too late
   std::vector<can::MasterEvent> safe_stop_events;  ///< every event requiring a safe stop
 };
 
@@ -98,7 +98,8 @@ inline GaitRunReport stream_gait_realtime(can::Cia402Master& master, const can::
     const double t = k * T;
     master.set_target_positions(travelling_wave_joint_angles(t, omega));
     master.cycle();
-    r.sync_jitter_us.push_back(std::chrono::duration<double, std::micro>(master.last_sync_time() - ideal).count());
+    r.sync_jitter_us.push_back(
+        std::chrono::duration<double, std::micro>(master.last_sync_time() - ideal).count());
     if (master.wait_for_feedback(period * 8 / 10)) {
       if (const auto latency = master.last_feedback_latency())
         r.latency_us.push_back(std::chrono::duration<double, std::micro>(*latency).count());

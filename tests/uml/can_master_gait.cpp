@@ -22,7 +22,10 @@ using namespace std::chrono_literals;
 
 namespace {
 [[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr, "can_master_gait: %s\nusage: can_master_gait --can IFACE [--seconds S] [--omega W] [--nodes 1,2,3,4]\n", why);
+  std::fprintf(stderr,
+               "can_master_gait: %s\nusage: can_master_gait --can IFACE [--seconds S] [--omega W] "
+               "[--nodes 1,2,3,4]\n",
+               why);
   std::exit(2);
 }
 }  // namespace
@@ -77,10 +80,12 @@ int main(int argc, char** argv) {
     can::Cia402Master master(channel, clock, config);
     if (!testing::bring_up_realtime(master, clock, 10s)) {
       std::fprintf(stderr, "can_master_gait: drives not operation enabled within 10 s\n");
-      for (const auto& e : master.take_events()) std::fprintf(stderr, "  event: %s\n", e.message.c_str());
+      for (const auto& e : master.take_events())
+        std::fprintf(stderr, "  event: %s\n", e.message.c_str());
       return 1;
     }
-    std::printf("can_master_gait: %zu drives operation enabled on %s\n", nodes.size(), interface.c_str());
+    std::printf("can_master_gait: %zu drives operation enabled on %s\n", nodes.size(),
+                interface.c_str());
     const testing::GaitRunReport r = testing::stream_gait_realtime(master, clock, seconds, omega);
     master.quick_stop();  // leave the joints held
     for (int k = 0; k < 10; ++k) {
@@ -94,11 +99,12 @@ int main(int argc, char** argv) {
     }());
     const auto latency = testing::percentiles(r.latency_us);
     const auto cpu = testing::percentiles(r.master_cpu_us);
-    std::printf("cycles %d (%.0f Hz, %.1f s), late feedback %d, overruns %d\n", r.cycles, 1e6 / period_us, seconds, r.late_feedback,
-                r.overruns);
-    std::printf("SYNC jitter |actual - ideal| [us]: median %.1f p99 %.1f max %.1f\n", jitter.median, jitter.p99, jitter.max);
-    std::printf("SYNC-to-feedback latency [us]: median %.1f p99 %.1f max %.1f (n = %zu)\n", latency.median,
-                latency.p99, latency.max, latency.count);
+    std::printf("cycles %d (%.0f Hz, %.1f s), late feedback %d, overruns %d\n", r.cycles,
+                1e6 / period_us, seconds, r.late_feedback, r.overruns);
+    std::printf("SYNC jitter |actual - ideal| [us]: median %.1f p99 %.1f max %.1f\n", jitter.median,
+                jitter.p99, jitter.max);
+    std::printf("SYNC-to-feedback latency [us]: median %.1f p99 %.1f max %.1f (n = %zu)\n",
+                latency.median, latency.p99, latency.max, latency.count);
     std::printf("master CPU per cycle [us]: median %.1f p99 %.1f\n", cpu.median, cpu.p99);
     std::printf("frames rejected %llu, unexpected %llu\n",
                 static_cast<unsigned long long>(master.counters().frames_rejected),
@@ -133,8 +139,10 @@ int main(int argc, char** argv) {
       rc = 1;
     }
     const auto tracking = testing::percentiles(r.tracking_error);
-    std::printf("tracking error [rad]: median %.4f p99 %.4f max %.4f (n = %zu); feedback-missing events %d\n",
-                tracking.median, tracking.p99, tracking.max, tracking.count, missing);
+    std::printf(
+        "tracking error [rad]: median %.4f p99 %.4f max %.4f (n = %zu); feedback-missing events "
+        "%d\n",
+        tracking.median, tracking.p99, tracking.max, tracking.count, missing);
     // A 15 Hz servo lags a <= 0.52 rad/s gait by ~0.01 rad; 0.03 allows stale feedback.
     if (tracking.count < 50 || tracking.median > 0.03) {
       std::printf("FAIL: the joints do not follow the gait\n");

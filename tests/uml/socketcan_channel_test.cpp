@@ -33,7 +33,7 @@ TEST(SocketCanChannel, RoundTripWithKernelTimestamps) {
   EXPECT_EQ(*f, CanFrame::make(0x181, {0x37, 0x06, 1, 2, 3, 4}));
   EXPECT_GE(f->timestamp, before - 1ms);  // monotonic, converted from the kernel's stamp
   EXPECT_LE(f->timestamp, after + 1ms);
-  EXPECT_FALSE(a.receive(0ns));            // no own frames
+  EXPECT_FALSE(a.receive(0ns));  // no own frames
 }
 
 TEST(SocketCanChannel, ExtendedAndRemoteFramesSurvive) {

@@ -41,7 +41,8 @@ TEST(Nmt, MalformedFramesAreRejected) {
 
 TEST(Heartbeat, BootUpAndStatesRoundTrip) {
   EXPECT_EQ(encode_heartbeat(5, NmtState::kBootUp).to_string(), "705#00");
-  for (NmtState s : {NmtState::kBootUp, NmtState::kStopped, NmtState::kOperational, NmtState::kPreOperational}) {
+  for (NmtState s :
+       {NmtState::kBootUp, NmtState::kStopped, NmtState::kOperational, NmtState::kPreOperational}) {
     const auto hb = decode_heartbeat(encode_heartbeat(9, s));
     ASSERT_TRUE(hb);
     EXPECT_EQ(hb->node, 9);

@@ -19,8 +19,11 @@ using Kind = MasterEvent::Kind;
 
 class MasterTest : public ::testing::Test {
  protected:
-  MasterTest() : bus(clock), master_end(bus.open("master")), drive(bus.open("drive")),
-                 master(*master_end, clock, MasterConfig::with_nodes({5})) {}
+  MasterTest()
+      : bus(clock),
+        master_end(bus.open("master")),
+        drive(bus.open("drive")),
+        master(*master_end, clock, MasterConfig::with_nodes({5})) {}
 
   std::vector<CanFrame> drain() {
     std::vector<CanFrame> out;
@@ -174,14 +177,14 @@ TEST_F(MasterTest, MalformedAndUnexpectedFramesAreCountedAndIgnored) {
   ASSERT_TRUE(master.joint(0).has_position);
   const auto rejected = master.counters().frames_rejected;
   const auto unexpected = master.counters().frames_unexpected;
-  drive->send(CanFrame::make(0x185, {0x37, 0x06, 0xFF, 0xFF, 0xFF}));        // TPDO1 one byte short
-  drive->send(CanFrame::make(0x285, {1, 2, 3}));                             // TPDO2 short
-  drive->send(co::encode_sdo_download_done(5, {0x6060, 0}));                 // SDO out of order
-  drive->send(CanFrame::make(0x705, {0x42}));                                // heartbeat, bad state
-  drive->send(CanFrame::make(0x085, {1, 2}));                                // EMCY short
-  drive->send(co::encode_status_pdo(5, {0x0001, 999999}));                   // undefined statusword
-  drive->send(co::encode_status_pdo(9, {0x0637, 999999}));                   // node we do not own
-  drive->send(CanFrame::make(0x123, {1}));                                   // no CANopen object
+  drive->send(CanFrame::make(0x185, {0x37, 0x06, 0xFF, 0xFF, 0xFF}));  // TPDO1 one byte short
+  drive->send(CanFrame::make(0x285, {1, 2, 3}));                       // TPDO2 short
+  drive->send(co::encode_sdo_download_done(5, {0x6060, 0}));           // SDO out of order
+  drive->send(CanFrame::make(0x705, {0x42}));                          // heartbeat, bad state
+  drive->send(CanFrame::make(0x085, {1, 2}));                          // EMCY short
+  drive->send(co::encode_status_pdo(5, {0x0001, 999999}));             // undefined statusword
+  drive->send(co::encode_status_pdo(9, {0x0637, 999999}));             // node we do not own
+  drive->send(CanFrame::make(0x123, {1}));                             // no CANopen object
   cycle();
   EXPECT_EQ(master.counters().frames_rejected, rejected + 6);
   EXPECT_EQ(master.counters().frames_unexpected, unexpected + 2);
@@ -192,7 +195,7 @@ TEST_F(MasterTest, MalformedAndUnexpectedFramesAreCountedAndIgnored) {
 TEST_F(MasterTest, SilentOperationalDriveIsReportedByTheNextCycle) {
   configure();
   drive->send(co::encode_status_pdo(5, {0x0637, 0}));
-  cycle();          // operational; this cycle's SYNC is not answered
+  cycle();  // operational; this cycle's SYNC is not answered
   master.take_events();
   cycle();
   bool missing = false;

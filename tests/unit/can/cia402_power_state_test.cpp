@@ -5,14 +5,15 @@
 namespace anguilla::can::cia402 {
 namespace {
 
-constexpr PowerState kAll[] = {
-    PowerState::kNotReadyToSwitchOn, PowerState::kSwitchOnDisabled, PowerState::kReadyToSwitchOn,
-    PowerState::kSwitchedOn,         PowerState::kOperationEnabled, PowerState::kQuickStopActive,
-    PowerState::kFaultReactionActive, PowerState::kFault};
+constexpr PowerState kAll[] = {PowerState::kNotReadyToSwitchOn,  PowerState::kSwitchOnDisabled,
+                               PowerState::kReadyToSwitchOn,     PowerState::kSwitchedOn,
+                               PowerState::kOperationEnabled,    PowerState::kQuickStopActive,
+                               PowerState::kFaultReactionActive, PowerState::kFault};
 
 TEST(PowerState, StatuswordRoundTripsForEveryState) {
   for (PowerState s : kAll) {
-    const auto decoded = decode_statusword(encode_statusword(s) | statusword::kRemote | statusword::kTargetReached);
+    const auto decoded =
+        decode_statusword(encode_statusword(s) | statusword::kRemote | statusword::kTargetReached);
     ASSERT_TRUE(decoded) << to_string(s);
     EXPECT_EQ(*decoded, s);
   }
@@ -36,17 +37,17 @@ TEST(PowerState, TransitionsFollowCiA402) {
   using C = Command;
   EXPECT_EQ(apply_command(S::kSwitchOnDisabled, C::kShutdown), S::kReadyToSwitchOn);         // T2
   EXPECT_EQ(apply_command(S::kReadyToSwitchOn, C::kSwitchOn), S::kSwitchedOn);               // T3
-  EXPECT_EQ(apply_command(S::kSwitchedOn, C::kEnableOperation), S::kOperationEnabled);      // T4
-  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kSwitchOn), S::kSwitchedOn);             // T5
-  EXPECT_EQ(apply_command(S::kSwitchedOn, C::kShutdown), S::kReadyToSwitchOn);              // T6
-  EXPECT_EQ(apply_command(S::kReadyToSwitchOn, C::kDisableVoltage), S::kSwitchOnDisabled);  // T7
-  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kShutdown), S::kReadyToSwitchOn);        // T8
-  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kDisableVoltage), S::kSwitchOnDisabled); // T9
-  EXPECT_EQ(apply_command(S::kSwitchedOn, C::kQuickStop), S::kSwitchOnDisabled);            // T10
-  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kQuickStop), S::kQuickStopActive);       // T11
-  EXPECT_EQ(apply_command(S::kQuickStopActive, C::kDisableVoltage), S::kSwitchOnDisabled);  // T12
-  EXPECT_EQ(apply_command(S::kFault, C::kFaultReset), S::kSwitchOnDisabled);                // T15
-  EXPECT_EQ(apply_command(S::kQuickStopActive, C::kEnableOperation), S::kOperationEnabled); // T16
+  EXPECT_EQ(apply_command(S::kSwitchedOn, C::kEnableOperation), S::kOperationEnabled);       // T4
+  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kSwitchOn), S::kSwitchedOn);              // T5
+  EXPECT_EQ(apply_command(S::kSwitchedOn, C::kShutdown), S::kReadyToSwitchOn);               // T6
+  EXPECT_EQ(apply_command(S::kReadyToSwitchOn, C::kDisableVoltage), S::kSwitchOnDisabled);   // T7
+  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kShutdown), S::kReadyToSwitchOn);         // T8
+  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kDisableVoltage), S::kSwitchOnDisabled);  // T9
+  EXPECT_EQ(apply_command(S::kSwitchedOn, C::kQuickStop), S::kSwitchOnDisabled);             // T10
+  EXPECT_EQ(apply_command(S::kOperationEnabled, C::kQuickStop), S::kQuickStopActive);        // T11
+  EXPECT_EQ(apply_command(S::kQuickStopActive, C::kDisableVoltage), S::kSwitchOnDisabled);   // T12
+  EXPECT_EQ(apply_command(S::kFault, C::kFaultReset), S::kSwitchOnDisabled);                 // T15
+  EXPECT_EQ(apply_command(S::kQuickStopActive, C::kEnableOperation), S::kOperationEnabled);  // T16
   // Fault is left only by fault reset; switch on disabled ignores enable.
   for (C c : {C::kShutdown, C::kSwitchOn, C::kEnableOperation, C::kDisableVoltage, C::kQuickStop})
     EXPECT_EQ(apply_command(S::kFault, c), S::kFault) << to_string(c);
@@ -55,7 +56,8 @@ TEST(PowerState, TransitionsFollowCiA402) {
 
 TEST(PowerState, MasterControlwordsReachOperationEnabledFromEveryState) {
   for (PowerState start : kAll) {
-    if (start == PowerState::kNotReadyToSwitchOn || start == PowerState::kFaultReactionActive) continue;
+    if (start == PowerState::kNotReadyToSwitchOn || start == PowerState::kFaultReactionActive)
+      continue;
     PowerState s = start;
     std::uint16_t cw = 0;
     for (int step = 0; step < 8 && s != PowerState::kOperationEnabled; ++step) {
@@ -68,11 +70,15 @@ TEST(PowerState, MasterControlwordsReachOperationEnabledFromEveryState) {
 }
 
 TEST(PowerState, FaultStaysWithoutResetAndQuickStopGoalStops) {
-  EXPECT_EQ(next_controlword(PowerState::kFault, PowerGoal::kOperationEnabled, false, 0), controlword::kDisableVoltage);
-  EXPECT_EQ(next_controlword(PowerState::kFault, PowerGoal::kOperationEnabled, true, 0), controlword::kFaultReset);
+  EXPECT_EQ(next_controlword(PowerState::kFault, PowerGoal::kOperationEnabled, false, 0),
+            controlword::kDisableVoltage);
+  EXPECT_EQ(next_controlword(PowerState::kFault, PowerGoal::kOperationEnabled, true, 0),
+            controlword::kFaultReset);
   EXPECT_EQ(next_controlword(PowerState::kFault, PowerGoal::kOperationEnabled, true, 0x80), 0);
-  const std::uint16_t qs = next_controlword(PowerState::kOperationEnabled, PowerGoal::kQuickStop, false, 0x0F);
-  EXPECT_EQ(apply_command(PowerState::kOperationEnabled, *decode_controlword(qs, 0x0F)), PowerState::kQuickStopActive);
+  const std::uint16_t qs =
+      next_controlword(PowerState::kOperationEnabled, PowerGoal::kQuickStop, false, 0x0F);
+  EXPECT_EQ(apply_command(PowerState::kOperationEnabled, *decode_controlword(qs, 0x0F)),
+            PowerState::kQuickStopActive);
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ TEST(MasterConfig, DefaultsForReelTwoAreValid) {
 }
 
 TEST(MasterConfig, ErrorsNameTheOffendingValue) {
-  EXPECT_NE(error_of(MasterConfig::with_nodes({1, 1})).find("node id 1 used twice"), std::string::npos);
+  EXPECT_NE(error_of(MasterConfig::with_nodes({1, 1})).find("node id 1 used twice"),
+            std::string::npos);
   EXPECT_NE(error_of(MasterConfig::with_nodes({0})).find("node id 0"), std::string::npos);
   EXPECT_NE(error_of(MasterConfig::with_nodes({})).find("no drives"), std::string::npos);
   MasterConfig c = MasterConfig::with_nodes({1});

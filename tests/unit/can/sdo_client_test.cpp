@@ -35,7 +35,8 @@ TEST(SdoClient, AbortIsReportedWithItsCode) {
   SdoClient sdo(2, 100ms);
   sdo.enqueue(SdoTransfer::download({0x607D, 1}, 0, 4));
   ASSERT_TRUE(sdo.next_request(0ms));
-  const auto r = sdo.on_response(co::encode_sdo_server_abort(2, {0x607D, 1}, co::sdo_abort::kValueRange));
+  const auto r =
+      sdo.on_response(co::encode_sdo_server_abort(2, {0x607D, 1}, co::sdo_abort::kValueRange));
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, SdoResult::Status::kAborted);
   EXPECT_EQ(r->abort_code, co::sdo_abort::kValueRange);

@@ -53,11 +53,12 @@ TEST(SdoFrames, ClientDecodesEveryResponseKind) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->kind, SdoResponse::Kind::kAbort);
   EXPECT_EQ(r->value, sdo_abort::kNoObject);
-  EXPECT_EQ(encode_sdo_server_abort(3, {0x2000, 0}, sdo_abort::kNoObject).to_string(), "583#8000200000000206");
+  EXPECT_EQ(encode_sdo_server_abort(3, {0x2000, 0}, sdo_abort::kNoObject).to_string(),
+            "583#8000200000000206");
 }
 
 TEST(SdoFrames, MalformedResponsesAreRejected) {
-  EXPECT_FALSE(decode_sdo_response(CanFrame::make(0x583, {0x60, 0x60, 0x60, 0}), 3));   // short
+  EXPECT_FALSE(decode_sdo_response(CanFrame::make(0x583, {0x60, 0x60, 0x60, 0}), 3));  // short
   EXPECT_FALSE(decode_sdo_response(encode_sdo_download_done(4, {0x6060, 0}), 3));      // other node
   CanFrame f = encode_sdo_download_done(3, {0x6060, 0});
   f.data[0] = 0x00;  // segment response

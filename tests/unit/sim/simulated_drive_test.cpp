@@ -108,9 +108,9 @@ TEST_F(DriveTest, TargetsTakeEffectAtSyncAndAreTracked) {
 TEST_F(DriveTest, MalformedRpdoNeverMovesTheJoint) {
   operational_and_enabled();
   const auto rejected = drive.counters().frames_rejected;
-  feed(CanFrame::make(0x203, {0x0F, 0x00, 0xFF, 0xFF, 0x7F}));          // 5 bytes
+  feed(CanFrame::make(0x203, {0x0F, 0x00, 0xFF, 0xFF, 0x7F}));              // 5 bytes
   feed(CanFrame::make(0x203, {0x0F, 0x00, 0xFF, 0xFF, 0xFF, 0x7F, 0x00}));  // 7 bytes
-  feed(CanFrame::make(0x080, {1, 2, 3}));                              // not a SYNC
+  feed(CanFrame::make(0x080, {1, 2, 3}));                                   // not a SYNC
   feed(co::encode_sync());
   run(200);
   EXPECT_EQ(drive.position(), 0.0);
@@ -174,7 +174,8 @@ TEST(SimulatedDriveEncoder, QuantisesAndAddsSeededNoise) {
     for (int k = 0; k < 200; ++k) {
       out.clear();
       d.on_frame(co::encode_sync(), 0ns, out);
-      q.push_back(can::JointScaling{100000.0, 0}.to_radians(co::decode_status_pdo(out.at(0), 1)->position_actual));
+      q.push_back(can::JointScaling{100000.0, 0}.to_radians(
+          co::decode_status_pdo(out.at(0), 1)->position_actual));
     }
     return q;
   };

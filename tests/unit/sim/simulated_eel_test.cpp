@@ -28,7 +28,8 @@ TEST(SimulatedEel, TravellingWaveSwimsTowardsMinusXWithQuadraticDrag) {
   for (int k = 1; k <= steps; ++k) eel.step(dt, testing::travelling_wave_joint_angles(k * dt));
   EXPECT_LT(eel.pose().x, -0.5);
   for (int j = 0; j < 4; ++j)
-    EXPECT_DOUBLE_EQ(eel.state()[model::state_index::kR + j], testing::travelling_wave_joint_angles(steps * dt)[j]);
+    EXPECT_DOUBLE_EQ(eel.state()[model::state_index::kR + j],
+                     testing::travelling_wave_joint_angles(steps * dt)[j]);
 }
 
 TEST(SimulatedEel, DragLawChangesThePlant) {
@@ -44,7 +45,8 @@ TEST(SimulatedEel, DragLawChangesThePlant) {
 }
 
 TEST(SimulatedEel, WrongJointCountIsRefused) {
-  EXPECT_THROW(SimulatedEel(default_plant_parameters(), std::vector<double>{0.0}), std::invalid_argument);
+  EXPECT_THROW(SimulatedEel(default_plant_parameters(), std::vector<double>{0.0}),
+               std::invalid_argument);
 }
 
 }  // namespace
