@@ -116,6 +116,16 @@ void Cia402Master::start() {
   }
 }
 
+void Cia402Master::request_sdo(std::size_t joint, const SdoTransfer& transfer) {
+  if (joint >= nodes_.size())
+    throw std::invalid_argument(
+        fmt::format("request_sdo: joint {} of {} joints", joint, nodes_.size()));
+  if (transfer.is_download && transfer.size != 1 && transfer.size != 2 && transfer.size != 4)
+    throw std::invalid_argument(fmt::format("request_sdo: {} byte write of {}, must be 1, 2 or 4",
+                                            transfer.size, transfer.address.to_string()));
+  nodes_[joint].sdo.enqueue(transfer);
+}
+
 void Cia402Master::send_nmt(co::NmtCommand command, int node) {
   send(co::encode_nmt(command, node));
 }
@@ -167,7 +177,8 @@ void Cia402Master::advance_startup(Node& n, Nanoseconds now) {
                fmt::format("no boot-up within {} ms", config_.boot_timeout.count() / 1'000'000)));
     return;
   }
-  if (j.phase != NodePhase::kConfiguring) return;
+  const bool configuring = j.phase == NodePhase::kConfiguring;
+  if (!configuring && j.phase != NodePhase::kStarting && j.phase != NodePhase::kOperational) return;
   if (auto r = n.sdo.check_timeout(now)) {
     send(n.sdo.timeout_abort_frame());
     MasterEvent e =
@@ -178,6 +189,7 @@ void Cia402Master::advance_startup(Node& n, Nanoseconds now) {
     e.address = r->transfer.address;
     e.sdo_abort_code = r->abort_code;
     emit(std::move(e));
+    if (!configuring) return;
     n.sdo.clear();
     j.phase = NodePhase::kFailed;
     emit(event(K::kStartupFailed, n, "configuration timed out"));
@@ -187,6 +199,7 @@ void Cia402Master::advance_startup(Node& n, Nanoseconds now) {
     send(*f);
     return;
   }
+  if (!configuring) return;
   if (n.sdo.idle()) {
     j.phase = NodePhase::kStarting;
     n.heartbeat_monitored = true;  // 0x1017 is written now

@@ -93,6 +93,12 @@ class Cia402Master {
   /// node taken out of operational by it is reported (kUnexpectedNmtState) by its heartbeat:
   /// the master only commands NMT states itself during start().
   void send_nmt(canopen::NmtCommand command, int node = 0);
+  /// Queues an expedited SDO transfer to joint `joint`'s drive, run once the node is
+  /// configured (requests made during start-up run as part of it), one at a time with the
+  /// configured timeout. Reported as kSdoCompleted (read value in sdo_value), kSdoAborted
+  /// (abort code) or kSdoTimedOut. Throws std::invalid_argument for a bad joint or size.
+  ///   master.request_sdo(2, SdoTransfer::upload({0x603F, 0}));   // drive 3's error code
+  void request_sdo(std::size_t joint, const SdoTransfer& transfer);
   void enable();
   void disable();
   void quick_stop();

@@ -181,8 +181,18 @@ void Cia402Master::handle_sdo(Node& n, const CanFrame& f) {
     }
     return;
   }
-  if (!r->transfer.is_download && r->transfer.address.index == 0x6061 && r->value != 8 &&
-      j.phase == NodePhase::kConfiguring) {
+  if (j.phase != NodePhase::kConfiguring) {
+    MasterEvent e =
+        event(K::kSdoCompleted, n,
+              fmt::format("SDO {} of {} done{}", r->transfer.is_download ? "write" : "read",
+                          r->transfer.address.to_string(),
+                          r->transfer.is_download ? "" : fmt::format(": {}", r->value)));
+    e.address = r->transfer.address;
+    e.sdo_value = r->value;
+    emit(std::move(e));
+    return;
+  }
+  if (!r->transfer.is_download && r->transfer.address.index == 0x6061 && r->value != 8) {
     n.sdo.clear();
     j.phase = NodePhase::kFailed;
     emit(event(K::kStartupFailed, n,

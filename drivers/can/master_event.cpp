@@ -37,6 +37,8 @@ const char* to_string(MasterEvent::Kind kind) {
       return "SDO aborted";
     case K::kSdoTimedOut:
       return "SDO timed out";
+    case K::kSdoCompleted:
+      return "SDO completed";
     case K::kHeartbeatLost:
       return "heartbeat lost";
     case K::kHeartbeatResumed:

@@ -27,6 +27,7 @@ struct MasterEvent {
     kStartupFailed,    ///< no boot-up in time, or an SDO of the start-up failed
     kSdoAborted,       ///< abort code in sdo_abort_code, object in address
     kSdoTimedOut,
+    kSdoCompleted,   ///< a request_sdo() transfer finished; read value in sdo_value
     kHeartbeatLost,  ///< no heartbeat for the configured consumer timeout
     kHeartbeatResumed,
     kUnexpectedNmtState,  ///< heartbeat reports a state the master did not command
@@ -50,6 +51,7 @@ struct MasterEvent {
   std::optional<CanBusError> bus_error;
   canopen::OdAddress address;
   std::uint32_t sdo_abort_code = 0;
+  std::uint32_t sdo_value = 0;
   std::string message;
 
   /// True for events after which the joints must be brought to a safe stop: a drive lost,

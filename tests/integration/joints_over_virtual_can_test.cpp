@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,35 @@ TEST(JointsOverVirtualCan, StreamedGaitIsTrackedAndTheEelSwims) {
   const sim::BodyPose pose = joints.sim.body_pose();
   EXPECT_LT(pose.x, -0.05) << "x = " << pose.x << ", y = " << pose.y;
   EXPECT_EQ(joints.master.counters().frames_rejected, 0u);
+}
+
+TEST(JointsOverVirtualCan, SdoRequestsWhileOperational) {
+  sim::InProcessJoints joints;
+  ASSERT_TRUE(joints.bring_up());
+  joints.master.request_sdo(1, can::SdoTransfer::upload({0x1000, 0}));
+  joints.master.request_sdo(1, can::SdoTransfer::download({0x6065, 0}, 1234, 4));
+  joints.master.request_sdo(2, can::SdoTransfer::upload({0x2000, 0}));
+  EXPECT_THROW(joints.master.request_sdo(4, can::SdoTransfer::upload({0x1000, 0})),
+               std::invalid_argument);
+  bool device_type = false, written = false, aborted = false;
+  for (int c = 0; c < 10; ++c) {
+    joints.cycle();
+    for (const MasterEvent& e : joints.master.take_events()) {
+      if (e.kind == MasterEvent::Kind::kSdoCompleted && e.address.index == 0x1000) {
+        EXPECT_EQ(e.node, 2);
+        EXPECT_EQ(e.sdo_value, 0x00020192u);
+        device_type = true;
+      }
+      written |= e.kind == MasterEvent::Kind::kSdoCompleted && e.address.index == 0x6065;
+      if (e.kind == MasterEvent::Kind::kSdoAborted) {
+        EXPECT_EQ(e.sdo_abort_code, can::canopen::sdo_abort::kNoObject);
+        aborted = true;
+      }
+    }
+  }
+  EXPECT_TRUE(device_type && written && aborted);
+  EXPECT_EQ(joints.sim.drive(1).object_dictionary().get(0x6065), 1234u);
+  EXPECT_TRUE(joints.master.all_operation_enabled());  // SDO traffic does not disturb the PDOs
 }
 
 TEST(JointsOverVirtualCan, JointsHoldStillUntilEnabledAndNeverJump) {
