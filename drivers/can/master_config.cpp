@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "drivers/can/canopen_frames.h"
+#include "drivers/can/pdo_mapping.h"
 
 namespace anguilla::can {
 
@@ -76,14 +77,26 @@ std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive) 
   std::int32_t hi = d.scaling.to_counts(d.max_position_rad);
   if (lo > hi) std::swap(lo, hi);  // negative counts_per_radian
   const auto hb_ms = static_cast<std::uint32_t>(config.heartbeat_producer_time.count() / 1'000'000);
-  return {
-      {{0x6060, 0x00}, 8, 1},
-      {{0x60C2, 0x01}, mantissa, 1},
-      {{0x60C2, 0x02}, static_cast<std::uint8_t>(exponent), 1},
-      {{0x607D, 0x01}, static_cast<std::uint32_t>(lo), 4},
-      {{0x607D, 0x02}, static_cast<std::uint32_t>(hi), 4},
-      {{0x1017, 0x00}, hb_ms, 2},
-  };
+  std::vector<StartupWrite> w;
+  // PDO layout (CiA 301): disable, transmission type, clear mapping, entries, count, enable.
+  const auto node = static_cast<std::uint32_t>(d.node_id);
+  for (const canopen::PdoLayout& pdo : canopen::csp_pdo_layout()) {
+    const std::uint32_t cob_id = pdo.cob_base + node;
+    w.push_back({{pdo.communication_index, 1}, cob_id | canopen::kPdoDisabledBit, 4});
+    w.push_back({{pdo.communication_index, 2}, canopen::kSynchronousEverySync, 1});
+    w.push_back({{pdo.mapping_index, 0}, 0, 1});
+    for (std::size_t i = 0; i < pdo.entries.size(); ++i)
+      w.push_back({{pdo.mapping_index, static_cast<std::uint8_t>(i + 1)}, pdo.entries[i], 4});
+    w.push_back({{pdo.mapping_index, 0}, static_cast<std::uint32_t>(pdo.entries.size()), 1});
+    w.push_back({{pdo.communication_index, 1}, cob_id, 4});
+  }
+  w.push_back({{0x6060, 0x00}, 8, 1});
+  w.push_back({{0x60C2, 0x01}, mantissa, 1});
+  w.push_back({{0x60C2, 0x02}, static_cast<std::uint8_t>(exponent), 1});
+  w.push_back({{0x607D, 0x01}, static_cast<std::uint32_t>(lo), 4});
+  w.push_back({{0x607D, 0x02}, static_cast<std::uint32_t>(hi), 4});
+  w.push_back({{0x1017, 0x00}, hb_ms, 2});
+  return w;
 }
 
 }  // namespace anguilla::can

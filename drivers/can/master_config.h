@@ -58,9 +58,10 @@ struct StartupWrite {
   int size = 4;  ///< bytes
 };
 
-/// The start-up writes for drive `drive` in order: 0x6060 = 8 (cyclic synchronous position),
-/// 0x60C2:01/02 interpolation period (mantissa, exponent: period = m * 10^e s), 0x607D:01/02
-/// position limits [counts], 0x1017 heartbeat producer time [ms].
+/// The start-up writes for drive `drive` in order: the PDO layout of pdo_mapping.h (RPDO1,
+/// TPDO1, TPDO2: disable, transmission type 1, mapping, enable), then 0x6060 = 8 (cyclic
+/// synchronous position), 0x60C2:01/02 interpolation period (mantissa, exponent: period =
+/// m * 10^e s), 0x607D:01/02 position limits [counts], 0x1017 heartbeat producer time [ms].
 std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive);
 
 /// Interpolation period as (mantissa, exponent) with period = mantissa * 10^exponent s,

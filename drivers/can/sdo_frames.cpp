@@ -69,6 +69,8 @@ std::string describe_sdo_abort(std::uint32_t code) {
       return "object does not exist in the object dictionary";
     case sdo_abort::kLengthMismatch:
       return "data type does not match, length of service parameter does not match";
+    case sdo_abort::kCannotMap:
+      return "object cannot be mapped to the PDO";
     case sdo_abort::kNoSubindex:
       return "sub-index does not exist";
     case sdo_abort::kValueRange:

@@ -31,6 +31,7 @@ inline constexpr std::uint32_t kWriteOnly = 0x06010001;
 inline constexpr std::uint32_t kReadOnly = 0x06010002;
 inline constexpr std::uint32_t kNoObject = 0x06020000;
 inline constexpr std::uint32_t kLengthMismatch = 0x06070010;
+inline constexpr std::uint32_t kCannotMap = 0x06040041;
 inline constexpr std::uint32_t kNoSubindex = 0x06090011;
 inline constexpr std::uint32_t kValueRange = 0x06090030;
 inline constexpr std::uint32_t kGeneral = 0x08000000;

@@ -5,8 +5,11 @@
 
 #include <fmt/format.h>
 
+#include "drivers/can/pdo_mapping.h"
+
 namespace anguilla::sim {
 
+namespace co = can::canopen;
 namespace abort = can::canopen::sdo_abort;
 
 namespace {
@@ -21,7 +24,7 @@ std::int64_t as_number(std::uint32_t raw, int size, bool is_signed) {
 }
 }  // namespace
 
-DriveObjectDictionary::DriveObjectDictionary() {
+DriveObjectDictionary::DriveObjectDictionary(int node) : node_(node) {
   add(0x1000, 0, 4, false, false, 0x00020192, 0, 0);
   add(0x1001, 0, 1, false, false, 0, 0, 0);
   add(0x1017, 0, 2, true, false, 0, 0, 65535);
@@ -42,6 +45,56 @@ DriveObjectDictionary::DriveObjectDictionary() {
   add(0x60C2, 0, 1, false, false, 2, 0, 0);
   add(0x60C2, 1, 1, true, false, 1, 1, 255);
   add(0x60C2, 2, 1, true, true, static_cast<std::uint8_t>(-3), -6, -3);
+  for (const co::PdoLayout& pdo : co::csp_pdo_layout()) {
+    const bool tpdo = pdo.communication_index >= 0x1800;
+    add(pdo.communication_index, 0, 1, false, false, 2, 0, 0);
+    add(pdo.communication_index, 1, 4, true, false, pdo.cob_base + static_cast<std::uint32_t>(node),
+        0, 0xFFFFFFFF);
+    // TPDOs: only synchronous every SYNC is emulated; RPDOs take any type (CSP applies at SYNC).
+    add(pdo.communication_index, 2, 1, true, false, co::kSynchronousEverySync, tpdo ? 1 : 0,
+        tpdo ? 1 : 255);
+    const auto count = static_cast<std::uint32_t>(pdo.entries.size());
+    add(pdo.mapping_index, 0, 1, true, false, count, 0, 8);
+    for (std::size_t i = 0; i < pdo.entries.size(); ++i)
+      add(pdo.mapping_index, static_cast<std::uint8_t>(i + 1), 4, true, false, pdo.entries[i], 0,
+          0xFFFFFFFF);
+  }
+  defaults_ = entries_;
+}
+
+std::uint32_t DriveObjectDictionary::pdo_write_abort_code(co::OdAddress a,
+                                                          std::uint32_t value) const {
+  for (const co::PdoLayout& pdo : co::csp_pdo_layout()) {
+    const bool enabled = pdo_enabled(pdo.communication_index);
+    if (a.index == pdo.communication_index && a.subindex == 1) {
+      if ((value & 0x7FF) != pdo.cob_base + static_cast<std::uint32_t>(node_) ||
+          (value & 0x7FFFF800) != 0)
+        return abort::kValueRange;
+      const bool enabling = !(value & co::kPdoDisabledBit);
+      if (enabling && get(pdo.mapping_index, 0) != pdo.entries.size())
+        return abort::kCannotStoreDeviceState;
+      return 0;
+    }
+    if (a.index != pdo.mapping_index) continue;
+    if (enabled) return abort::kCannotStoreDeviceState;
+    if (a.subindex == 0) {
+      if (value == 0) return 0;
+      if (value != pdo.entries.size()) return abort::kCannotMap;
+      for (std::size_t i = 0; i < pdo.entries.size(); ++i)
+        if (get(pdo.mapping_index, static_cast<std::uint8_t>(i + 1)) != pdo.entries[i])
+          return abort::kCannotMap;
+      return 0;
+    }
+    if (get(pdo.mapping_index, 0) != 0) return abort::kCannotStoreDeviceState;
+    if (a.subindex > pdo.entries.size() || value != pdo.entries[a.subindex - 1u])
+      return abort::kCannotMap;
+    return 0;
+  }
+  return 0;
+}
+
+bool DriveObjectDictionary::pdo_enabled(std::uint16_t communication_index) const {
+  return !(get(communication_index, 1) & co::kPdoDisabledBit);
 }
 
 void DriveObjectDictionary::add(std::uint16_t index, std::uint8_t sub, int size, bool writable,
@@ -96,6 +149,9 @@ void DriveObjectDictionary::set(std::uint16_t index, std::uint8_t sub, std::uint
   it->second.value = value;
 }
 
-void DriveObjectDictionary::reset_communication() { set(0x1017, 0, 0); }
+void DriveObjectDictionary::reset_communication() {
+  for (const auto& [k, e] : defaults_)
+    if ((k >> 8) >= 0x1000 && (k >> 8) <= 0x1FFF) entries_[k] = e;
+}
 
 }  // namespace anguilla::sim

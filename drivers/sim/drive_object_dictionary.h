@@ -20,7 +20,11 @@
 /// | 0x607D:01/02 | i32 | rw   | software position limits min / max [counts]      |
 /// | 0x60C2:01 | u8   | rw     | interpolation period mantissa                    |
 /// | 0x60C2:02 | i8   | rw     | interpolation period exponent (-6..-3)           |
-/// Sub-index 0 of 0x1018, 0x607D, 0x60C2 reads the highest sub-index (ro).
+/// | 0x1400:01/02, 0x1800:01/02, 0x1801:01/02 | u32/u8 | rw | PDO COB-ID, transmission type |
+/// | 0x1600, 0x1A00, 0x1A01 :00..02 | u8/u32 | rw | PDO mapping (count, entries)          |
+/// Sub-index 0 of 0x1018, 0x607D, 0x60C2 reads the highest sub-index (ro). The PDO objects
+/// default to the layout of drivers/can/pdo_mapping.h, enabled; SimulatedDrive enforces the
+/// CiA 301 rules for changing them (pdo_write_abort_code).
 ///
 /// read() / write() return 0 or the CiA 301 abort code (no object 0x06020000, no sub-index
 /// 0x06090011, read only 0x06010002, length mismatch 0x06070010, value range 0x06090030).
@@ -34,7 +38,8 @@ namespace anguilla::sim {
 
 class DriveObjectDictionary {
  public:
-  DriveObjectDictionary();
+  /// The dictionary of node `node` (its PDO COB-IDs default to base + node).
+  explicit DriveObjectDictionary(int node);
 
   /// SDO upload: value (zero-extended) and its size in bytes.
   std::uint32_t read(can::canopen::OdAddress a, std::uint32_t* value, int* size) const;
@@ -45,8 +50,16 @@ class DriveObjectDictionary {
   /// object not in the dictionary.
   std::uint32_t get(std::uint16_t index, std::uint8_t sub = 0) const;
   void set(std::uint16_t index, std::uint8_t sub, std::uint32_t value);
-  /// Restores the communication objects' defaults (0x1017 = 0), as NMT reset communication.
+  /// Restores the communication objects (0x1000..0x1FFF: heartbeat off, PDO layout) to their
+  /// defaults, as NMT reset communication does.
   void reset_communication();
+  /// 0 if a download of `value` to `a` respects the CiA 301 PDO rules for this drive, else
+  /// the abort code: mapping changes only while the PDO is disabled and its count is 0
+  /// (0x08000022), only the entries of pdo_mapping.h (0x06040041), enabling only with the
+  /// full mapping (0x08000022), COB-IDs only base + node (0x06090030).
+  std::uint32_t pdo_write_abort_code(can::canopen::OdAddress a, std::uint32_t value) const;
+  /// True if the PDO with communication index `communication_index` is enabled.
+  bool pdo_enabled(std::uint16_t communication_index) const;
 
  private:
   struct Entry {
@@ -62,6 +75,8 @@ class DriveObjectDictionary {
   void add(std::uint16_t index, std::uint8_t sub, int size, bool writable, bool is_signed,
            std::uint32_t value, std::int64_t min, std::int64_t max);
   std::map<std::uint32_t, Entry> entries_;
+  std::map<std::uint32_t, Entry> defaults_;
+  int node_;
 };
 
 }  // namespace anguilla::sim

@@ -28,6 +28,7 @@ SimulatedDrive::SimulatedDrive(int node, const ServoParameters& servo,
       scaling_(scaling),
       encoder_(encoder),
       rng_(seed),
+      od_(node),
       target_(initial_position) {
   co::check_node_id(node);
   scaling_.validate();
@@ -75,7 +76,7 @@ void SimulatedDrive::on_frame(const CanFrame& f, Nanoseconds now, std::vector<Ca
     return;
   }
   if (f.id == co::cob::kRpdo1 + own) {
-    if (nmt_ == co::NmtState::kOperational) {
+    if (nmt_ == co::NmtState::kOperational && od_.pdo_enabled(0x1400)) {
       handle_rpdo(f);
     } else {
       ++counters_.frames_rejected;
@@ -143,7 +144,8 @@ void SimulatedDrive::handle_sdo(const CanFrame& f, std::vector<CanFrame>& out) {
              out);
     return;
   }
-  std::uint32_t code = od_.write(a, req->value, req->size);
+  std::uint32_t code = od_.pdo_write_abort_code(a, req->value);
+  if (code == 0) code = od_.write(a, req->value, req->size);
   if (code == 0 && a.index == 0x6040) apply_controlword(static_cast<std::uint16_t>(req->value));
   if (code == 0 && a.index == 0x6060) od_.set(0x6061, 0, req->value);
   if (code == 0 && a.index == 0x1017) next_heartbeat_ = Nanoseconds{0};
@@ -202,8 +204,10 @@ void SimulatedDrive::handle_sync(Nanoseconds now, std::vector<CanFrame>& out) {
   }
   update_objects();
   co::StatusPdo status{static_cast<std::uint16_t>(od_.get(0x6041)), reported_position_counts()};
-  transmit(co::encode_status_pdo(node_, status), out);
-  transmit(co::encode_velocity_pdo(node_, {scaling_.to_counts_per_second(servo_.velocity())}), out);
+  if (od_.pdo_enabled(0x1800)) transmit(co::encode_status_pdo(node_, status), out);
+  if (od_.pdo_enabled(0x1801))
+    transmit(co::encode_velocity_pdo(node_, {scaling_.to_counts_per_second(servo_.velocity())}),
+             out);
 }
 
 std::int32_t SimulatedDrive::reported_position_counts() {

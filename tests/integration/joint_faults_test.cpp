@@ -116,7 +116,7 @@ TEST_F(JointFaults, RefusedSdoFailsStartUpOfThatNodeOnly) {
       if (e.kind == Kind::kSdoAborted && e.node == 3) {
         aborted = true;
         EXPECT_EQ(e.sdo_abort_code, can::canopen::sdo_abort::kCannotStoreDeviceState);
-        EXPECT_EQ(e.address.index, 0x6060);
+        EXPECT_EQ(e.address.index, 0x1400);  // the first start-up write
       }
       failed |= e.kind == Kind::kStartupFailed && e.node == 3;
       if (e.kind == Kind::kStartupFailed) {
@@ -133,21 +133,25 @@ TEST_F(JointFaults, RefusedSdoFailsStartUpOfThatNodeOnly) {
 TEST_F(JointFaults, UnansweredSdoTimesOut) {
   joints.sim.drive(0).set_sdo_refused(false, /*silent=*/true);
   joints.master.start();
-  can::Nanoseconds first_request{-1};
+  std::optional<can::Nanoseconds> request_sent, timed_out;
   for (int c = 0; c < 100; ++c) {
     joints.cycle();
     for (const MasterEvent& e : joints.master.take_events()) {
-      if (e.kind == Kind::kConfigured && e.node == 2 && first_request.count() < 0)
-        first_request = e.time;
+      if (e.kind == Kind::kBootUp && e.node == 1 && !request_sent) request_sent = e.time;
       if (e.kind == Kind::kSdoTimedOut) {
         EXPECT_EQ(e.node, 1);
         EXPECT_EQ(e.sdo_abort_code, can::canopen::sdo_abort::kTimeout);
-        ASSERT_GE(first_request.count(), 0);  // the others were configured meanwhile
-        return;
+        timed_out = e.time;
       }
     }
   }
-  FAIL() << "no SDO timeout";
+  ASSERT_TRUE(request_sent && timed_out);
+  // The request goes out in the cycle after the boot-up; detected within a period of the timeout.
+  const can::Nanoseconds timeout = joints.master.config().sdo_timeout;
+  EXPECT_GE(*timed_out - *request_sent, timeout);
+  EXPECT_LE(*timed_out - *request_sent, timeout + 2 * period);
+  EXPECT_EQ(joints.master.joint(0).phase, can::NodePhase::kFailed);
+  EXPECT_EQ(joints.master.joint(1).phase, can::NodePhase::kOperational);  // the others go on
 }
 
 TEST_F(JointFaults, BusOffDriveIsReportedWithinOneControlPeriod) {

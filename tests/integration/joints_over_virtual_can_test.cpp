@@ -40,6 +40,8 @@ TEST(JointsOverVirtualCan, BringsFourDrivesToOperationEnabled) {
               d.scaling.to_counts(d.min_position_rad));
     EXPECT_EQ(static_cast<std::int32_t>(od.get(0x607D, 2)),
               d.scaling.to_counts(d.max_position_rad));
+    for (std::uint16_t pdo : {0x1400, 0x1800, 0x1801}) EXPECT_TRUE(od.pdo_enabled(pdo));
+    EXPECT_EQ(od.get(0x1A00, 2), 0x60640020u);
     EXPECT_EQ(joints.sim.drive(k).power_state(), can::cia402::PowerState::kOperationEnabled);
     EXPECT_EQ(joints.sim.drive(k).nmt_state(), can::canopen::NmtState::kOperational);
   }

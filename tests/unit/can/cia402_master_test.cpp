@@ -39,7 +39,7 @@ class MasterTest : public ::testing::Test {
     master.start();
     drain();
     drive->send(co::encode_heartbeat(5, co::NmtState::kBootUp));
-    for (int c = 0; c < 20; ++c) {
+    for (int c = 0; c < 40; ++c) {
       cycle();
       for (const CanFrame& f : drain()) {
         if (f.id == 0x605) {
@@ -95,7 +95,12 @@ TEST_F(MasterTest, SendsNmtCommandsAndReportsANodeLeavingOperational) {
 
 TEST_F(MasterTest, ConfiguresInOrderThenStartsTheNode) {
   configure();
-  EXPECT_EQ(writes, (std::vector<std::uint16_t>{0x6060, 0x60C2, 0x60C2, 0x607D, 0x607D, 0x1017}));
+  ASSERT_EQ(writes.size(), 26u);
+  EXPECT_EQ(writes[0], 0x1400);
+  EXPECT_EQ(writes[7], 0x1800);
+  EXPECT_EQ(writes[14], 0x1801);
+  EXPECT_EQ(std::vector<std::uint16_t>(writes.begin() + 20, writes.end()),
+            (std::vector<std::uint16_t>{0x6060, 0x60C2, 0x60C2, 0x607D, 0x607D, 0x1017}));
   EXPECT_EQ(master.joint(0).phase, NodePhase::kStarting);
   EXPECT_TRUE(has_event(Kind::kConfigured));
 }
@@ -125,9 +130,14 @@ TEST_F(MasterTest, SdoAbortFailsStartUpWithTheCode) {
   drain();
   drive->send(co::encode_heartbeat(5, co::NmtState::kBootUp));
   cycle();
-  const auto frames = drain();
-  ASSERT_FALSE(frames.empty());
-  drive->send(co::encode_sdo_server_abort(5, {0x6060, 0}, co::sdo_abort::kValueRange));
+  std::vector<CanFrame> requests;
+  for (const CanFrame& f : drain())
+    if (f.id == 0x605) requests.push_back(f);
+  ASSERT_EQ(requests.size(), 1u);  // one transfer in flight
+  const auto request = co::decode_sdo_request(requests[0], 5);
+  ASSERT_TRUE(request);
+  EXPECT_EQ(request->address.index, 0x1400);  // the PDO layout comes first
+  drive->send(co::encode_sdo_server_abort(5, request->address, co::sdo_abort::kValueRange));
   cycle();
   bool aborted = false, failed = false;
   for (const MasterEvent& e : master.take_events()) {
@@ -135,7 +145,7 @@ TEST_F(MasterTest, SdoAbortFailsStartUpWithTheCode) {
       aborted = true;
       EXPECT_EQ(e.sdo_abort_code, co::sdo_abort::kValueRange);
       EXPECT_NE(e.message.find("value range of parameter exceeded"), std::string::npos);
-      EXPECT_TRUE(e.message.find("0x6060:00") != std::string::npos) << e.message;
+      EXPECT_TRUE(e.message.find("0x1400:01") != std::string::npos) << e.message;
     }
     failed |= e.kind == Kind::kStartupFailed && e.requires_safe_stop();
   }
@@ -148,7 +158,7 @@ TEST_F(MasterTest, ModeDisplayOtherThanCspFailsStartUp) {
   master.start();
   drain();
   drive->send(co::encode_heartbeat(5, co::NmtState::kBootUp));
-  for (int c = 0; c < 20; ++c) {
+  for (int c = 0; c < 40; ++c) {
     cycle();
     for (const CanFrame& f : drain()) {
       const auto req = co::decode_sdo_request(f, 5);

@@ -53,8 +53,16 @@ TEST(MasterConfig, InterpolationPeriodMantissaExponent) {
 TEST(MasterConfig, StartupWritesCoverModeInterpolationLimitsAndHeartbeat) {
   MasterConfig c = MasterConfig::with_nodes({1, 2});
   c.drives[1].scaling.counts_per_radian = -1000.0;  // reversed drive: limits swap
-  const auto w = startup_writes(c, 1);
-  ASSERT_EQ(w.size(), 6u);
+  auto all = startup_writes(c, 1);
+  // PDO layout first: 3 PDOs, each disable + type + clear + entries + count + enable.
+  ASSERT_EQ(all.size(), 20u + 6u);
+  EXPECT_EQ(all[0].address.index, 0x1400);
+  EXPECT_EQ(all[0].value, 0x80000202u);  // RPDO1 of node 2, disabled
+  EXPECT_EQ(all[3].value, 0x60400010u);  // controlword, 16 bit
+  EXPECT_EQ(all[6].value, 0x202u);       // enabled again
+  EXPECT_EQ(all[19].address.index, 0x1801);
+  EXPECT_EQ(all[19].value, 0x282u);
+  const std::vector<StartupWrite> w(all.begin() + 20, all.end());
   EXPECT_EQ(w[0].address.index, 0x6060);
   EXPECT_EQ(w[0].value, 8u);
   EXPECT_EQ(w[1].value, 5u);

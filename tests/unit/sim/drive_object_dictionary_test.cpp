@@ -10,7 +10,7 @@ namespace {
 namespace abort = can::canopen::sdo_abort;
 
 TEST(DriveObjectDictionary, AbortCodesForBadAccess) {
-  DriveObjectDictionary od;
+  DriveObjectDictionary od(3);
   std::uint32_t v = 0;
   int size = 0;
   EXPECT_EQ(od.read({0x2000, 0}, &v, &size), abort::kNoObject);
@@ -23,7 +23,7 @@ TEST(DriveObjectDictionary, AbortCodesForBadAccess) {
 }
 
 TEST(DriveObjectDictionary, WritesAndReadsBack) {
-  DriveObjectDictionary od;
+  DriveObjectDictionary od(3);
   EXPECT_EQ(od.write({0x6060, 0}, 8, 1), 0u);
   EXPECT_EQ(od.write({0x607D, 1}, static_cast<std::uint32_t>(-5000), 4), 0u);
   EXPECT_EQ(od.write({0x1017, 0}, 50, 2), 0u);
@@ -37,6 +37,30 @@ TEST(DriveObjectDictionary, WritesAndReadsBack) {
   od.reset_communication();
   EXPECT_EQ(od.get(0x1017), 0u);
   EXPECT_THROW(od.get(0x1234), std::out_of_range);
+}
+
+TEST(DriveObjectDictionary, PdoLayoutChangesFollowCiA301) {
+  DriveObjectDictionary od(3);
+  EXPECT_TRUE(od.pdo_enabled(0x1800));
+  EXPECT_EQ(od.get(0x1800, 1), 0x183u);
+  // Mapping is locked while the PDO is enabled.
+  EXPECT_EQ(od.pdo_write_abort_code({0x1A00, 0}, 0), abort::kCannotStoreDeviceState);
+  ASSERT_EQ(od.pdo_write_abort_code({0x1800, 1}, 0x80000183), 0u);
+  ASSERT_EQ(od.write({0x1800, 1}, 0x80000183, 4), 0u);
+  EXPECT_FALSE(od.pdo_enabled(0x1800));
+  // Entries only with count 0, and only the supported layout.
+  EXPECT_EQ(od.pdo_write_abort_code({0x1A00, 1}, 0x60410010), abort::kCannotStoreDeviceState);
+  ASSERT_EQ(od.write({0x1A00, 0}, 0, 1), 0u);
+  EXPECT_EQ(od.pdo_write_abort_code({0x1A00, 1}, 0x60410010), 0u);
+  EXPECT_EQ(od.pdo_write_abort_code({0x1A00, 1}, 0x60770010), abort::kCannotMap);  // torque
+  // Enabling needs the full mapping; COB-IDs only base + node.
+  EXPECT_EQ(od.pdo_write_abort_code({0x1800, 1}, 0x183), abort::kCannotStoreDeviceState);
+  ASSERT_EQ(od.write({0x1A00, 0}, 2, 1), 0u);
+  EXPECT_EQ(od.pdo_write_abort_code({0x1800, 1}, 0x183), 0u);
+  EXPECT_EQ(od.pdo_write_abort_code({0x1800, 1}, 0x185), abort::kValueRange);
+  EXPECT_EQ(od.write({0x1800, 2}, 0xFE, 1), abort::kValueRange);  // only synchronous TPDOs
+  od.reset_communication();
+  EXPECT_TRUE(od.pdo_enabled(0x1800));
 }
 
 }  // namespace
