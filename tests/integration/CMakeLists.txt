@@ -1,4 +1,8 @@
-# Whole subsystems together, in-process and stepped (deterministic, faster than real time).
+# Whole subsystems together: the gait CLI end to end; master + simulated drives in-process
+# and stepped (deterministic, faster than real time).
+add_test(NAME gait_cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gait_cli_test.sh $<TARGET_FILE:anguilla>)
+
 anguilla_add_test(joints_over_virtual_can_test
   SOURCES joints_over_virtual_can_test.cpp
   DEPS anguilla_sim
