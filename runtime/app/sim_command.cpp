@@ -15,6 +15,7 @@
 #include "drivers/can/clock.h"
 #include "drivers/can/socket_can_channel.h"
 #include "drivers/sim/simulated_joint_driver.h"
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 
 namespace anguilla::app {
@@ -34,6 +35,7 @@ struct SimOptions {
   double max_torque = sim::ServoParameters{}.max_torque;
   double encoder_noise = 0.0;
   double encoder_resolution = 0.0;
+  model::EelParameters body = sim::default_plant_parameters();  ///< quadratic drag
   std::string drag = "quadratic";
   double duration = 0.0;
   double report_period = 1.0;
@@ -109,7 +111,9 @@ void run_sim(const SimOptions& o) {
   config.servo.max_torque = o.max_torque;
   config.encoder.noise_std = o.encoder_noise;
   config.encoder.resolution = o.encoder_resolution;
-  config.body.drag = model::drag_law_from_string(o.drag);
+  model::EelParameters body = o.body;
+  finish_model_options(&body, o.drag);
+  config.body = body;
   config.seed = o.seed;
   if (!(o.servo_period_us >= 10.0 && o.servo_period_us <= 100000.0))
     throw std::invalid_argument(
@@ -193,8 +197,7 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--encoder-resolution", o->encoder_resolution,
                   "encoder quantisation [rad], 0 = counts")
       ->capture_default_str();
-  cmd->add_option("--drag", o->drag, "drag law of the simulated body: linear or quadratic")
-      ->capture_default_str();
+  add_model_options(cmd, &o->body, &o->drag);  // the simulated body (--links = number of nodes)
   cmd->add_option("--duration", o->duration,
                   "stop after this many seconds (0 = until SIGINT/SIGTERM)")
       ->capture_default_str();
