@@ -177,7 +177,7 @@ void add_sim_command(CLI::App& app) {
       "Answers a CiA 402 master (e.g. the runtime) on the interface like the robot's four drives: "
       "NMT, SDO, SYNC-driven PDOs, heartbeat, EMCY. Prints the simulated eel's ground-truth pose "
       "every --report-period seconds. Example: anguilla sim --can vcan0 --fault "
-      "drop-heartbeat:2@3");
+      "drop-heartbeat:2@3\n");
   cmd->add_option("--can", o->interface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
       ->required();
   cmd->add_option("--nodes", o->nodes, "node ids of the joints' drives, in joint order")
