@@ -152,10 +152,12 @@ bool SocketCanChannel::read_batch() {
   }
   const int n = ::recvmmsg(fd_, msgs, kBatch, MSG_DONTWAIT, nullptr);
   if (n <= 0) {
-    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
+    read_failed_ = n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR;
+    if (read_failed_)
       last_error_ = fmt::format("{}: read failed: {}", interface_, std::strerror(errno));
     return false;
   }
+  read_failed_ = false;
   if (batches_since_offset_++ % 256 == 0) refresh_clock_offset();
   rx_.clear();
   rx_next_ = 0;
@@ -190,7 +192,7 @@ std::optional<CanFrame> SocketCanChannel::receive(Nanoseconds timeout) {
   while (true) {
     if (rx_next_ < rx_.size()) return rx_[rx_next_++];
     if (read_batch()) continue;
-    if (timeout.count() <= 0) return std::nullopt;
+    if (read_failed_ || timeout.count() <= 0) return std::nullopt;  // e.g. interface down
     const std::int64_t now = SteadyClock().now().count();
     if (deadline < 0) deadline = now + timeout.count();
     const std::int64_t left = deadline - now;

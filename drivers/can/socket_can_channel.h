@@ -39,6 +39,7 @@ class SocketCanChannel final : public CanChannel {
   /// Installs CAN_RAW_FILTER (error frames stay enabled independently of the filters).
   void set_filters(const std::vector<CanFilter>& filters) override;
   std::string name() const override { return interface_; }
+  /// Why the last send() or receive() failed ("" if they did not).
   std::string last_error() const override { return last_error_; }
 
   /// File descriptor, for callers that multiplex several channels with poll(2).
@@ -55,6 +56,7 @@ class SocketCanChannel final : public CanChannel {
   std::size_t rx_next_ = 0;
   std::int64_t realtime_minus_monotonic_ns_ = 0;
   unsigned batches_since_offset_ = 0;
+  bool read_failed_ = false;  ///< the last read failed for another reason than "no frame"
 };
 
 }  // namespace anguilla::can
