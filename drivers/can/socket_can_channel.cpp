@@ -1,0 +1,220 @@
+#include "drivers/can/socket_can_channel.h"
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "drivers/can/can_bus_error.h"
+#include "drivers/can/clock.h"
+
+namespace anguilla::can {
+
+static_assert(can_error_class::kBusOff == CAN_ERR_BUSOFF, "error class encoding is SocketCAN's");
+static_assert(can_error_class::kController == CAN_ERR_CRTL, "error class encoding is SocketCAN's");
+static_assert(can_error_controller::kRxPassive == CAN_ERR_CRTL_RX_PASSIVE, "SocketCAN encoding");
+
+namespace {
+
+std::int64_t to_ns(const timespec& ts) {
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interface_(interface_name) {
+  if (interface_name.empty() || interface_name.size() >= IFNAMSIZ)
+    throw std::runtime_error(fmt::format("SocketCAN: invalid interface name '{}'", interface_name));
+  fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd_ < 0)
+    throw std::runtime_error(fmt::format(
+        "SocketCAN: socket(PF_CAN, CAN_RAW) failed: {} (is CAN supported by this kernel?)",
+        std::strerror(errno)));
+  const unsigned index = if_nametoindex(interface_name.c_str());
+  if (index == 0) {
+    const int err = errno;
+    ::close(fd_);
+    throw std::runtime_error(
+        fmt::format("SocketCAN: no interface '{}': {}", interface_name, std::strerror(err)));
+  }
+  can_err_mask_t err_mask = CAN_ERR_MASK;
+  ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask));
+  const int on = 1;
+  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
+  refresh_clock_offset();
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(index);
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) < 0) {
+    const int err = errno;
+    ::close(fd_);
+    throw std::runtime_error(
+        fmt::format("SocketCAN: bind to '{}' failed: {}", interface_name, std::strerror(err)));
+  }
+}
+
+SocketCanChannel::~SocketCanChannel() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+namespace {
+
+bool to_raw(const CanFrame& frame, can_frame& raw, std::string& error) {
+  try {
+    frame.validate();
+  } catch (const std::invalid_argument& e) {
+    error = e.what();
+    return false;
+  }
+  raw = can_frame{};
+  raw.can_id = frame.id;
+  if (frame.is_extended) raw.can_id |= CAN_EFF_FLAG;
+  if (frame.is_remote) raw.can_id |= CAN_RTR_FLAG;
+  if (frame.is_error) raw.can_id |= CAN_ERR_FLAG;
+  raw.len = frame.dlc;
+  std::memcpy(raw.data, frame.data.data(), 8);
+  return true;
+}
+
+constexpr unsigned kBatch = 32;
+
+}  // namespace
+
+bool SocketCanChannel::send(const CanFrame& frame) { return send_batch(std::span(&frame, 1)) == 1; }
+
+std::size_t SocketCanChannel::send_batch(std::span<const CanFrame> frames) {
+  std::size_t done = 0;
+  while (done < frames.size()) {
+    can_frame raw[kBatch];
+    iovec iov[kBatch];
+    mmsghdr msgs[kBatch];
+    unsigned n = 0;
+    bool invalid = false;
+    for (; n < kBatch && done + n < frames.size(); ++n) {
+      if (!to_raw(frames[done + n], raw[n], last_error_)) {
+        invalid = true;
+        break;
+      }
+      iov[n] = {&raw[n], sizeof(can_frame)};
+      msgs[n] = mmsghdr{};
+      msgs[n].msg_hdr.msg_iov = &iov[n];
+      msgs[n].msg_hdr.msg_iovlen = 1;
+    }
+    if (n > 0) {
+      const int sent = ::sendmmsg(fd_, msgs, n, 0);
+      if (sent < 0) {
+        last_error_ = fmt::format("{}: write failed: {}", interface_, std::strerror(errno));
+        return done;
+      }
+      done += static_cast<std::size_t>(sent);
+      if (static_cast<unsigned>(sent) < n) {
+        last_error_ = fmt::format("{}: transmit queue full after {} frames", interface_, done);
+        return done;
+      }
+    }
+    if (invalid) return done;
+  }
+  last_error_.clear();
+  return done;
+}
+
+void SocketCanChannel::refresh_clock_offset() {
+  timespec mono{}, real{};
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  clock_gettime(CLOCK_REALTIME, &real);
+  realtime_minus_monotonic_ns_ = to_ns(real) - to_ns(mono);
+  batches_since_offset_ = 0;
+}
+
+bool SocketCanChannel::read_batch() {
+  can_frame raw[kBatch];
+  iovec iov[kBatch];
+  alignas(cmsghdr) char control[kBatch][CMSG_SPACE(sizeof(timespec))];
+  mmsghdr msgs[kBatch];
+  for (unsigned i = 0; i < kBatch; ++i) {
+    iov[i] = {&raw[i], sizeof(can_frame)};
+    msgs[i] = mmsghdr{};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+    msgs[i].msg_hdr.msg_control = control[i];
+    msgs[i].msg_hdr.msg_controllen = sizeof(control[i]);
+  }
+  const int n = ::recvmmsg(fd_, msgs, kBatch, MSG_DONTWAIT, nullptr);
+  if (n <= 0) {
+    read_failed_ = n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR;
+    if (read_failed_)
+      last_error_ = fmt::format("{}: read failed: {}", interface_, std::strerror(errno));
+    return false;
+  }
+  read_failed_ = false;
+  if (batches_since_offset_++ % 256 == 0) refresh_clock_offset();
+  rx_.clear();
+  rx_next_ = 0;
+  for (int i = 0; i < n; ++i) {
+    if (msgs[i].msg_len != sizeof(can_frame)) continue;  // not a classic frame (FD is off)
+    const can_frame& r = raw[i];
+    CanFrame f;
+    f.is_error = r.can_id & CAN_ERR_FLAG;
+    f.is_extended = r.can_id & CAN_EFF_FLAG;
+    f.is_remote = r.can_id & CAN_RTR_FLAG;
+    f.id = r.can_id & (f.is_error ? CAN_ERR_MASK : f.is_extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+    f.dlc = r.len > 8 ? 8 : r.len;
+    std::memcpy(f.data.data(), r.data, 8);
+    std::int64_t stamp = -1;
+    msghdr& h = msgs[i].msg_hdr;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+        timespec kernel{};
+        std::memcpy(&kernel, CMSG_DATA(c), sizeof(kernel));
+        stamp = to_ns(kernel) - realtime_minus_monotonic_ns_;
+      }
+    }
+    if (stamp < 0) stamp = SteadyClock().now().count();  // no kernel stamp: reception time
+    f.timestamp = Nanoseconds{stamp};
+    rx_.push_back(f);
+  }
+  return !rx_.empty();
+}
+
+std::optional<CanFrame> SocketCanChannel::receive(Nanoseconds timeout) {
+  std::int64_t deadline = -1;
+  while (true) {
+    if (rx_next_ < rx_.size()) return rx_[rx_next_++];
+    if (read_batch()) continue;
+    if (read_failed_ || timeout.count() <= 0) return std::nullopt;  // e.g. interface down
+    const std::int64_t now = SteadyClock().now().count();
+    if (deadline < 0) deadline = now + timeout.count();
+    const std::int64_t left = deadline - now;
+    if (left <= 0) return std::nullopt;
+    pollfd p{fd_, POLLIN, 0};
+    timespec wait{static_cast<time_t>(left / 1'000'000'000),
+                  static_cast<long>(left % 1'000'000'000)};
+    if (::ppoll(&p, 1, &wait, nullptr) == 0) return std::nullopt;  // timed out
+  }
+}
+
+void SocketCanChannel::set_filters(const std::vector<CanFilter>& filters) {
+  std::vector<can_filter> raw;
+  for (const CanFilter& f : filters) raw.push_back({f.id, f.mask});
+  if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, raw.empty() ? nullptr : raw.data(),
+                   static_cast<socklen_t>(raw.size() * sizeof(can_filter))) < 0)
+    throw std::runtime_error(
+        fmt::format("{}: CAN_RAW_FILTER failed: {}", interface_, std::strerror(errno)));
+  if (raw.empty()) {  // an empty list would drop everything; accept all instead
+    can_filter all{0, 0};
+    ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, &all, sizeof(all));
+  }
+}
+
+}  // namespace anguilla::can

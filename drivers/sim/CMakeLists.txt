@@ -1,0 +1,11 @@
+# drivers/sim: the simulated joint driver (CiA 402 drive emulation, servo dynamics, the eel
+# body from runtime/model, fault injection). Depends on model and can.
+anguilla_add_library(sim
+  SOURCES
+    servo_axis.cpp
+    drive_object_dictionary.cpp
+    simulated_drive.cpp
+    simulated_eel.cpp
+    simulated_joint_driver.cpp
+    in_process_joints.cpp
+  DEPS anguilla_model anguilla_can)
