@@ -25,8 +25,9 @@ struct WaveArgs {
   std::string drag = "linear";
   std::string primitive = "forward";
   int harmonics = 5;
-  double period = 6.283185307179586;
+  double period = gait::kPaperPeriod;
   int periods = 1;
+  int steps = 0;
   bool reverse = false;
   bool json = false;
 };
@@ -39,6 +40,7 @@ void run_wave(const WaveArgs& a) {
   const Eigen::VectorXd z0 = gait::rest_state(params, wave.shape0);
   gait::SimulationOptions options;
   options.periods = a.periods;
+  options.steps_per_period = a.steps;
   const Eigen::VectorXd zT = gait::simulate_gait(params, wave.gait, z0, options);
   if (a.json) {
     print_json({{"alpha", gait::to_json(wave.gait.alpha)},
@@ -66,8 +68,8 @@ struct SolveArgs {
   bool target_from_wave = false;
   int periods = 1;
   int harmonics = 5;
-  double period = 6.283185307179586;
-  int steps = 128;
+  double period = gait::kPaperPeriod;
+  int steps = 0;
   double tolerance = 1e-6;
   double time_limit = 30.0;
   std::string z0;
@@ -111,7 +113,7 @@ int run_solve(const SolveArgs& a) {
   file.params = params;
   file.primitive = a.primitive;
   file.periods = a.periods;
-  file.steps_per_period = a.steps;
+  file.steps_per_period = solver.flow().steps_per_period();
   file.z0 = problem.z0;
   file.z_target = problem.z_target;
   file.zT = report.end_state;
@@ -203,6 +205,8 @@ void add_gait_command(CLI::App& app) {
       ->capture_default_str();
   wave->add_option("--period", wave_args->period, "T")->capture_default_str();
   wave->add_option("--periods", wave_args->periods, "Periods to simulate")->capture_default_str();
+  wave->add_option("--steps", wave_args->steps, "RK4 steps per period (0: h = 2 pi / 128)")
+      ->capture_default_str();
   wave->add_flag("--reverse", wave_args->reverse,
                  "Run the other way (forward: tail first; turn: counter-clockwise; parallel: +y)");
   wave->add_flag("--json", wave_args->json, "Machine-readable output");
@@ -223,7 +227,8 @@ void add_gait_command(CLI::App& app) {
   solve->add_option("--periods", solve_args->periods, "Periods of the gait")->capture_default_str();
   solve->add_option("--harmonics", solve_args->harmonics, "F")->capture_default_str();
   solve->add_option("--period", solve_args->period, "T")->capture_default_str();
-  solve->add_option("--steps", solve_args->steps, "RK4 steps per period")->capture_default_str();
+  solve->add_option("--steps", solve_args->steps, "RK4 steps per period (0: h = 2 pi / 128)")
+      ->capture_default_str();
   solve->add_option("--tolerance", solve_args->tolerance, "Terminal error to reach")
       ->capture_default_str();
   solve->add_option("--time-limit", solve_args->time_limit, "Seconds before giving up")

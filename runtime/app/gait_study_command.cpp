@@ -1,8 +1,12 @@
 // `anguilla gait paper | plot | bench`.
+#include <spawn.h>
+#include <sys/wait.h>
 #include <algorithm>
 #include <chrono>
+
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -20,6 +24,8 @@
 #include "runtime/gait/paper_reproduction.h"
 #include "runtime/gait/primitive.h"
 #include "runtime/model/link_kinematics.h"
+
+extern char** environ;
 
 namespace anguilla::app {
 
@@ -150,11 +156,24 @@ void run_plot(const PlotArgs& a) {
   const std::string data_path = a.output + ".json";
   std::ofstream(data_path) << data.dump();
   const std::filesystem::path script = find_script("plot_gait.py");
-  const std::string cmd =
-      fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script.string(), data_path, a.output);
-  const int rc = std::system(cmd.c_str());
+  // Debian's python3 (with matplotlib), not whatever python3 is first on PATH.
+  const std::string python = "/usr/bin/python3";
+  std::vector<std::string> args = {python, script.string(), data_path, a.output};
+  std::vector<char*> argv;
+  for (auto& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawn_error = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  int status = 0;
+  if (spawn_error == 0) waitpid(pid, &status, 0);
   std::filesystem::remove(data_path);
-  if (rc != 0) throw std::runtime_error(fmt::format("plotting failed ({}): exit {}", cmd, rc));
+  if (spawn_error != 0)
+    throw std::runtime_error(fmt::format("cannot run {}: {}", python, std::strerror(spawn_error)));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(
+        fmt::format("plotting failed: {} {} exited with {}", python, script.string(),
+                    WIFEXITED(status) ? fmt::format("code {}", WEXITSTATUS(status))
+                                      : fmt::format("signal {}", WTERMSIG(status))));
   if (a.json) {
     print_json({{"gait", a.path}, {"output", a.output}, {"series", data["series"].size()}});
   } else {
@@ -180,7 +199,8 @@ void run_bench(bool as_json, int repeats) {
   gait::PrimitiveRequest request;
   request.target_from_wave = true;
   const auto problem = gait::make_primitive_problem(params, request);
-  gait::GaitFlow flow(params, problem.wave.gait.basis, 1, request.steps_per_period);
+  const int steps = gait::default_steps_per_period(request.period);
+  gait::GaitFlow flow(params, problem.wave.gait.basis, 1, steps);
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
   const double sim =
@@ -204,8 +224,7 @@ void run_bench(bool as_json, int repeats) {
     return;
   }
   std::printf("medians on this machine (one thread):\n");
-  std::printf("  one-period simulation (RK4, %d steps)   %10.1f us\n", request.steps_per_period,
-              sim);
+  std::printf("  one-period simulation (RK4, %d steps)   %10.1f us\n", steps, sim);
   std::printf("  one Jacobian dz(T)/dalpha (sensitivities) %8.1f us\n", jacobian);
   std::printf("  paper forward solve to 1e-6             %10.2f ms (terminal error %.2g)\n",
               solve / 1e3, error);

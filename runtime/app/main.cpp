@@ -1,11 +1,16 @@
 #include <cstdio>
 #include <exception>
 
+#include <glog/logging.h>
 #include <CLI/CLI.hpp>
 
 #include "runtime/app/commands.h"
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog; its per-iteration chatter is not for operators (errors still show).
+  FLAGS_minloglevel = google::GLOG_ERROR;
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging("anguilla");
   CLI::App app{
       "anguilla: runtime for the robotic eel REEL II (gaits, missions, CAN joints, DDS bus)",
       "anguilla"};

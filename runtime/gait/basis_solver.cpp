@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <Eigen/SVD>
 
+#include "runtime/gait/gait.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
@@ -116,10 +117,13 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
     : params_(params),
       basis_(basis),
       options_(options),
-      flow_(params, basis, options.periods, options.steps_per_period),
+      flow_(params, basis, options.periods,
+            options.steps_per_period > 0 ? options.steps_per_period
+                                         : default_steps_per_period(basis.period())),
       coarse_flow_(params, basis, options.periods,
-                   options.coarse_steps_per_period > 0 ? options.coarse_steps_per_period
-                                                       : options.steps_per_period) {
+                   options.coarse_steps_per_period > 0
+                       ? options.coarse_steps_per_period
+                       : default_steps_per_period(basis.period(), 0.5)) {
   const int n = params_.state_dim();
   if (options_.weights.size() == 0) options_.weights = Eigen::VectorXd::Ones(n);
   if (options_.weights.size() != n)
@@ -136,6 +140,9 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
   positive("tolerance", options_.tolerance);
   positive("gamma_initial", options_.gamma_initial);
   positive("time_limit_s", options_.time_limit_s);
+  if (options_.sqp_finish_gamma > options_.gamma_max)
+    throw std::invalid_argument(fmt::format("sqp_finish_gamma = {} is above gamma_max = {}",
+                                            options_.sqp_finish_gamma, options_.gamma_max));
   if (!(options_.gamma_factor > 1.0))
     throw std::invalid_argument(
         fmt::format("gamma_factor = {} must be > 1", options_.gamma_factor));
@@ -184,10 +191,12 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   // the KKT system [H A^T; A 0] [d; lambda] = [-2 alpha; -c] with A = dc/dalpha and H a damped
   // BFGS model (Powell) of the Lagrangian's Hessian 2I + sum lambda_i d2c_i, started at 2I:
   // the curvature term Gauss-Newton leaves out, so convergence is superlinear instead of
-  // linear. A step is accepted when it is finite and lowers the constraint error or the cost
-  // (halved up to eight times otherwise). Done when |c| <= tolerance / 10 and the KKT residual
-  // |2 alpha + A^T lambda| <= 1e-4 |alpha|. On failure the starting point is restored and the
-  // caller goes on with penalty stages.
+  // linear. A step is accepted when it is finite and lowers the constraint error, or lowers
+  // the cost while at most doubling the constraint error (halved up to eight times otherwise).
+  // Stricter merit-function tests (|alpha|^2 + rho |c|_1) cut steps short near the solution
+  // (the Maratos effect) and took 2-3x more iterations on the paper problems. Done when |c| <=
+  // tolerance / 10 and the KKT residual |2 alpha + A^T lambda| <= 1e-4 |alpha|. On failure the
+  // starting point is restored and the caller goes on with penalty stages.
   const int n = params_.state_dim();
   const int na = flow_.alpha_dim();
   const Eigen::VectorXd& w = options_.weights;
@@ -246,7 +255,8 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
       for (double scale = 1.0; scale > 0.003; scale *= 0.5) {
         next = alpha + scale * d;
         if (constraints(next, &c_next, nullptr) &&
-            (c_next.norm() <= c.norm() || next.squaredNorm() < alpha.squaredNorm())) {
+            (c_next.norm() <= c.norm() ||
+             (next.squaredNorm() < alpha.squaredNorm() && c_next.norm() <= 2.0 * c.norm()))) {
           accepted = true;
           break;
         }

@@ -35,12 +35,12 @@ namespace anguilla::gait {
 
 struct SolveOptions {
   int periods = 1;
-  int steps_per_period = 128;
-  /// RK4 steps per period for the penalty stages before the SQP finish (0: the same as
-  /// steps_per_period). Those stages only warm-start the finish, so a coarser model
-  /// (64 steps: ~5e-4 from the 128-step one) halves their cost; the finish, any later stage
-  /// and the reported error always use steps_per_period.
-  int coarse_steps_per_period = 64;
+  int steps_per_period = 0;  ///< RK4 steps per period; 0 = default_steps_per_period(T)
+  /// RK4 steps per period for the penalty stages before the SQP finish (0: half the default,
+  /// default_steps_per_period(T, 0.5): 64 at T = 2 pi, ~5e-4 from the 128-step model). Those
+  /// stages only warm-start the finish, so the coarser model halves their cost; the finish,
+  /// any later stage and the reported error always use steps_per_period.
+  int coarse_steps_per_period = 0;
   /// One penalty stage at 1e3 (coarse model) steers into a basin, then the SQP finish.
   double gamma_initial = 1e3;
   double gamma_factor = 100.0;

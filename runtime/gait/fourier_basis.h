@@ -18,6 +18,9 @@
 
 namespace anguilla::gait {
 
+/// The paper's period, T = 2 pi (nondimensional time).
+inline constexpr double kPaperPeriod = 6.283185307179586;
+
 class FourierBasis {
  public:
   /// harmonics F >= 1, period T > 0 [time units of the model]. Throws std::invalid_argument.

@@ -1,5 +1,6 @@
 #include "runtime/gait/gait.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -41,20 +42,32 @@ Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& ga
   std::function<void(double, const Vec&)> obs;
   if (observer) obs = [&](double t, const Vec& z) { observer(t, Eigen::VectorXd(z)); };
   const double t1 = options.periods * gait.basis.period();
+  const int steps = options.steps_per_period > 0 ? options.steps_per_period
+                                                 : default_steps_per_period(gait.basis.period());
   const Vec start = z0;
   Vec end;
   if (options.adaptive) {
     end = model::integrate_adaptive(rhs, start, 0.0, t1, model::AdaptiveOptions{}, nullptr, obs);
   } else {
-    end =
-        model::integrate_rk4(rhs, start, 0.0, t1, options.periods * options.steps_per_period, obs);
+    end = model::integrate_rk4(rhs, start, 0.0, t1, options.periods * steps, obs);
   }
-  if (!end.allFinite())
+  if (!end.allFinite()) {
+    if (options.adaptive)
+      throw std::runtime_error(fmt::format(
+          "the simulation diverged (non-finite state within {} periods): the gait's inputs are "
+          "too large for the model",
+          options.periods));
     throw std::runtime_error(fmt::format(
         "the simulation diverged (non-finite state after {} periods): the drag makes the "
-        "momentum equation stiff, raise steps_per_period above {}",
-        options.periods, options.steps_per_period));
+        "momentum equation stiff, raise the RK4 steps per period above {}",
+        options.periods, steps));
+  }
   return Eigen::VectorXd(end);
+}
+
+int default_steps_per_period(double period, double scale) {
+  const double step = kPaperPeriod / 128.0;
+  return std::max(16, static_cast<int>(std::ceil(scale * period / step - 1e-9)));
 }
 
 Eigen::VectorXd rest_state(const model::EelParameters& params, const Eigen::VectorXd& r0) {

@@ -13,7 +13,7 @@ namespace anguilla::gait {
 
 /// Periodic joint velocities u(t) = sum alpha_k e_k(t) for `joints` joints (fourier_basis.h).
 struct Gait {
-  FourierBasis basis{5, 6.283185307179586};
+  FourierBasis basis{5, kPaperPeriod};
   int joints = 4;
   Eigen::VectorXd alpha = Eigen::VectorXd::Zero(40);
 
@@ -27,13 +27,18 @@ struct Gait {
 /// How a gait is integrated.
 struct SimulationOptions {
   int periods = 1;
-  /// RK4 steps per period. For the REEL II defaults (T = 2 pi) the drag makes the momentum
-  /// equation stiff: 32 steps are unstable, 64 err ~5e-4, 128 ~2e-5, 256 ~1e-6 against the
-  /// adaptive reference (tests/unit/model/integrators_test.cpp checks the 16x law).
-  int steps_per_period = 128;
+  /// RK4 steps per period; 0 = default_steps_per_period(T).
+  int steps_per_period = 0;
   /// Reference run: adaptive step-doubling RK4 at 1e-12 instead of fixed-step RK4.
   bool adaptive = false;
 };
+
+/// RK4 steps for one period of length T at the default step h = 2 pi / 128 = 0.049: the drag
+/// makes the momentum equation stiff, and for REEL II at T = 2 pi 32 steps are unstable,
+/// 64 err ~5e-4, 128 ~2e-5, 256 ~1e-6 against the adaptive reference
+/// (tests/unit/model/integrators_test.cpp checks the 16x law). What matters is h, so the count
+/// scales with T. `scale` 0.5 gives the coarse model of the basis solver's first stage.
+int default_steps_per_period(double period, double scale = 1.0);
 
 using StateObserver = std::function<void(double t, const Eigen::VectorXd& z)>;
 

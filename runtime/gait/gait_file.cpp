@@ -95,46 +95,94 @@ json to_json(const GaitFile& f) {
   return j;
 }
 
+namespace {
+
+// Typed, range-checked field readers: every error names the field and the value.
+class Fields {
+ public:
+  Fields(const json& j, std::string prefix) : j_(j), prefix_(std::move(prefix)) {}
+
+  bool has(const char* key) const { return j_.contains(key); }
+  const json& need(const char* key) const {
+    if (!j_.contains(key))
+      throw std::invalid_argument(fmt::format("{}has no \"{}\"", prefix_, key));
+    return j_[key];
+  }
+  int integer(const char* key, int fallback, long min, long max) const {
+    if (!j_.contains(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_number_integer())
+      throw std::invalid_argument(fmt::format("{} = {} is not an integer", key, v.dump()));
+    const long long x = v.get<long long>();
+    if (x < min || x > max)
+      throw std::invalid_argument(fmt::format("{} = {} is outside {}..{}", key, x, min, max));
+    return static_cast<int>(x);
+  }
+  double number(const char* key, double fallback) const {
+    if (!j_.contains(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_number())
+      throw std::invalid_argument(fmt::format("{} = {} is not a number", key, v.dump()));
+    return v.get<double>();
+  }
+  bool boolean(const char* key, bool fallback) const {
+    if (!j_.contains(key)) return fallback;
+    if (!j_[key].is_boolean())
+      throw std::invalid_argument(fmt::format("{} = {} is not true/false", key, j_[key].dump()));
+    return j_[key].get<bool>();
+  }
+  std::string text(const char* key) const {
+    if (!j_.contains(key)) return {};
+    if (!j_[key].is_string())
+      throw std::invalid_argument(fmt::format("{} = {} is not a string", key, j_[key].dump()));
+    return j_[key].get<std::string>();
+  }
+  /// An optional state-sized vector.
+  Eigen::VectorXd state(const char* key, int size) const {
+    if (!j_.contains(key)) return {};
+    Eigen::VectorXd v = vector_from_json(j_[key], key);
+    if (v.size() != size)
+      throw std::invalid_argument(
+          fmt::format("{} has {} entries, expected {}", key, v.size(), size));
+    return v;
+  }
+
+ private:
+  const json& j_;
+  std::string prefix_;
+};
+
+}  // namespace
+
 GaitFile gait_file_from_json(const json& j) {
   if (!j.is_object()) throw std::invalid_argument("a gait file is a JSON object");
-  auto need = [&](const char* key) -> const json& {
-    if (!j.contains(key)) throw std::invalid_argument(fmt::format("gait file has no \"{}\"", key));
-    return j[key];
-  };
+  const Fields fields(j, "gait file ");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
-  const json& harmonics = need("harmonics");
-  if (!harmonics.is_number_integer())
-    throw std::invalid_argument(fmt::format("harmonics = {} is not an integer", harmonics.dump()));
-  const json& period = need("period");
-  if (!period.is_number())
-    throw std::invalid_argument(fmt::format("period = {} is not a number", period.dump()));
-  f.gait.basis = FourierBasis(harmonics.get<int>(), period.get<double>());
+  const int n = f.params.state_dim();
+  fields.need("harmonics");
+  fields.need("period");
+  f.gait.basis = FourierBasis(fields.integer("harmonics", 0, 1, 64), fields.number("period", 0.0));
   f.gait.joints = f.params.shape_dim();
-  f.gait.alpha = vector_from_json(need("alpha"), "alpha");
+  f.gait.alpha = vector_from_json(fields.need("alpha"), "alpha");
   f.gait.validate();
-  f.z0 = vector_from_json(need("z0"), "z0");
-  if (f.z0.size() != f.params.state_dim())
-    throw std::invalid_argument(
-        fmt::format("z0 has {} entries, expected {}", f.z0.size(), f.params.state_dim()));
-  if (j.contains("z_target")) f.z_target = vector_from_json(j["z_target"], "z_target");
-  if (j.contains("zT")) f.zT = vector_from_json(j["zT"], "zT");
-  if (j.contains("weights")) f.weights = vector_from_json(j["weights"], "weights");
-  if (j.contains("component_error"))
-    f.component_error = vector_from_json(j["component_error"], "component_error");
-  if (j.contains("periods")) f.periods = j["periods"].get<int>();
-  if (f.periods < 1)
-    throw std::invalid_argument(fmt::format("periods = {} must be >= 1", f.periods));
-  if (j.contains("steps_per_period")) f.steps_per_period = j["steps_per_period"].get<int>();
-  if (j.contains("primitive")) f.primitive = j["primitive"].get<std::string>();
-  f.j = j.value("j", f.gait.cost());
-  f.terminal_error = j.value("terminal_error", 0.0);
-  f.success = j.value("success", true);
-  f.message = j.value("message", std::string());
-  f.iterations = j.value("iterations", 0);
-  f.solve_time_s = j.value("solve_time_s", 0.0);
-  f.gamma = j.value("gamma", 0.0);
-  f.j_wave = j.value("j_wave", 0.0);
+  fields.need("z0");
+  f.z0 = fields.state("z0", n);
+  f.z_target = fields.state("z_target", n);
+  f.zT = fields.state("zT", n);
+  f.weights = fields.state("weights", n);
+  f.component_error = fields.state("component_error", n);
+  f.periods = fields.integer("periods", 1, 1, 10000);
+  f.steps_per_period = fields.integer("steps_per_period", 0, 0, 1'000'000);
+  f.primitive = fields.text("primitive");
+  f.j = fields.number("j", f.gait.cost());
+  f.terminal_error = fields.number("terminal_error", 0.0);
+  f.success = fields.boolean("success", true);
+  f.message = fields.text("message");
+  f.iterations = fields.integer("iterations", 0, 0, 1'000'000'000);
+  f.solve_time_s = fields.number("solve_time_s", 0.0);
+  f.gamma = fields.number("gamma", 0.0);
+  f.j_wave = fields.number("j_wave", 0.0);
   if (j.contains("wave")) {
     const json& w = j["wave"];
     if (!w.is_object() || !w.contains("alpha") || !w.contains("z0"))

@@ -28,7 +28,7 @@ struct GaitFile {
   model::EelParameters params;
   std::string primitive;  ///< may be empty
   int periods = 1;
-  int steps_per_period = 128;
+  int steps_per_period = 0;  ///< 0 = default_steps_per_period(period)
   Eigen::VectorXd z0, z_target, zT, weights, component_error;
   double j = 0.0, terminal_error = 0.0, j_wave = 0.0, gamma = 0.0, solve_time_s = 0.0;
   int iterations = 0;

@@ -1,6 +1,7 @@
 #include "runtime/gait/primitive.h"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -33,6 +34,13 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
     if (request.distance) throw std::invalid_argument("turn: takes --angle, not --distance");
     if (!std::isfinite(*request.angle))
       throw std::invalid_argument(fmt::format("turn: angle = {} is not finite", *request.angle));
+    // The heading error is wrapped to (-pi, pi], so a larger turn would be met by a smaller one.
+    if (std::abs(*request.angle) > std::numbers::pi)
+      throw std::invalid_argument(fmt::format(
+          "turn: angle = {} rad is beyond +-pi: headings are compared modulo 2 pi, so split "
+          "the turn into several (e.g. {} turns of {:.4f})",
+          *request.angle, static_cast<int>(std::ceil(std::abs(*request.angle) / std::numbers::pi)),
+          *request.angle / std::ceil(std::abs(*request.angle) / std::numbers::pi)));
   }
   if (request.periods < 1)
     throw std::invalid_argument(fmt::format("periods = {} must be >= 1", request.periods));
@@ -57,7 +65,9 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
     if (!std::isfinite(problem.z0[i]))
       throw std::invalid_argument(fmt::format("z0[{}] = {} is not finite", i, problem.z0[i]));
 
-  const GaitFlow flow(params, problem.wave.gait.basis, request.periods, request.steps_per_period);
+  const int steps = request.steps_per_period > 0 ? request.steps_per_period
+                                                 : default_steps_per_period(request.period);
+  const GaitFlow flow(params, problem.wave.gait.basis, request.periods, steps);
   problem.wave_end_state = flow.end_state(problem.wave.gait.alpha, problem.z0);
 
   problem.weights = Eigen::VectorXd::Zero(n);

@@ -29,8 +29,8 @@ struct PrimitiveRequest {
   bool target_from_wave = false;
   int periods = 1;
   int harmonics = 5;
-  double period = 6.283185307179586;
-  int steps_per_period = 128;
+  double period = kPaperPeriod;
+  int steps_per_period = 0;  ///< 0 = default_steps_per_period(period)
   /// Start state; empty = at rest at the origin in the wave's initial shape.
   Eigen::VectorXd z0;
 };

@@ -20,8 +20,10 @@
 /// `reverse` runs a primitive the other way: forward swims tail first (phi_k -> -phi_k, the
 /// wave runs tail -> head); turn and parallel are mirrored (psi -> -psi), turning
 /// counter-clockwise and moving towards +y. For n != 5 the same phase law is used per joint
-/// (forward: (k-1) pi/2; turn and parallel: front half / rear half patterns; offsets scaled to the
-/// chain).
+/// (forward: (k-1) pi/2; turn and parallel: the front/rear half patterns counted from the
+/// middle) with REEL II's offsets reused, not re-tuned: those waves do move the chain, but they
+/// were designed and tested for REEL II only (a 7-link turn wave drifts about as far as it
+/// turns).
 
 #include <string>
 

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -61,8 +62,9 @@ struct AdaptiveStats {
   long rejected = 0;
 };
 
-/// Adaptive step-doubling RK4 from t0 to t1 (double states). Throws std::runtime_error if the
-/// step falls below min_step or max_steps is exceeded (a stiff or blown-up system).
+/// Adaptive step-doubling RK4 from t0 to t1 (double states). A step whose result is not
+/// finite is rejected like any too-large step. Throws std::runtime_error if the step falls
+/// below min_step or max_steps is exceeded (a stiff or blown-up system).
 template <typename Vector, typename Rhs>
 Vector integrate_adaptive(const Rhs& rhs, Vector z, double t0, double t1,
                           const AdaptiveOptions& options = {}, AdaptiveStats* stats = nullptr,
@@ -86,7 +88,8 @@ Vector integrate_adaptive(const Rhs& rhs, Vector z, double t0, double t1,
     double err = 0.0;
     for (int i = 0; i < z.size(); ++i) {
       const double scale = options.abs_tol + options.rel_tol * std::abs(half[i]);
-      err = std::max(err, std::abs(half[i] - full[i]) / 15.0 / scale);
+      const double e = std::abs(half[i] - full[i]) / 15.0 / scale;
+      err = std::isfinite(e) ? std::max(err, e) : std::numeric_limits<double>::infinity();
     }
     if (err <= 1.0 || h <= options.min_step) {
       if (h <= options.min_step && err > 1.0)
@@ -99,7 +102,7 @@ Vector integrate_adaptive(const Rhs& rhs, Vector z, double t0, double t1,
     } else {
       ++st.rejected;
     }
-    const double factor = err == 0.0 ? 4.0 : 0.9 * std::pow(err, -0.2);
+    const double factor = err == 0.0 ? 4.0 : std::isinf(err) ? 0.2 : 0.9 * std::pow(err, -0.2);
     h *= std::clamp(factor, 0.2, 4.0);
   }
   return z;

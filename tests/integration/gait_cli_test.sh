@@ -53,7 +53,12 @@ set +e
 "$anguilla" gait solve --primitive forward --distance 1 --z0 '[0,0,"a"]' > /dev/null 2> "$tmp/z0.err"; rc_z0=$?
 echo '{"alpha": [1, 2' > "$tmp/broken.json"
 "$anguilla" gait simulate "$tmp/broken.json" > /dev/null 2> "$tmp/broken.err"; rc_broken=$?
+$py -c "import json,sys; g=json.load(open(sys.argv[1])); g['periods']='x'; json.dump(g, open(sys.argv[2],'w'))" "$tmp/turn.json" "$tmp/badtype.json"
+"$anguilla" gait simulate "$tmp/badtype.json" > /dev/null 2> "$tmp/badtype.err"; rc_type=$?
+"$anguilla" gait solve --primitive turn --angle 7 > /dev/null 2> "$tmp/bigturn.err"; rc_big=$?
 set -e
+[[ $rc_type -ne 0 ]] && grep -q "periods" "$tmp/badtype.err" || fail "bad field type: $(cat "$tmp/badtype.err")"
+[[ $rc_big -ne 0 ]] && grep -q "split" "$tmp/bigturn.err" || fail "turn beyond pi: $(cat "$tmp/bigturn.err")"
 [[ $rc_nan -ne 0 ]] && grep -qi "nan" "$tmp/nan.err" || fail "NaN distance: $(cat "$tmp/nan.err")"
 [[ $rc_turn -ne 0 ]] && grep -q "angle" "$tmp/turnd.err" || fail "turn with distance: $(cat "$tmp/turnd.err")"
 [[ $rc_z0 -ne 0 ]] && grep -q "z0\[2\]" "$tmp/z0.err" || fail "bad z0: $(cat "$tmp/z0.err")"

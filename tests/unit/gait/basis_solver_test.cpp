@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/SVD>
 
+#include "runtime/gait/gait.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::gait {
@@ -104,6 +105,28 @@ TEST(BasisSolver, ReachesPoseTargetsOfEachPrimitive) {
   }
 }
 
+// Other periods: the RK4 step, not the step count, is what the stiffness limits, so the
+// default step count scales with T and the solve still works.
+TEST(BasisSolver, SolvesForOtherPeriods) {
+  for (double period : {3.0, 12.566370614359172}) {
+    PrimitiveRequest request;
+    request.primitive = Primitive::kTurn;
+    request.angle = -0.5;
+    request.period = period;
+    const PrimitiveProblem problem = make_primitive_problem(kReel, request);
+    SolveOptions options;
+    options.weights = problem.weights;
+    BasisSolver solver(kReel, problem.wave.gait.basis, options);
+    EXPECT_EQ(solver.flow().steps_per_period(), default_steps_per_period(period));
+    const SolveReport report = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+    EXPECT_TRUE(report.success) << "T = " << period << ": " << report.message;
+    EXPECT_NEAR(report.end_state[2], -0.5, 1e-6);
+  }
+  EXPECT_EQ(default_steps_per_period(kPaperPeriod), 128);
+  EXPECT_EQ(default_steps_per_period(kPaperPeriod, 0.5), 64);
+  EXPECT_EQ(default_steps_per_period(4 * kPaperPeriod), 512);
+}
+
 // A target beyond reach comes back as a failure with the best gait, never as a silent success.
 TEST(BasisSolver, UnreachableTargetFailsClearlyWithTheBestGait) {
   PrimitiveRequest request;
@@ -136,6 +159,9 @@ TEST(BasisSolver, RejectsMalformedInputNamingIt) {
   SolveOptions negative;
   negative.weights = Eigen::VectorXd::Constant(10, -1.0);
   EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, negative), std::invalid_argument);
+  SolveOptions never_finishes;
+  never_finishes.sqp_finish_gamma = 1e12;  // above gamma_max: every stage would stay coarse
+  EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, never_finishes), std::invalid_argument);
 }
 
 TEST(WrapAngle, MapsIntoHalfOpenInterval) {

@@ -71,6 +71,23 @@ TEST(GaitFile, MalformedFilesNameTheProblem) {
   j = to_json(sample());
   j["model"]["mass"] = -1.0;
   EXPECT_THROW(gait_file_from_json(j), std::invalid_argument);
+  // Wrong types and ranges name the field.
+  const std::pair<const char*, nlohmann::json> bad[] = {
+      {"periods", "x"},         {"periods", 1.7}, {"periods", 3e9}, {"harmonics", 1099511627776LL},
+      {"steps_per_period", -5}, {"j", "a"},       {"primitive", 5}, {"success", 1}};
+  for (const auto& [key, value] : bad) {
+    j = to_json(sample());
+    j[key] = value;
+    try {
+      gait_file_from_json(j);
+      FAIL() << key << " = " << value.dump() << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  j = to_json(sample());
+  j["zT"].erase(0);
+  EXPECT_THROW(gait_file_from_json(j), std::invalid_argument);
 
   const auto path = std::filesystem::temp_directory_path() / "anguilla_bad_gait.json";
   std::ofstream(path) << "{\n  \"alpha\": [1, 2,\n";

@@ -45,13 +45,13 @@ TEST(GaitFlow, SensitivitiesMatchAutodiffThroughTheIntegrator) {
     flow.end_state_and_jacobian(alpha, z0, &end, &jac);
     end_state_and_jacobian_autodiff<40>(flow, alpha, z0, &end_ad, &jac_ad);
     EXPECT_LT((end - end_ad).norm(), 1e-12);
-    EXPECT_LT((jac - jac_ad).norm(), 1e-10 * jac.norm()) << "periods " << periods;
+    EXPECT_LT((jac - jac_ad).norm(), 1e-13 * jac.norm()) << "periods " << periods;
     EXPECT_GT(jac.norm(), 1.0);
   }
 }
 
 TEST(GaitFlow, SensitivitiesMatchFiniteDifferencesForOtherChains) {
-  // n = 7 needs two Jet passes (4 + 2 * 6 directions > 12); quadratic drag; off-centre body.
+  // Seven links, quadratic drag, an off-centre body link: not the REEL II special case.
   model::EelParameters params;
   params.n_links = 7;
   params.body_link = 2;

@@ -56,5 +56,21 @@ TEST(Primitive, RejectsMissingOrWrongTargets) {
   EXPECT_THROW(make_primitive_problem(kReel, r), std::invalid_argument);
 }
 
+// Headings are compared modulo 2 pi, so a turn beyond pi would silently become a shorter one.
+TEST(Primitive, RejectsTurnsBeyondPi) {
+  PrimitiveRequest r;
+  r.primitive = Primitive::kTurn;
+  r.angle = 7.0;
+  try {
+    make_primitive_problem(kReel, r);
+    FAIL() << "a 7 rad turn was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("angle = 7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("split"), std::string::npos) << e.what();
+  }
+  r.angle = -3.1;
+  EXPECT_NO_THROW(make_primitive_problem(kReel, r));
+}
+
 }  // namespace
 }  // namespace anguilla::gait

@@ -73,6 +73,14 @@ TEST(Integrators, ShapeReturnsAfterOnePeriod) {
   EXPECT_GT((zh.tail<4>() - z0.tail<4>()).norm(), 0.1);
 }
 
+// A non-finite step is rejected, never accepted into the result: the run fails loudly.
+TEST(Integrators, AdaptiveRejectsNonFiniteSteps) {
+  auto rhs = [](double t, const Eigen::Vector2d& z, Eigen::Vector2d& zdot) {
+    zdot << (t > 0.5 ? std::nan("") : -z[0]), 0.0;
+  };
+  EXPECT_THROW(integrate_adaptive(rhs, Eigen::Vector2d(1, 0), 0.0, 1.0), std::runtime_error);
+}
+
 TEST(Integrators, RejectsZeroSteps) {
   auto rhs = [](double, const Eigen::Vector2d& z, Eigen::Vector2d& zdot) { zdot = z; };
   EXPECT_THROW(integrate_rk4(rhs, Eigen::Vector2d(1, 0), 0.0, 1.0, 0), std::invalid_argument);

@@ -194,6 +194,12 @@ TEST(ReducedDynamics, ConnectionFormMatchesBodyVelocity) {
   const Eigen::Map<const Eigen::Matrix<double, 5, 1>> um(u);
   const Eigen::Vector3d expected = -a * um + inertia.inverse() * Eigen::Vector3d(p[0], p[1], p[2]);
   EXPECT_LT((xi - expected).norm(), 1e-13);
+  // ...and state_derivative, which computes xi on its own, agrees (at theta = 0, gdot = xi).
+  double z[11] = {0.0, 0.0, 0.0, p[0], p[1], p[2]};
+  std::copy(r, r + 5, z + 6);
+  double zdot[11];
+  state_derivative(params, z, u, zdot);
+  EXPECT_LT((Eigen::Vector3d(zdot[0], zdot[1], zdot[2]) - expected).norm(), 1e-13);
   // Locked inertia from its definition sum T_i^T M_i T_i.
   Eigen::Matrix3d direct = Eigen::Matrix3d::Zero();
   for (int i = 0; i < 6; ++i) {
