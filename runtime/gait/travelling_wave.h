@@ -42,7 +42,7 @@ Primitive primitive_from_string(const std::string& name);
 
 /// A travelling wave as a gait plus the shape it starts from.
 struct TravellingWave {
-  Primitive primitive;
+  Primitive primitive = Primitive::kForward;
   bool reversed = false;
   Gait gait;               ///< first harmonic only; alpha sized for `harmonics`
   Eigen::VectorXd shape0;  ///< r(0) in the paper's joint convention

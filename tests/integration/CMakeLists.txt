@@ -5,13 +5,13 @@ add_test(NAME gait_cli_test
 
 anguilla_add_test(joints_over_virtual_can_test
   SOURCES joints_over_virtual_can_test.cpp
-  DEPS anguilla_sim
+  DEPS anguilla_sim anguilla_gait
   LABELS integration)
 anguilla_add_test(joint_faults_test
   SOURCES joint_faults_test.cpp
-  DEPS anguilla_sim
+  DEPS anguilla_sim anguilla_gait
   LABELS integration)
 anguilla_add_test(malformed_frames_test
   SOURCES malformed_frames_test.cpp
-  DEPS anguilla_sim
+  DEPS anguilla_sim anguilla_gait
   LABELS integration)

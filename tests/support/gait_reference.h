@@ -1,23 +1,28 @@
 #pragma once
 /// \file
-/// The reference gait of the integration tests and benchmarks: the forward travelling wave
-///   psi_k(t) = (pi / 6) sin(omega t - (k - 1) pi / 2),   k = 1..4 (relative angles)
-/// converted to the model's joint angles r (phi1, phi2, phi4, phi5).
+/// The reference gait of the CAN integration tests and benchmarks: REEL II's forward
+/// travelling wave (runtime/gait/travelling_wave.h),
+///   psi_k(t) = (pi / 6) sin(omega t - (k - 1) pi / 2),   k = 1..4 (relative angles),
+/// as joint angles r (phi1, phi2, phi4, phi5) at time t.
 
-#include <cmath>
+#include <numbers>
 #include <vector>
 
-#include "runtime/model/eel_parameters.h"
-#include "runtime/model/link_kinematics.h"
+#include "runtime/gait/travelling_wave.h"
 
 namespace anguilla::testing {
 
 inline std::vector<double> travelling_wave_joint_angles(double t, double omega = 1.0) {
-  const model::EelParameters params;
-  std::vector<double> psi(4), r(4);
-  for (int k = 0; k < 4; ++k) psi[k] = (M_PI / 6.0) * std::sin(omega * t - k * M_PI / 2.0);
-  model::joint_angles_from_relative(params, psi.data(), r.data());
-  return r;
+  // Built once per thread and frequency: loops call this every control period.
+  thread_local double cached_omega = 0.0;
+  thread_local gait::TravellingWave wave;
+  if (omega != cached_omega) {
+    wave = gait::travelling_wave(model::EelParameters{}, gait::Primitive::kForward, 1,
+                                 2.0 * std::numbers::pi / omega);
+    cached_omega = omega;
+  }
+  const Eigen::VectorXd r = wave.gait.shape(wave.shape0, t);
+  return std::vector<double>(r.data(), r.data() + r.size());
 }
 
 }  // namespace anguilla::testing

@@ -4,4 +4,4 @@ add_executable(socketcan_channel_test socketcan_channel_test.cpp)
 target_link_libraries(socketcan_channel_test PRIVATE anguilla_can GTest::gtest GTest::gtest_main anguilla_warnings)
 
 add_executable(can_master_gait can_master_gait.cpp)
-target_link_libraries(can_master_gait PRIVATE anguilla_can anguilla_model anguilla_warnings)
+target_link_libraries(can_master_gait PRIVATE anguilla_can anguilla_gait anguilla_warnings)
