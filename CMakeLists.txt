@@ -74,6 +74,8 @@ endfunction()
 set(ANGUILLA_FOLDERS
   runtime/model
   runtime/gait
+  idl
+  runtime/bus
   runtime/app
 )
 foreach(folder IN LISTS ANGUILLA_FOLDERS)

@@ -10,5 +10,8 @@
 namespace anguilla::app {
 
 void add_gait_command(CLI::App& app);
+void add_echo_command(CLI::App& app);
+void add_topics_command(CLI::App& app);
+void add_publish_command(CLI::App& app);
 
 }  // namespace anguilla::app

@@ -1,0 +1,40 @@
+#include "runtime/app/bus_cli.h"
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+namespace anguilla::app {
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_signal(int) { g_interrupted = true; }
+}  // namespace
+
+void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {
+  if (const char* env = std::getenv("ANGUILLA_DDS_DOMAIN")) options.domain_id = std::stoi(env);
+  command->add_option("--domain", options.domain_id, "DDS domain id (env ANGUILLA_DDS_DOMAIN)")
+      ->check(CLI::Range(0, 232));
+  command->add_flag("--dds-network", options.network,
+                    "open DDS to other hosts (default: loopback and shared memory only)");
+  command->add_option("--dds-profile", options.profile_file,
+                      "Fast DDS XML profiles file (default: the embedded profiles)")
+      ->check(CLI::ExistingFile);
+}
+
+bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(timeout);
+  while (!done()) {
+    if (g_interrupted) return false;
+    if (timeout.count() > 0 && std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace anguilla::app

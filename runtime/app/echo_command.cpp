@@ -1,0 +1,77 @@
+/// \file
+/// `anguilla echo TOPIC`: prints the samples of an Anguilla topic, like `ros2 topic echo`.
+///   anguilla echo rt/eel/state                 text, "field.path: value" lines, "---" between
+///   anguilla echo eel/pose --json --count 10   one JSON object per line, exit after 10
+///   anguilla echo eel/mission/status --timeout 5
+/// A status topic is read transient local: the latest status written before echo started
+/// is printed first. Exit status: 0; 1 if --count samples did not arrive within --timeout.
+
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "runtime/app/bus_cli.h"
+#include "runtime/app/commands.h"
+#include "runtime/bus/message_json.h"
+#include "runtime/bus/topic_json_io.h"
+
+namespace anguilla::app {
+
+namespace {
+
+struct EchoOptions {
+  bus::ParticipantOptions participant;
+  std::string topic;
+  bool json = false;
+  int count = 0;
+  double timeout_s = 0;
+};
+
+void run_echo(const EchoOptions& options) {
+  const bus::TopicSpec& spec = bus::find_topic(options.topic);
+  bus::Participant participant(options.participant);
+  std::mutex mutex;
+  int received = 0;
+  bus::JsonTopicReader reader(
+      participant, spec, [&](const nlohmann::ordered_json& sample, const bus::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        if (options.count > 0 && received >= options.count) return;
+        const std::string out =
+            options.json ? sample.dump() + "\n" : bus::to_text(sample) + "---\n";
+        std::fwrite(out.data(), 1, out.size(), stdout);
+        std::fflush(stdout);
+        ++received;
+      });
+  const bool done = wait_for(
+      [&] {
+        std::lock_guard lock(mutex);
+        return options.count > 0 && received >= options.count;
+      },
+      std::chrono::duration<double>(options.timeout_s));
+  if (!done && options.count > 0) {
+    std::lock_guard lock(mutex);
+    throw std::runtime_error(fmt::format("{}: received {} of {} samples within {} s", spec.name,
+                                         received, options.count, options.timeout_s));
+  }
+}
+
+}  // namespace
+
+void add_echo_command(CLI::App& app) {
+  auto options = std::make_shared<EchoOptions>();
+  CLI::App* echo = app.add_subcommand("echo", "Print the samples of a DDS topic (text or JSON lines)");
+  echo->add_option("topic", options->topic, "topic, e.g. rt/eel/state (the rt/ may be omitted)")
+      ->required();
+  echo->add_flag("--json", options->json, "one JSON object per line");
+  echo->add_option("--count,-n", options->count, "exit after N samples (0: run until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  echo->add_option("--timeout", options->timeout_s, "give up after S seconds (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  add_participant_options(echo, options->participant);
+  echo->callback([options] { run_echo(*options); });
+}
+
+}  // namespace anguilla::app

@@ -1,0 +1,101 @@
+/// \file
+/// `anguilla publish TOPIC JSON`: writes a sample on an Anguilla topic, like
+/// `ros2 topic pub`; for tests, demos and manual teleop.
+///   anguilla publish eel/cmd_vel '{"linear":{"x":0.2}}' --count 50 --rate 10
+///   anguilla publish eel/mission/command '{"command":1}' --stamp-now --wait-readers 1
+///   anguilla publish eel/mission/status '{"mission":"demo","state":1}' --linger 10
+/// JSON fields are the IDL member names (runtime/bus/message_json.h); absent ones are zero.
+/// --stamp-now sets header.stamp to the time of each write. --print writes each sample as
+/// sent, canonical JSON, one per line, on stdout.
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "runtime/app/bus_cli.h"
+#include "runtime/app/commands.h"
+#include "runtime/bus/bus_time.h"
+#include "runtime/bus/topic_json_io.h"
+
+namespace anguilla::app {
+
+namespace {
+
+struct PublishOptions {
+  bus::ParticipantOptions participant;
+  std::string topic;
+  std::string json;
+  int count = 1;
+  double rate_hz = 10;
+  int wait_readers = 0;
+  double timeout_s = 10;
+  double linger_s = 0;
+  bool stamp_now = false;
+  bool print = false;
+};
+
+void run_publish(const PublishOptions& options) {
+  const bus::TopicSpec& spec = bus::find_topic(options.topic);
+  nlohmann::ordered_json sample;
+  try {
+    sample = nlohmann::ordered_json::parse(options.json);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(fmt::format("sample is not JSON: {}", e.what()));
+  }
+  bus::ParticipantOptions participant_options = options.participant;
+  participant_options.name = "anguilla publish";
+  bus::Participant participant(participant_options);
+  bus::JsonTopicWriter writer(participant, spec);
+  writer.canonical(sample);  // reject a bad sample before waiting
+  if (options.wait_readers > 0 &&
+      !wait_for([&] { return writer.matched_readers() >= options.wait_readers; },
+                std::chrono::duration<double>(options.timeout_s))) {
+    throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s", spec.name,
+                                         writer.matched_readers(), options.wait_readers,
+                                         options.timeout_s));
+  }
+  const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < options.count; ++i) {
+    if (options.stamp_now) {
+      const bus::TimeMsg t = bus::to_time_msg(bus::now_ns());
+      sample["header"]["stamp"] = {{"sec", t.sec()}, {"nanosec", t.nanosec()}};
+    }
+    writer.write(sample);
+    if (options.print) {
+      const std::string line = writer.canonical(sample).dump() + "\n";
+      std::fwrite(line.data(), 1, line.size(), stdout);
+      std::fflush(stdout);
+    }
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    if (i + 1 < options.count) std::this_thread::sleep_until(next);
+  }
+  // Reliable samples still in flight and transient-local late joiners need the writer alive.
+  if (options.linger_s > 0) {
+    wait_for([] { return false; }, std::chrono::duration<double>(options.linger_s));
+  }
+}
+
+}  // namespace
+
+void add_publish_command(CLI::App& app) {
+  auto options = std::make_shared<PublishOptions>();
+  CLI::App* publish = app.add_subcommand("publish", "Write JSON-described samples on a DDS topic");
+  publish->add_option("topic", options->topic, "topic, e.g. rt/eel/cmd_vel")->required();
+  publish->add_option("json", options->json, "the sample as JSON (IDL member names)")->required();
+  publish->add_option("--count,-n", options->count, "samples to write")->check(CLI::PositiveNumber);
+  publish->add_option("--rate", options->rate_hz, "samples per second")->check(CLI::Range(0.001, 10000.0));
+  publish->add_option("--wait-readers", options->wait_readers, "wait for N matched readers first")
+      ->check(CLI::NonNegativeNumber);
+  publish->add_option("--timeout", options->timeout_s, "seconds to wait for readers");
+  publish->add_option("--linger", options->linger_s, "stay on the bus S seconds after the last write");
+  publish->add_flag("--stamp-now", options->stamp_now, "set header.stamp to the write time");
+  publish->add_flag("--print", options->print, "print each sample as sent (canonical JSON)");
+  add_participant_options(publish, options->participant);
+  publish->callback([options] { run_publish(*options); });
+}
+
+}  // namespace anguilla::app

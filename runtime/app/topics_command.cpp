@@ -1,0 +1,82 @@
+/// \file
+/// `anguilla topics`: lists the topics on the bus, like `ros2 topic list -t -v`: every topic
+/// that another participant writes or reads, its DDS type name, and how many writers and
+/// readers it has, as found by discovery within --wait seconds.
+///   anguilla topics                 table
+///   anguilla topics --json          one JSON object per topic
+///   anguilla topics --wait 5 --domain 3
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "runtime/app/bus_cli.h"
+#include "runtime/app/commands.h"
+
+namespace anguilla::app {
+
+namespace {
+
+struct TopicsOptions {
+  bus::ParticipantOptions participant;
+  double wait_s = 2.0;
+  bool json = false;
+};
+
+struct TopicRow {
+  std::string type;
+  int writers = 0;
+  int readers = 0;
+};
+
+void run_topics(const TopicsOptions& options) {
+  bus::ParticipantOptions participant_options = options.participant;
+  participant_options.name = "anguilla topics";
+  bus::Participant participant(participant_options);
+  if (options.wait_s > 0) wait_for([] { return false; }, std::chrono::duration<double>(options.wait_s));
+  // Keyed by (topic, type): two types on one topic name are two rows (a type mismatch).
+  std::map<std::pair<std::string, std::string>, TopicRow> rows;
+  for (const bus::DiscoveredEndpoint& e : participant.discovered_endpoints()) {
+    TopicRow& row = rows[{e.topic, e.type}];
+    row.type = e.type;
+    (e.is_writer ? row.writers : row.readers) += 1;
+  }
+  std::string out;
+  if (options.json) {
+    for (const auto& [key, row] : rows) {
+      out += nlohmann::ordered_json{{"topic", key.first}, {"type", row.type},
+                                    {"writers", row.writers}, {"readers", row.readers}}
+                 .dump() +
+             "\n";
+    }
+  } else {
+    std::size_t width = 5;
+    for (const auto& [key, row] : rows) width = std::max(width, key.first.size());
+    out += fmt::format("{:<{}}  {:>7}  {:>7}  {}\n", "topic", width, "writers", "readers", "type");
+    for (const auto& [key, row] : rows) {
+      out += fmt::format("{:<{}}  {:>7}  {:>7}  {}\n", key.first, width, row.writers, row.readers,
+                         row.type);
+    }
+    out += fmt::format("({} other participant(s) on domain {})\n",
+                       participant.discovered_participants(), participant.domain_id());
+  }
+  std::fwrite(out.data(), 1, out.size(), stdout);
+}
+
+}  // namespace
+
+void add_topics_command(CLI::App& app) {
+  auto options = std::make_shared<TopicsOptions>();
+  CLI::App* topics = app.add_subcommand("topics", "List the DDS topics on the bus, with types and writer/reader counts");
+  topics->add_option("--wait", options->wait_s, "seconds of discovery before listing")
+      ->check(CLI::NonNegativeNumber);
+  topics->add_flag("--json", options->json, "one JSON object per topic");
+  add_participant_options(topics, options->participant);
+  topics->callback([options] { run_topics(*options); });
+}
+
+}  // namespace anguilla::app

@@ -1,0 +1,117 @@
+#include "runtime/bus/command_subscriber.h"
+
+#include <mutex>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include "idl/anguilla_msgsPubSubTypes.h"
+#include "idl/geometry_msgsPubSubTypes.h"
+#include "runtime/bus/bus_time.h"
+#include "runtime/bus/counting_type_support.h"
+
+namespace anguilla::bus {
+namespace dds = eprosima::fastdds::dds;
+
+std::uint64_t InboundCounts::rejected_total() const {
+  std::uint64_t total = 0;
+  for (std::uint64_t n : rejected) total += n;
+  return total;
+}
+
+/// One inbound topic: its reader, listener, counters. Type-erased over the message type.
+class CommandSubscriber::Inbound : public dds::DataReaderListener {
+ public:
+  explicit Inbound(std::string topic)
+      : topic_(std::move(topic)), malformed_(std::make_shared<std::atomic<std::uint64_t>>(0)) {}
+
+  InboundCounts counts() const {
+    InboundCounts out;
+    out.topic = topic_;
+    out.accepted = accepted_.load();
+    for (int i = 0; i < kRejectReasonCount; ++i) out.rejected[i] = rejected_[i].load();
+    out.rejected[static_cast<int>(RejectReason::kMalformed)] += malformed_->load();
+    return out;
+  }
+
+  void reject(const Rejection& r) {
+    const std::uint64_t n = rejected_[static_cast<int>(r.reason)].fetch_add(1) + 1;
+    const std::uint64_t total = total_rejected_.fetch_add(1) + 1;
+    if (total <= 10 || total % 100 == 0) {
+      spdlog::warn("bus: {} sample rejected ({}, {} so far): {}", topic_, to_string(r.reason), n,
+                   r.detail);
+    }
+  }
+
+  std::string topic_;
+  std::shared_ptr<std::atomic<std::uint64_t>> malformed_;
+  std::atomic<std::uint64_t> accepted_{0};
+  std::array<std::atomic<std::uint64_t>, kRejectReasonCount> rejected_{};
+  std::atomic<std::uint64_t> total_rejected_{0};
+  std::function<void(dds::DataReader*)> on_data_;
+  dds::DataReader* reader_ = nullptr;
+
+  void on_data_available(dds::DataReader* reader) override { on_data_(reader); }
+};
+
+template <typename Msg, typename PubSubType, typename Plain, typename Validate>
+std::unique_ptr<CommandSubscriber::Inbound> CommandSubscriber::make_inbound(
+    Participant& participant, std::string_view topic, std::function<void(const Plain&)> handler,
+    Validate validate) {
+  auto inbound = std::make_unique<Inbound>(std::string(topic));
+  Inbound* self = inbound.get();
+  inbound->on_data_ = [self, handler = std::move(handler), validate](dds::DataReader* reader) {
+    Msg msg;
+    dds::SampleInfo info;
+    while (dds_ok(reader->take_next_sample(&msg, &info))) {
+      if (!info.valid_data) continue;  // instance state change, no data
+      Validated<Plain> result = validate(msg, info.source_timestamp.to_ns(), now_ns());
+      if (auto* rejection = std::get_if<Rejection>(&result)) {
+        self->reject(*rejection);
+        continue;
+      }
+      self->accepted_.fetch_add(1);
+      if (handler) handler(std::get<Plain>(result));
+    }
+  };
+  inbound->reader_ = participant.create_reader(
+      find_topic(topic), dds::TypeSupport(new CountingPubSubType<PubSubType>(inbound->malformed_)),
+      inbound.get());
+  return inbound;
+}
+
+CommandSubscriber::CommandSubscriber(Participant& participant, CommandHandlers handlers,
+                                     ValidationLimits limits)
+    : participant_(participant), limits_(std::move(limits)) {
+  using namespace geometry_msgs::msg::dds_;
+  using namespace anguilla_msgs::msg::dds_;
+  const ValidationLimits* l = &limits_;
+  inbound_.push_back(make_inbound<Twist_, Twist_PubSubType, VelocityCommand>(
+      participant, kCmdVelTopic, std::move(handlers.on_cmd_vel),
+      [l](const Twist_& m, std::int64_t source, std::int64_t now) {
+        return validate_cmd_vel(m, source, now, *l);
+      }));
+  inbound_.push_back(make_inbound<PoseStamped_, PoseStamped_PubSubType, PoseFix>(
+      participant, kPoseFixTopic, std::move(handlers.on_pose_fix),
+      [l](const PoseStamped_& m, std::int64_t, std::int64_t now) {
+        return validate_pose_fix(m, now, *l);
+      }));
+  inbound_.push_back(make_inbound<MissionCommand_, MissionCommand_PubSubType, MissionCommand>(
+      participant, kMissionCommandTopic, std::move(handlers.on_mission_command),
+      [l](const MissionCommand_& m, std::int64_t, std::int64_t now) {
+        return validate_mission_command(m, now, *l);
+      }));
+}
+
+CommandSubscriber::~CommandSubscriber() {
+  // Stop callbacks before the listeners go: readers are owned by the participant.
+  for (auto& inbound : inbound_) participant_.delete_reader(inbound->reader_);
+}
+
+std::vector<InboundCounts> CommandSubscriber::stats() const {
+  std::vector<InboundCounts> out;
+  for (const auto& inbound : inbound_) out.push_back(inbound->counts());
+  return out;
+}
+
+}  // namespace anguilla::bus

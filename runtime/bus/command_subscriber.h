@@ -1,0 +1,71 @@
+#pragma once
+/// \file
+/// CommandSubscriber: the eel's inbound topics, validated before they reach the controller.
+///
+///   rt/eel/cmd_vel          geometry_msgs Twist_       reliable, keep last 10 -> on_cmd_vel
+///   rt/eel/pose_fix         geometry_msgs PoseStamped_ best effort, keep last 5 -> on_pose_fix
+///   rt/eel/mission/command  anguilla_msgs MissionCommand_ reliable, keep last 10
+///                                                       -> on_mission_command
+/// Each sample goes through runtime/bus/validation.h. A rejected sample is counted (per topic
+/// and reason, see stats()), logged with spdlog (warn, with the offending field and value;
+/// after the first 10 of a topic only every 100th is logged) and never reaches a handler.
+/// Payloads that do not deserialize are counted as kMalformed (CountingPubSubType).
+///
+/// Handlers run on Fast DDS's listener thread: they must be quick and must not block (hand
+/// the sample to the controller through a LatestSlot or a queue).
+///
+///   bus::CommandSubscriber commands(participant, {.on_cmd_vel = [&](auto c) { slot.put(c); }});
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runtime/bus/participant.h"
+#include "runtime/bus/samples.h"
+#include "runtime/bus/validation.h"
+
+namespace anguilla::bus {
+
+struct CommandHandlers {
+  std::function<void(const VelocityCommand&)> on_cmd_vel;
+  std::function<void(const PoseFix&)> on_pose_fix;
+  std::function<void(const MissionCommand&)> on_mission_command;
+};
+
+/// Counts of one inbound topic since construction.
+struct InboundCounts {
+  std::string topic;
+  std::uint64_t accepted = 0;
+  std::array<std::uint64_t, kRejectReasonCount> rejected{};  ///< by RejectReason
+  std::uint64_t rejected_total() const;
+};
+
+class CommandSubscriber {
+ public:
+  /// Creates the three readers. A handler left empty still validates and counts.
+  CommandSubscriber(Participant& participant, CommandHandlers handlers,
+                    ValidationLimits limits = {});
+  ~CommandSubscriber();
+  CommandSubscriber(const CommandSubscriber&) = delete;
+  CommandSubscriber& operator=(const CommandSubscriber&) = delete;
+
+  /// cmd_vel, pose_fix, mission command, in that order.
+  std::vector<InboundCounts> stats() const;
+
+ private:
+  class Inbound;
+  template <typename Msg, typename PubSubType, typename Plain, typename Validate>
+  std::unique_ptr<Inbound> make_inbound(Participant& participant, std::string_view topic,
+                                        std::function<void(const Plain&)> handler,
+                                        Validate validate);
+
+  Participant& participant_;
+  ValidationLimits limits_;
+  std::vector<std::unique_ptr<Inbound>> inbound_;
+};
+
+}  // namespace anguilla::bus

@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// CountingPubSubType<Base>: a fastddsgen TypeSupport (Base = e.g. Twist_PubSubType) that
+/// counts payloads failing to deserialize (truncated, a sequence longer than the payload,
+/// ...). Fast DDS drops such a sample before any reader sees it; this is where it is counted
+/// as "malformed" so that `anguilla` can report it. Same type name and wire format as Base.
+
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <memory>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+namespace anguilla::bus {
+
+template <typename Base>
+class CountingPubSubType : public Base {
+ public:
+  explicit CountingPubSubType(std::shared_ptr<std::atomic<std::uint64_t>> failures)
+      : failures_(std::move(failures)) {}
+
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
+    try {
+      ok = Base::deserialize(payload, data);
+    } catch (const std::exception&) {
+      ok = false;  // e.g. fastcdr BadParamException on an invalid value
+    }
+    if (!ok) failures_->fetch_add(1);
+    return ok;
+  }
+
+ private:
+  std::shared_ptr<std::atomic<std::uint64_t>> failures_;
+};
+
+}  // namespace anguilla::bus

@@ -1,0 +1,259 @@
+#include "runtime/bus/message_json.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+namespace anguilla::bus {
+using json = nlohmann::ordered_json;
+
+namespace {
+
+json num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
+json nums(const std::vector<double>& v) {
+  json out = json::array();
+  for (double x : v) out.push_back(num(x));
+  return out;
+}
+
+/// Reads fields of one JSON object, rejecting unknown ones; `path` prefixes error messages.
+class Fields {
+ public:
+  Fields(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j.is_object()) throw std::invalid_argument(path_ + ": expected a JSON object, got " + j.dump());
+  }
+  ~Fields() noexcept(false) {
+    for (const auto& [key, value] : j_.items()) {
+      if (!seen_.contains(key) && std::uncaught_exceptions() == 0) {
+        throw std::invalid_argument(path_ + ": unknown field '" + key + "'");
+      }
+    }
+  }
+
+  const json* get(const std::string& key) {
+    seen_.insert(key);
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  template <typename Setter>
+  void real(const std::string& key, Setter set) {
+    if (const json* v = get(key)) set(to_double(*v, path(key)));
+  }
+  template <typename Int, typename Setter>
+  void integer(const std::string& key, Setter set) {
+    const json* v = get(key);
+    if (!v) return;
+    if (!v->is_number_integer()) throw std::invalid_argument(path(key) + ": expected an integer, got " + v->dump());
+    if (v->is_number_unsigned()) {
+      const auto u = v->get<std::uint64_t>();
+      if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
+        throw std::invalid_argument(path(key) + ": " + v->dump() + " out of range");
+      }
+      set(static_cast<Int>(u));
+    } else {
+      const auto i = v->get<std::int64_t>();
+      if (i < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
+          (i > 0 && static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
+        throw std::invalid_argument(path(key) + ": " + v->dump() + " out of range");
+      }
+      set(static_cast<Int>(i));
+    }
+  }
+  template <typename Setter>
+  void string(const std::string& key, Setter set) {
+    const json* v = get(key);
+    if (!v) return;
+    if (!v->is_string()) throw std::invalid_argument(path(key) + ": expected a string, got " + v->dump());
+    set(v->get<std::string>());
+  }
+  template <typename Setter>
+  void reals(const std::string& key, Setter set) {
+    const json* v = get(key);
+    if (!v) return;
+    if (!v->is_array()) throw std::invalid_argument(path(key) + ": expected an array, got " + v->dump());
+    std::vector<double> out;
+    for (std::size_t i = 0; i < v->size(); ++i) out.push_back(to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]"));
+    set(std::move(out));
+  }
+  template <typename Reader>
+  void object(const std::string& key, Reader read) {
+    if (const json* v = get(key)) read(*v, path(key));
+  }
+
+  static double to_double(const json& v, const std::string& path) {
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string()) {
+      const auto s = v.get<std::string>();
+      if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+      if (s == "inf") return std::numeric_limits<double>::infinity();
+      if (s == "-inf") return -std::numeric_limits<double>::infinity();
+    }
+    throw std::invalid_argument(path + ": expected a number (or \"nan\", \"inf\", \"-inf\"), got " + v.dump());
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+json header_json(const std_msgs::msg::dds_::Header_& h) {
+  return {{"stamp", {{"sec", h.stamp().sec()}, {"nanosec", h.stamp().nanosec()}}},
+          {"frame_id", h.frame_id()}};
+}
+
+void read_header(const json& j, const std::string& path, std_msgs::msg::dds_::Header_& h) {
+  Fields f(j, path);
+  f.object("stamp", [&](const json& s, const std::string& p) {
+    Fields t(s, p);
+    t.integer<std::int32_t>("sec", [&](std::int32_t v) { h.stamp().sec(v); });
+    t.integer<std::uint32_t>("nanosec", [&](std::uint32_t v) { h.stamp().nanosec(v); });
+  });
+  f.string("frame_id", [&](std::string v) { h.frame_id(std::move(v)); });
+}
+
+template <typename Vec3>
+json vec3_json(const Vec3& v) { return {{"x", num(v.x())}, {"y", num(v.y())}, {"z", num(v.z())}}; }
+
+template <typename Vec3>
+void read_vec3(const json& j, const std::string& path, Vec3& v) {
+  Fields f(j, path);
+  f.real("x", [&](double x) { v.x(x); });
+  f.real("y", [&](double x) { v.y(x); });
+  f.real("z", [&](double x) { v.z(x); });
+}
+
+}  // namespace
+
+json to_json(const geometry_msgs::msg::dds_::PoseStamped_& m) {
+  const auto& q = m.pose().orientation();
+  return {{"header", header_json(m.header())},
+          {"pose", {{"position", vec3_json(m.pose().position())},
+                    {"orientation", {{"x", num(q.x())}, {"y", num(q.y())}, {"z", num(q.z())}, {"w", num(q.w())}}}}}};
+}
+
+json to_json(const geometry_msgs::msg::dds_::Twist_& m) {
+  return {{"linear", vec3_json(m.linear())}, {"angular", vec3_json(m.angular())}};
+}
+
+json to_json(const sensor_msgs::msg::dds_::JointState_& m) {
+  return {{"header", header_json(m.header())}, {"name", m.name()}, {"position", nums(m.position())},
+          {"velocity", nums(m.velocity())}, {"effort", nums(m.effort())}};
+}
+
+json to_json(const anguilla_msgs::msg::dds_::BodyState_& m) {
+  return {{"header", header_json(m.header())}, {"sequence_number", m.sequence_number()},
+          {"x", num(m.x())}, {"y", num(m.y())}, {"theta", num(m.theta())},
+          {"px", num(m.px())}, {"py", num(m.py())}, {"ptheta", num(m.ptheta())},
+          {"shape", nums(m.shape())}, {"shape_velocity", nums(m.shape_velocity())},
+          {"covariance", nums(m.covariance())}};
+}
+
+json to_json(const anguilla_msgs::msg::dds_::MissionStatus_& m) {
+  return {{"header", header_json(m.header())}, {"mission", m.mission()}, {"step", m.step()},
+          {"primitive", m.primitive()}, {"progress", num(m.progress())}, {"state", m.state()},
+          {"last_error", m.last_error()}};
+}
+
+json to_json(const anguilla_msgs::msg::dds_::MissionCommand_& m) {
+  return {{"header", header_json(m.header())}, {"command", m.command()}, {"reason", m.reason()}};
+}
+
+void from_json(const json& j, geometry_msgs::msg::dds_::PoseStamped_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.object("pose", [&](const json& pose, const std::string& p) {
+    Fields g(pose, p);
+    g.object("position", [&](const json& v, const std::string& q) { read_vec3(v, q, m.pose().position()); });
+    g.object("orientation", [&](const json& v, const std::string& q) {
+      Fields o(v, q);
+      auto& r = m.pose().orientation();
+      o.real("x", [&](double x) { r.x(x); });
+      o.real("y", [&](double x) { r.y(x); });
+      o.real("z", [&](double x) { r.z(x); });
+      o.real("w", [&](double x) { r.w(x); });
+    });
+  });
+}
+
+void from_json(const json& j, geometry_msgs::msg::dds_::Twist_& m) {
+  Fields f(j, "");
+  f.object("linear", [&](const json& v, const std::string& p) { read_vec3(v, p, m.linear()); });
+  f.object("angular", [&](const json& v, const std::string& p) { read_vec3(v, p, m.angular()); });
+}
+
+void from_json(const json& j, sensor_msgs::msg::dds_::JointState_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.object("name", [&](const json& v, const std::string& p) {
+    if (!v.is_array()) throw std::invalid_argument(p + ": expected an array of strings");
+    std::vector<std::string> names;
+    for (const json& n : v) {
+      if (!n.is_string()) throw std::invalid_argument(p + ": expected strings, got " + n.dump());
+      names.push_back(n.get<std::string>());
+    }
+    m.name(std::move(names));
+  });
+  f.reals("position", [&](std::vector<double> v) { m.position(std::move(v)); });
+  f.reals("velocity", [&](std::vector<double> v) { m.velocity(std::move(v)); });
+  f.reals("effort", [&](std::vector<double> v) { m.effort(std::move(v)); });
+}
+
+void from_json(const json& j, anguilla_msgs::msg::dds_::BodyState_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.integer<std::uint64_t>("sequence_number", [&](std::uint64_t v) { m.sequence_number(v); });
+  f.real("x", [&](double v) { m.x(v); });
+  f.real("y", [&](double v) { m.y(v); });
+  f.real("theta", [&](double v) { m.theta(v); });
+  f.real("px", [&](double v) { m.px(v); });
+  f.real("py", [&](double v) { m.py(v); });
+  f.real("ptheta", [&](double v) { m.ptheta(v); });
+  f.reals("shape", [&](std::vector<double> v) { m.shape(std::move(v)); });
+  f.reals("shape_velocity", [&](std::vector<double> v) { m.shape_velocity(std::move(v)); });
+  f.reals("covariance", [&](std::vector<double> v) { m.covariance(std::move(v)); });
+}
+
+void from_json(const json& j, anguilla_msgs::msg::dds_::MissionStatus_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.string("mission", [&](std::string v) { m.mission(std::move(v)); });
+  f.integer<std::uint32_t>("step", [&](std::uint32_t v) { m.step(v); });
+  f.string("primitive", [&](std::string v) { m.primitive(std::move(v)); });
+  f.real("progress", [&](double v) { m.progress(v); });
+  f.integer<std::uint8_t>("state", [&](std::uint8_t v) { m.state(v); });
+  f.string("last_error", [&](std::string v) { m.last_error(std::move(v)); });
+}
+
+void from_json(const json& j, anguilla_msgs::msg::dds_::MissionCommand_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.integer<std::uint8_t>("command", [&](std::uint8_t v) { m.command(v); });
+  f.string("reason", [&](std::string v) { m.reason(std::move(v)); });
+}
+
+namespace {
+void flatten(const json& j, const std::string& path, std::string& out) {
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) flatten(value, path.empty() ? key : path + "." + key, out);
+  } else {
+    out += path + ": " + j.dump() + "\n";
+  }
+}
+}  // namespace
+
+std::string to_text(const json& j) {
+  std::string out;
+  flatten(j, "", out);
+  return out;
+}
+
+}  // namespace anguilla::bus

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// JSON form of every Anguilla DDS message, for `anguilla echo --json` and
+/// `anguilla publish`. Field names are the IDL member names, nested as in the IDL, e.g.
+///   {"header":{"stamp":{"sec":1,"nanosec":5},"frame_id":"world"},"pose":{...}}
+/// Doubles are JSON numbers printed with the shortest digits that read back to the same
+/// double (exact round trip); NaN and infinities, which JSON lacks, are the strings "nan",
+/// "inf", "-inf" both ways. Reading: absent fields keep their default (zero, empty); an
+/// unknown field or a value of the wrong type throws std::invalid_argument naming the path.
+/// Objects keep the IDL member order (nlohmann::ordered_json).
+
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "idl/anguilla_msgs.h"
+#include "idl/geometry_msgs.h"
+#include "idl/sensor_msgs.h"
+
+namespace anguilla::bus {
+
+nlohmann::ordered_json to_json(const geometry_msgs::msg::dds_::PoseStamped_& m);
+nlohmann::ordered_json to_json(const geometry_msgs::msg::dds_::Twist_& m);
+nlohmann::ordered_json to_json(const sensor_msgs::msg::dds_::JointState_& m);
+nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::BodyState_& m);
+nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::MissionStatus_& m);
+nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::MissionCommand_& m);
+
+void from_json(const nlohmann::ordered_json& j, geometry_msgs::msg::dds_::PoseStamped_& m);
+void from_json(const nlohmann::ordered_json& j, geometry_msgs::msg::dds_::Twist_& m);
+void from_json(const nlohmann::ordered_json& j, sensor_msgs::msg::dds_::JointState_& m);
+void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::BodyState_& m);
+void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::MissionStatus_& m);
+void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::MissionCommand_& m);
+
+/// ros2-topic-echo-like text: one "path: value" line per leaf, e.g. "pose.position.x: 1.5".
+std::string to_text(const nlohmann::ordered_json& j);
+
+}  // namespace anguilla::bus

@@ -1,0 +1,215 @@
+#include "runtime/bus/participant.h"
+
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+namespace anguilla::bus {
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+std::atomic<bool> g_participant_exists{false};
+
+std::string guid_string(const rtps::GUID_t& guid) {
+  std::string out;
+  for (auto octet : guid.guidPrefix.value) out += fmt::format("{:02x}", octet);
+  out += '.';
+  for (auto octet : guid.entityId.value) out += fmt::format("{:02x}", octet);
+  return out;
+}
+
+// Loads the profiles once per process; later calls check that the same source is used.
+void load_profiles(const std::string& profile_file) {
+  static std::mutex mutex;
+  static std::string loaded;  // "" = nothing yet, "<embedded>" or the file path
+  std::lock_guard lock(mutex);
+  const std::string source = profile_file.empty() ? "<embedded>" : profile_file;
+  if (loaded == source) return;
+  if (!loaded.empty()) {
+    throw std::runtime_error("DDS profiles already loaded from " + loaded + ", cannot load " +
+                             source);
+  }
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  const std::string_view xml = embedded_profiles_xml();
+  if (!dds_ok(profile_file.empty() ? factory->load_XML_profiles_string(xml.data(), xml.size())
+                                   : factory->load_XML_profiles_file(profile_file))) {
+    throw std::runtime_error("cannot load DDS XML profiles from " + source);
+  }
+  loaded = source;
+}
+
+}  // namespace
+
+class Participant::Listener : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
+    std::lock_guard lock(mutex_);
+    const std::string guid = guid_string(info.info.m_guid);
+    if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
+      participants_[guid] = info.info.m_participantName.to_string();
+    } else if (info.status == rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
+               info.status == rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+      participants_.erase(guid);
+      // The endpoints of a participant that left go with it (their GUIDs share its prefix).
+      const std::string prefix = guid.substr(0, guid.find('.'));
+      std::erase_if(endpoints_, [&](const auto& e) { return e.first.starts_with(prefix); });
+    }
+  }
+
+  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    update(guid_string(info.info.guid()), info.info.topicName().to_string(),
+           info.info.typeName().to_string(), /*is_writer=*/true,
+           info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
+  }
+
+  void on_subscriber_discovery(dds::DomainParticipant*,
+                               rtps::ReaderDiscoveryInfo&& info) override {
+    update(guid_string(info.info.guid()), info.info.topicName().to_string(),
+           info.info.typeName().to_string(), /*is_writer=*/false,
+           info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
+  }
+
+  std::vector<DiscoveredEndpoint> endpoints() const {
+    std::lock_guard lock(mutex_);
+    std::vector<DiscoveredEndpoint> out;
+    for (const auto& [guid, endpoint] : endpoints_) out.push_back(endpoint);
+    return out;
+  }
+
+  int participants() const {
+    std::lock_guard lock(mutex_);
+    return static_cast<int>(participants_.size());
+  }
+
+ private:
+  void update(const std::string& guid, std::string topic, std::string type, bool is_writer,
+              bool removed) {
+    std::lock_guard lock(mutex_);
+    if (removed) {
+      endpoints_.erase(guid);
+    } else {
+      endpoints_[guid] = DiscoveredEndpoint{std::move(topic), std::move(type), is_writer, guid};
+    }
+  }
+
+  mutable std::mutex mutex_;
+  std::map<std::string, DiscoveredEndpoint> endpoints_;
+  std::map<std::string, std::string> participants_;
+};
+
+Participant::Participant(const ParticipantOptions& options)
+    : options_(options),
+      profile_name_(options.network ? "anguilla_network" : "anguilla_localhost"),
+      listener_(std::make_unique<Listener>()) {
+  if (options.domain_id < 0 || options.domain_id > 232) {
+    throw std::invalid_argument(
+        fmt::format("DDS domain id {} out of range 0..232", options.domain_id));
+  }
+  if (g_participant_exists.exchange(true)) {
+    throw std::runtime_error("a DDS participant already exists in this process (one per process)");
+  }
+  try {
+    load_profiles(options.profile_file);
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos qos;
+    if (!dds_ok(factory->get_participant_qos_from_profile(profile_name_, qos))) {
+      throw std::runtime_error("DDS profile '" + profile_name_ + "' not found in the profiles");
+    }
+    qos.name(options.name);
+    // Discovery callbacks are always delivered; no data status goes to this listener.
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
+                                               qos, listener_.get(), dds::StatusMask::none());
+    if (participant_ == nullptr) {
+      throw std::runtime_error(fmt::format(
+          "cannot create the DDS participant (domain {}, profile {})", options.domain_id,
+          profile_name_));
+    }
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      throw std::runtime_error("cannot create the DDS publisher/subscriber");
+    }
+  } catch (...) {
+    if (participant_ != nullptr) {
+      participant_->delete_contained_entities();
+      dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    }
+    g_participant_exists = false;
+    throw;
+  }
+  spdlog::debug("DDS participant up: domain {}, profile {}", options.domain_id, profile_name_);
+}
+
+Participant::~Participant() {
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  g_participant_exists = false;
+}
+
+dds::Topic* Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {
+  if (type.get_type_name() != spec.type_name) {
+    throw std::logic_error(fmt::format("topic {} has type {}, not {}", spec.name, spec.type_name,
+                                       type.get_type_name()));
+  }
+  auto it = topics_.find(spec.name);
+  if (it != topics_.end()) return it->second;
+  if (participant_->find_type(std::string(spec.type_name)).empty()) {
+    if (!dds_ok(type.register_type(participant_))) {
+      throw std::runtime_error(fmt::format("cannot register DDS type {}", spec.type_name));
+    }
+  }
+  dds::Topic* topic = participant_->create_topic(std::string(spec.name),
+                                                 std::string(spec.type_name),
+                                                 dds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    throw std::runtime_error(fmt::format("cannot create DDS topic {}", spec.name));
+  }
+  topics_.emplace(std::string(spec.name), topic);
+  return topic;
+}
+
+dds::DataWriter* Participant::create_writer(const TopicSpec& spec, dds::TypeSupport type) {
+  std::lock_guard lock(mutex_);
+  dds::DataWriter* writer = publisher_->create_datawriter(topic(spec, type), writer_qos(spec.qos));
+  if (writer == nullptr) {
+    throw std::runtime_error(fmt::format("cannot create a DDS writer on {}", spec.name));
+  }
+  return writer;
+}
+
+dds::DataReader* Participant::create_reader(const TopicSpec& spec, dds::TypeSupport type,
+                                            dds::DataReaderListener* listener) {
+  std::lock_guard lock(mutex_);
+  dds::DataReader* reader = subscriber_->create_datareader(
+      topic(spec, type), reader_qos(spec.qos), listener,
+      listener != nullptr ? dds::StatusMask::all() : dds::StatusMask::none());
+  if (reader == nullptr) {
+    throw std::runtime_error(fmt::format("cannot create a DDS reader on {}", spec.name));
+  }
+  return reader;
+}
+
+void Participant::delete_writer(dds::DataWriter* writer) {
+  std::lock_guard lock(mutex_);
+  publisher_->delete_datawriter(writer);
+}
+
+void Participant::delete_reader(dds::DataReader* reader) {
+  std::lock_guard lock(mutex_);
+  reader->set_listener(nullptr);
+  subscriber_->delete_datareader(reader);
+}
+
+std::vector<DiscoveredEndpoint> Participant::discovered_endpoints() const {
+  return listener_->endpoints();
+}
+
+int Participant::discovered_participants() const { return listener_->participants(); }
+
+}  // namespace anguilla::bus

@@ -1,0 +1,124 @@
+#pragma once
+/// \file
+/// The process's one DDS DomainParticipant, created from Anguilla's XML profiles.
+///
+/// Profiles (runtime/bus/profiles/anguilla_profiles.xml, embedded at build time):
+///   - "anguilla_localhost" (default): loopback UDPv4 + shared memory, unicast discovery on
+///     127.0.0.1, builtin transports off: no packet leaves the machine;
+///   - "anguilla_network" (ParticipantOptions::network, `--dds-network`): Fast DDS defaults,
+///     UDPv4 on every interface with multicast discovery.
+/// The profiles are loaded before any QoS is read (Fast DDS ignores a profile loaded later).
+///
+/// The participant also records what discovery reports about other participants' writers
+/// and readers (topic, type, endpoint GUID): `anguilla topics` lists it.
+///
+///   bus::Participant participant({.domain_id = 7});
+///   auto* writer = participant.create_writer<PoseStamped_PubSubType>(find_topic(kPoseTopic));
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "runtime/bus/topics.h"
+
+namespace anguilla::bus {
+
+struct ParticipantOptions {
+  /// DDS domain id, 0..232 (ROS_DOMAIN_ID's range is 0..101 on Linux; 0..232 is legal DDS).
+  int domain_id = 0;
+  /// Open the participant to other hosts (profile "anguilla_network").
+  bool network = false;
+  /// Load profiles from this XML file instead of the embedded ones ("" = embedded). The file
+  /// must define "anguilla_localhost" and "anguilla_network".
+  std::string profile_file;
+  /// Participant name seen by discovery tools.
+  std::string name = "anguilla";
+};
+
+/// One writer or reader endpoint seen by discovery on another participant.
+struct DiscoveredEndpoint {
+  std::string topic;
+  std::string type;
+  bool is_writer = false;
+  std::string guid;
+};
+
+/// True if a Fast DDS call succeeded (ReturnCode_t's comparisons are ambiguous in C++20).
+inline bool dds_ok(eprosima::fastrtps::types::ReturnCode_t rc) {
+  return rc() == static_cast<std::uint32_t>(eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+}
+
+/// Some Fast DDS calls return bool (DataWriter::write(void*)); a bool would convert to a
+/// ReturnCode_t silently, so it is refused here.
+bool dds_ok(bool) = delete;
+
+/// The embedded profiles XML (runtime/bus/profiles/anguilla_profiles.xml).
+std::string_view embedded_profiles_xml();
+
+class Participant {
+ public:
+  /// Creates the participant. Throws std::runtime_error if the profiles do not load, the
+  /// domain id is out of range, or a Participant already exists in this process.
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// A writer on `spec` with the spec's QoS. PubSubType is the fastddsgen TypeSupport class;
+  /// its type name must be spec.type_name. The writer lives as long as the participant.
+  template <typename PubSubType>
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec) {
+    return create_writer(spec, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+  }
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec,
+                                                     eprosima::fastdds::dds::TypeSupport type);
+
+  /// A reader on `spec` with the spec's QoS, calling `listener` (not owned; must outlive the
+  /// participant or be removed by destroying the participant first).
+  eprosima::fastdds::dds::DataReader* create_reader(
+      const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type,
+      eprosima::fastdds::dds::DataReaderListener* listener);
+
+  /// Deletes a writer or reader made by create_writer / create_reader (its listener is
+  /// detached first, so no callback runs after this returns).
+  void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
+  void delete_reader(eprosima::fastdds::dds::DataReader* reader);
+
+  /// Endpoints of other participants currently known (removed ones are dropped).
+  std::vector<DiscoveredEndpoint> discovered_endpoints() const;
+  /// Number of other participants currently known.
+  int discovered_participants() const;
+
+  eprosima::fastdds::dds::DomainParticipant& dds() { return *participant_; }
+  int domain_id() const { return options_.domain_id; }
+  const std::string& profile_name() const { return profile_name_; }
+
+ private:
+  class Listener;
+  eprosima::fastdds::dds::Topic* topic(const TopicSpec& spec,
+                                       eprosima::fastdds::dds::TypeSupport type);
+
+  ParticipantOptions options_;
+  std::string profile_name_;
+  std::unique_ptr<Listener> listener_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;  // guards topics_ and entity creation
+  std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+};
+
+}  // namespace anguilla::bus

@@ -1,0 +1,85 @@
+#pragma once
+/// \file
+/// StatePublisher: the eel's outbound topics, written by a publisher thread of its own.
+///
+/// The control loop calls publish_state() / publish_mission_status() at any rate; each call
+/// only moves the sample into a LatestSlot (runtime/bus/latest_slot.h) and returns, so DDS
+/// (serialisation, a reliable write waiting for history space) never blocks the control loop.
+/// Every 1/rate_hz seconds the publisher thread takes the latest state and writes
+/// rt/eel/pose, rt/eel/joint_states and rt/eel/state (best effort), and writes
+/// rt/eel/mission/status (reliable, transient local) if the status differs from the last
+/// one written. A state older than the previous tick's is never written twice.
+///
+///   bus::Participant participant({});
+///   bus::StatePublisher publisher(participant, {.rate_hz = 100});
+///   publisher.publish_state(sample);   // from the control loop
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/bus/latest_slot.h"
+#include "runtime/bus/participant.h"
+#include "runtime/bus/samples.h"
+
+namespace anguilla::bus {
+
+struct StatePublisherOptions {
+  double rate_hz = 100.0;  ///< state publish rate, (0, 10000]
+  std::string world_frame = "world";
+  /// Names on rt/eel/joint_states, in shape order (REEL II: phi1, phi2, phi4, phi5).
+  std::vector<std::string> joint_names = {"phi1", "phi2", "phi4", "phi5"};
+};
+
+/// Counts since construction.
+struct PublisherStats {
+  std::uint64_t states_written = 0;    ///< ticks that wrote pose + joint states + body state
+  std::uint64_t status_written = 0;
+  std::uint64_t write_failures = 0;    ///< DataWriter::write returned an error
+};
+
+class StatePublisher {
+ public:
+  /// Creates the writers and starts the publisher thread. Throws std::invalid_argument for a
+  /// rate outside (0, 10000] Hz, std::runtime_error if DDS entities cannot be created.
+  StatePublisher(Participant& participant, StatePublisherOptions options);
+  ~StatePublisher();
+  StatePublisher(const StatePublisher&) = delete;
+  StatePublisher& operator=(const StatePublisher&) = delete;
+
+  /// Never blocks on DDS; safe from the control thread.
+  void publish_state(EelStateSample sample) { state_.put(std::move(sample)); }
+  /// Written by the next tick if it differs from the last status written.
+  void publish_mission_status(MissionStatusSample status) { status_.put(std::move(status)); }
+
+  PublisherStats stats() const;
+  /// Readers currently matched on rt/eel/state.
+  int matched_state_readers() const;
+
+ private:
+  void run();
+  void write_tick();
+
+  Participant& participant_;
+  StatePublisherOptions options_;
+  eprosima::fastdds::dds::DataWriter* pose_writer_;
+  eprosima::fastdds::dds::DataWriter* joint_writer_;
+  eprosima::fastdds::dds::DataWriter* state_writer_;
+  eprosima::fastdds::dds::DataWriter* status_writer_;
+  LatestSlot<EelStateSample> state_;
+  LatestSlot<MissionStatusSample> status_;
+  std::optional<MissionStatusSample> last_status_;
+  std::uint64_t sequence_number_ = 0;
+  std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0};
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace anguilla::bus
