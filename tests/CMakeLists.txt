@@ -1,8 +1,10 @@
 # unit/<folder>/<unit>_test.cpp mirror runtime/ and drivers/; integration/ runs whole
 # subsystems together; uml/ runs binaries against real SocketCAN inside user-mode Linux;
-# benchmarks/ holds the Google Benchmark targets.
+# dds/ runs DDS processes inside private network namespaces; benchmarks/ holds the
+# Google Benchmark targets and bench programs.
 if(ANGUILLA_BUILD_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(dds)
 endif()
 if(ANGUILLA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -2,6 +2,8 @@
 #include <exception>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include "runtime/app/commands.h"
 
@@ -9,6 +11,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "anguilla: runtime for the robotic eel REEL II (gaits, missions, CAN joints, DDS bus)",
       "anguilla"};
+  // Logs go to stderr: stdout carries data (`anguilla echo --json`, `anguilla topics`).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("anguilla"));
   app.require_subcommand(1);
   app.set_version_flag("--version", "anguilla 0.1.0");
   anguilla::app::add_gait_command(app);

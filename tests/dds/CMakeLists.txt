@@ -1,0 +1,19 @@
+# Multi-process DDS tests: real Fast DDS participants in real processes, each test inside a
+# private network namespace with only loopback and its own /dev/shm (in_netns.sh), so no
+# packet of a test can leave the machine. Label: dds.
+add_executable(dds_eel_peer eel_peer.cpp)
+target_link_libraries(dds_eel_peer PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
+add_executable(dds_malformed_writer malformed_writer.cpp)
+target_link_libraries(dds_malformed_writer PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
+
+set(dds_test_env
+  ANGUILLA=$<TARGET_FILE:anguilla>
+  EEL_PEER=$<TARGET_FILE:dds_eel_peer>
+  MALFORMED=$<TARGET_FILE:dds_malformed_writer>)
+
+foreach(test roundtrip late_joiner rejection no_leak)
+  add_test(NAME dds_${test}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh)
+  # Each test has its own namespace and /dev/shm, so the tests may run in parallel.
+  set_tests_properties(dds_${test} PROPERTIES ENVIRONMENT "${dds_test_env}" LABELS dds TIMEOUT 120)
+endforeach()

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Every topic type goes from one process to another and its values come back exactly.
+#  1. `anguilla publish --print` -> `anguilla echo --json`, for all 7 topics, with awkward
+#     values (0.1+0.2, 1e-300, DBL_MAX, -0.0, denormals, unicode, quotes, long sequences):
+#     the JSON echo prints must equal the JSON of the sample sent, character for character
+#     (doubles print with the shortest digits that read back to the same double).
+#  2. dds_eel_peer's StatePublisher (the runtime path) -> `anguilla echo` on rt/eel/pose,
+#     rt/eel/joint_states, rt/eel/state: equal to the messages the peer says it publishes.
+source "$(dirname "$0")/lib.sh"
+
+check_topic() {
+  local topic=$1 sample=$2
+  local name=${topic//\//_}
+  "$ANGUILLA" echo "$topic" --json --count 1 --timeout 10 >"$work/$name.recv" &
+  local echo_pid=$!
+  "$ANGUILLA" publish "$topic" "$sample" --print --count 40 --rate 20 --wait-readers 1 \
+    >"$work/$name.sent" &
+  local pub_pid=$!
+  wait "$echo_pid" || fail "$topic: echo received nothing"
+  kill "$pub_pid" 2>/dev/null || true
+  wait "$pub_pid" 2>/dev/null || true
+  local sent recv
+  sent=$(head -n 1 "$work/$name.sent")
+  recv=$(cat "$work/$name.recv")
+  [[ -n "$sent" ]] || fail "$topic: publisher printed nothing"
+  [[ "$recv" == "$sent" ]] || fail "$topic: received
+  $recv
+differs from sent
+  $sent"
+  echo "ok: $topic round-trips exactly"
+}
+
+hdr='"header":{"stamp":{"sec":-2147483648,"nanosec":999999999},"frame_id":"world \"ω\" \\ /"}'
+check_topic rt/eel/pose "{$hdr,\"pose\":{\"position\":{\"x\":0.30000000000000004,\"y\":-1e-300,\"z\":1.7976931348623157e308},\"orientation\":{\"x\":5e-324,\"y\":-0.0,\"z\":0.7071067811865476,\"w\":0.7071067811865475}}}"
+check_topic rt/eel/joint_states "{$hdr,\"name\":[\"phi1\",\"phi2\",\"\",\"φ5 \\\"x\\\"\"],\"position\":[0.1,-0.2,3.141592653589793,1e-17],\"velocity\":[1e9,-1e-9],\"effort\":[]}"
+check_topic rt/eel/state "{$hdr,\"sequence_number\":18446744073709551615,\"x\":1.0000000000000002,\"y\":-2.5,\"theta\":-3.141592653589793,\"px\":123456789.12345679,\"py\":-0.0,\"ptheta\":2.2250738585072014e-308,\"shape\":[0.5,0.25,0.125,0.0625],\"shape_velocity\":[-1.5,1.5,-1e-12,1e12],\"covariance\":[$(seq -s, 1 100)]}"
+check_topic rt/eel/mission/status "{$hdr,\"mission\":\"square ✓ \\\"lap\\\"\",\"step\":4294967295,\"primitive\":\"turn\",\"progress\":0.6666666666666666,\"state\":255,\"last_error\":\"line 3: \\\\n not a gait\"}"
+check_topic rt/eel/cmd_vel '{"linear":{"x":0.1,"y":-0.30000000000000004,"z":1e-310},"angular":{"x":-0.0,"y":4.9e-324,"z":1.5707963267948966}}'
+check_topic rt/eel/pose_fix "{$hdr,\"pose\":{\"position\":{\"x\":-12.75,\"y\":3.3333333333333335,\"z\":0.0},\"orientation\":{\"x\":0.0,\"y\":0.0,\"z\":0.0,\"w\":1.0}}}"
+check_topic rt/eel/mission/command "{$hdr,\"command\":3,\"reason\":\"operator: stop ⏹\"}"
+
+# 2. The runtime's StatePublisher, read by another process.
+"$EEL_PEER" --print-state --rate 100 --duration 8 >"$work/peer.out" &
+peer=$!
+for topic in rt/eel/pose rt/eel/joint_states rt/eel/state; do
+  "$ANGUILLA" echo "$topic" --json --count 1 --timeout 6 >"$work/peer_${topic##*/}.recv" ||
+    fail "$topic: nothing from the eel peer's StatePublisher"
+done
+kill "$peer"; wait "$peer" 2>/dev/null || true
+"$PY" - "$work" <<'PYEOF' || fail "StatePublisher samples differ from what the peer published"
+import json, struct, sys
+work = sys.argv[1]
+
+def same(a, b):
+    """Exact equality: floats bit for bit (so -0.0 != 0.0), same JSON types."""
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(a, float) and isinstance(b, float) and struct.pack("<d", a) == struct.pack("<d", b)
+    if isinstance(a, dict):
+        return isinstance(b, dict) and list(a) == list(b) and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    return type(a) is type(b) and a == b
+
+expected = json.loads(open(f"{work}/peer.out").readline())
+for topic in ("pose", "joint_states", "state"):
+    got = json.loads(open(f"{work}/peer_{topic}.recv").read())
+    want = expected[topic]
+    if topic == "state":
+        want["sequence_number"] = got["sequence_number"]  # counts up; everything else fixed
+    if not same(got, want):
+        sys.exit(f"{topic}: got {got}\n want {want}")
+    print(f"ok: StatePublisher rt/eel/{topic} round-trips exactly")
+PYEOF
