@@ -14,7 +14,9 @@
 /// Handlers run on Fast DDS's listener thread: they must be quick and must not block (hand
 /// the sample to the controller through a LatestSlot or a queue).
 ///
-///   bus::CommandSubscriber commands(participant, {.on_cmd_vel = [&](auto c) { slot.put(c); }});
+///   bus::CommandHandlers handlers;
+///   handlers.on_cmd_vel = [&](const bus::VelocityCommand& c) { teleop_slot.put(c); };
+///   bus::CommandSubscriber commands(participant, handlers);
 
 #include <array>
 #include <atomic>

@@ -12,7 +12,9 @@
 /// The participant also records what discovery reports about other participants' writers
 /// and readers (topic, type, endpoint GUID): `anguilla topics` lists it.
 ///
-///   bus::Participant participant({.domain_id = 7});
+///   bus::ParticipantOptions options;
+///   options.domain_id = 7;
+///   bus::Participant participant(options);
 ///   auto* writer = participant.create_writer<PoseStamped_PubSubType>(find_topic(kPoseTopic));
 
 #include <atomic>

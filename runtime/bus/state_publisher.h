@@ -10,9 +10,9 @@
 /// rt/eel/mission/status (reliable, transient local) if the status differs from the last
 /// one written. A state older than the previous tick's is never written twice.
 ///
-///   bus::Participant participant({});
-///   bus::StatePublisher publisher(participant, {.rate_hz = 100});
-///   publisher.publish_state(sample);   // from the control loop
+///   bus::Participant participant(bus::ParticipantOptions{});
+///   bus::StatePublisher publisher(participant, bus::StatePublisherOptions{});  // 100 Hz
+///   publisher.publish_state(sample);   // from the control loop, any rate
 
 #include <atomic>
 #include <condition_variable>

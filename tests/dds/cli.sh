@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# `anguilla topics` and `anguilla echo` as an operator uses them:
+#  - topics lists every topic of a running eel (dds_eel_peer), with its DDS type name and
+#    how many writers and readers it has (4 topics written, 3 read by the peer);
+#  - echo's text form prints "field.path: value" lines separated by "---";
+#  - an unknown topic, and a sample with a field its type lacks, fail with a clear message.
+source "$(dirname "$0")/lib.sh"
+
+"$EEL_PEER" --duration 20 --status '{"mission":"cli","state":1}' >/dev/null &
+peer=$!
+"$ANGUILLA" topics --json --wait 2.5 >"$work/topics.json"
+"$ANGUILLA" topics --wait 0.5 >"$work/topics.txt"
+"$PY" - "$work/topics.json" <<'PYEOF' || { cat "$work/topics.json" >&2; fail "topics listing"; }
+import json, sys
+rows = {r["topic"]: r for r in map(json.loads, open(sys.argv[1]))}
+want = {
+    "rt/eel/pose": ("geometry_msgs::msg::dds_::PoseStamped_", 1, 0),
+    "rt/eel/joint_states": ("sensor_msgs::msg::dds_::JointState_", 1, 0),
+    "rt/eel/state": ("anguilla_msgs::msg::dds_::BodyState_", 1, 0),
+    "rt/eel/mission/status": ("anguilla_msgs::msg::dds_::MissionStatus_", 1, 0),
+    "rt/eel/cmd_vel": ("geometry_msgs::msg::dds_::Twist_", 0, 1),
+    "rt/eel/pose_fix": ("geometry_msgs::msg::dds_::PoseStamped_", 0, 1),
+    "rt/eel/mission/command": ("anguilla_msgs::msg::dds_::MissionCommand_", 0, 1),
+}
+got = {t: (r["type"], r["writers"], r["readers"]) for t, r in rows.items()}
+if got != want:
+    sys.exit(f"got {got}\nwant {want}")
+print("ok: topics lists the eel's 7 topics with types and writer/reader counts")
+PYEOF
+grep -q "^rt/eel/state .*1 .*0 .*anguilla_msgs::msg::dds_::BodyState_" "$work/topics.txt" ||
+  fail "topics table: $(cat "$work/topics.txt")"
+
+"$ANGUILLA" echo eel/state --count 2 --timeout 5 >"$work/echo.txt"
+[[ $(grep -c '^---$' "$work/echo.txt") -eq 2 ]] || fail "echo text: expected 2 samples: $(head "$work/echo.txt")"
+grep -q '^header.frame_id: "world"$' "$work/echo.txt" || fail "echo text has no header.frame_id line"
+grep -q '^shape: \[0.5,-0.25,' "$work/echo.txt" || fail "echo text has no shape line"
+echo "ok: echo text form"
+
+if "$ANGUILLA" echo eel/posse --count 1 --timeout 1 2>"$work/err.txt"; then fail "unknown topic accepted"; fi
+grep -q "unknown topic 'eel/posse'" "$work/err.txt" || fail "unclear error: $(cat "$work/err.txt")"
+if "$ANGUILLA" publish eel/cmd_vel '{"linear":{"w":1}}' 2>"$work/err.txt"; then fail "bad field accepted"; fi
+grep -q "linear: unknown field 'w'" "$work/err.txt" || fail "unclear error: $(cat "$work/err.txt")"
+echo "ok: clear errors for an unknown topic and a field the type lacks"
+kill "$peer"; wait "$peer" 2>/dev/null || true
