@@ -19,8 +19,9 @@ void add_participant_options(CLI::App* command, bus::ParticipantOptions& options
       ->check(CLI::Range(0, 232));
   command->add_flag("--dds-network", options.network,
                     "open DDS to other hosts (default: loopback and shared memory only)");
-  command->add_option("--dds-profile", options.profile_file,
-                      "Fast DDS XML profiles file (default: the embedded profiles)")
+  command
+      ->add_option("--dds-profile", options.profile_file,
+                   "Fast DDS XML profiles file (default: the embedded profiles)")
       ->check(CLI::ExistingFile);
 }
 

@@ -62,7 +62,8 @@ void run_echo(const EchoOptions& options) {
 
 void add_echo_command(CLI::App& app) {
   auto options = std::make_shared<EchoOptions>();
-  CLI::App* echo = app.add_subcommand("echo", "Print the samples of a DDS topic (text or JSON lines)");
+  CLI::App* echo =
+      app.add_subcommand("echo", "Print the samples of a DDS topic (text or JSON lines)");
   echo->add_option("topic", options->topic, "topic, e.g. rt/eel/state (the rt/ may be omitted)")
       ->required();
   echo->add_flag("--json", options->json, "one JSON object per line");

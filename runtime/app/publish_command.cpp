@@ -73,7 +73,12 @@ void run_publish(const PublishOptions& options) {
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     if (i + 1 < options.count) std::this_thread::sleep_until(next);
   }
-  // Reliable samples still in flight and transient-local late joiners need the writer alive.
+  // Reliable samples in flight need the writer alive until the matched readers have them.
+  if (!writer.wait_for_acknowledgments(options.timeout_s)) {
+    throw std::runtime_error(fmt::format("{}: samples not acknowledged by every reader within {} s",
+                                         spec.name, options.timeout_s));
+  }
+  // Transient-local late joiners need the writer alive.
   if (options.linger_s > 0) {
     wait_for([] { return false; }, std::chrono::duration<double>(options.linger_s));
   }
@@ -87,11 +92,14 @@ void add_publish_command(CLI::App& app) {
   publish->add_option("topic", options->topic, "topic, e.g. rt/eel/cmd_vel")->required();
   publish->add_option("json", options->json, "the sample as JSON (IDL member names)")->required();
   publish->add_option("--count,-n", options->count, "samples to write")->check(CLI::PositiveNumber);
-  publish->add_option("--rate", options->rate_hz, "samples per second")->check(CLI::Range(0.001, 10000.0));
+  publish->add_option("--rate", options->rate_hz, "samples per second")
+      ->check(CLI::Range(0.001, 10000.0));
   publish->add_option("--wait-readers", options->wait_readers, "wait for N matched readers first")
       ->check(CLI::NonNegativeNumber);
-  publish->add_option("--timeout", options->timeout_s, "seconds to wait for readers");
-  publish->add_option("--linger", options->linger_s, "stay on the bus S seconds after the last write");
+  publish->add_option("--timeout", options->timeout_s,
+                      "seconds to wait for readers, and for reliable samples to be acknowledged");
+  publish->add_option("--linger", options->linger_s,
+                      "stay on the bus S seconds after the last write");
   publish->add_flag("--stamp-now", options->stamp_now, "set header.stamp to the write time");
   publish->add_flag("--print", options->print, "print each sample as sent (canonical JSON)");
   add_participant_options(publish, options->participant);

@@ -37,7 +37,8 @@ void run_topics(const TopicsOptions& options) {
   bus::ParticipantOptions participant_options = options.participant;
   participant_options.name = "anguilla topics";
   bus::Participant participant(participant_options);
-  if (options.wait_s > 0) wait_for([] { return false; }, std::chrono::duration<double>(options.wait_s));
+  if (options.wait_s > 0)
+    wait_for([] { return false; }, std::chrono::duration<double>(options.wait_s));
   // Keyed by (topic, type): two types on one topic name are two rows (a type mismatch).
   std::map<std::pair<std::string, std::string>, TopicRow> rows;
   for (const bus::DiscoveredEndpoint& e : participant.discovered_endpoints()) {
@@ -48,8 +49,10 @@ void run_topics(const TopicsOptions& options) {
   std::string out;
   if (options.json) {
     for (const auto& [key, row] : rows) {
-      out += nlohmann::ordered_json{{"topic", key.first}, {"type", row.type},
-                                    {"writers", row.writers}, {"readers", row.readers}}
+      out += nlohmann::ordered_json{{"topic", key.first},
+                                    {"type", row.type},
+                                    {"writers", row.writers},
+                                    {"readers", row.readers}}
                  .dump() +
              "\n";
     }
@@ -71,7 +74,8 @@ void run_topics(const TopicsOptions& options) {
 
 void add_topics_command(CLI::App& app) {
   auto options = std::make_shared<TopicsOptions>();
-  CLI::App* topics = app.add_subcommand("topics", "List the DDS topics on the bus, with types and writer/reader counts");
+  CLI::App* topics = app.add_subcommand(
+      "topics", "List the DDS topics on the bus, with types and writer/reader counts");
   topics->add_option("--wait", options->wait_s, "seconds of discovery before listing")
       ->check(CLI::NonNegativeNumber);
   topics->add_flag("--json", options->json, "one JSON object per topic");

@@ -33,7 +33,8 @@ inline TimeMsg to_time_msg(std::int64_t ns) {
 }
 
 inline std::int64_t to_ns(const TimeMsg& t) {
-  return static_cast<std::int64_t>(t.sec()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
+  return static_cast<std::int64_t>(t.sec()) * 1'000'000'000 +
+         static_cast<std::int64_t>(t.nanosec());
 }
 
 }  // namespace anguilla::bus

@@ -1,14 +1,12 @@
 #include "runtime/bus/command_subscriber.h"
 
+#include <exception>
 #include <mutex>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "idl/anguilla_msgsPubSubTypes.h"
-#include "idl/geometry_msgsPubSubTypes.h"
 #include "runtime/bus/bus_time.h"
-#include "runtime/bus/counting_type_support.h"
 
 namespace anguilla::bus {
 namespace dds = eprosima::fastdds::dds;
@@ -22,15 +20,16 @@ std::uint64_t InboundCounts::rejected_total() const {
 /// One inbound topic: its reader, listener, counters. Type-erased over the message type.
 class CommandSubscriber::Inbound : public dds::DataReaderListener {
  public:
-  explicit Inbound(std::string topic)
-      : topic_(std::move(topic)), malformed_(std::make_shared<std::atomic<std::uint64_t>>(0)) {}
+  Inbound(const Participant& participant, const TopicSpec& spec)
+      : participant_(participant), topic_(spec.name), type_name_(spec.type_name) {}
 
   InboundCounts counts() const {
     InboundCounts out;
     out.topic = topic_;
     out.accepted = accepted_.load();
     for (int i = 0; i < kRejectReasonCount; ++i) out.rejected[i] = rejected_[i].load();
-    out.rejected[static_cast<int>(RejectReason::kMalformed)] += malformed_->load();
+    out.rejected[static_cast<int>(RejectReason::kMalformed)] +=
+        participant_.malformed_samples(type_name_);
     return out;
   }
 
@@ -43,8 +42,9 @@ class CommandSubscriber::Inbound : public dds::DataReaderListener {
     }
   }
 
+  const Participant& participant_;
   std::string topic_;
-  std::shared_ptr<std::atomic<std::uint64_t>> malformed_;
+  std::string type_name_;
   std::atomic<std::uint64_t> accepted_{0};
   std::array<std::atomic<std::uint64_t>, kRejectReasonCount> rejected_{};
   std::atomic<std::uint64_t> total_rejected_{0};
@@ -54,11 +54,12 @@ class CommandSubscriber::Inbound : public dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override { on_data_(reader); }
 };
 
-template <typename Msg, typename PubSubType, typename Plain, typename Validate>
+template <typename Msg, typename Plain, typename Validate>
 std::unique_ptr<CommandSubscriber::Inbound> CommandSubscriber::make_inbound(
     Participant& participant, std::string_view topic, std::function<void(const Plain&)> handler,
     Validate validate) {
-  auto inbound = std::make_unique<Inbound>(std::string(topic));
+  const TopicSpec& spec = find_topic(topic);
+  auto inbound = std::make_unique<Inbound>(participant, spec);
   Inbound* self = inbound.get();
   inbound->on_data_ = [self, handler = std::move(handler), validate](dds::DataReader* reader) {
     Msg msg;
@@ -71,12 +72,15 @@ std::unique_ptr<CommandSubscriber::Inbound> CommandSubscriber::make_inbound(
         continue;
       }
       self->accepted_.fetch_add(1);
-      if (handler) handler(std::get<Plain>(result));
+      if (!handler) continue;
+      try {
+        handler(std::get<Plain>(result));
+      } catch (const std::exception& e) {
+        spdlog::error("bus: {} handler failed: {}", self->topic_, e.what());
+      }
     }
   };
-  inbound->reader_ = participant.create_reader(
-      find_topic(topic), dds::TypeSupport(new CountingPubSubType<PubSubType>(inbound->malformed_)),
-      inbound.get());
+  inbound->reader_ = participant.create_reader(spec, inbound.get());
   return inbound;
 }
 
@@ -86,17 +90,17 @@ CommandSubscriber::CommandSubscriber(Participant& participant, CommandHandlers h
   using namespace geometry_msgs::msg::dds_;
   using namespace anguilla_msgs::msg::dds_;
   const ValidationLimits* l = &limits_;
-  inbound_.push_back(make_inbound<Twist_, Twist_PubSubType, VelocityCommand>(
+  inbound_.push_back(make_inbound<Twist_, VelocityCommand>(
       participant, kCmdVelTopic, std::move(handlers.on_cmd_vel),
       [l](const Twist_& m, std::int64_t source, std::int64_t now) {
         return validate_cmd_vel(m, source, now, *l);
       }));
-  inbound_.push_back(make_inbound<PoseStamped_, PoseStamped_PubSubType, PoseFix>(
+  inbound_.push_back(make_inbound<PoseStamped_, PoseFix>(
       participant, kPoseFixTopic, std::move(handlers.on_pose_fix),
       [l](const PoseStamped_& m, std::int64_t, std::int64_t now) {
         return validate_pose_fix(m, now, *l);
       }));
-  inbound_.push_back(make_inbound<MissionCommand_, MissionCommand_PubSubType, MissionCommand>(
+  inbound_.push_back(make_inbound<MissionCommand_, MissionCommand>(
       participant, kMissionCommandTopic, std::move(handlers.on_mission_command),
       [l](const MissionCommand_& m, std::int64_t, std::int64_t now) {
         return validate_mission_command(m, now, *l);

@@ -9,7 +9,10 @@
 /// Each sample goes through runtime/bus/validation.h. A rejected sample is counted (per topic
 /// and reason, see stats()), logged with spdlog (warn, with the offending field and value;
 /// after the first 10 of a topic only every 100th is logged) and never reaches a handler.
-/// Payloads that do not deserialize are counted as kMalformed (CountingPubSubType).
+/// Payloads that do not deserialize are counted as kMalformed: Fast DDS drops them before any
+/// listener, so the count is the participant's per type (Participant::malformed_samples;
+/// in the eel each inbound type has one inbound topic). A handler that throws is logged
+/// (error) and does not stop the reader.
 ///
 /// Handlers run on Fast DDS's listener thread: they must be quick and must not block (hand
 /// the sample to the controller through a LatestSlot or a queue).
@@ -60,7 +63,7 @@ class CommandSubscriber {
 
  private:
   class Inbound;
-  template <typename Msg, typename PubSubType, typename Plain, typename Validate>
+  template <typename Msg, typename Plain, typename Validate>
   std::unique_ptr<Inbound> make_inbound(Participant& participant, std::string_view topic,
                                         std::function<void(const Plain&)> handler,
                                         Validate validate);

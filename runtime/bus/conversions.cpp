@@ -29,8 +29,8 @@ geometry_msgs::msg::dds_::PoseStamped_ to_pose_msg(const EelStateSample& s,
   return msg;
 }
 
-sensor_msgs::msg::dds_::JointState_ to_joint_state_msg(const EelStateSample& s,
-                                                       const std::vector<std::string>& joint_names) {
+sensor_msgs::msg::dds_::JointState_ to_joint_state_msg(
+    const EelStateSample& s, const std::vector<std::string>& joint_names) {
   sensor_msgs::msg::dds_::JointState_ msg;
   // Joint states are in the joints' own frames: frame_id empty, as robot drivers publish them.
   msg.header(header(s.stamp_ns, ""));

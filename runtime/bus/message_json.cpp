@@ -26,7 +26,8 @@ json nums(const std::vector<double>& v) {
 class Fields {
  public:
   Fields(const json& j, std::string path) : j_(j), path_(std::move(path)) {
-    if (!j.is_object()) throw std::invalid_argument(path_ + ": expected a JSON object, got " + j.dump());
+    if (!j.is_object())
+      throw std::invalid_argument(path_ + ": expected a JSON object, got " + j.dump());
   }
   ~Fields() noexcept(false) {
     for (const auto& [key, value] : j_.items()) {
@@ -51,7 +52,8 @@ class Fields {
   void integer(const std::string& key, Setter set) {
     const json* v = get(key);
     if (!v) return;
-    if (!v->is_number_integer()) throw std::invalid_argument(path(key) + ": expected an integer, got " + v->dump());
+    if (!v->is_number_integer())
+      throw std::invalid_argument(path(key) + ": expected an integer, got " + v->dump());
     if (v->is_number_unsigned()) {
       const auto u = v->get<std::uint64_t>();
       if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
@@ -61,7 +63,8 @@ class Fields {
     } else {
       const auto i = v->get<std::int64_t>();
       if (i < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
-          (i > 0 && static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
+          (i > 0 && static_cast<std::uint64_t>(i) >
+                        static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
         throw std::invalid_argument(path(key) + ": " + v->dump() + " out of range");
       }
       set(static_cast<Int>(i));
@@ -71,16 +74,19 @@ class Fields {
   void string(const std::string& key, Setter set) {
     const json* v = get(key);
     if (!v) return;
-    if (!v->is_string()) throw std::invalid_argument(path(key) + ": expected a string, got " + v->dump());
+    if (!v->is_string())
+      throw std::invalid_argument(path(key) + ": expected a string, got " + v->dump());
     set(v->get<std::string>());
   }
   template <typename Setter>
   void reals(const std::string& key, Setter set) {
     const json* v = get(key);
     if (!v) return;
-    if (!v->is_array()) throw std::invalid_argument(path(key) + ": expected an array, got " + v->dump());
+    if (!v->is_array())
+      throw std::invalid_argument(path(key) + ": expected an array, got " + v->dump());
     std::vector<double> out;
-    for (std::size_t i = 0; i < v->size(); ++i) out.push_back(to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < v->size(); ++i)
+      out.push_back(to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]"));
     set(std::move(out));
   }
   template <typename Reader>
@@ -96,7 +102,8 @@ class Fields {
       if (s == "inf") return std::numeric_limits<double>::infinity();
       if (s == "-inf") return -std::numeric_limits<double>::infinity();
     }
-    throw std::invalid_argument(path + ": expected a number (or \"nan\", \"inf\", \"-inf\"), got " + v.dump());
+    throw std::invalid_argument(path + ": expected a number (or \"nan\", \"inf\", \"-inf\"), got " +
+                                v.dump());
   }
 
  private:
@@ -121,7 +128,9 @@ void read_header(const json& j, const std::string& path, std_msgs::msg::dds_::He
 }
 
 template <typename Vec3>
-json vec3_json(const Vec3& v) { return {{"x", num(v.x())}, {"y", num(v.y())}, {"z", num(v.z())}}; }
+json vec3_json(const Vec3& v) {
+  return {{"x", num(v.x())}, {"y", num(v.y())}, {"z", num(v.z())}};
+}
 
 template <typename Vec3>
 void read_vec3(const json& j, const std::string& path, Vec3& v) {
@@ -136,8 +145,10 @@ void read_vec3(const json& j, const std::string& path, Vec3& v) {
 json to_json(const geometry_msgs::msg::dds_::PoseStamped_& m) {
   const auto& q = m.pose().orientation();
   return {{"header", header_json(m.header())},
-          {"pose", {{"position", vec3_json(m.pose().position())},
-                    {"orientation", {{"x", num(q.x())}, {"y", num(q.y())}, {"z", num(q.z())}, {"w", num(q.w())}}}}}};
+          {"pose",
+           {{"position", vec3_json(m.pose().position())},
+            {"orientation",
+             {{"x", num(q.x())}, {"y", num(q.y())}, {"z", num(q.z())}, {"w", num(q.w())}}}}}};
 }
 
 json to_json(const geometry_msgs::msg::dds_::Twist_& m) {
@@ -145,22 +156,32 @@ json to_json(const geometry_msgs::msg::dds_::Twist_& m) {
 }
 
 json to_json(const sensor_msgs::msg::dds_::JointState_& m) {
-  return {{"header", header_json(m.header())}, {"name", m.name()}, {"position", nums(m.position())},
-          {"velocity", nums(m.velocity())}, {"effort", nums(m.effort())}};
+  return {{"header", header_json(m.header())},
+          {"name", m.name()},
+          {"position", nums(m.position())},
+          {"velocity", nums(m.velocity())},
+          {"effort", nums(m.effort())}};
 }
 
 json to_json(const anguilla_msgs::msg::dds_::BodyState_& m) {
-  return {{"header", header_json(m.header())}, {"sequence_number", m.sequence_number()},
-          {"x", num(m.x())}, {"y", num(m.y())}, {"theta", num(m.theta())},
-          {"px", num(m.px())}, {"py", num(m.py())}, {"ptheta", num(m.ptheta())},
-          {"shape", nums(m.shape())}, {"shape_velocity", nums(m.shape_velocity())},
+  return {{"header", header_json(m.header())},
+          {"sequence_number", m.sequence_number()},
+          {"x", num(m.x())},
+          {"y", num(m.y())},
+          {"theta", num(m.theta())},
+          {"px", num(m.px())},
+          {"py", num(m.py())},
+          {"ptheta", num(m.ptheta())},
+          {"shape", nums(m.shape())},
+          {"shape_velocity", nums(m.shape_velocity())},
           {"covariance", nums(m.covariance())}};
 }
 
 json to_json(const anguilla_msgs::msg::dds_::MissionStatus_& m) {
-  return {{"header", header_json(m.header())}, {"mission", m.mission()}, {"step", m.step()},
-          {"primitive", m.primitive()}, {"progress", num(m.progress())}, {"state", m.state()},
-          {"last_error", m.last_error()}};
+  return {
+      {"header", header_json(m.header())}, {"mission", m.mission()},        {"step", m.step()},
+      {"primitive", m.primitive()},        {"progress", num(m.progress())}, {"state", m.state()},
+      {"last_error", m.last_error()}};
 }
 
 json to_json(const anguilla_msgs::msg::dds_::MissionCommand_& m) {
@@ -172,7 +193,8 @@ void from_json(const json& j, geometry_msgs::msg::dds_::PoseStamped_& m) {
   f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
   f.object("pose", [&](const json& pose, const std::string& p) {
     Fields g(pose, p);
-    g.object("position", [&](const json& v, const std::string& q) { read_vec3(v, q, m.pose().position()); });
+    g.object("position",
+             [&](const json& v, const std::string& q) { read_vec3(v, q, m.pose().position()); });
     g.object("orientation", [&](const json& v, const std::string& q) {
       Fields o(v, q);
       auto& r = m.pose().orientation();
@@ -243,7 +265,8 @@ void from_json(const json& j, anguilla_msgs::msg::dds_::MissionCommand_& m) {
 namespace {
 void flatten(const json& j, const std::string& path, std::string& out) {
   if (j.is_object()) {
-    for (const auto& [key, value] : j.items()) flatten(value, path.empty() ? key : path + "." + key, out);
+    for (const auto& [key, value] : j.items())
+      flatten(value, path.empty() ? key : path + "." + key, out);
   } else {
     out += path + ": " + j.dump() + "\n";
   }

@@ -2,10 +2,13 @@
 
 #include <stdexcept>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include "runtime/bus/counting_type_support.h"
+#include "runtime/bus/message_types.h"
 
 namespace anguilla::bus {
 namespace dds = eprosima::fastdds::dds;
@@ -68,8 +71,7 @@ class Participant::Listener : public dds::DomainParticipantListener {
            info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
 
-  void on_subscriber_discovery(dds::DomainParticipant*,
-                               rtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
     update(guid_string(info.info.guid()), info.info.topicName().to_string(),
            info.info.typeName().to_string(), /*is_writer=*/false,
            info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
@@ -123,12 +125,12 @@ Participant::Participant(const ParticipantOptions& options)
     }
     qos.name(options.name);
     // Discovery callbacks are always delivered; no data status goes to this listener.
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain_id),
-                                               qos, listener_.get(), dds::StatusMask::none());
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain_id), qos,
+                                               listener_.get(), dds::StatusMask::none());
     if (participant_ == nullptr) {
-      throw std::runtime_error(fmt::format(
-          "cannot create the DDS participant (domain {}, profile {})", options.domain_id,
-          profile_name_));
+      throw std::runtime_error(
+          fmt::format("cannot create the DDS participant (domain {}, profile {})",
+                      options.domain_id, profile_name_));
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -152,21 +154,29 @@ Participant::~Participant() {
   g_participant_exists = false;
 }
 
-dds::Topic* Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {
-  if (type.get_type_name() != spec.type_name) {
-    throw std::logic_error(fmt::format("topic {} has type {}, not {}", spec.name, spec.type_name,
-                                       type.get_type_name()));
+void Participant::register_type(std::string_view type_name, dds::TypeSupport type) {
+  if (type.get_type_name() != type_name) {
+    throw std::logic_error(
+        fmt::format("type support for {} names itself {}", type_name, type.get_type_name()));
   }
+  if (!dds_ok(type.register_type(participant_))) {
+    throw std::runtime_error(fmt::format("cannot register DDS type {}", type_name));
+  }
+}
+
+dds::Topic* Participant::topic(const TopicSpec& spec) {
   auto it = topics_.find(spec.name);
   if (it != topics_.end()) return it->second;
-  if (participant_->find_type(std::string(spec.type_name)).empty()) {
-    if (!dds_ok(type.register_type(participant_))) {
-      throw std::runtime_error(fmt::format("cannot register DDS type {}", spec.type_name));
-    }
+  if (!malformed_.contains(spec.type_name)) {
+    auto counter = std::make_shared<std::atomic<std::uint64_t>>(0);
+    register_type(spec.type_name, with_message_types(spec.type_name, [&](auto types) {
+                    using PubSub = typename decltype(types)::PubSub;
+                    return dds::TypeSupport(new CountingPubSubType<PubSub>(counter));
+                  }));
+    malformed_.emplace(std::string(spec.type_name), std::move(counter));
   }
-  dds::Topic* topic = participant_->create_topic(std::string(spec.name),
-                                                 std::string(spec.type_name),
-                                                 dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* topic = participant_->create_topic(
+      std::string(spec.name), std::string(spec.type_name), dds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {
     throw std::runtime_error(fmt::format("cannot create DDS topic {}", spec.name));
   }
@@ -174,25 +184,44 @@ dds::Topic* Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {
   return topic;
 }
 
-dds::DataWriter* Participant::create_writer(const TopicSpec& spec, dds::TypeSupport type) {
+dds::DataWriter* Participant::create_writer(const TopicSpec& spec) {
   std::lock_guard lock(mutex_);
-  dds::DataWriter* writer = publisher_->create_datawriter(topic(spec, type), writer_qos(spec.qos));
+  dds::DataWriter* writer = publisher_->create_datawriter(topic(spec), writer_qos(spec.qos));
   if (writer == nullptr) {
     throw std::runtime_error(fmt::format("cannot create a DDS writer on {}", spec.name));
   }
   return writer;
 }
 
-dds::DataReader* Participant::create_reader(const TopicSpec& spec, dds::TypeSupport type,
+dds::DataWriter* Participant::create_writer(const TopicSpec& spec, dds::TypeSupport custom) {
+  {
+    std::lock_guard lock(mutex_);
+    if (malformed_.contains(spec.type_name)) {
+      throw std::logic_error(fmt::format("DDS type {} is already registered", spec.type_name));
+    }
+    register_type(spec.type_name, custom);
+    malformed_.emplace(std::string(spec.type_name),
+                       std::make_shared<std::atomic<std::uint64_t>>(0));  // never counts
+  }
+  return create_writer(spec);
+}
+
+dds::DataReader* Participant::create_reader(const TopicSpec& spec,
                                             dds::DataReaderListener* listener) {
   std::lock_guard lock(mutex_);
   dds::DataReader* reader = subscriber_->create_datareader(
-      topic(spec, type), reader_qos(spec.qos), listener,
+      topic(spec), reader_qos(spec.qos), listener,
       listener != nullptr ? dds::StatusMask::all() : dds::StatusMask::none());
   if (reader == nullptr) {
     throw std::runtime_error(fmt::format("cannot create a DDS reader on {}", spec.name));
   }
   return reader;
+}
+
+std::uint64_t Participant::malformed_samples(std::string_view type_name) const {
+  std::lock_guard lock(mutex_);
+  auto it = malformed_.find(type_name);
+  return it == malformed_.end() ? 0 : it->second->load();
 }
 
 void Participant::delete_writer(dds::DataWriter* writer) {

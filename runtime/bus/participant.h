@@ -9,13 +9,17 @@
 ///     UDPv4 on every interface with multicast discovery.
 /// The profiles are loaded before any QoS is read (Fast DDS ignores a profile loaded later).
 ///
+/// Types: the participant registers each Anguilla type (runtime/bus/message_types.h) on
+/// first use, wrapped in CountingPubSubType so that payloads which do not deserialize are
+/// counted (malformed_samples) instead of vanishing silently.
+///
 /// The participant also records what discovery reports about other participants' writers
 /// and readers (topic, type, endpoint GUID): `anguilla topics` lists it.
 ///
 ///   bus::ParticipantOptions options;
 ///   options.domain_id = 7;
 ///   bus::Participant participant(options);
-///   auto* writer = participant.create_writer<PoseStamped_PubSubType>(find_topic(kPoseTopic));
+///   auto* writer = participant.create_writer(find_topic(kPoseTopic));
 
 #include <atomic>
 #include <cstdint>
@@ -23,6 +27,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -79,20 +84,21 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  /// A writer on `spec` with the spec's QoS. PubSubType is the fastddsgen TypeSupport class;
-  /// its type name must be spec.type_name. The writer lives as long as the participant.
-  template <typename PubSubType>
-  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec) {
-    return create_writer(spec, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-  }
-  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec,
-                                                     eprosima::fastdds::dds::TypeSupport type);
-
-  /// A reader on `spec` with the spec's QoS, calling `listener` (not owned; must outlive the
-  /// participant or be removed by destroying the participant first).
+  /// A writer on `spec` with the spec's QoS; the participant registers the topic's type
+  /// (runtime/bus/message_types.h) on first use. Owned by the participant.
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec);
+  /// A reader on `spec` with the spec's QoS, calling `listener` (not owned; delete the reader
+  /// with delete_reader before the listener goes).
   eprosima::fastdds::dds::DataReader* create_reader(
-      const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type,
-      eprosima::fastdds::dds::DataReaderListener* listener);
+      const TopicSpec& spec, eprosima::fastdds::dds::DataReaderListener* listener);
+  /// A writer with a TypeSupport of the caller's for spec.type_name (tests: a type with the
+  /// same name but another wire format). Throws std::logic_error if the name is registered.
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec,
+                                                    eprosima::fastdds::dds::TypeSupport custom);
+
+  /// Samples of `type_name` that arrived at this participant's readers but did not
+  /// deserialize (truncated or corrupt payloads); Fast DDS drops them before any listener.
+  std::uint64_t malformed_samples(std::string_view type_name) const;
 
   /// Deletes a writer or reader made by create_writer / create_reader (its listener is
   /// detached first, so no callback runs after this returns).
@@ -110,8 +116,8 @@ class Participant {
 
  private:
   class Listener;
-  eprosima::fastdds::dds::Topic* topic(const TopicSpec& spec,
-                                       eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::Topic* topic(const TopicSpec& spec);
+  void register_type(std::string_view type_name, eprosima::fastdds::dds::TypeSupport type);
 
   ParticipantOptions options_;
   std::string profile_name_;
@@ -119,8 +125,10 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  std::mutex mutex_;  // guards topics_ and entity creation
+  mutable std::mutex mutex_;  // guards topics_, malformed_ and entity creation
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  // Per registered type name: deserialisation failures (CountingPubSubType).
+  std::map<std::string, std::shared_ptr<std::atomic<std::uint64_t>>, std::less<>> malformed_;
 };
 
 }  // namespace anguilla::bus

@@ -15,8 +15,8 @@ namespace anguilla::bus {
 /// rt/eel/joint_states and rt/eel/state.
 struct EelStateSample {
   std::int64_t stamp_ns = 0;
-  double x = 0, y = 0, theta = 0;     ///< pose g of the middle link in the world frame
-  double px = 0, py = 0, ptheta = 0;  ///< body momentum p, middle link's body frame
+  double x = 0, y = 0, theta = 0;      ///< pose g of the middle link in the world frame
+  double px = 0, py = 0, ptheta = 0;   ///< body momentum p, middle link's body frame
   std::vector<double> shape;           ///< r = (phi1, phi2, phi4, phi5), rad
   std::vector<double> shape_velocity;  ///< rdot, rad/s, same order
   std::vector<double> covariance;      ///< row-major (6+n)^2 of (x,y,theta,p,r), or empty
@@ -24,7 +24,12 @@ struct EelStateSample {
 
 /// Mission states, the values of anguilla_msgs MissionStatus_Constants.
 enum class MissionState : std::uint8_t {
-  kIdle = 0, kRunning = 1, kPaused = 2, kSucceeded = 3, kFailed = 4, kAborted = 5
+  kIdle = 0,
+  kRunning = 1,
+  kPaused = 2,
+  kSucceeded = 3,
+  kFailed = 4,
+  kAborted = 5
 };
 
 /// Mission executor status, published on rt/eel/mission/status when it changes.

@@ -6,9 +6,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "idl/anguilla_msgsPubSubTypes.h"
-#include "idl/geometry_msgsPubSubTypes.h"
-#include "idl/sensor_msgsPubSubTypes.h"
 #include "runtime/bus/bus_time.h"
 #include "runtime/bus/conversions.h"
 
@@ -21,14 +18,10 @@ StatePublisher::StatePublisher(Participant& participant, StatePublisherOptions o
     throw std::invalid_argument(
         fmt::format("state publish rate {} Hz out of range (0, 10000]", options_.rate_hz));
   }
-  pose_writer_ = participant.create_writer<geometry_msgs::msg::dds_::PoseStamped_PubSubType>(
-      find_topic(kPoseTopic));
-  joint_writer_ = participant.create_writer<sensor_msgs::msg::dds_::JointState_PubSubType>(
-      find_topic(kJointStatesTopic));
-  state_writer_ = participant.create_writer<anguilla_msgs::msg::dds_::BodyState_PubSubType>(
-      find_topic(kBodyStateTopic));
-  status_writer_ = participant.create_writer<anguilla_msgs::msg::dds_::MissionStatus_PubSubType>(
-      find_topic(kMissionStatusTopic));
+  pose_writer_ = participant.create_writer(find_topic(kPoseTopic));
+  joint_writer_ = participant.create_writer(find_topic(kJointStatesTopic));
+  state_writer_ = participant.create_writer(find_topic(kBodyStateTopic));
+  status_writer_ = participant.create_writer(find_topic(kMissionStatusTopic));
   thread_ = std::thread([this] { run(); });
 }
 
@@ -77,8 +70,8 @@ void StatePublisher::write_tick() {
     auto pose = to_pose_msg(*s, options_.world_frame);
     auto joints = to_joint_state_msg(*s, options_.joint_names);
     auto body = to_body_state_msg(*s, sequence_number_++, options_.world_frame);
-    const bool ok = write(pose_writer_, &pose) & write(joint_writer_, &joints) &
-                    write(state_writer_, &body);
+    const bool ok =
+        write(pose_writer_, &pose) & write(joint_writer_, &joints) & write(state_writer_, &body);
     if (ok) states_written_.fetch_add(1);
   }
   if (std::optional<MissionStatusSample> st = status_.take()) {

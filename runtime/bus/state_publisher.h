@@ -38,9 +38,9 @@ struct StatePublisherOptions {
 
 /// Counts since construction.
 struct PublisherStats {
-  std::uint64_t states_written = 0;    ///< ticks that wrote pose + joint states + body state
+  std::uint64_t states_written = 0;  ///< ticks that wrote pose + joint states + body state
   std::uint64_t status_written = 0;
-  std::uint64_t write_failures = 0;    ///< DataWriter::write returned an error
+  std::uint64_t write_failures = 0;  ///< DataWriter::write returned an error
 };
 
 class StatePublisher {

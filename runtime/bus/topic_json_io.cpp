@@ -2,59 +2,32 @@
 
 #include <stdexcept>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fmt/format.h>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "idl/anguilla_msgsPubSubTypes.h"
-#include "idl/geometry_msgsPubSubTypes.h"
-#include "idl/sensor_msgsPubSubTypes.h"
 #include "runtime/bus/message_json.h"
+#include "runtime/bus/message_types.h"
 
 namespace anguilla::bus {
 namespace dds = eprosima::fastdds::dds;
 using json = nlohmann::ordered_json;
 
-namespace {
-
-/// The message type of a topic, as a (message, TypeSupport) pair of types.
-template <typename M, typename P>
-struct Types {
-  using Msg = M;
-  using PubSub = P;
-};
-
-/// Calls f(Types<Msg, PubSubType>{}) for the topic's type.
-template <typename F>
-decltype(auto) with_types(const TopicSpec& spec, F&& f) {
-  using namespace geometry_msgs::msg::dds_;
-  using namespace sensor_msgs::msg::dds_;
-  using namespace anguilla_msgs::msg::dds_;
-  if (spec.type_name == kPoseStampedType) return f(Types<PoseStamped_, PoseStamped_PubSubType>{});
-  if (spec.type_name == kTwistType) return f(Types<Twist_, Twist_PubSubType>{});
-  if (spec.type_name == kJointStateType) return f(Types<JointState_, JointState_PubSubType>{});
-  if (spec.type_name == kBodyStateType) return f(Types<BodyState_, BodyState_PubSubType>{});
-  if (spec.type_name == kMissionStatusType) return f(Types<MissionStatus_, MissionStatus_PubSubType>{});
-  if (spec.type_name == kMissionCommandType) return f(Types<MissionCommand_, MissionCommand_PubSubType>{});
-  throw std::logic_error(fmt::format("no JSON support for type {}", spec.type_name));
-}
-
-}  // namespace
-
 class JsonTopicReader::Impl : public dds::DataReaderListener {
  public:
   Impl(Participant& participant, const TopicSpec& spec, Callback callback)
       : participant_(participant), callback_(std::move(callback)) {
-    with_types(spec, [&](auto types) {
+    with_message_types(spec.type_name, [&](auto types) {
       using T = decltype(types);
       take_ = [this](dds::DataReader* reader) {
         typename T::Msg msg;
         dds::SampleInfo info;
         while (dds_ok(reader->take_next_sample(&msg, &info))) {
           if (!info.valid_data) continue;
-          callback_(to_json(msg), {info.source_timestamp.to_ns(), info.reception_timestamp.to_ns()});
+          callback_(to_json(msg),
+                    {info.source_timestamp.to_ns(), info.reception_timestamp.to_ns()});
         }
       };
-      reader_ = participant.create_reader(spec, dds::TypeSupport(new typename T::PubSub()), this);
+      reader_ = participant.create_reader(spec, this);
     });
   }
   ~Impl() override { participant_.delete_reader(reader_); }
@@ -79,9 +52,9 @@ int JsonTopicReader::matched_writers() const {
 class JsonTopicWriter::Impl {
  public:
   Impl(Participant& participant, const TopicSpec& spec) : participant_(participant), spec_(spec) {
-    with_types(spec, [&](auto types) {
+    with_message_types(spec.type_name, [&](auto types) {
       using T = decltype(types);
-      writer_ = participant.create_writer<typename T::PubSub>(spec);
+      writer_ = participant.create_writer(spec);
       canonical_ = [](const json& j) {
         typename T::Msg msg;
         from_json(j, msg);
@@ -110,7 +83,14 @@ JsonTopicWriter::~JsonTopicWriter() = default;
 json JsonTopicWriter::canonical(const json& j) const { return impl_->canonical_(j); }
 
 void JsonTopicWriter::write(const json& j) {
-  if (!impl_->write_(j)) throw std::runtime_error(fmt::format("write on {} failed", impl_->spec_.name));
+  if (!impl_->write_(j))
+    throw std::runtime_error(fmt::format("write on {} failed", impl_->spec_.name));
+}
+
+bool JsonTopicWriter::wait_for_acknowledgments(double timeout_s) {
+  if (impl_->spec_.qos == QosKind::kSensorData) return true;
+  const auto timeout = eprosima::fastrtps::Duration_t(timeout_s);
+  return dds_ok(impl_->writer_->wait_for_acknowledgments(timeout));
 }
 
 int JsonTopicWriter::matched_readers() const {

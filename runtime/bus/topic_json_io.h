@@ -50,6 +50,9 @@ class JsonTopicWriter {
   /// Writes the message `j` describes. Throws std::runtime_error if the write fails.
   void write(const nlohmann::ordered_json& j);
   int matched_readers() const;
+  /// For a reliable topic, waits until every matched reader acknowledged every sample
+  /// written (true), or `timeout_s` passed (false). A best-effort topic returns true.
+  bool wait_for_acknowledgments(double timeout_s);
 
  private:
   class Impl;

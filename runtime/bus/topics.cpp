@@ -88,9 +88,12 @@ dds::DataReaderQos reader_qos(QosKind kind) {
 
 std::string_view to_string(QosKind kind) {
   switch (kind) {
-    case QosKind::kSensorData: return "best effort, volatile, keep last 5";
-    case QosKind::kCommand: return "reliable, volatile, keep last 10";
-    case QosKind::kStatus: return "reliable, transient local, keep last 1";
+    case QosKind::kSensorData:
+      return "best effort, volatile, keep last 5";
+    case QosKind::kCommand:
+      return "reliable, volatile, keep last 10";
+    case QosKind::kStatus:
+      return "reliable, transient local, keep last 1";
   }
   return "?";
 }

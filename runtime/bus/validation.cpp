@@ -19,8 +19,8 @@ std::optional<Rejection> check_finite(std::string_view field, double value) {
 std::optional<Rejection> check_bound(std::string_view field, double value, double bound,
                                      std::string_view unit) {
   if (std::abs(value) <= bound) return std::nullopt;
-  return Rejection{RejectReason::kOutOfRange,
-                   fmt::format("{} = {} {} (|{}| must be <= {})", field, value, unit, field, bound)};
+  return Rejection{RejectReason::kOutOfRange, fmt::format("{} = {} {} (|{}| must be <= {})", field,
+                                                          value, unit, field, bound)};
 }
 
 std::optional<Rejection> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns, double max_age_s,
@@ -32,8 +32,9 @@ std::optional<Rejection> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
                      fmt::format("stamp {:.3f} s old (max {:.3f} s)", age_s, max_age_s)};
   }
   if (-age_s > max_future_s) {
-    return Rejection{RejectReason::kFromFuture,
-                     fmt::format("stamp {:.3f} s ahead of now (max {:.3f} s)", -age_s, max_future_s)};
+    return Rejection{
+        RejectReason::kFromFuture,
+        fmt::format("stamp {:.3f} s ahead of now (max {:.3f} s)", -age_s, max_future_s)};
   }
   return std::nullopt;
 }
@@ -50,13 +51,20 @@ std::optional<Rejection> first(Checks&&... checks) {
 
 std::string_view to_string(RejectReason reason) {
   switch (reason) {
-    case RejectReason::kNotFinite: return "not_finite";
-    case RejectReason::kOutOfRange: return "out_of_range";
-    case RejectReason::kStale: return "stale";
-    case RejectReason::kFromFuture: return "from_future";
-    case RejectReason::kWrongFrame: return "wrong_frame";
-    case RejectReason::kUnknownCommand: return "unknown_command";
-    case RejectReason::kMalformed: return "malformed";
+    case RejectReason::kNotFinite:
+      return "not_finite";
+    case RejectReason::kOutOfRange:
+      return "out_of_range";
+    case RejectReason::kStale:
+      return "stale";
+    case RejectReason::kFromFuture:
+      return "from_future";
+    case RejectReason::kWrongFrame:
+      return "wrong_frame";
+    case RejectReason::kUnknownCommand:
+      return "unknown_command";
+    case RejectReason::kMalformed:
+      return "malformed";
   }
   return "?";
 }
@@ -80,7 +88,8 @@ Validated<VelocityCommand> validate_cmd_vel(const geometry_msgs::msg::dds_::Twis
                      check_bound("angular.y", w.y(), limits.max_off_plane, "rad/s"))) {
     return *r;
   }
-  if (auto r = check_stamp(source_stamp_ns, now_ns, limits.max_cmd_vel_age_s, limits.max_future_s)) {
+  if (auto r =
+          check_stamp(source_stamp_ns, now_ns, limits.max_cmd_vel_age_s, limits.max_future_s)) {
     return *r;
   }
   return VelocityCommand{source_stamp_ns, v.x(), v.y(), w.z()};
@@ -90,22 +99,21 @@ Validated<PoseFix> validate_pose_fix(const geometry_msgs::msg::dds_::PoseStamped
                                      std::int64_t now_ns, const ValidationLimits& limits) {
   const auto& p = msg.pose().position();
   const auto& q = msg.pose().orientation();
-  if (auto r = first(check_finite("pose.position.x", p.x()), check_finite("pose.position.y", p.y()),
-                     check_finite("pose.position.z", p.z()),
-                     check_finite("pose.orientation.x", q.x()),
-                     check_finite("pose.orientation.y", q.y()),
-                     check_finite("pose.orientation.z", q.z()),
-                     check_finite("pose.orientation.w", q.w()))) {
+  if (auto r = first(
+          check_finite("pose.position.x", p.x()), check_finite("pose.position.y", p.y()),
+          check_finite("pose.position.z", p.z()), check_finite("pose.orientation.x", q.x()),
+          check_finite("pose.orientation.y", q.y()), check_finite("pose.orientation.z", q.z()),
+          check_finite("pose.orientation.w", q.w()))) {
     return *r;
   }
   const double norm = std::sqrt(q.x() * q.x() + q.y() * q.y() + q.z() * q.z() + q.w() * q.w());
-  if (auto r = first(check_bound("pose.position.x", p.x(), limits.max_position, "m"),
-                     check_bound("pose.position.y", p.y(), limits.max_position, "m"),
-                     check_bound("pose.position.z", p.z(), limits.max_height, "m"),
-                     check_bound("|pose.orientation| - 1", norm - 1.0,
-                                 limits.quaternion_norm_tolerance, ""),
-                     check_bound("pose.orientation.x", q.x(), limits.max_tilt, ""),
-                     check_bound("pose.orientation.y", q.y(), limits.max_tilt, ""))) {
+  if (auto r = first(
+          check_bound("pose.position.x", p.x(), limits.max_position, "m"),
+          check_bound("pose.position.y", p.y(), limits.max_position, "m"),
+          check_bound("pose.position.z", p.z(), limits.max_height, "m"),
+          check_bound("|pose.orientation| - 1", norm - 1.0, limits.quaternion_norm_tolerance, ""),
+          check_bound("pose.orientation.x", q.x(), limits.max_tilt, ""),
+          check_bound("pose.orientation.y", q.y(), limits.max_tilt, ""))) {
     return *r;
   }
   if (msg.header().frame_id() != limits.world_frame) {

@@ -44,18 +44,18 @@ using Validated = std::variant<T, Rejection>;
 
 /// Limits on incoming values. Defaults suit REEL II in a tank (about 1 m long).
 struct ValidationLimits {
-  double max_linear_speed = 2.0;   ///< m/s, |linear.x| and |linear.y| of cmd_vel
-  double max_yaw_rate = 4.0;       ///< rad/s, |angular.z| of cmd_vel
-  double max_off_plane = 1e-6;     ///< |linear.z|, |angular.x|, |angular.y| of cmd_vel: a
-                                   ///< planar eel cannot follow them, so they must be zero
-  double max_position = 1000.0;    ///< m, |x|, |y|, |z| of a pose fix
-  double max_height = 10.0;        ///< m, |z| of a pose fix (the eel swims in a plane)
+  double max_linear_speed = 2.0;            ///< m/s, |linear.x| and |linear.y| of cmd_vel
+  double max_yaw_rate = 4.0;                ///< rad/s, |angular.z| of cmd_vel
+  double max_off_plane = 1e-6;              ///< |linear.z|, |angular.x|, |angular.y| of cmd_vel: a
+                                            ///< planar eel cannot follow them, so they must be zero
+  double max_position = 1000.0;             ///< m, |x|, |y|, |z| of a pose fix
+  double max_height = 10.0;                 ///< m, |z| of a pose fix (the eel swims in a plane)
   double quaternion_norm_tolerance = 1e-3;  ///< | |q| - 1 | of a pose fix
-  double max_tilt = 0.1;           ///< |q.x|, |q.y| of a pose fix (rotation about z only)
-  double max_cmd_vel_age_s = 0.5;  ///< older teleop commands are stale
+  double max_tilt = 0.1;                    ///< |q.x|, |q.y| of a pose fix (rotation about z only)
+  double max_cmd_vel_age_s = 0.5;           ///< older teleop commands are stale
   double max_pose_fix_age_s = 0.5;
   double max_mission_command_age_s = 5.0;
-  double max_future_s = 0.1;       ///< tolerated clock skew between hosts
+  double max_future_s = 0.1;          ///< tolerated clock skew between hosts
   std::string world_frame = "world";  ///< the frame pose fixes must be expressed in
 };
 

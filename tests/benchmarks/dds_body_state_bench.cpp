@@ -43,7 +43,9 @@ namespace {
 double cpu_seconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  auto s = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
   return s(usage.ru_utime) + s(usage.ru_stime);
 }
 
@@ -75,10 +77,12 @@ int run_publisher(double rate_hz, double warmup_s, double duration_s) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const auto period = std::chrono::duration_cast<steady::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  const auto period =
+      std::chrono::duration_cast<steady::duration>(std::chrono::duration<double>(1.0 / rate_hz));
   auto next = steady::now();
   auto run_for = [&](double seconds, std::uint64_t& puts) {
-    const auto end = steady::now() + std::chrono::duration_cast<steady::duration>(std::chrono::duration<double>(seconds));
+    const auto end = steady::now() + std::chrono::duration_cast<steady::duration>(
+                                         std::chrono::duration<double>(seconds));
     while (steady::now() < end) {
       publisher.publish_state(sample_at(bus::now_ns()));
       ++puts;
@@ -96,9 +100,13 @@ int run_publisher(double rate_hz, double warmup_s, double duration_s) {
   const double cpu = cpu_seconds() - cpu0;
   const bus::PublisherStats after = publisher.stats();
   // sequence_number of the first written sample is the count written before it.
-  std::printf("%s\n", json{{"first_seq", before.states_written}, {"last_seq", after.states_written - 1},
-                           {"puts", puts}, {"written", after.states_written - before.states_written},
-                           {"write_failures", after.write_failures}, {"cpu_s", cpu}, {"wall_s", wall}}
+  std::printf("%s\n", json{{"first_seq", before.states_written},
+                           {"last_seq", after.states_written - 1},
+                           {"puts", puts},
+                           {"written", after.states_written - before.states_written},
+                           {"write_failures", after.write_failures},
+                           {"cpu_s", cpu},
+                           {"wall_s", wall}}
                           .dump()
                           .c_str());
   std::fflush(stdout);
@@ -120,7 +128,8 @@ class BenchReader : public fdds::DataReaderListener {
       const std::int64_t now = bus::now_ns();
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex);
-      samples.push_back({msg.sequence_number(), bus::to_ns(msg.header().stamp()), info.source_timestamp.to_ns(), now});
+      samples.push_back({msg.sequence_number(), bus::to_ns(msg.header().stamp()),
+                         info.source_timestamp.to_ns(), now});
     }
   }
   std::mutex mutex;
@@ -152,11 +161,11 @@ int main(int argc, char** argv) {
   bus::Participant participant(participant_options);
   BenchReader listener;
   listener.samples.reserve(static_cast<std::size_t>(rate_hz * (duration_s + warmup_s + 5)));
-  fdds::DataReader* reader = participant.create_reader(
-      bus::find_topic(bus::kBodyStateTopic),
-      fdds::TypeSupport(new anguilla_msgs::msg::dds_::BodyState_PubSubType()), &listener);
-  const std::string command = "'" + std::string(argv[0]) + "' --role publisher --rate " + std::to_string(rate_hz) +
-                              " --duration " + std::to_string(duration_s) + " --warmup " + std::to_string(warmup_s);
+  fdds::DataReader* reader =
+      participant.create_reader(bus::find_topic(bus::kBodyStateTopic), &listener);
+  const std::string command = "'" + std::string(argv[0]) + "' --role publisher --rate " +
+                              std::to_string(rate_hz) + " --duration " +
+                              std::to_string(duration_s) + " --warmup " + std::to_string(warmup_s);
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) {
     std::perror("popen");
@@ -184,20 +193,28 @@ int main(int argc, char** argv) {
   const double loss = 1.0 - static_cast<double>(received) / written;
   const double slot_drops = 1.0 - written / pub["puts"].get<double>();
   const double cpu_percent = 100.0 * pub["cpu_s"].get<double>() / pub["wall_s"].get<double>();
-  std::printf("rt/eel/state BodyState_ at %.0f Hz for %.1f s, publisher and subscriber in two processes\n",
-              rate_hz, pub["wall_s"].get<double>());
+  std::printf(
+      "rt/eel/state BodyState_ at %.0f Hz for %.1f s, publisher and subscriber in two processes\n",
+      rate_hz, pub["wall_s"].get<double>());
   std::printf("  written %.0f, received %llu, DDS loss %.3f %%, slot drops %.3f %%\n", written,
               static_cast<unsigned long long>(received), 100 * loss, 100 * slot_drops);
   std::printf("  one-way latency dds (write -> callback):        median %.1f us, p99 %.1f us\n",
               percentile(dds_us, 0.5), percentile(dds_us, 0.99));
-  std::printf("  one-way latency end-to-end (publish_state -> callback): median %.1f us, p99 %.1f us\n",
-              percentile(e2e_us, 0.5), percentile(e2e_us, 0.99));
-  std::printf("  publisher CPU %.1f %% of one core (control thread + publisher thread + DDS)\n", cpu_percent);
-  std::printf("%s\n", json{{"rate_hz", rate_hz}, {"written", written}, {"received", received}, {"loss", loss},
-                           {"slot_drops", slot_drops}, {"dds_latency_us_median", percentile(dds_us, 0.5)},
+  std::printf(
+      "  one-way latency end-to-end (publish_state -> callback): median %.1f us, p99 %.1f us\n",
+      percentile(e2e_us, 0.5), percentile(e2e_us, 0.99));
+  std::printf("  publisher CPU %.1f %% of one core (control thread + publisher thread + DDS)\n",
+              cpu_percent);
+  std::printf("%s\n", json{{"rate_hz", rate_hz},
+                           {"written", written},
+                           {"received", received},
+                           {"loss", loss},
+                           {"slot_drops", slot_drops},
+                           {"dds_latency_us_median", percentile(dds_us, 0.5)},
                            {"dds_latency_us_p99", percentile(dds_us, 0.99)},
                            {"e2e_latency_us_median", percentile(e2e_us, 0.5)},
-                           {"e2e_latency_us_p99", percentile(e2e_us, 0.99)}, {"publisher_cpu_percent", cpu_percent}}
+                           {"e2e_latency_us_p99", percentile(e2e_us, 0.99)},
+                           {"publisher_cpu_percent", cpu_percent}}
                           .dump()
                           .c_str());
   return 0;

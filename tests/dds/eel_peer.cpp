@@ -21,10 +21,10 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "runtime/bus/command_subscriber.h"
 #include "runtime/bus/conversions.h"
@@ -49,7 +49,7 @@ void print_line(const json& j) {
 bus::EelStateSample test_state() {
   bus::EelStateSample s;
   s.stamp_ns = 1'765'500'000'123'456'789;  // 2025-12-12, a fixed stamp: exact comparison
-  s.x = 0.1 + 0.2;  // 0.30000000000000004
+  s.x = 0.1 + 0.2;                         // 0.30000000000000004
   s.y = -1e-300;
   s.theta = 3.141592653589793;
   s.px = std::numeric_limits<double>::max();
@@ -97,18 +97,22 @@ int main(int argc, char** argv) {
   bus::StatePublisherOptions publisher_options;
   publisher_options.rate_hz = rate_hz;
   if (print_state) {
-    print_line({{"pose", bus::to_json(bus::to_pose_msg(state, publisher_options.world_frame))},
-                {"joint_states", bus::to_json(bus::to_joint_state_msg(state, publisher_options.joint_names))},
-                {"state", bus::to_json(bus::to_body_state_msg(state, 0, publisher_options.world_frame))}});
+    print_line(
+        {{"pose", bus::to_json(bus::to_pose_msg(state, publisher_options.world_frame))},
+         {"joint_states",
+          bus::to_json(bus::to_joint_state_msg(state, publisher_options.joint_names))},
+         {"state", bus::to_json(bus::to_body_state_msg(state, 0, publisher_options.world_frame))}});
   }
 
   bus::Participant participant(participant_options);
   bus::CommandHandlers handlers;
   handlers.on_cmd_vel = [](const bus::VelocityCommand& c) {
-    print_line({{"cmd_vel", {{"forward", c.forward}, {"lateral", c.lateral}, {"yaw_rate", c.yaw_rate}}}});
+    print_line(
+        {{"cmd_vel", {{"forward", c.forward}, {"lateral", c.lateral}, {"yaw_rate", c.yaw_rate}}}});
   };
   handlers.on_pose_fix = [](const bus::PoseFix& f) {
-    print_line({{"pose_fix", {{"x", f.x}, {"y", f.y}, {"theta", f.theta}, {"stamp_ns", f.stamp_ns}}}});
+    print_line(
+        {{"pose_fix", {{"x", f.x}, {"y", f.y}, {"theta", f.theta}, {"stamp_ns", f.stamp_ns}}}});
   };
   handlers.on_mission_command = [](const bus::MissionCommand& c) {
     print_line({{"mission_command", {{"kind", static_cast<int>(c.kind)}, {"reason", c.reason}}}});

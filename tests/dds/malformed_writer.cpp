@@ -62,8 +62,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   bus::Participant participant(options);
-  fdds::DataWriter* writer = participant.create_writer(bus::find_topic(bus::kMissionCommandTopic),
-                                                      fdds::TypeSupport(new TruncatedMissionCommandType()));
+  fdds::DataWriter* writer =
+      participant.create_writer(bus::find_topic(bus::kMissionCommandTopic),
+                                fdds::TypeSupport(new TruncatedMissionCommandType()));
   for (int i = 0; i < 1000; ++i) {
     fdds::PublicationMatchedStatus status;
     writer->get_publication_matched_status(status);
@@ -78,7 +79,11 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // reliable: let it arrive
+  // Reliable: the samples must reach the reader before this participant leaves.
+  if (!bus::dds_ok(writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10.0)))) {
+    std::fprintf(stderr, "dds_malformed_writer: samples not acknowledged within 10 s\n");
+    return 1;
+  }
   participant.delete_writer(writer);
   return 0;
 }

@@ -56,7 +56,8 @@ TEST(MessageJson, RejectsUnknownFieldsAndWrongTypesNamingThePath) {
     from_json(json::parse(R"({"linear":{"q":1}})"), t);
     FAIL() << "unknown field accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("linear: unknown field 'q'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("linear: unknown field 'q'"), std::string::npos)
+        << e.what();
   }
   try {
     from_json(json::parse(R"({"linear":{"x":"fast"}})"), t);
@@ -74,7 +75,8 @@ TEST(MessageJson, TextFormIsOneLinePerLeaf) {
   geometry_msgs::msg::dds_::Twist_ t;
   t.linear().x(1.5);
   EXPECT_EQ(to_text(to_json(t)),
-            "linear.x: 1.5\nlinear.y: 0.0\nlinear.z: 0.0\nangular.x: 0.0\nangular.y: 0.0\nangular.z: 0.0\n");
+            "linear.x: 1.5\nlinear.y: 0.0\nlinear.z: 0.0\nangular.x: 0.0\nangular.y: "
+            "0.0\nangular.z: 0.0\n");
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ TEST(Topics, QosMatchesRos2Profiles) {
   EXPECT_EQ(status.history().depth, 1);
   const auto status_reader = reader_qos(find_topic(kMissionStatusTopic).qos);
   EXPECT_EQ(status_reader.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
-  EXPECT_EQ(reader_qos(find_topic(kCmdVelTopic).qos).reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(reader_qos(find_topic(kCmdVelTopic).qos).reliability().kind,
+            dds::RELIABLE_RELIABILITY_QOS);
 }
 
 TEST(Profiles, EmbeddedLocalhostProfileKeepsDdsOnLoopback) {

@@ -22,7 +22,8 @@ geometry_msgs::msg::dds_::Twist_ twist(double vx, double vy, double wz) {
   return t;
 }
 
-geometry_msgs::msg::dds_::PoseStamped_ pose_fix(double x, double y, double yaw, std::int64_t stamp) {
+geometry_msgs::msg::dds_::PoseStamped_ pose_fix(double x, double y, double yaw,
+                                                std::int64_t stamp) {
   geometry_msgs::msg::dds_::PoseStamped_ p;
   p.header().stamp(to_time_msg(stamp));
   p.header().frame_id("world");
@@ -55,7 +56,8 @@ TEST(ValidateCmdVel, RejectsNaNAndInfinityNamingTheField) {
   EXPECT_EQ(std::get<Rejection>(v).detail, "linear.x = nan");
   EXPECT_EQ(reason(validate_cmd_vel(twist(0, 0, -kInf), kNow, kNow, {})), RejectReason::kNotFinite);
   // NaN is reported as such even when another field is also out of range.
-  EXPECT_EQ(reason(validate_cmd_vel(twist(100, 0, kNaN), kNow, kNow, {})), RejectReason::kNotFinite);
+  EXPECT_EQ(reason(validate_cmd_vel(twist(100, 0, kNaN), kNow, kNow, {})),
+            RejectReason::kNotFinite);
 }
 
 TEST(ValidateCmdVel, RejectsOutOfRangeAndOffPlane) {
@@ -76,7 +78,8 @@ TEST(ValidateCmdVel, RejectsOutOfRangeAndOffPlane) {
 TEST(ValidateCmdVel, RejectsStaleAndFutureSourceTimestamps) {
   ValidationLimits limits;
   const auto age = static_cast<std::int64_t>(limits.max_cmd_vel_age_s * 1e9);
-  EXPECT_EQ(reason(validate_cmd_vel(twist(0, 0, 0), kNow - age - 1, kNow, limits)), RejectReason::kStale);
+  EXPECT_EQ(reason(validate_cmd_vel(twist(0, 0, 0), kNow - age - 1, kNow, limits)),
+            RejectReason::kStale);
   EXPECT_TRUE(std::holds_alternative<VelocityCommand>(
       validate_cmd_vel(twist(0, 0, 0), kNow - age, kNow, limits)));
   EXPECT_EQ(reason(validate_cmd_vel(twist(0, 0, 0), kNow + 1'000'000'000, kNow, limits)),
@@ -96,7 +99,8 @@ TEST(ValidatePoseFix, AcceptsAndConvertsYaw) {
 
 TEST(ValidatePoseFix, RejectsBadValuesFrameAndTime) {
   ValidationLimits limits;
-  EXPECT_EQ(reason(validate_pose_fix(pose_fix(kNaN, 0, 0, kNow), kNow, limits)), RejectReason::kNotFinite);
+  EXPECT_EQ(reason(validate_pose_fix(pose_fix(kNaN, 0, 0, kNow), kNow, limits)),
+            RejectReason::kNotFinite);
   EXPECT_EQ(reason(validate_pose_fix(pose_fix(2 * limits.max_position, 0, 0, kNow), kNow, limits)),
             RejectReason::kOutOfRange);
   auto unnormalised = pose_fix(0, 0, 0, kNow);
@@ -138,8 +142,8 @@ TEST(ValidateMissionCommand, AcceptsKnownCommandsAndRejectsOthers) {
 }
 
 TEST(BusTime, RoundTripsNegativeAndPositiveTimes) {
-  for (std::int64_t ns : {std::int64_t{0}, std::int64_t{1}, std::int64_t{-1}, kNow,
-                          std::int64_t{-1'500'000'000}}) {
+  for (std::int64_t ns :
+       {std::int64_t{0}, std::int64_t{1}, std::int64_t{-1}, kNow, std::int64_t{-1'500'000'000}}) {
     const TimeMsg t = to_time_msg(ns);
     EXPECT_LT(t.nanosec(), 1'000'000'000u);
     EXPECT_EQ(to_ns(t), ns);
