@@ -31,6 +31,7 @@ struct PublishOptions {
   int count = 1;
   double rate_hz = 10;
   int wait_readers = 0;
+  double settle_s = 0.5;
   double timeout_s = 10;
   double linger_s = 0;
   bool stamp_now = false;
@@ -56,6 +57,11 @@ void run_publish(const PublishOptions& options) {
     throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s", spec.name,
                                          writer.matched_readers(), options.wait_readers,
                                          options.timeout_s));
+  }
+  // The writer learns of a reader before the reader learns of the writer; a volatile reader
+  // can miss what is written in between (Fast DDS issues #2641, #3009). Let it settle.
+  if (options.wait_readers > 0 && options.settle_s > 0) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
   }
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   auto next = std::chrono::steady_clock::now();
@@ -95,6 +101,10 @@ void add_publish_command(CLI::App& app) {
   publish->add_option("--rate", options->rate_hz, "samples per second")
       ->check(CLI::Range(0.001, 10000.0));
   publish->add_option("--wait-readers", options->wait_readers, "wait for N matched readers first")
+      ->check(CLI::NonNegativeNumber);
+  publish
+      ->add_option("--settle", options->settle_s,
+                   "seconds to wait after --wait-readers matched, before the first write")
       ->check(CLI::NonNegativeNumber);
   publish->add_option("--timeout", options->timeout_s,
                       "seconds to wait for readers, and for reliable samples to be acknowledged");

@@ -71,6 +71,8 @@ int main(int argc, char** argv) {
     if (status.current_count >= wait_readers) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // As `anguilla publish --settle`: let the reader learn of this writer before writing.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   Junk junk;
   for (int i = 0; i < count; ++i) {
     if (!writer->write(&junk)) {

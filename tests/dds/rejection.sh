@@ -61,4 +61,6 @@ if errors:
 print("ok: counts", json.dumps(lines[-1]))
 PYEOF
 grep -q "rejected (not_finite" "$work/peer.err" || fail "no logged rejection reason in: $(head -5 "$work/peer.err")"
+grep -q "MissionCommand_ sample rejected (malformed" "$work/peer.err" || fail "malformed payloads not logged"
 echo "ok: rejections logged, e.g.: $(grep -m1 'rejected (not_finite' "$work/peer.err")"
+echo "ok: $(grep -m1 'rejected (malformed' "$work/peer.err")"
