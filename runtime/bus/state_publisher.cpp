@@ -1,7 +1,9 @@
 #include "runtime/bus/state_publisher.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -27,64 +29,92 @@ StatePublisher::StatePublisher(Participant& participant, StatePublisherOptions o
 
 StatePublisher::~StatePublisher() {
   {
-    std::lock_guard lock(stop_mutex_);
+    std::lock_guard lock(mutex_);
     stop_ = true;
   }
-  stop_cv_.notify_all();
+  wake_.notify_all();
   thread_.join();
   for (dds::DataWriter* writer : {pose_writer_, joint_writer_, state_writer_, status_writer_}) {
     participant_.delete_writer(writer);
   }
 }
 
+void StatePublisher::publish_state(EelStateSample sample) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_state_ = std::move(sample);  // replaces one the thread has not written yet
+  }
+  wake_.notify_one();
+}
+
+void StatePublisher::publish_mission_status(MissionStatusSample status) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_status_ = std::move(status);
+  }
+  wake_.notify_one();
+}
+
 void StatePublisher::run() {
   using clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(1.0 / options_.rate_hz));
-  auto next = clock::now();
-  std::unique_lock lock(stop_mutex_);
-  while (!stop_) {
+  auto next_state = clock::now();  // earliest time the next state may be written
+  std::unique_lock lock(mutex_);
+  while (true) {
+    // Wake for a new status at once; for a new state once the rate allows it.
+    if (pending_state_ && clock::now() < next_state) {
+      wake_.wait_until(lock, next_state, [this] { return stop_ || pending_status_.has_value(); });
+    } else {
+      wake_.wait(lock, [this] { return stop_ || pending_status_ || pending_state_; });
+    }
+    std::optional<MissionStatusSample> status = std::exchange(pending_status_, std::nullopt);
+    std::optional<EelStateSample> state;
+    const auto now = clock::now();
+    if (pending_state_ && now >= next_state) state = std::exchange(pending_state_, std::nullopt);
+    const bool stop = stop_;
     lock.unlock();
-    write_tick();
+    if (status) write_status(std::move(*status));
+    if (state) {
+      write_state(*state);
+      // On average at most rate_hz states per second; after an idle spell at most one
+      // extra write, never a burst.
+      next_state = std::max(next_state + period, now - period);
+    }
     lock.lock();
-    next += period;
-    // After a stall (e.g. a slow reliable write) skip the missed ticks rather than burst.
-    if (const auto now = clock::now(); next < now) next = now;
-    stop_cv_.wait_until(lock, next, [this] { return stop_; });
+    if (stop) break;
   }
-  lock.unlock();
-  write_tick();  // the last status put before destruction still goes out
 }
 
-void StatePublisher::write_tick() {
-  auto write = [this](dds::DataWriter* writer, void* msg) {
-    if (!writer->write(msg)) {  // write(void*) returns bool in Fast DDS 2.9
-      if (write_failures_.fetch_add(1) == 0) {
-        spdlog::warn("bus: write on {} failed", writer->get_topic()->get_name());
-      }
-      return false;
-    }
-    return true;
-  };
-  if (std::optional<EelStateSample> s = state_.take()) {
-    auto pose = to_pose_msg(*s, options_.world_frame);
-    auto joints = to_joint_state_msg(*s, options_.joint_names);
-    auto body = to_body_state_msg(*s, sequence_number_++, options_.world_frame);
-    const bool ok =
-        write(pose_writer_, &pose) & write(joint_writer_, &joints) & write(state_writer_, &body);
-    if (ok) states_written_.fetch_add(1);
+void StatePublisher::write_state(const EelStateSample& s) {
+  auto pose = to_pose_msg(s, options_.world_frame);
+  auto joints = to_joint_state_msg(s, options_.joint_names);
+  auto body = to_body_state_msg(s, sequence_number_++, options_.world_frame);
+  const bool ok =
+      write(pose_writer_, &pose) & write(joint_writer_, &joints) & write(state_writer_, &body);
+  if (ok) states_written_.fetch_add(1);
+}
+
+void StatePublisher::write_status(MissionStatusSample status) {
+  if (last_status_ && *last_status_ == status) return;
+  auto msg = to_mission_status_msg(status, now_ns());
+  if (write(status_writer_, &msg)) {
+    status_written_.fetch_add(1);
+    last_status_ = std::move(status);
+    return;
   }
-  if (std::optional<MissionStatusSample> st = status_.take()) {
-    if (!last_status_ || !(*last_status_ == *st)) {
-      auto msg = to_mission_status_msg(*st, now_ns());
-      if (write(status_writer_, &msg)) {
-        status_written_.fetch_add(1);
-        last_status_ = std::move(st);
-      } else {
-        status_.put_if_empty(std::move(*st));  // retry next tick unless a newer one came
-      }
-    }
+  // A reliable write timed out (history full of unacknowledged samples): retry with the
+  // next wake-up unless a newer status arrived meanwhile.
+  std::lock_guard lock(mutex_);
+  if (!pending_status_) pending_status_ = std::move(status);
+}
+
+bool StatePublisher::write(dds::DataWriter* writer, void* msg) {
+  if (writer->write(msg)) return true;  // write(void*) returns bool in Fast DDS 2.9
+  if (write_failures_.fetch_add(1) == 0) {
+    spdlog::warn("bus: write on {} failed", writer->get_topic()->get_name());
   }
+  return false;
 }
 
 PublisherStats StatePublisher::stats() const {

@@ -3,12 +3,14 @@
 /// StatePublisher: the eel's outbound topics, written by a publisher thread of its own.
 ///
 /// The control loop calls publish_state() / publish_mission_status() at any rate; each call
-/// only moves the sample into a LatestSlot (runtime/bus/latest_slot.h) and returns, so DDS
-/// (serialisation, a reliable write waiting for history space) never blocks the control loop.
-/// Every 1/rate_hz seconds the publisher thread takes the latest state and writes
-/// rt/eel/pose, rt/eel/joint_states and rt/eel/state (best effort), and writes
-/// rt/eel/mission/status (reliable, transient local) if the status differs from the last
-/// one written. A state older than the previous tick's is never written twice.
+/// only moves the sample into a one-sample mailbox (under a mutex held for a move, never
+/// while serialising or writing) and wakes the publisher thread, so DDS (serialisation, a
+/// reliable write waiting for history space) never blocks the control loop.
+/// The publisher thread writes the latest state on rt/eel/pose, rt/eel/joint_states and
+/// rt/eel/state (best effort) as soon as it arrives, but on average at most rate_hz states
+/// per second: a faster control loop is decimated (newer states replace unwritten ones).
+/// It writes rt/eel/mission/status (reliable, transient local) as soon as a status that
+/// differs from the last one written arrives. No sample is written twice.
 ///
 ///   bus::Participant participant(bus::ParticipantOptions{});
 ///   bus::StatePublisher publisher(participant, bus::StatePublisherOptions{});  // 100 Hz
@@ -23,14 +25,13 @@
 #include <thread>
 #include <vector>
 
-#include "runtime/bus/latest_slot.h"
 #include "runtime/bus/participant.h"
 #include "runtime/bus/samples.h"
 
 namespace anguilla::bus {
 
 struct StatePublisherOptions {
-  double rate_hz = 100.0;  ///< state publish rate, (0, 10000]
+  double rate_hz = 100.0;  ///< maximum state publish rate (average), (0, 10000] Hz
   std::string world_frame = "world";
   /// Names on rt/eel/joint_states, in shape order (REEL II: phi1, phi2, phi4, phi5).
   std::vector<std::string> joint_names = {"phi1", "phi2", "phi4", "phi5"};
@@ -53,9 +54,9 @@ class StatePublisher {
   StatePublisher& operator=(const StatePublisher&) = delete;
 
   /// Never blocks on DDS; safe from the control thread.
-  void publish_state(EelStateSample sample) { state_.put(std::move(sample)); }
-  /// Written by the next tick if it differs from the last status written.
-  void publish_mission_status(MissionStatusSample status) { status_.put(std::move(status)); }
+  void publish_state(EelStateSample sample);
+  /// Written at once if it differs from the last status written.
+  void publish_mission_status(MissionStatusSample status);
 
   PublisherStats stats() const;
   /// Readers currently matched on rt/eel/state.
@@ -63,7 +64,9 @@ class StatePublisher {
 
  private:
   void run();
-  void write_tick();
+  void write_state(const EelStateSample& state);
+  void write_status(MissionStatusSample status);
+  bool write(eprosima::fastdds::dds::DataWriter* writer, void* msg);
 
   Participant& participant_;
   StatePublisherOptions options_;
@@ -71,13 +74,13 @@ class StatePublisher {
   eprosima::fastdds::dds::DataWriter* joint_writer_;
   eprosima::fastdds::dds::DataWriter* state_writer_;
   eprosima::fastdds::dds::DataWriter* status_writer_;
-  LatestSlot<EelStateSample> state_;
-  LatestSlot<MissionStatusSample> status_;
-  std::optional<MissionStatusSample> last_status_;
+  std::optional<MissionStatusSample> last_status_;  // publisher thread only
   std::uint64_t sequence_number_ = 0;
   std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0};
-  std::mutex stop_mutex_;
-  std::condition_variable stop_cv_;
+  std::mutex mutex_;  // guards the mailbox and stop_
+  std::condition_variable wake_;
+  std::optional<EelStateSample> pending_state_;
+  std::optional<MissionStatusSample> pending_status_;
   bool stop_ = false;
   std::thread thread_;
 };
