@@ -5,6 +5,7 @@
 if(ANGUILLA_BUILD_TESTS)
   add_subdirectory(unit)
   add_subdirectory(dds)
+  add_subdirectory(idl)
 endif()
 if(ANGUILLA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

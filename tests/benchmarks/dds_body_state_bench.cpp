@@ -3,12 +3,12 @@
 /// a publisher process to a subscriber process over Anguilla's default (localhost) profile.
 /// Reports, over --duration seconds after a warm-up:
 ///   - DDS loss: 1 - received / written, by BodyState_.sequence_number (best effort QoS);
-///   - slot drops: samples the control thread put that the publisher thread replaced before
-///     writing (two puts within one publish tick; not a DDS loss);
+///   - decimated: states the control thread put that a newer one replaced before the
+///     publisher thread wrote them (puts closer together than 1/rate; not a DDS loss);
 ///   - one-way latency, median and p99, of two spans on the same system clock:
 ///       dds: DataWriter::write (DDS source timestamp) -> subscriber callback,
 ///       end-to-end: control thread's publish_state() (header.stamp) -> subscriber callback
-///       (adds the wait in the LatestSlot for the next publish tick, up to one period);
+///       (adds the hand-over to the publisher thread and the rate limit's waits);
 ///   - publisher CPU: user + system time of the publisher process / wall time (% of a core).
 /// Run it inside a private network namespace (run_dds_bench.sh does).
 ///   dds_body_state_bench [--rate 1000] [--duration 10]
@@ -191,13 +191,13 @@ int main(int argc, char** argv) {
   }
   const double written = static_cast<double>(last - first + 1);
   const double loss = 1.0 - static_cast<double>(received) / written;
-  const double slot_drops = 1.0 - written / pub["puts"].get<double>();
+  const double decimated = 1.0 - written / pub["puts"].get<double>();
   const double cpu_percent = 100.0 * pub["cpu_s"].get<double>() / pub["wall_s"].get<double>();
   std::printf(
       "rt/eel/state BodyState_ at %.0f Hz for %.1f s, publisher and subscriber in two processes\n",
       rate_hz, pub["wall_s"].get<double>());
-  std::printf("  written %.0f, received %llu, DDS loss %.3f %%, slot drops %.3f %%\n", written,
-              static_cast<unsigned long long>(received), 100 * loss, 100 * slot_drops);
+  std::printf("  written %.0f, received %llu, DDS loss %.3f %%, decimated %.3f %%\n", written,
+              static_cast<unsigned long long>(received), 100 * loss, 100 * decimated);
   std::printf("  one-way latency dds (write -> callback):        median %.1f us, p99 %.1f us\n",
               percentile(dds_us, 0.5), percentile(dds_us, 0.99));
   std::printf(
@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
                            {"written", written},
                            {"received", received},
                            {"loss", loss},
-                           {"slot_drops", slot_drops},
+                           {"decimated", decimated},
                            {"dds_latency_us_median", percentile(dds_us, 0.5)},
                            {"dds_latency_us_p99", percentile(dds_us, 0.99)},
                            {"e2e_latency_us_median", percentile(e2e_us, 0.5)},
