@@ -2,8 +2,6 @@
 
 #include <atomic>
 #include <csignal>
-#include <cstdlib>
-#include <string>
 #include <thread>
 
 namespace anguilla::app {
@@ -14,8 +12,8 @@ extern "C" void on_signal(int) { g_interrupted = true; }
 }  // namespace
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {
-  if (const char* env = std::getenv("ANGUILLA_DDS_DOMAIN")) options.domain_id = std::stoi(env);
-  command->add_option("--domain", options.domain_id, "DDS domain id (env ANGUILLA_DDS_DOMAIN)")
+  command->add_option("--domain", options.domain_id, "DDS domain id")
+      ->envname("ANGUILLA_DDS_DOMAIN")
       ->check(CLI::Range(0, 232));
   command->add_flag("--dds-network", options.network,
                     "open DDS to other hosts (default: loopback and shared memory only)");

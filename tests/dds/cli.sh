@@ -3,7 +3,8 @@
 #  - topics lists every topic of a running eel (dds_eel_peer), with its DDS type name and
 #    how many writers and readers it has (4 topics written, 3 read by the peer);
 #  - echo's text form prints "field.path: value" lines separated by "---";
-#  - an unknown topic, and a sample with a field its type lacks, fail with a clear message.
+#  - an unknown topic, and a sample with a field its type lacks, fail with a clear message;
+#  - the domain id separates buses: an eel on domain 7 is seen with --domain 7 only.
 source "$(dirname "$0")/lib.sh"
 
 "$EEL_PEER" --duration 20 --status '{"mission":"cli","state":1}' >/dev/null &
@@ -41,4 +42,14 @@ grep -q "unknown topic 'eel/posse'" "$work/err.txt" || fail "unclear error: $(ca
 if "$ANGUILLA" publish eel/cmd_vel '{"linear":{"w":1}}' 2>"$work/err.txt"; then fail "bad field accepted"; fi
 grep -q "linear: unknown field 'w'" "$work/err.txt" || fail "unclear error: $(cat "$work/err.txt")"
 echo "ok: clear errors for an unknown topic and a field the type lacks"
+kill "$peer"; wait "$peer" 2>/dev/null || true
+
+"$EEL_PEER" --domain 7 --duration 20 >/dev/null &
+peer=$!
+"$ANGUILLA" echo eel/state --domain 7 --count 1 --timeout 5 >/dev/null || fail "nothing on domain 7"
+ANGUILLA_DDS_DOMAIN=7 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics7.json"
+"$ANGUILLA" topics --json --wait 1.5 >"$work/topics0.json"
+grep -q '"rt/eel/state"' "$work/topics7.json" || fail "ANGUILLA_DDS_DOMAIN=7 does not see the eel"
+[[ ! -s "$work/topics0.json" ]] || fail "domain 0 sees the eel of domain 7: $(cat "$work/topics0.json")"
+echo "ok: domain id (option and ANGUILLA_DDS_DOMAIN) separates buses"
 kill "$peer"; wait "$peer" 2>/dev/null || true
