@@ -1,5 +1,6 @@
 #include "runtime/bus/participant.h"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -112,6 +113,17 @@ Participant::Participant(const ParticipantOptions& options)
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw std::invalid_argument(
         fmt::format("DDS domain id {} out of range 0..232", options.domain_id));
+  }
+  // Fast DDS turns a participant into a discovery-server client when these are set, sending
+  // discovery to the server's address whatever the profile: refuse them unless opened.
+  for (const char* variable : {"ROS_DISCOVERY_SERVER", "FASTDDS_ENVIRONMENT_FILE"}) {
+    const char* value = std::getenv(variable);
+    if (!options.network && value != nullptr && *value != '\0') {
+      throw std::runtime_error(fmt::format(
+          "{}={} would make Fast DDS send discovery beyond this machine; unset it, or open the "
+          "bus with --dds-network",
+          variable, value));
+    }
   }
   if (g_participant_exists.exchange(true)) {
     throw std::runtime_error("a DDS participant already exists in this process (one per process)");

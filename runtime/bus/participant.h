@@ -78,7 +78,9 @@ std::string_view embedded_profiles_xml();
 class Participant {
  public:
   /// Creates the participant. Throws std::runtime_error if the profiles do not load, the
-  /// domain id is out of range, or a Participant already exists in this process.
+  /// domain id is out of range, a Participant already exists in this process, or (localhost
+  /// profile) ROS_DISCOVERY_SERVER / FASTDDS_ENVIRONMENT_FILE is set: Fast DDS would then
+  /// make it a discovery-server client reaching the server's address.
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
