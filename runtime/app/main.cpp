@@ -3,6 +3,8 @@
 
 #include <glog/logging.h>
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include "runtime/app/commands.h"
 
@@ -14,10 +16,15 @@ int main(int argc, char** argv) {
   CLI::App app{
       "anguilla: runtime for the robotic eel REEL II (gaits, missions, CAN joints, DDS bus)",
       "anguilla"};
+  // Logs go to stderr: stdout carries data (`anguilla echo --json`, `anguilla topics`).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("anguilla"));
   app.require_subcommand(1);
   app.set_version_flag("--version", "anguilla 0.1.0");
   anguilla::app::add_gait_command(app);
   anguilla::app::add_sim_command(app);
+  anguilla::app::add_echo_command(app);
+  anguilla::app::add_topics_command(app);
+  anguilla::app::add_publish_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

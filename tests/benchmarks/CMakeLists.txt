@@ -4,3 +4,8 @@ target_link_libraries(gait_benchmark PRIVATE anguilla_gait benchmark::benchmark 
 
 add_executable(joints_over_can_benchmark joints_over_can_benchmark.cpp)
 target_link_libraries(joints_over_can_benchmark PRIVATE anguilla_sim anguilla_gait benchmark::benchmark anguilla_warnings)
+
+# DDS: BodyState_ at 1 kHz between two processes (loss, one-way latency, publisher CPU).
+# Run: tests/benchmarks/run_dds_bench.sh <build> (inside a private network namespace).
+add_executable(dds_body_state_bench dds_body_state_bench.cpp)
+target_link_libraries(dds_body_state_bench PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)

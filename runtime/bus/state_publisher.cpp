@@ -1,0 +1,130 @@
+#include "runtime/bus/state_publisher.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "runtime/bus/bus_time.h"
+#include "runtime/bus/conversions.h"
+
+namespace anguilla::bus {
+namespace dds = eprosima::fastdds::dds;
+
+StatePublisher::StatePublisher(Participant& participant, StatePublisherOptions options)
+    : participant_(participant), options_(std::move(options)) {
+  if (!(options_.rate_hz > 0.0 && options_.rate_hz <= 10000.0)) {
+    throw std::invalid_argument(
+        fmt::format("state publish rate {} Hz out of range (0, 10000]", options_.rate_hz));
+  }
+  pose_writer_ = participant.create_writer(find_topic(kPoseTopic));
+  joint_writer_ = participant.create_writer(find_topic(kJointStatesTopic));
+  state_writer_ = participant.create_writer(find_topic(kBodyStateTopic));
+  status_writer_ = participant.create_writer(find_topic(kMissionStatusTopic));
+  thread_ = std::thread([this] { run(); });
+}
+
+StatePublisher::~StatePublisher() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+  for (dds::DataWriter* writer : {pose_writer_, joint_writer_, state_writer_, status_writer_}) {
+    participant_.delete_writer(writer);
+  }
+}
+
+void StatePublisher::publish_state(EelStateSample sample) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_state_ = std::move(sample);  // replaces one the thread has not written yet
+  }
+  wake_.notify_one();
+}
+
+void StatePublisher::publish_mission_status(MissionStatusSample status) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_status_ = std::move(status);
+  }
+  wake_.notify_one();
+}
+
+void StatePublisher::run() {
+  using clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<clock::duration>(
+      std::chrono::duration<double>(1.0 / options_.rate_hz));
+  auto next_state = clock::now();  // earliest time the next state may be written
+  std::unique_lock lock(mutex_);
+  while (true) {
+    // Wake for a new status at once; for a new state once the rate allows it.
+    if (pending_state_ && clock::now() < next_state) {
+      wake_.wait_until(lock, next_state, [this] { return stop_ || pending_status_.has_value(); });
+    } else {
+      wake_.wait(lock, [this] { return stop_ || pending_status_ || pending_state_; });
+    }
+    std::optional<MissionStatusSample> status = std::exchange(pending_status_, std::nullopt);
+    std::optional<EelStateSample> state;
+    const auto now = clock::now();
+    if (pending_state_ && now >= next_state) state = std::exchange(pending_state_, std::nullopt);
+    const bool stop = stop_;
+    lock.unlock();
+    if (status) write_status(std::move(*status));
+    if (state) {
+      write_state(*state);
+      // On average at most rate_hz states per second; after an idle spell at most one
+      // extra write, never a burst.
+      next_state = std::max(next_state + period, now - period);
+    }
+    lock.lock();
+    if (stop) break;
+  }
+}
+
+void StatePublisher::write_state(const EelStateSample& s) {
+  auto pose = to_pose_msg(s, options_.world_frame);
+  auto joints = to_joint_state_msg(s, options_.joint_names);
+  auto body = to_body_state_msg(s, sequence_number_++, options_.world_frame);
+  const bool ok =
+      write(pose_writer_, &pose) & write(joint_writer_, &joints) & write(state_writer_, &body);
+  if (ok) states_written_.fetch_add(1);
+}
+
+void StatePublisher::write_status(MissionStatusSample status) {
+  if (last_status_ && *last_status_ == status) return;
+  auto msg = to_mission_status_msg(status, now_ns());
+  if (write(status_writer_, &msg)) {
+    status_written_.fetch_add(1);
+    last_status_ = std::move(status);
+    return;
+  }
+  // A reliable write timed out (history full of unacknowledged samples): retry with the
+  // next wake-up unless a newer status arrived meanwhile.
+  std::lock_guard lock(mutex_);
+  if (!pending_status_) pending_status_ = std::move(status);
+}
+
+bool StatePublisher::write(dds::DataWriter* writer, void* msg) {
+  if (writer->write(msg)) return true;  // write(void*) returns bool in Fast DDS 2.9
+  if (write_failures_.fetch_add(1) == 0) {
+    spdlog::warn("bus: write on {} failed", writer->get_topic()->get_name());
+  }
+  return false;
+}
+
+PublisherStats StatePublisher::stats() const {
+  return {states_written_.load(), status_written_.load(), write_failures_.load()};
+}
+
+int StatePublisher::matched_state_readers() const {
+  dds::PublicationMatchedStatus status;
+  state_writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace anguilla::bus

@@ -1,0 +1,88 @@
+#pragma once
+/// \file
+/// StatePublisher: the eel's outbound topics, written by a publisher thread of its own.
+///
+/// The control loop calls publish_state() / publish_mission_status() at any rate; each call
+/// only moves the sample into a one-sample mailbox (under a mutex held for a move, never
+/// while serialising or writing) and wakes the publisher thread, so DDS (serialisation, a
+/// reliable write waiting for history space) never blocks the control loop.
+/// The publisher thread writes the latest state on rt/eel/pose, rt/eel/joint_states and
+/// rt/eel/state (best effort) as soon as it arrives, but on average at most rate_hz states
+/// per second: a faster control loop is decimated (newer states replace unwritten ones).
+/// It writes rt/eel/mission/status (reliable, transient local) as soon as a status that
+/// differs from the last one written arrives. No sample is written twice.
+///
+///   bus::Participant participant(bus::ParticipantOptions{});
+///   bus::StatePublisher publisher(participant, bus::StatePublisherOptions{});  // 100 Hz
+///   publisher.publish_state(sample);   // from the control loop, any rate
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/bus/participant.h"
+#include "runtime/bus/samples.h"
+
+namespace anguilla::bus {
+
+struct StatePublisherOptions {
+  double rate_hz = 100.0;  ///< maximum state publish rate (average), (0, 10000] Hz
+  std::string world_frame = "world";
+  /// Names on rt/eel/joint_states, in shape order (REEL II: phi1, phi2, phi4, phi5).
+  std::vector<std::string> joint_names = {"phi1", "phi2", "phi4", "phi5"};
+};
+
+/// Counts since construction.
+struct PublisherStats {
+  std::uint64_t states_written = 0;  ///< ticks that wrote pose + joint states + body state
+  std::uint64_t status_written = 0;
+  std::uint64_t write_failures = 0;  ///< DataWriter::write returned an error
+};
+
+class StatePublisher {
+ public:
+  /// Creates the writers and starts the publisher thread. Throws std::invalid_argument for a
+  /// rate outside (0, 10000] Hz, std::runtime_error if DDS entities cannot be created.
+  StatePublisher(Participant& participant, StatePublisherOptions options);
+  ~StatePublisher();
+  StatePublisher(const StatePublisher&) = delete;
+  StatePublisher& operator=(const StatePublisher&) = delete;
+
+  /// Never blocks on DDS; safe from the control thread.
+  void publish_state(EelStateSample sample);
+  /// Written at once if it differs from the last status written.
+  void publish_mission_status(MissionStatusSample status);
+
+  PublisherStats stats() const;
+  /// Readers currently matched on rt/eel/state.
+  int matched_state_readers() const;
+
+ private:
+  void run();
+  void write_state(const EelStateSample& state);
+  void write_status(MissionStatusSample status);
+  bool write(eprosima::fastdds::dds::DataWriter* writer, void* msg);
+
+  Participant& participant_;
+  StatePublisherOptions options_;
+  eprosima::fastdds::dds::DataWriter* pose_writer_;
+  eprosima::fastdds::dds::DataWriter* joint_writer_;
+  eprosima::fastdds::dds::DataWriter* state_writer_;
+  eprosima::fastdds::dds::DataWriter* status_writer_;
+  std::optional<MissionStatusSample> last_status_;  // publisher thread only
+  std::uint64_t sequence_number_ = 0;
+  std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0};
+  std::mutex mutex_;  // guards the mailbox and stop_
+  std::condition_variable wake_;
+  std::optional<EelStateSample> pending_state_;
+  std::optional<MissionStatusSample> pending_status_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace anguilla::bus
