@@ -32,6 +32,7 @@ inline TimeMsg to_time_msg(std::int64_t ns) {
   return t;
 }
 
+/// Valid only for 0 <= t.nanosec < 1e9 (incoming stamps are checked first, validation.h).
 inline std::int64_t to_ns(const TimeMsg& t) {
   return static_cast<std::int64_t>(t.sec()) * 1'000'000'000 +
          static_cast<std::int64_t>(t.nanosec());

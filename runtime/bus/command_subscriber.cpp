@@ -97,8 +97,17 @@ CommandSubscriber::CommandSubscriber(Participant& participant, CommandHandlers h
       }));
   inbound_.push_back(make_inbound<PoseStamped_, PoseFix>(
       participant, kPoseFixTopic, std::move(handlers.on_pose_fix),
-      [l](const PoseStamped_& m, std::int64_t, std::int64_t now) {
-        return validate_pose_fix(m, now, *l);
+      // Fixes must come in time order: the stamp of the newest accepted one is kept (the
+      // listener may run on more than one receive thread, hence the atomic max).
+      [l, last = std::make_shared<std::atomic<std::int64_t>>(0)](const PoseStamped_& m,
+                                                                 std::int64_t, std::int64_t now) {
+        Validated<PoseFix> v = validate_pose_fix(m, now, *l, last->load());
+        if (const auto* fix = std::get_if<PoseFix>(&v)) {
+          std::int64_t seen = last->load();
+          while (seen < fix->stamp_ns && !last->compare_exchange_weak(seen, fix->stamp_ns)) {
+          }
+        }
+        return v;
       }));
   inbound_.push_back(make_inbound<MissionCommand_, MissionCommand>(
       participant, kMissionCommandTopic, std::move(handlers.on_mission_command),

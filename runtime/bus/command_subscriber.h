@@ -6,7 +6,8 @@
 ///   rt/eel/pose_fix         geometry_msgs PoseStamped_ best effort, keep last 5 -> on_pose_fix
 ///   rt/eel/mission/command  anguilla_msgs MissionCommand_ reliable, keep last 10
 ///                                                       -> on_mission_command
-/// Each sample goes through runtime/bus/validation.h. A rejected sample is counted (per topic
+/// Each sample goes through runtime/bus/validation.h; a pose fix older than the last accepted
+/// one is rejected as out_of_order. A rejected sample is counted (per topic
 /// and reason, see stats()), logged with spdlog (warn, with the offending field and value;
 /// after the first 10 of a topic only every 100th is logged) and never reaches a handler.
 /// Payloads that do not deserialize are counted as kMalformed: Fast DDS drops them before any

@@ -39,6 +39,22 @@ std::optional<Rejection> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
   return std::nullopt;
 }
 
+// builtin_interfaces Time_ requires 0 <= nanosec < 1e9; to_ns would otherwise add up to
+// 4.29 s, and a stale stamp could pass as fresh.
+std::optional<Rejection> check_stamp_fields(std::string_view field, const TimeMsg& stamp) {
+  if (stamp.nanosec() < 1'000'000'000u) return std::nullopt;
+  return Rejection{RejectReason::kOutOfRange,
+                   fmt::format("{}.nanosec = {} (must be < 1000000000)", field, stamp.nanosec())};
+}
+
+// Strings are bounded so that a huge one neither reaches the controller nor the log.
+std::optional<Rejection> check_length(std::string_view field, const std::string& value,
+                                      std::size_t max_bytes) {
+  if (value.size() <= max_bytes) return std::nullopt;
+  return Rejection{RejectReason::kOutOfRange,
+                   fmt::format("{} is {} bytes long (max {})", field, value.size(), max_bytes)};
+}
+
 // The first failing check, if any.
 template <typename... Checks>
 std::optional<Rejection> first(Checks&&... checks) {
@@ -65,6 +81,8 @@ std::string_view to_string(RejectReason reason) {
       return "unknown_command";
     case RejectReason::kMalformed:
       return "malformed";
+    case RejectReason::kOutOfOrder:
+      return "out_of_order";
   }
   return "?";
 }
@@ -96,7 +114,8 @@ Validated<VelocityCommand> validate_cmd_vel(const geometry_msgs::msg::dds_::Twis
 }
 
 Validated<PoseFix> validate_pose_fix(const geometry_msgs::msg::dds_::PoseStamped_& msg,
-                                     std::int64_t now_ns, const ValidationLimits& limits) {
+                                     std::int64_t now_ns, const ValidationLimits& limits,
+                                     std::int64_t last_accepted_stamp_ns) {
   const auto& p = msg.pose().position();
   const auto& q = msg.pose().orientation();
   if (auto r = first(
@@ -113,7 +132,9 @@ Validated<PoseFix> validate_pose_fix(const geometry_msgs::msg::dds_::PoseStamped
           check_bound("pose.position.z", p.z(), limits.max_height, "m"),
           check_bound("|pose.orientation| - 1", norm - 1.0, limits.quaternion_norm_tolerance, ""),
           check_bound("pose.orientation.x", q.x(), limits.max_tilt, ""),
-          check_bound("pose.orientation.y", q.y(), limits.max_tilt, ""))) {
+          check_bound("pose.orientation.y", q.y(), limits.max_tilt, ""),
+          check_length("header.frame_id", msg.header().frame_id(), limits.max_string_bytes),
+          check_stamp_fields("header.stamp", msg.header().stamp()))) {
     return *r;
   }
   if (msg.header().frame_id() != limits.world_frame) {
@@ -124,6 +145,11 @@ Validated<PoseFix> validate_pose_fix(const geometry_msgs::msg::dds_::PoseStamped
   const std::int64_t stamp = to_ns(msg.header().stamp());
   if (auto r = check_stamp(stamp, now_ns, limits.max_pose_fix_age_s, limits.max_future_s)) {
     return *r;
+  }
+  if (stamp < last_accepted_stamp_ns) {
+    return Rejection{RejectReason::kOutOfOrder,
+                     fmt::format("stamp {:.3f} s older than the last accepted fix's",
+                                 static_cast<double>(last_accepted_stamp_ns - stamp) * 1e-9)};
   }
   const double theta = std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
                                   1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
@@ -139,6 +165,12 @@ Validated<MissionCommand> validate_mission_command(
     return Rejection{RejectReason::kUnknownCommand,
                      fmt::format("command = {} (expected PAUSE={}, RESUME={}, ABORT={})", code,
                                  constants::PAUSE, constants::RESUME, constants::ABORT)};
+  }
+  if (auto r =
+          first(check_length("header.frame_id", msg.header().frame_id(), limits.max_string_bytes),
+                check_length("reason", msg.reason(), limits.max_string_bytes),
+                check_stamp_fields("header.stamp", msg.header().stamp()))) {
+    return *r;
   }
   const std::int64_t stamp = to_ns(msg.header().stamp());
   if (auto r = check_stamp(stamp, now_ns, limits.max_mission_command_age_s, limits.max_future_s)) {

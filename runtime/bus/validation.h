@@ -5,11 +5,14 @@
 /// Each validate_* turns a DDS sample into a plain sample (runtime/bus/samples.h) or a
 /// Rejection naming the reason and the offending value, e.g.
 ///   {kNotFinite, "linear.x = nan"}, {kStale, "stamp 1.250 s old (max 0.500 s)"}.
-/// Checks, in order: every number finite; values in range (limits below); frame; time stamp
-/// neither older than the topic's max age nor ahead of `now` by more than max_future_s.
+/// Checks, in order: every number finite; values in range (limits below), strings no longer
+/// than max_string_bytes, header.stamp.nanosec < 1e9; frame; time stamp neither older than
+/// the topic's max age nor ahead of `now` by more than max_future_s; pose fixes also not
+/// older than the last accepted fix.
 /// Twist has no header: its age is taken from the DDS source timestamp of the sample.
 /// Time stamps are bus time (ns since the Unix epoch, runtime/bus/bus_time.h).
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -29,8 +32,9 @@ enum class RejectReason {
   kWrongFrame,      ///< header.frame_id is not the expected frame
   kUnknownCommand,  ///< a command code that is not one of the constants
   kMalformed,       ///< payload that does not deserialize (counted by the type support)
+  kOutOfOrder,      ///< time stamp older than the last accepted sample's (pose fixes)
 };
-inline constexpr int kRejectReasonCount = 7;
+inline constexpr int kRejectReasonCount = 8;
 
 std::string_view to_string(RejectReason reason);
 
@@ -55,8 +59,9 @@ struct ValidationLimits {
   double max_cmd_vel_age_s = 0.5;           ///< older teleop commands are stale
   double max_pose_fix_age_s = 0.5;
   double max_mission_command_age_s = 5.0;
-  double max_future_s = 0.1;          ///< tolerated clock skew between hosts
-  std::string world_frame = "world";  ///< the frame pose fixes must be expressed in
+  double max_future_s = 0.1;           ///< tolerated clock skew between hosts
+  std::size_t max_string_bytes = 256;  ///< header.frame_id, mission command reason (UTF-8 bytes)
+  std::string world_frame = "world";   ///< the frame pose fixes must be expressed in
 };
 
 Validated<VelocityCommand> validate_cmd_vel(const geometry_msgs::msg::dds_::Twist_& msg,
@@ -64,8 +69,12 @@ Validated<VelocityCommand> validate_cmd_vel(const geometry_msgs::msg::dds_::Twis
                                             const ValidationLimits& limits);
 
 /// theta = yaw of the orientation, atan2(2 (w z + x y), 1 - 2 (y^2 + z^2)).
+/// `last_accepted_stamp_ns` is the stamp of the last fix accepted on this topic (0: none yet);
+/// an older fix is rejected as kOutOfOrder (a fix with the same stamp passes: a tracker may
+/// resend).
 Validated<PoseFix> validate_pose_fix(const geometry_msgs::msg::dds_::PoseStamped_& msg,
-                                     std::int64_t now_ns, const ValidationLimits& limits);
+                                     std::int64_t now_ns, const ValidationLimits& limits,
+                                     std::int64_t last_accepted_stamp_ns = 0);
 
 Validated<MissionCommand> validate_mission_command(
     const anguilla_msgs::msg::dds_::MissionCommand_& msg, std::int64_t now_ns,

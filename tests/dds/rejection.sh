@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Malformed, NaN, out-of-range, stale and unknown commands are rejected and counted, and
+# Malformed, NaN, out-of-range (including nanosec >= 1e9 and a 300-byte reason), stale and
+# unknown commands are rejected and counted, and
 # never reach the handler; good ones do. dds_eel_peer runs bus::CommandSubscriber and
 # prints every sample its handlers receive, then the counts per topic and reason.
 # The checked topics are reliable (cmd_vel, mission command), so counts are exact.
@@ -19,6 +20,9 @@ pub rt/eel/mission/command '{"command":3,"reason":"good abort"}' --stamp-now --c
 pub rt/eel/mission/command '{"command":7}' --stamp-now --count 2
 pub rt/eel/mission/command '{"command":1,"header":{"stamp":{"sec":1000000000}}}' --count 1
 pub rt/eel/mission/command '{"command":1}' --count 1
+# nanosec >= 1e9: 3 s old, but 2.999 s of nanosec would make it look fresh.
+pub rt/eel/mission/command "{\"command\":1,\"header\":{\"stamp\":{\"sec\":$(($(date +%s) - 3)),\"nanosec\":2999000000}}}" --count 1
+pub rt/eel/mission/command "{\"command\":3,\"reason\":\"$(printf 'x%.0s' $(seq 300))\"}" --stamp-now --count 1
 "$MALFORMED" --count 4 --wait-readers 1
 pub rt/eel/pose_fix '{"header":{"frame_id":"world"},"pose":{"position":{"x":"nan"},"orientation":{"w":1}}}' --stamp-now --count 20
 pub rt/eel/pose_fix '{"header":{"frame_id":"world"},"pose":{"position":{"x":1.5,"y":-2},"orientation":{"z":0.7071067811865476,"w":0.7071067811865476}}}' --stamp-now --count 20
@@ -44,6 +48,7 @@ expect("rt/eel/cmd_vel", None, r(3), "out_of_range")
 expect("rt/eel/mission/command", None, r(1))
 expect("rt/eel/mission/command", None, r(2), "unknown_command")
 expect("rt/eel/mission/command", None, r(2), "stale")
+expect("rt/eel/mission/command", None, r(2), "out_of_range")  # nanosec >= 1e9, long reason
 expect("rt/eel/mission/command", None, r(4), "malformed")
 expect("rt/eel/pose_fix", None, lambda n: n >= 1)               # best effort: at least one
 expect("rt/eel/pose_fix", None, lambda n: n >= 1, "not_finite")

@@ -141,6 +141,67 @@ TEST(ValidateMissionCommand, AcceptsKnownCommandsAndRejectsOthers) {
   EXPECT_EQ(reason(validate_mission_command(m, kNow, {})), RejectReason::kStale);
 }
 
+// nanosec >= 1e9 is not a valid Time_: to_ns would add up to 4.29 s to the stamp, so a
+// stamp 3 s old with nanosec = 3e9 would look fresh.
+TEST(ValidatePoseFix, RejectsNanosecOfOneSecondOrMore) {
+  auto fix = pose_fix(0, 0, 0, kNow);
+  fix.header().stamp(to_time_msg(kNow - 3'000'000'000));
+  fix.header().stamp().nanosec(fix.header().stamp().nanosec() + 3'000'000'000u);
+  ASSERT_EQ(to_ns(fix.header().stamp()), kNow);  // fresh, if nanosec were taken at its word
+  auto v = validate_pose_fix(fix, kNow, {});
+  EXPECT_EQ(reason(v), RejectReason::kOutOfRange);
+  EXPECT_NE(std::get<Rejection>(v).detail.find("header.stamp.nanosec"), std::string::npos);
+  fix.header().stamp().nanosec(999'999'999);
+  fix.header().stamp().sec(fix.header().stamp().sec() + 2);
+  EXPECT_FALSE(std::holds_alternative<Rejection>(validate_pose_fix(fix, kNow, {})));
+}
+
+TEST(ValidateMissionCommand, RejectsNanosecOfOneSecondOrMore) {
+  anguilla_msgs::msg::dds_::MissionCommand_ m;
+  m.command(1);
+  m.header().stamp(to_time_msg(kNow - 4'000'000'000));
+  m.header().stamp().nanosec(m.header().stamp().nanosec() + 1'000'000'000u);
+  auto v = validate_mission_command(m, kNow, {});
+  EXPECT_EQ(reason(v), RejectReason::kOutOfRange);
+  EXPECT_NE(std::get<Rejection>(v).detail.find("header.stamp.nanosec"), std::string::npos);
+}
+
+TEST(ValidatePoseFix, RejectsFixOlderThanTheLastAccepted) {
+  const std::int64_t last = kNow - 10'000'000;
+  auto older = validate_pose_fix(pose_fix(0, 0, 0, last - 1), kNow, {}, last);
+  EXPECT_EQ(reason(older), RejectReason::kOutOfOrder);
+  EXPECT_EQ(to_string(RejectReason::kOutOfOrder), "out_of_order");
+  EXPECT_TRUE(
+      std::holds_alternative<PoseFix>(validate_pose_fix(pose_fix(0, 0, 0, last), kNow, {}, last)));
+  EXPECT_TRUE(
+      std::holds_alternative<PoseFix>(validate_pose_fix(pose_fix(0, 0, 0, kNow), kNow, {}, last)));
+}
+
+TEST(Validate, RejectsStringsLongerThanTheLimit) {
+  ValidationLimits limits;
+  limits.world_frame = std::string(limits.max_string_bytes, 'w');
+  auto fix = pose_fix(0, 0, 0, kNow);
+  fix.header().frame_id(limits.world_frame);
+  EXPECT_TRUE(std::holds_alternative<PoseFix>(validate_pose_fix(fix, kNow, limits)));
+  fix.header().frame_id(limits.world_frame + "w");
+  auto v = validate_pose_fix(fix, kNow, limits);
+  EXPECT_EQ(reason(v), RejectReason::kOutOfRange);
+  EXPECT_NE(std::get<Rejection>(v).detail.find("header.frame_id is 257 bytes"), std::string::npos);
+
+  anguilla_msgs::msg::dds_::MissionCommand_ m;
+  m.command(3);
+  m.header().stamp(to_time_msg(kNow));
+  m.reason(std::string(256, 'r'));
+  EXPECT_TRUE(std::holds_alternative<MissionCommand>(validate_mission_command(m, kNow, {})));
+  m.reason(std::string(257, 'r'));
+  auto too_long = validate_mission_command(m, kNow, {});
+  EXPECT_EQ(reason(too_long), RejectReason::kOutOfRange);
+  EXPECT_NE(std::get<Rejection>(too_long).detail.find("reason is 257 bytes"), std::string::npos);
+  m.reason("");
+  m.header().frame_id(std::string(1000, 'f'));
+  EXPECT_EQ(reason(validate_mission_command(m, kNow, {})), RejectReason::kOutOfRange);
+}
+
 TEST(BusTime, RoundTripsNegativeAndPositiveTimes) {
   for (std::int64_t ns :
        {std::int64_t{0}, std::int64_t{1}, std::int64_t{-1}, kNow, std::int64_t{-1'500'000'000}}) {
