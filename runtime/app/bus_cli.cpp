@@ -12,7 +12,18 @@ extern "C" void on_signal(int) { g_interrupted = true; }
 }  // namespace
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {
-  command->add_option("--domain", options.domain_id, "DDS domain id")
+  // Domain id: --domain, else ANGUILLA_DDS_DOMAIN, else ROS_DOMAIN_ID (so that the tools see
+  // the ROS 2 nodes of this shell), else 0. CLI11 reads one variable per option, so
+  // ROS_DOMAIN_ID goes through a hidden option declared first: CLI11 runs option callbacks in
+  // declaration order, and --domain, when given or set from ANGUILLA_DDS_DOMAIN, overwrites
+  // it (tests/dds/cli.sh checks the order).
+  command->add_option("--ros-domain-id", options.domain_id)
+      ->envname("ROS_DOMAIN_ID")
+      ->check(CLI::Range(0, 232))
+      ->group("");
+  command
+      ->add_option("--domain", options.domain_id,
+                   "DDS domain id (default: $ANGUILLA_DDS_DOMAIN, else $ROS_DOMAIN_ID, else 0)")
       ->envname("ANGUILLA_DDS_DOMAIN")
       ->check(CLI::Range(0, 232));
   command->add_flag("--dds-network", options.network,

@@ -2,7 +2,7 @@
 /// \file
 /// What the bus subcommands (echo, topics, publish) share: the participant options on the
 /// command line and waiting that Ctrl-C interrupts.
-///   --domain N       DDS domain id (default 0, or $ANGUILLA_DDS_DOMAIN)
+///   --domain N       DDS domain id (default $ANGUILLA_DDS_DOMAIN, else $ROS_DOMAIN_ID, else 0)
 ///   --dds-network    open the participant to other hosts (default: this machine only)
 ///   --dds-profile F  Fast DDS XML file defining anguilla_localhost / anguilla_network
 

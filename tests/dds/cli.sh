@@ -4,7 +4,9 @@
 #    how many writers and readers it has (4 topics written, 3 read by the peer);
 #  - echo's text form prints "field.path: value" lines separated by "---";
 #  - an unknown topic, and a sample with a field its type lacks, fail with a clear message;
-#  - the domain id separates buses: an eel on domain 7 is seen with --domain 7 only.
+#  - the domain id separates buses: an eel on domain 7 is seen with --domain 7,
+#    ANGUILLA_DDS_DOMAIN=7 or ROS_DOMAIN_ID=7 only (ANGUILLA_DDS_DOMAIN wins over
+#    ROS_DOMAIN_ID); an out-of-range ROS_DOMAIN_ID is refused.
 source "$(dirname "$0")/lib.sh"
 
 "$EEL_PEER" --duration 20 --status '{"mission":"cli","state":1}' >/dev/null &
@@ -44,12 +46,18 @@ grep -q "linear: unknown field 'w'" "$work/err.txt" || fail "unclear error: $(ca
 echo "ok: clear errors for an unknown topic and a field the type lacks"
 kill "$peer"; wait "$peer" 2>/dev/null || true
 
-"$EEL_PEER" --domain 7 --duration 20 >/dev/null &
+"$EEL_PEER" --domain 7 --duration 30 >/dev/null &
 peer=$!
 "$ANGUILLA" echo eel/state --domain 7 --count 1 --timeout 5 >/dev/null || fail "nothing on domain 7"
 ANGUILLA_DDS_DOMAIN=7 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics7.json"
 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics0.json"
 grep -q '"rt/eel/state"' "$work/topics7.json" || fail "ANGUILLA_DDS_DOMAIN=7 does not see the eel"
 [[ ! -s "$work/topics0.json" ]] || fail "domain 0 sees the eel of domain 7: $(cat "$work/topics0.json")"
-echo "ok: domain id (option and ANGUILLA_DDS_DOMAIN) separates buses"
+ROS_DOMAIN_ID=7 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics_ros7.json"
+ROS_DOMAIN_ID=7 ANGUILLA_DDS_DOMAIN=0 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics_ros7_anguilla0.json"
+grep -q '"rt/eel/state"' "$work/topics_ros7.json" || fail "ROS_DOMAIN_ID=7 does not see the eel"
+[[ ! -s "$work/topics_ros7_anguilla0.json" ]] ||
+  fail "ROS_DOMAIN_ID took precedence over ANGUILLA_DDS_DOMAIN: $(cat "$work/topics_ros7_anguilla0.json")"
+if ROS_DOMAIN_ID=400 "$ANGUILLA" topics --wait 0.1 2>"$work/err.txt"; then fail "ROS_DOMAIN_ID=400 accepted"; fi
+echo "ok: domain id (option, ANGUILLA_DDS_DOMAIN, else ROS_DOMAIN_ID) separates buses"
 kill "$peer"; wait "$peer" 2>/dev/null || true

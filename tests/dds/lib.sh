@@ -5,6 +5,8 @@
 #   MALFORMED    dds_malformed_writer
 set -euo pipefail
 : "${ANGUILLA:?}" "${EEL_PEER:?}"
+# The tests choose their domain ids themselves, whatever the calling shell exports.
+unset ANGUILLA_DDS_DOMAIN ROS_DOMAIN_ID
 PY=/usr/bin/python3
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
