@@ -54,6 +54,15 @@ void apply(Qos& qos, QosKind kind) {
   }
 }
 
+// XCDR1 (classic CDR) stated explicitly rather than left to Fast DDS's default: ROS 2
+// Humble's rmw_fastrtps writes and reads XCDR1 and matches endpoints by type name alone.
+// For that to keep working the types must stay final and type objects must not be generated
+// (fastddsgen runs without -typeobject, idl/CMakeLists.txt): with type information Fast DDS
+// would match by type assignability instead of by name.
+void use_xcdr1(dds::DataRepresentationQosPolicy& representation) {
+  representation.m_value.assign({dds::XCDR_DATA_REPRESENTATION});
+}
+
 }  // namespace
 
 std::span<const TopicSpec> all_topics() { return kTopics; }
@@ -77,12 +86,14 @@ dds::DataWriterQos writer_qos(QosKind kind) {
   // A reliable write may wait for history space; bound the wait (the publisher thread,
   // never the control loop, is the one that waits).
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 20'000'000);
+  use_xcdr1(qos.representation());
   return qos;
 }
 
 dds::DataReaderQos reader_qos(QosKind kind) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   apply(qos, kind);
+  use_xcdr1(qos.type_consistency().representation);
   return qos;
 }
 

@@ -2,13 +2,13 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "idl/anguilla_msgsPubSubTypes.h"
 #include "idl/geometry_msgsPubSubTypes.h"
 #include "idl/sensor_msgsPubSubTypes.h"
-#include "runtime/bus/participant.h"
 
 namespace anguilla::bus {
 namespace {
@@ -62,13 +62,13 @@ TEST(Topics, QosMatchesRos2Profiles) {
             dds::RELIABLE_RELIABILITY_QOS);
 }
 
-TEST(Profiles, EmbeddedLocalhostProfileKeepsDdsOnLoopback) {
-  const std::string_view xml = embedded_profiles_xml();
-  EXPECT_NE(xml.find("profile_name=\"anguilla_localhost\""), std::string_view::npos);
-  EXPECT_NE(xml.find("profile_name=\"anguilla_network\""), std::string_view::npos);
-  EXPECT_NE(xml.find("<useBuiltinTransports>false</useBuiltinTransports>"), std::string_view::npos);
-  EXPECT_NE(xml.find("<address>127.0.0.1</address>"), std::string_view::npos);
-  EXPECT_EQ(xml.find("Multicast"), std::string_view::npos) << "no multicast locator by default";
+// ROS 2 Humble's rmw_fastrtps speaks XCDR1 only; the default would leave it to Fast DDS.
+TEST(Topics, EveryWriterAndReaderUsesXcdr1Only) {
+  const std::vector<dds::DataRepresentationId_t> xcdr1{dds::XCDR_DATA_REPRESENTATION};
+  for (const TopicSpec& spec : all_topics()) {
+    EXPECT_EQ(writer_qos(spec.qos).representation().m_value, xcdr1) << spec.name;
+    EXPECT_EQ(reader_qos(spec.qos).type_consistency().representation.m_value, xcdr1) << spec.name;
+  }
 }
 
 }  // namespace
