@@ -70,13 +70,19 @@ void StatePublisher::run() {
     }
     std::optional<MissionStatusSample> status = std::exchange(pending_status_, std::nullopt);
     std::optional<EelStateSample> state;
+    std::uint64_t sequence_number = 0;
     const auto now = clock::now();
-    if (pending_state_ && now >= next_state) state = std::exchange(pending_state_, std::nullopt);
+    if (pending_state_ && now >= next_state) {
+      // Numbered as it leaves the mailbox, under the lock, so that stats() and the sample
+      // agree on which number is next.
+      state = std::exchange(pending_state_, std::nullopt);
+      sequence_number = sequence_number_++;
+    }
     const bool stop = stop_;
     lock.unlock();
     if (status) write_status(std::move(*status));
     if (state) {
-      write_state(*state);
+      write_state(*state, sequence_number);
       // On average at most rate_hz states per second; after an idle spell at most one
       // extra write, never a burst.
       next_state = std::max(next_state + period, now - period);
@@ -86,10 +92,10 @@ void StatePublisher::run() {
   }
 }
 
-void StatePublisher::write_state(const EelStateSample& s) {
+void StatePublisher::write_state(const EelStateSample& s, std::uint64_t sequence_number) {
   auto pose = to_pose_msg(s, options_.world_frame);
   auto joints = to_joint_state_msg(s, options_.joint_names);
-  auto body = to_body_state_msg(s, sequence_number_++, options_.world_frame);
+  auto body = to_body_state_msg(s, sequence_number, options_.world_frame);
   const bool ok =
       write(pose_writer_, &pose) & write(joint_writer_, &joints) & write(state_writer_, &body);
   if (ok) states_written_.fetch_add(1);
@@ -118,7 +124,9 @@ bool StatePublisher::write(dds::DataWriter* writer, void* msg) {
 }
 
 PublisherStats StatePublisher::stats() const {
-  return {states_written_.load(), status_written_.load(), write_failures_.load()};
+  std::lock_guard lock(mutex_);
+  return {states_written_.load(), status_written_.load(), write_failures_.load(),
+          sequence_number_};
 }
 
 int StatePublisher::matched_state_readers() const {

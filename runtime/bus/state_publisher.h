@@ -42,6 +42,10 @@ struct PublisherStats {
   std::uint64_t states_written = 0;  ///< ticks that wrote pose + joint states + body state
   std::uint64_t status_written = 0;
   std::uint64_t write_failures = 0;  ///< DataWriter::write returned an error
+  /// BodyState_.sequence_number the next state taken for writing will carry (= states taken
+  /// so far, written or failed): samples taken between two stats() calls a, b carry
+  /// a.next_sequence_number .. b.next_sequence_number - 1.
+  std::uint64_t next_sequence_number = 0;
 };
 
 class StatePublisher {
@@ -64,7 +68,7 @@ class StatePublisher {
 
  private:
   void run();
-  void write_state(const EelStateSample& state);
+  void write_state(const EelStateSample& state, std::uint64_t sequence_number);
   void write_status(MissionStatusSample status);
   bool write(eprosima::fastdds::dds::DataWriter* writer, void* msg);
 
@@ -75,9 +79,9 @@ class StatePublisher {
   eprosima::fastdds::dds::DataWriter* state_writer_;
   eprosima::fastdds::dds::DataWriter* status_writer_;
   std::optional<MissionStatusSample> last_status_;  // publisher thread only
-  std::uint64_t sequence_number_ = 0;
+  std::uint64_t sequence_number_ = 0;  // guarded by mutex_: taken with the sample
   std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0};
-  std::mutex mutex_;  // guards the mailbox and stop_
+  mutable std::mutex mutex_;  // guards the mailbox, sequence_number_ and stop_
   std::condition_variable wake_;
   std::optional<EelStateSample> pending_state_;
   std::optional<MissionStatusSample> pending_status_;

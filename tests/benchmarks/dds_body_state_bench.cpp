@@ -99,9 +99,11 @@ int run_publisher(double rate_hz, double warmup_s, double duration_s) {
   const double wall = std::chrono::duration<double>(steady::now() - t0).count();
   const double cpu = cpu_seconds() - cpu0;
   const bus::PublisherStats after = publisher.stats();
-  // sequence_number of the first written sample is the count written before it.
-  std::printf("%s\n", json{{"first_seq", before.states_written},
-                           {"last_seq", after.states_written - 1},
+  // The window's samples carry before.next_sequence_number .. after.next_sequence_number - 1
+  // (numbered under the publisher's lock; states_written would drift from the numbers after
+  // a failed write, and is read without the lock mid-tick).
+  std::printf("%s\n", json{{"first_seq", before.next_sequence_number},
+                           {"last_seq", after.next_sequence_number - 1},
                            {"puts", puts},
                            {"written", after.states_written - before.states_written},
                            {"write_failures", after.write_failures},
