@@ -125,8 +125,7 @@ bool StatePublisher::write(dds::DataWriter* writer, void* msg) {
 
 PublisherStats StatePublisher::stats() const {
   std::lock_guard lock(mutex_);
-  return {states_written_.load(), status_written_.load(), write_failures_.load(),
-          sequence_number_};
+  return {states_written_.load(), status_written_.load(), write_failures_.load(), sequence_number_};
 }
 
 int StatePublisher::matched_state_readers() const {

@@ -79,7 +79,7 @@ class StatePublisher {
   eprosima::fastdds::dds::DataWriter* state_writer_;
   eprosima::fastdds::dds::DataWriter* status_writer_;
   std::optional<MissionStatusSample> last_status_;  // publisher thread only
-  std::uint64_t sequence_number_ = 0;  // guarded by mutex_: taken with the sample
+  std::uint64_t sequence_number_ = 0;               // guarded by mutex_: taken with the sample
   std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0};
   mutable std::mutex mutex_;  // guards the mailbox, sequence_number_ and stop_
   std::condition_variable wake_;
