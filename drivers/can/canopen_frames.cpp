@@ -169,8 +169,10 @@ std::string describe_emcy_code(std::uint16_t code) {
       return "error reset or no error";
     case emcy_code::kOverCurrent:
       return "continuous over-current";
-    case emcy_code::kOverVoltage:
+    case emcy_code::kMainsOverVoltage:
       return "mains over-voltage";
+    case emcy_code::kDcLinkOverVoltage:
+      return "DC-link over-voltage";
     case emcy_code::kDriveTemperature:
       return "drive temperature";
     case 0x8110:

@@ -108,7 +108,8 @@ namespace emcy_code {
 inline constexpr std::uint16_t kNoError = 0x0000;
 inline constexpr std::uint16_t kGeneric = 0x1000;
 inline constexpr std::uint16_t kOverCurrent = 0x2310;
-inline constexpr std::uint16_t kOverVoltage = 0x3210;
+inline constexpr std::uint16_t kMainsOverVoltage = 0x3110;
+inline constexpr std::uint16_t kDcLinkOverVoltage = 0x3210;
 inline constexpr std::uint16_t kDriveTemperature = 0x4310;
 inline constexpr std::uint16_t kHeartbeatError = 0x8130;
 inline constexpr std::uint16_t kFollowingError = 0x8611;

@@ -76,6 +76,8 @@ TEST(Emcy, RoundTripsAndDescribesCodes) {
   EXPECT_EQ(d->error_register, 0x21);
   EXPECT_EQ(d->manufacturer[4], 5);
   EXPECT_EQ(describe_emcy_code(0x8611), "following error");
+  EXPECT_EQ(describe_emcy_code(0x3110), "mains over-voltage");
+  EXPECT_EQ(describe_emcy_code(0x3210), "DC-link over-voltage");
   EXPECT_EQ(describe_emcy_code(0x4201), "temperature (0x4201)");
   std::string why;
   EXPECT_FALSE(decode_emcy(CanFrame::make(0x082, {0x11, 0x86, 0x21}), &why));
