@@ -38,13 +38,16 @@ std::optional<SdoResult> SdoClient::on_response(const CanFrame& f, std::string* 
     return std::nullopt;
   }
   const SdoTransfer t = *in_flight_;
-  if (r->address.index != t.address.index || r->address.subindex != t.address.subindex) {
+  using K = canopen::SdoResponse::Kind;
+  // An abort ends the transfer in flight whatever object it names: servers may send 0000:00.
+  const bool same_object =
+      r->address.index == t.address.index && r->address.subindex == t.address.subindex;
+  if (r->kind != K::kAbort && !same_object) {
     if (why)
       *why = fmt::format("SDO response of node {} for {} while {} is in flight", node_,
                          r->address.to_string(), t.address.to_string());
     return std::nullopt;
   }
-  using K = canopen::SdoResponse::Kind;
   SdoResult result;
   result.transfer = t;
   if (r->kind == K::kAbort) {

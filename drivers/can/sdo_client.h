@@ -48,8 +48,9 @@ class SdoClient {
   /// The request frame to send now if no transfer is in flight and one is queued.
   std::optional<CanFrame> next_request(Nanoseconds now);
   /// Feeds a frame received on 0x580 + node. Returns the finished transfer's result, or
-  /// nullopt if the frame is rejected (malformed, no transfer in flight, other object, a
-  /// response of the wrong kind); *why then says which.
+  /// nullopt if the frame is rejected (malformed, no transfer in flight, a data response for
+  /// another object, a response of the wrong kind); *why then says which. An abort ends the
+  /// transfer in flight whatever object it names (some servers send 0000:00).
   std::optional<SdoResult> on_response(const CanFrame& f, std::string* why = nullptr);
   /// If the transfer in flight has timed out at `now`: its result (kTimedOut); the caller
   /// should send abort_frame() to the server.

@@ -73,5 +73,23 @@ TEST(SdoClient, OutOfOrderAndMismatchedResponsesAreRejected) {
   EXPECT_TRUE(sdo.on_response(co::encode_sdo_download_done(2, {0x6060, 0})));
 }
 
+TEST(SdoClient, AbortNamingAnotherObjectEndsTheTransferInFlight) {
+  // Some servers abort with 0000:00 (or the object they failed on): not a timeout.
+  for (const co::OdAddress named : {co::OdAddress{0x0000, 0}, co::OdAddress{0x1017, 0}}) {
+    SdoClient sdo(2, 100ms);
+    sdo.enqueue(SdoTransfer::download({0x6060, 0}, 8, 1));
+    ASSERT_TRUE(sdo.next_request(0ms));
+    std::string why;
+    const auto r =
+        sdo.on_response(co::encode_sdo_server_abort(2, named, co::sdo_abort::kNoObject), &why);
+    ASSERT_TRUE(r) << named.to_string() << ": " << why;
+    EXPECT_EQ(r->status, SdoResult::Status::kAborted);
+    EXPECT_EQ(r->abort_code, co::sdo_abort::kNoObject);
+    EXPECT_EQ(r->transfer.address.index, 0x6060);  // reported for the transfer in flight
+    EXPECT_FALSE(sdo.busy());
+    EXPECT_FALSE(sdo.check_timeout(200ms));
+  }
+}
+
 }  // namespace
 }  // namespace anguilla::can
