@@ -81,6 +81,18 @@ struct Heartbeat {
   NmtState state;
 };
 CanFrame encode_heartbeat(int node, NmtState state);
+
+/// One heartbeat consumer entry (0x1016:01..): bits 16..23 the producer's node id, bits 0..15
+/// its timeout [ms] (0 = not monitored), bits 24..31 reserved (0).
+constexpr std::uint32_t heartbeat_consumer_entry(int producer_node, std::uint32_t time_ms) {
+  return (static_cast<std::uint32_t>(producer_node & 0x7F) << 16) | (time_ms & 0xFFFF);
+}
+/// CiA 402 abort connection option code (0x6007): the drive's reaction to a communication
+/// loss (heartbeat consumer timeout, NMT leaving operational).
+inline constexpr std::uint16_t kAbortConnectionNoAction = 0;
+inline constexpr std::uint16_t kAbortConnectionFault = 1;
+inline constexpr std::uint16_t kAbortConnectionDisableVoltage = 2;
+inline constexpr std::uint16_t kAbortConnectionQuickStop = 3;
 std::optional<Heartbeat> decode_heartbeat(const CanFrame& f, std::string* why = nullptr);
 
 // --- SYNC ----------------------------------------------------------------------------------

@@ -101,8 +101,9 @@ void Cia402Master::start() {
   process_received();  // frames from before the start (e.g. power-on boot-ups) are stale
   started_ = true;
   bus_off_ = false;
-  goal_ = cia402::PowerGoal::kDisabled;
+  set_goal(cia402::PowerGoal::kDisabled);
   const Nanoseconds now = clock_.now();
+  next_master_heartbeat_ = now;  // first one with the next cycle
   for (Node& n : nodes_) {
     n.sdo.clear();
     n.heartbeat_monitored = false;
@@ -130,10 +131,16 @@ void Cia402Master::send_nmt(co::NmtCommand command, int node) {
   send(co::encode_nmt(command, node));
 }
 
-void Cia402Master::enable() { goal_ = cia402::PowerGoal::kOperationEnabled; }
-void Cia402Master::disable() { goal_ = cia402::PowerGoal::kDisabled; }
-void Cia402Master::quick_stop() { goal_ = cia402::PowerGoal::kQuickStop; }
-void Cia402Master::fault_reset() { fault_reset_requested_ = true; }
+void Cia402Master::set_goal(cia402::PowerGoal goal) {
+  for (Node& n : nodes_) n.goal = goal;
+}
+void Cia402Master::enable() { set_goal(cia402::PowerGoal::kOperationEnabled); }
+void Cia402Master::disable() { set_goal(cia402::PowerGoal::kDisabled); }
+void Cia402Master::quick_stop() { set_goal(cia402::PowerGoal::kQuickStop); }
+void Cia402Master::fault_reset() {
+  fault_reset_requested_ = true;
+  set_goal(cia402::PowerGoal::kDisabled);  // a reset drive stays off until enable()
+}
 
 void Cia402Master::set_target_positions(std::span<const double> radians) {
   if (radians.size() != targets_.size())
@@ -244,7 +251,7 @@ void Cia402Master::send_setpoints(std::vector<CanFrame>& out) {
     if (j.phase != NodePhase::kOperational || !j.has_position) continue;
     const PowerState state = j.power_state.value_or(PowerState::kNotReadyToSwitchOn);
     const std::uint16_t cw =
-        cia402::next_controlword(state, goal_, fault_reset_requested_, n.last_controlword);
+        cia402::next_controlword(state, n.goal, fault_reset_requested_, n.last_controlword);
     // Hold the target at the actual position until the drive follows it, then slew.
     if (state != PowerState::kOperationEnabled) {
       j.commanded_position = j.position;
@@ -266,7 +273,12 @@ void Cia402Master::cycle() {
   supervise(now);
   // RPDOs first, then SYNC (the drives take the targets at the SYNC), in one batch.
   std::vector<CanFrame> frames;
-  frames.reserve(nodes_.size() + 1);
+  frames.reserve(nodes_.size() + 2);
+  if (now >= next_master_heartbeat_) {
+    frames.push_back(co::encode_heartbeat(config_.master_node_id, co::NmtState::kOperational));
+    next_master_heartbeat_ += config_.master_heartbeat_time;
+    if (next_master_heartbeat_ <= now) next_master_heartbeat_ = now + config_.master_heartbeat_time;
+  }
   send_setpoints(frames);
   frames.push_back(co::encode_sync());
   // A fault reset request stands until no drive is in fault any more.

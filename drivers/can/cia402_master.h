@@ -13,13 +13,21 @@
 ///             commanded targets move at most max_joint_velocity * period per cycle.
 ///   set_target_positions() joint setpoints [rad], clamped to the configured limits.
 ///   quick_stop() every drive to quick stop active (the runtime's safe stop);
-///   fault_reset() resets faulted drives (then enable() again).
+///   fault_reset() resets faulted drives to switch on disabled and sets every drive's goal to
+///             disabled: nothing moves again before the next enable().
+/// A drive that leaves operation enabled without being told to (it reports quick stop
+/// active, switch on disabled, ... while the goal is enabled) is not driven back up: its goal
+/// becomes quick stop (disabled if it faulted) and kLeftOperationEnabled (or kDriveFault) is
+/// reported, both requiring a safe stop. Only an explicit enable() re-enables it.
 ///
 /// Each cycle(): drain received frames, supervise (boot and SDO timeouts, heartbeat consumer,
-/// one TPDO1 per drive per SYNC, following error), send RPDO1 to every operational node,
-/// then SYNC. A silent drive, EMCY, fault or bus-off is therefore reported by the next
-/// cycle(), i.e. within one control period. Malformed or unexpected frames are counted and
-/// dropped; they never change a setpoint or feedback.
+/// one TPDO1 per drive per SYNC, following error), send the master's own heartbeat when due
+/// (0x700 + master_node_id, every master_heartbeat_time), RPDO1 to every operational node,
+/// then SYNC (last in the batch). The drives consume the master's heartbeat (0x1016, written
+/// at start-up): a master that stops cycling makes them quick-stop on their own. A silent drive,
+/// EMCY, fault or bus-off is therefore reported by the next cycle(), i.e. within one control
+/// period. Malformed or unexpected frames are counted and dropped; they never change a setpoint or
+/// feedback.
 ///
 /// Example (stepped, in-process; see tests/integration):
 ///   Cia402Master master(*channel, clock, MasterConfig::with_nodes({1, 2, 3, 4}));
@@ -155,11 +163,12 @@ class Cia402Master {
   std::vector<double> targets_;
   std::vector<MasterEvent> events_;
   MasterCounters counters_;
-  cia402::PowerGoal goal_ = cia402::PowerGoal::kDisabled;
+  void set_goal(cia402::PowerGoal goal);
   bool fault_reset_requested_ = false;
   bool started_ = false;
   bool bus_off_ = false;
   Nanoseconds last_sync_time_{0};
+  Nanoseconds next_master_heartbeat_{0};
 };
 
 }  // namespace anguilla::can

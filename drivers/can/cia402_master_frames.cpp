@@ -142,10 +142,24 @@ void Cia402Master::handle_tpdo1(Node& n, const CanFrame& f) {
         event(K::kPowerStateChanged, n, fmt::format("power state {}", cia402::to_string(*state)));
     e.power_state = *state;
     emit(std::move(e));
-    if (*state == PowerState::kFault || *state == PowerState::kFaultReactionActive) {
+    const bool faulted = *state == PowerState::kFault || *state == PowerState::kFaultReactionActive;
+    if (faulted) {
       MasterEvent fe = event(K::kDriveFault, n, fmt::format("drive {}", cia402::to_string(*state)));
       fe.power_state = *state;
       emit(std::move(fe));
+    }
+    if (j.power_state == PowerState::kOperationEnabled &&
+        n.goal == cia402::PowerGoal::kOperationEnabled) {
+      // Left operation enabled on its own: never drive it back up without a new enable().
+      n.goal = faulted ? cia402::PowerGoal::kDisabled : cia402::PowerGoal::kQuickStop;
+      if (!faulted) {
+        MasterEvent le = event(K::kLeftOperationEnabled, n,
+                               fmt::format("drive left operation enabled for {} (statusword "
+                                           "0x{:04X}) without being told to; holding it stopped",
+                                           cia402::to_string(*state), pdo->statusword));
+        le.power_state = *state;
+        emit(std::move(le));
+      }
     }
     j.power_state = state;
   }

@@ -19,6 +19,10 @@ struct Cia402Master::Node {
   Nanoseconds latency{0};     ///< SYNC -> TPDO1 of the last answered SYNC
   bool following_error = false;
   std::uint16_t last_controlword = 0;
+  /// What the master wants this drive to be in: enable(), disable(), quick_stop() and
+  /// fault_reset() set every node's goal; a drive leaving operation enabled on its own has
+  /// its goal lowered to quick stop (fault: disabled) until the next enable().
+  cia402::PowerGoal goal = cia402::PowerGoal::kDisabled;
 };
 
 }  // namespace anguilla::can

@@ -31,28 +31,39 @@ struct JointScaling {
           "joint scaling: counts_per_radian = {} must be finite and non-zero", counts_per_radian));
   }
 
-  /// Saturates at the int32 range (a drive cannot be told more than that).
+  /// Throws std::invalid_argument naming the value for a non-finite angle or one whose count
+  /// is outside the int32 range: neither may become a drive target (NaN would otherwise
+  /// convert to INT32_MIN, a full-range move).
   std::int32_t to_counts(double radians) const {
-    const double c = std::round(counts_per_radian * radians) + zero_offset_counts;
-    constexpr double lo = std::numeric_limits<std::int32_t>::min();
-    constexpr double hi = std::numeric_limits<std::int32_t>::max();
-    if (!(c > lo)) return std::numeric_limits<std::int32_t>::min();
-    if (!(c < hi)) return std::numeric_limits<std::int32_t>::max();
-    return static_cast<std::int32_t>(c);
+    return checked_counts(std::round(counts_per_radian * radians) + zero_offset_counts, radians,
+                          "angle", "rad");
   }
   double to_radians(std::int32_t counts) const {
     return (static_cast<double>(counts) - zero_offset_counts) / counts_per_radian;
   }
+  /// As to_counts(), for velocities (no offset).
   std::int32_t to_counts_per_second(double radians_per_second) const {
-    const double c = std::round(counts_per_radian * radians_per_second);
-    if (!(c > std::numeric_limits<std::int32_t>::min()))
-      return std::numeric_limits<std::int32_t>::min();
-    if (!(c < std::numeric_limits<std::int32_t>::max()))
-      return std::numeric_limits<std::int32_t>::max();
-    return static_cast<std::int32_t>(c);
+    return checked_counts(std::round(counts_per_radian * radians_per_second), radians_per_second,
+                          "velocity", "rad/s");
   }
   double to_radians_per_second(std::int32_t counts_per_second) const {
     return counts_per_second / counts_per_radian;
+  }
+
+ private:
+  std::int32_t checked_counts(double counts, double value, const char* quantity,
+                              const char* unit) const {
+    // Exact bounds: int32 min is -2^31, max 2^31 - 1 (both representable in a double).
+    constexpr double lo = std::numeric_limits<std::int32_t>::min();
+    constexpr double hi = std::numeric_limits<std::int32_t>::max();
+    if (!std::isfinite(value))
+      throw std::invalid_argument(
+          fmt::format("joint scaling: {} {} {} is not finite", quantity, value, unit));
+    if (!(counts >= lo && counts <= hi))
+      throw std::invalid_argument(fmt::format(
+          "joint scaling: {} {} {} is {} counts, outside the int32 range (counts_per_radian {})",
+          quantity, value, unit, counts, counts_per_radian));
+    return static_cast<std::int32_t>(counts);
   }
 };
 

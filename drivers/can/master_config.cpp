@@ -29,6 +29,14 @@ void MasterConfig::validate() const {
     if (!seen.insert(d.node_id).second)
       throw std::invalid_argument(fmt::format("master config: node id {} used twice", d.node_id));
     d.scaling.validate();
+    for (const double limit : {d.min_position_rad, d.max_position_rad}) {
+      try {
+        d.scaling.to_counts(limit);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(fmt::format(
+            "master config: joint {} (node {}) position limit: {}", k, d.node_id, e.what()));
+      }
+    }
     if (!(d.min_position_rad < d.max_position_rad))
       throw std::invalid_argument(
           fmt::format("master config: joint {} position limits [{}, {}] rad are empty", k,
@@ -47,6 +55,27 @@ void MasterConfig::validate() const {
     throw std::invalid_argument(
         fmt::format("master config: heartbeat timeout {} ms must exceed the producer time {} ms",
                     heartbeat_timeout.count() / 1'000'000, hb_ms.count()));
+  canopen::check_node_id(master_node_id);
+  if (seen.count(master_node_id))
+    throw std::invalid_argument(
+        fmt::format("master config: master node id {} is also a drive's node id", master_node_id));
+  if (master_heartbeat_time <= Nanoseconds{0})
+    throw std::invalid_argument(fmt::format(
+        "master config: master heartbeat time {} ns must be > 0", master_heartbeat_time.count()));
+  const auto consumer_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(drive_heartbeat_consumer_time);
+  if (consumer_ms.count() < 1 || consumer_ms.count() > 65535 ||
+      consumer_ms != drive_heartbeat_consumer_time)
+    throw std::invalid_argument(fmt::format(
+        "master config: drive heartbeat consumer time {} ns must be whole milliseconds in "
+        "1..65535",
+        drive_heartbeat_consumer_time.count()));
+  if (drive_heartbeat_consumer_time <= master_heartbeat_time + control_period)
+    throw std::invalid_argument(fmt::format(
+        "master config: drive heartbeat consumer time {} ms must exceed the master heartbeat "
+        "time {} ms plus the control period {} ms",
+        consumer_ms.count(), master_heartbeat_time.count() / 1'000'000,
+        control_period.count() / 1'000'000.0));
   if (sdo_timeout <= Nanoseconds{0} || boot_timeout <= Nanoseconds{0})
     throw std::invalid_argument("master config: SDO and boot timeouts must be positive");
   if (!(max_joint_velocity > 0.0))
@@ -96,6 +125,12 @@ std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive) 
   w.push_back({{0x607D, 0x01}, static_cast<std::uint32_t>(lo), 4});
   w.push_back({{0x607D, 0x02}, static_cast<std::uint32_t>(hi), 4});
   w.push_back({{0x1017, 0x00}, hb_ms, 2});
+  // The drive watches the master: quick stop (0x6007 = 3) if its heartbeat stops.
+  w.push_back({{0x6007, 0x00}, canopen::kAbortConnectionQuickStop, 2});
+  const auto consumer_ms =
+      static_cast<std::uint32_t>(config.drive_heartbeat_consumer_time.count() / 1'000'000);
+  w.push_back(
+      {{0x1016, 0x01}, canopen::heartbeat_consumer_entry(config.master_node_id, consumer_ms), 4});
   return w;
 }
 

@@ -12,6 +12,7 @@ bool MasterEvent::requires_safe_stop() const {
     case K::kFollowingError:
     case K::kSendFailed:
     case K::kUnexpectedNmtState:
+    case K::kLeftOperationEnabled:
       return true;
     case K::kEmergency:
       return !emergency || emergency->error_code != canopen::emcy_code::kNoError;
@@ -53,6 +54,8 @@ const char* to_string(MasterEvent::Kind kind) {
       return "emergency";
     case K::kPowerStateChanged:
       return "power state changed";
+    case K::kLeftOperationEnabled:
+      return "left operation enabled";
     case K::kDriveFault:
       return "drive fault";
     case K::kFollowingError:

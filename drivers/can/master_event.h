@@ -35,11 +35,15 @@ struct MasterEvent {
     kFeedbackResumed,
     kEmergency,          ///< EMCY received, decoded in `emergency`
     kPowerStateChanged,  ///< statusword shows a new state (`power_state`)
-    kDriveFault,         ///< drive entered fault reaction / fault
-    kFollowingError,     ///< |commanded - actual| above the configured limit
-    kBusError,           ///< the master's own controller reports `bus_error`
-    kSendFailed,         ///< the channel refused a frame (interface down, buffer full)
-    kFrameRejected,      ///< malformed or unexpected frame, dropped (message says why)
+    /// The drive left operation enabled on its own (quick stop input, safe torque off,
+    /// communication loss reaction, ...) while the master wanted it enabled; the master set
+    /// that node's goal to quick stop and re-enables it only on a new enable().
+    kLeftOperationEnabled,
+    kDriveFault,      ///< drive entered fault reaction / fault
+    kFollowingError,  ///< |commanded - actual| above the configured limit
+    kBusError,        ///< the master's own controller reports `bus_error`
+    kSendFailed,      ///< the channel refused a frame (interface down, buffer full)
+    kFrameRejected,   ///< malformed or unexpected frame, dropped (message says why)
   };
 
   Kind kind = Kind::kFrameRejected;
@@ -55,8 +59,8 @@ struct MasterEvent {
   std::string message;
 
   /// True for events after which the joints must be brought to a safe stop: a drive lost,
-  /// silent, faulted, raising a (non-reset) EMCY, following error, start-up failure, bus-off
-  /// or error-passive, or a frame that could not be sent.
+  /// silent, faulted, leaving operation enabled on its own, raising a (non-reset) EMCY, following
+  /// error, start-up failure, bus-off or error-passive, or a frame that could not be sent.
   bool requires_safe_stop() const;
 };
 

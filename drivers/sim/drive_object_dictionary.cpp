@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "drivers/can/canopen_frames.h"
 #include "drivers/can/pdo_mapping.h"
 
 namespace anguilla::sim {
@@ -27,10 +28,13 @@ std::int64_t as_number(std::uint32_t raw, int size, bool is_signed) {
 DriveObjectDictionary::DriveObjectDictionary(int node) : node_(node) {
   add(0x1000, 0, 4, false, false, 0x00020192, 0, 0);
   add(0x1001, 0, 1, false, false, 0, 0, 0);
+  add(0x1016, 0, 1, false, false, 1, 0, 0);
+  add(0x1016, 1, 4, true, false, 0, 0, 0x007FFFFF);  // reserved bits 24..31 must be 0
   add(0x1017, 0, 2, true, false, 0, 0, 65535);
   add(0x1018, 0, 1, false, false, 1, 0, 0);
   add(0x1018, 1, 4, false, false, 0x00A6A6A6, 0, 0);  // simulated vendor
   add(0x603F, 0, 2, false, false, 0, 0, 0);
+  add(0x6007, 0, 2, true, true, co::kAbortConnectionFault, 0, 3);  // CiA 402 default: fault
   add(0x6040, 0, 2, true, false, 0, 0, 0xFFFF);
   add(0x6041, 0, 2, false, false, 0, 0, 0);
   add(0x6060, 0, 1, true, true, 0, 8, 8);

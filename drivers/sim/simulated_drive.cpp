@@ -53,6 +53,7 @@ void SimulatedDrive::power_on(Nanoseconds now, std::vector<CanFrame>& out) {
   nmt_ = co::NmtState::kPreOperational;
   power_ = PowerState::kSwitchOnDisabled;
   od_.reset_communication();
+  heartbeat_consumer_active_ = false;
   next_heartbeat_ = now;
   transmit(co::encode_heartbeat(node_, co::NmtState::kBootUp), out);
 }
@@ -73,6 +74,17 @@ void SimulatedDrive::on_frame(const CanFrame& f, Nanoseconds now, std::vector<Ca
   }
   if (f.id == co::cob::kSdoRx + own) {
     if (nmt_ != co::NmtState::kStopped) handle_sdo(f, out);
+    return;
+  }
+  const std::uint32_t consumer = od_.get(0x1016, 1);
+  const auto producer = static_cast<std::uint32_t>((consumer >> 16) & 0x7F);
+  if ((consumer & 0xFFFF) != 0 && producer != 0 && f.id == co::cob::kHeartbeat + producer) {
+    if (f.dlc == 1) {  // a heartbeat of the producer we watch (its state does not matter)
+      heartbeat_consumer_active_ = true;
+      last_consumed_heartbeat_ = now;
+    } else {
+      ++counters_.frames_rejected;
+    }
     return;
   }
   if (f.id == co::cob::kRpdo1 + own) {
@@ -113,7 +125,7 @@ void SimulatedDrive::handle_nmt(const CanFrame& f, Nanoseconds now, std::vector<
   }
   if (nmt_ != co::NmtState::kOperational && power_ == PowerState::kOperationEnabled) {
     // Leaving operational with the power stage on: stop where we are (communication loss).
-    apply_controlword(can::cia402::controlword::kQuickStop);
+    apply(can::cia402::Command::kQuickStop);
   }
 }
 
@@ -149,6 +161,7 @@ void SimulatedDrive::handle_sdo(const CanFrame& f, std::vector<CanFrame>& out) {
   if (code == 0 && a.index == 0x6040) apply_controlword(static_cast<std::uint16_t>(req->value));
   if (code == 0 && a.index == 0x6060) od_.set(0x6061, 0, req->value);
   if (code == 0 && a.index == 0x1017) next_heartbeat_ = Nanoseconds{0};
+  if (code == 0 && a.index == 0x1016) heartbeat_consumer_active_ = false;  // wait for the first
   transmit(
       code ? co::encode_sdo_server_abort(node_, a, code) : co::encode_sdo_download_done(node_, a),
       out);
@@ -175,9 +188,12 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw) {
   const auto cmd = can::cia402::decode_controlword(cw, last_controlword_);
   last_controlword_ = cw;
   od_.set(0x6040, 0, cw);
-  if (!cmd) return;
+  if (cmd) apply(*cmd);
+}
+
+void SimulatedDrive::apply(can::cia402::Command command) {
   const PowerState before = power_;
-  power_ = can::cia402::apply_command(power_, *cmd);
+  power_ = can::cia402::apply_command(power_, command);
   if (power_ == PowerState::kOperationEnabled && before != PowerState::kOperationEnabled) {
     target_ = pending_target_ = segment_start_ = servo_.position();  // enable without a jump
     target_velocity_ = 0.0;
@@ -256,8 +272,27 @@ void SimulatedDrive::inject_emergency(std::uint16_t code, bool fault, std::vecto
   transmit(co::encode_emcy(e), out);
 }
 
+void SimulatedDrive::on_master_heartbeat_lost(std::vector<CanFrame>& out) {
+  heartbeat_consumer_active_ = false;  // one reaction per loss
+  constexpr std::uint8_t kCommunicationError = 0x10;
+  const auto option = static_cast<std::int16_t>(od_.get(0x6007));
+  if (option == co::kAbortConnectionFault) return enter_fault(co::emcy_code::kHeartbeatError, out);
+  if (option == co::kAbortConnectionDisableVoltage) apply(can::cia402::Command::kDisableVoltage);
+  if (option == co::kAbortConnectionQuickStop) apply(can::cia402::Command::kQuickStop);
+  od_.set(0x1001, 0, od_.get(0x1001) | 0x01 | kCommunicationError);
+  co::Emergency e;
+  e.node = node_;
+  e.error_code = co::emcy_code::kHeartbeatError;
+  e.error_register = static_cast<std::uint8_t>(od_.get(0x1001));
+  transmit(co::encode_emcy(e), out);
+}
+
 void SimulatedDrive::step(Nanoseconds now, double dt, std::vector<CanFrame>& out) {
   if (!powered_) return;
+  const std::uint32_t consumer_ms = od_.get(0x1016, 1) & 0xFFFF;
+  if (heartbeat_consumer_active_ && consumer_ms > 0 &&
+      now - last_consumed_heartbeat_ > Nanoseconds{std::int64_t{consumer_ms} * 1'000'000})
+    on_master_heartbeat_lost(out);
   const bool following = power_ == PowerState::kOperationEnabled;
   const double since_sync = std::chrono::duration<double>(now - segment_start_time_).count() + dt;
   const double period = interpolation_period();

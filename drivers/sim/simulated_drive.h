@@ -15,6 +15,11 @@
 ///   position. Malformed frames are counted and ignored: they never move the joint.
 /// - The servo follows its target only in operation enabled; otherwise (and in quick stop)
 ///   it holds the position it has when the drive leaves operation enabled.
+/// - Heartbeat consumer (0x1016:01, CiA 301): monitoring of the producer named there starts
+///   with its first heartbeat after the entry is written; no heartbeat for the entry's time
+///   sends EMCY 0x8130 (error register 0x11: generic + communication) and reacts as 0x6007
+///   says (CiA 402 abort connection option: 0 none, 1 fault, 2 disable voltage, 3 quick
+///   stop). Monitoring resumes with the producer's next heartbeat.
 ///
 /// Fault injection (scriptable from tests): drop_heartbeat, stick the joint, refuse SDO
 /// (abort 0x08000022 or no answer at all), bus-off (neither sends nor receives), corrupt the
@@ -87,6 +92,8 @@ class SimulatedDrive {
   void handle_rpdo(const can::CanFrame& f);
   void handle_sync(can::Nanoseconds now, std::vector<can::CanFrame>& out);
   void apply_controlword(std::uint16_t cw);
+  void apply(can::cia402::Command command);  ///< state transition, holding on leaving enabled
+  void on_master_heartbeat_lost(std::vector<can::CanFrame>& out);
   void enter_fault(std::uint16_t code, std::vector<can::CanFrame>& out);
   void update_objects();
   double interpolation_period() const;  ///< [s]
@@ -110,6 +117,8 @@ class SimulatedDrive {
   bool powered_ = false;
   can::Nanoseconds next_heartbeat_{0};
   can::Nanoseconds following_error_since_{-1};
+  bool heartbeat_consumer_active_ = false;  ///< producer heard since 0x1016 was set
+  can::Nanoseconds last_consumed_heartbeat_{0};
   bool drop_heartbeat_ = false;
   bool refuse_sdo_ = false;
   bool silent_sdo_ = false;

@@ -154,5 +154,27 @@ TEST(JointsOverVirtualCan, QuickStopHoldsEveryJoint) {
   }
 }
 
+TEST(JointsOverVirtualCan, MasterSpeedLimitDefaultStaysBelowTheDrives) {
+  EXPECT_LT(can::MasterConfig{}.max_joint_velocity, sim::ServoParameters{}.max_velocity);
+}
+
+TEST(JointsOverVirtualCan, FullRangeMoveAtTheMastersSpeedLimitDoesNotFault) {
+  // With a master slewing faster than the drive can follow, this legal move lags until the
+  // drive's following-error monitor faults it.
+  sim::InProcessJoints joints;
+  ASSERT_TRUE(joints.bring_up());
+  const auto& d = joints.master.config().drives[0];
+  for (const double goal : {d.min_position_rad, d.max_position_rad, d.min_position_rad}) {
+    joints.master.set_target_positions(std::vector<double>(4, goal));
+    for (int c = 0; c < 400; ++c) {
+      joints.cycle();
+      for (const MasterEvent& e : joints.master.take_events())
+        ASSERT_FALSE(e.requires_safe_stop()) << e.message;
+    }
+    for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(joints.sim.drive(k).position(), goal, 0.01);
+  }
+  EXPECT_TRUE(joints.master.all_operation_enabled());
+}
+
 }  // namespace
 }  // namespace anguilla

@@ -57,6 +57,17 @@ class MasterTest : public ::testing::Test {
     }
     FAIL() << "no NMT start";
   }
+  /// The drive reports `statusword`; returns the controlword of the RPDO1 the master answers
+  /// with in the next cycle (-1 if none).
+  int controlword_after(std::uint16_t statusword) {
+    drive->send(co::encode_status_pdo(5, {statusword, 0}));
+    cycle();
+    int cw = -1;
+    for (const CanFrame& f : drain())
+      if (f.id == 0x205)
+        if (const auto rpdo = co::decode_control_pdo(f, 5)) cw = rpdo->controlword;
+    return cw;
+  }
   bool has_event(Kind kind) {
     for (const MasterEvent& e : master.take_events())
       if (e.kind == kind) return true;
@@ -95,12 +106,13 @@ TEST_F(MasterTest, SendsNmtCommandsAndReportsANodeLeavingOperational) {
 
 TEST_F(MasterTest, ConfiguresInOrderThenStartsTheNode) {
   configure();
-  ASSERT_EQ(writes.size(), 26u);
+  ASSERT_EQ(writes.size(), 28u);
   EXPECT_EQ(writes[0], 0x1400);
   EXPECT_EQ(writes[7], 0x1800);
   EXPECT_EQ(writes[14], 0x1801);
-  EXPECT_EQ(std::vector<std::uint16_t>(writes.begin() + 20, writes.end()),
-            (std::vector<std::uint16_t>{0x6060, 0x60C2, 0x60C2, 0x607D, 0x607D, 0x1017}));
+  EXPECT_EQ(
+      std::vector<std::uint16_t>(writes.begin() + 20, writes.end()),
+      (std::vector<std::uint16_t>{0x6060, 0x60C2, 0x60C2, 0x607D, 0x607D, 0x1017, 0x6007, 0x1016}));
   EXPECT_EQ(master.joint(0).phase, NodePhase::kStarting);
   EXPECT_TRUE(has_event(Kind::kConfigured));
 }
@@ -222,6 +234,69 @@ TEST_F(MasterTest, BadSetpointsAreRefusedNamingTheValue) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("joint 0 target nan"), std::string::npos) << e.what();
   }
+}
+
+constexpr std::uint16_t kOperationEnabled = 0x0637;
+constexpr std::uint16_t kQuickStopActive = 0x0217;
+constexpr std::uint16_t kSwitchOnDisabled = 0x0250;
+constexpr std::uint16_t kFault = 0x0208;
+
+TEST_F(MasterTest, DriveLeavingOperationEnabledOnItsOwnIsHeldStoppedUntilEnable) {
+  configure();
+  master.enable();
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  master.take_events();
+  // The drive drops to quick stop active by itself (local quick stop input, STO, ...).
+  EXPECT_EQ(controlword_after(kQuickStopActive), cia402::controlword::kQuickStop);
+  bool reported = false;
+  for (const MasterEvent& e : master.take_events()) {
+    if (e.kind != Kind::kLeftOperationEnabled) continue;
+    reported = true;
+    EXPECT_TRUE(e.requires_safe_stop()) << e.message;
+    EXPECT_EQ(e.node, 5);
+    EXPECT_EQ(e.power_state, cia402::PowerState::kQuickStopActive);
+    EXPECT_NE(e.message.find("quick stop active"), std::string::npos) << e.message;
+  }
+  EXPECT_TRUE(reported);
+  // Not driven back up, whatever it reports next.
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(controlword_after(kQuickStopActive), 0x0002);
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(controlword_after(kSwitchOnDisabled), 0x0002);
+  // An explicit enable() starts it again from the bottom.
+  master.enable();
+  EXPECT_EQ(controlword_after(kSwitchOnDisabled), cia402::controlword::kShutdown);
+}
+
+TEST_F(MasterTest, DriveDroppingToSwitchOnDisabledIsReportedAndNotReEnabled) {
+  configure();
+  master.enable();
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  master.take_events();
+  EXPECT_NE(controlword_after(kSwitchOnDisabled), cia402::controlword::kShutdown);
+  EXPECT_TRUE(has_event(Kind::kLeftOperationEnabled));
+  for (int c = 0; c < 5; ++c) EXPECT_NE(controlword_after(kSwitchOnDisabled), 0x0006);
+}
+
+TEST_F(MasterTest, CommandedQuickStopIsNoDropOut) {
+  configure();
+  master.enable();
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  master.quick_stop();
+  master.take_events();
+  EXPECT_EQ(controlword_after(kQuickStopActive), 0x0002);
+  EXPECT_FALSE(has_event(Kind::kLeftOperationEnabled));
+}
+
+TEST_F(MasterTest, FaultResetLeavesTheDriveDisabledUntilEnable) {
+  configure();
+  master.enable();
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  EXPECT_EQ(controlword_after(kFault), 0x0000);
+  EXPECT_TRUE(has_event(Kind::kDriveFault));
+  master.fault_reset();
+  EXPECT_EQ(controlword_after(kFault), cia402::controlword::kFaultReset);
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(controlword_after(kSwitchOnDisabled), 0x0000);
+  master.enable();
+  EXPECT_EQ(controlword_after(kSwitchOnDisabled), cia402::controlword::kShutdown);
 }
 
 }  // namespace

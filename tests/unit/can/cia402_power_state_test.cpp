@@ -54,18 +54,46 @@ TEST(PowerState, TransitionsFollowCiA402) {
   EXPECT_EQ(apply_command(S::kSwitchOnDisabled, C::kEnableOperation), S::kSwitchOnDisabled);
 }
 
-TEST(PowerState, MasterControlwordsReachOperationEnabledFromEveryState) {
+/// Plays the drive side: applies next_controlword(goal) `steps` times from `start`.
+PowerState run_towards(PowerState start, PowerGoal goal, bool fault_reset, int steps = 8) {
+  PowerState s = start;
+  std::uint16_t cw = 0;
+  for (int step = 0; step < steps; ++step) {
+    const std::uint16_t next = next_controlword(s, goal, fault_reset, cw);
+    if (const auto c = decode_controlword(next, cw)) s = apply_command(s, *c);
+    cw = next;
+  }
+  return s;
+}
+
+TEST(PowerState, MasterControlwordsReachOperationEnabledFromEveryNonFaultState) {
+  // Goal "enabled" is only ever set by an explicit enable(); faults need a reset first.
   for (PowerState start : kAll) {
-    if (start == PowerState::kNotReadyToSwitchOn || start == PowerState::kFaultReactionActive)
+    if (start == PowerState::kNotReadyToSwitchOn || start == PowerState::kFaultReactionActive ||
+        start == PowerState::kFault)
       continue;
-    PowerState s = start;
-    std::uint16_t cw = 0;
-    for (int step = 0; step < 8 && s != PowerState::kOperationEnabled; ++step) {
-      const std::uint16_t next = next_controlword(s, PowerGoal::kOperationEnabled, true, cw);
-      if (const auto c = decode_controlword(next, cw)) s = apply_command(s, *c);
-      cw = next;
-    }
-    EXPECT_EQ(s, PowerState::kOperationEnabled) << "from " << to_string(start);
+    EXPECT_EQ(run_towards(start, PowerGoal::kOperationEnabled, false),
+              PowerState::kOperationEnabled)
+        << "from " << to_string(start);
+  }
+  EXPECT_EQ(run_towards(PowerState::kFault, PowerGoal::kOperationEnabled, false),
+            PowerState::kFault);
+}
+
+TEST(PowerState, FaultResetWithGoalDisabledEndsInSwitchOnDisabled) {
+  // Cia402Master::fault_reset() sets the goal to disabled: the reset drive stays off.
+  EXPECT_EQ(run_towards(PowerState::kFault, PowerGoal::kDisabled, true),
+            PowerState::kSwitchOnDisabled);
+}
+
+TEST(PowerState, QuickStopGoalHoldsADriveThatDroppedOut) {
+  // The goal a drive gets after leaving operation enabled on its own keeps it down.
+  for (PowerState start : {PowerState::kQuickStopActive, PowerState::kSwitchOnDisabled,
+                           PowerState::kReadyToSwitchOn, PowerState::kSwitchedOn}) {
+    const PowerState end = run_towards(start, PowerGoal::kQuickStop, false);
+    EXPECT_NE(end, PowerState::kOperationEnabled) << "from " << to_string(start);
+    EXPECT_TRUE(end == PowerState::kQuickStopActive || end == PowerState::kSwitchOnDisabled)
+        << "from " << to_string(start) << " to " << to_string(end);
   }
 }
 
