@@ -104,6 +104,7 @@ void Cia402Master::start() {
   set_goal(cia402::PowerGoal::kDisabled);
   const Nanoseconds now = clock_.now();
   next_master_heartbeat_ = now;  // first one with the next cycle
+  last_cycle_time_.reset();
   for (Node& n : nodes_) {
     n.sdo.clear();
     n.heartbeat_monitored = false;
@@ -243,6 +244,26 @@ void Cia402Master::supervise(Nanoseconds now) {
   }
 }
 
+void Cia402Master::check_stall(Nanoseconds now) {
+  // The last master heartbeat went out at most master_heartbeat_time before the last cycle.
+  const Nanoseconds limit = config_.drive_heartbeat_consumer_time - config_.master_heartbeat_time -
+                            config_.control_period;
+  const std::optional<Nanoseconds> previous = last_cycle_time_;
+  last_cycle_time_ = now;
+  if (!previous || now - *previous <= limit) return;
+  for (Node& n : nodes_)
+    if (n.goal == cia402::PowerGoal::kOperationEnabled) n.goal = cia402::PowerGoal::kQuickStop;
+  MasterEvent e;
+  e.kind = K::kMasterStalled;
+  e.time = now;
+  e.message = fmt::format(
+      "no cycle() for {} ms (the drives quick-stop after {} ms without the master's heartbeat); "
+      "goals lowered to quick stop until enable()",
+      (now - *previous).count() / 1'000'000,
+      config_.drive_heartbeat_consumer_time.count() / 1'000'000);
+  emit(std::move(e));
+}
+
 void Cia402Master::send_setpoints(std::vector<CanFrame>& out) {
   const double max_step =
       config_.max_joint_velocity * std::chrono::duration<double>(config_.control_period).count();
@@ -270,6 +291,7 @@ void Cia402Master::cycle() {
   process_received();
   if (!started_) return;
   const Nanoseconds now = clock_.now();
+  check_stall(now);
   supervise(now);
   // RPDOs first, then SYNC (the drives take the targets at the SYNC), in one batch.
   std::vector<CanFrame> frames;

@@ -25,6 +25,10 @@
 /// (0x700 + master_node_id, every master_heartbeat_time), RPDO1 to every operational node,
 /// then SYNC (last in the batch). The drives consume the master's heartbeat (0x1016, written
 /// at start-up): a master that stops cycling makes them quick-stop on their own. A silent drive,
+/// A cycle() coming so late that they may have (more than drive_heartbeat_consumer_time -
+/// master_heartbeat_time - control_period after the previous one) reports kMasterStalled and
+/// lowers every goal to quick stop: its last statuswords are stale, and enabling on them would
+/// re-enable a quick-stopped drive (CiA 402 T16) before its new state is seen.
 /// EMCY, fault or bus-off is therefore reported by the next cycle(), i.e. within one control
 /// period. Malformed or unexpected frames are counted and dropped; they never change a setpoint or
 /// feedback.
@@ -147,6 +151,7 @@ class Cia402Master {
   void handle_tpdo1(Node& n, const CanFrame& f);
   void handle_sdo(Node& n, const CanFrame& f);
   void supervise(Nanoseconds now);
+  void check_stall(Nanoseconds now);
   void advance_startup(Node& n, Nanoseconds now);
   void send_setpoints(std::vector<CanFrame>& out);
   void send(const CanFrame& f);
@@ -169,6 +174,7 @@ class Cia402Master {
   bool bus_off_ = false;
   Nanoseconds last_sync_time_{0};
   Nanoseconds next_master_heartbeat_{0};
+  std::optional<Nanoseconds> last_cycle_time_;  ///< cleared by start()
 };
 
 }  // namespace anguilla::can

@@ -13,6 +13,7 @@ bool MasterEvent::requires_safe_stop() const {
     case K::kSendFailed:
     case K::kUnexpectedNmtState:
     case K::kLeftOperationEnabled:
+    case K::kMasterStalled:
       return true;
     case K::kEmergency:
       return !emergency || emergency->error_code != canopen::emcy_code::kNoError;
@@ -60,6 +61,8 @@ const char* to_string(MasterEvent::Kind kind) {
       return "drive fault";
     case K::kFollowingError:
       return "following error";
+    case K::kMasterStalled:
+      return "master stalled";
     case K::kBusError:
       return "bus error";
     case K::kSendFailed:

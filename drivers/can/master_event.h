@@ -41,9 +41,13 @@ struct MasterEvent {
     kLeftOperationEnabled,
     kDriveFault,      ///< drive entered fault reaction / fault
     kFollowingError,  ///< |commanded - actual| above the configured limit
-    kBusError,        ///< the master's own controller reports `bus_error`
-    kSendFailed,      ///< the channel refused a frame (interface down, buffer full)
-    kFrameRejected,   ///< malformed or unexpected frame, dropped (message says why)
+    /// cycle() was not called for so long that the drives may have missed the master's
+    /// heartbeat and quick-stopped on their own; every goal is lowered to quick stop (the
+    /// master's view of their states is stale) until the next enable().
+    kMasterStalled,
+    kBusError,       ///< the master's own controller reports `bus_error`
+    kSendFailed,     ///< the channel refused a frame (interface down, buffer full)
+    kFrameRejected,  ///< malformed or unexpected frame, dropped (message says why)
   };
 
   Kind kind = Kind::kFrameRejected;
@@ -59,8 +63,9 @@ struct MasterEvent {
   std::string message;
 
   /// True for events after which the joints must be brought to a safe stop: a drive lost,
-  /// silent, faulted, leaving operation enabled on its own, raising a (non-reset) EMCY, following
-  /// error, start-up failure, bus-off or error-passive, or a frame that could not be sent.
+  /// silent, faulted, leaving operation enabled on its own, a stalled master, raising a (non-reset)
+  /// EMCY, following error, start-up failure, bus-off or error-passive, or a frame that could not
+  /// be sent.
   bool requires_safe_stop() const;
 };
 

@@ -6,25 +6,27 @@
 /// |-----------|------|--------|-------------------------------------------------|
 /// | 0x1000:00 | u32  | ro     | device type 0x00020192 (CiA 402, servo drive)   |
 /// | 0x1001:00 | u8   | ro     | error register                                  |
-/// | 0x1016:01 | u32  | rw     | heartbeat consumer: producer node << 16 | ms, 0 = off |
+/// | 0x1016:01 | u32  | rw     | heartbeat consumer: producer id << 16 | time [ms] |
 /// | 0x1017:00 | u16  | rw     | heartbeat producer time [ms], 0 = off           |
 /// | 0x1018:01 | u32  | ro     | vendor id                                        |
 /// | 0x603F:00 | u16  | ro     | last error code                                  |
-/// | 0x6007:00 | i16  | rw     | abort connection option 0..3 (none, fault, disable voltage, quick
-/// stop) | | 0x6040:00 | u16  | rw     | controlword                                      | |
-/// 0x6041:00 | u16  | ro     | statusword                                       | | 0x6060:00 | i8
-/// | rw     | modes of operation (only 8, CSP, is accepted)    | | 0x6061:00 | i8   | ro     |
-/// modes of operation display                       | | 0x6064:00 | i32  | ro     | position actual
-/// [counts]                         | | 0x6065:00 | u32  | rw     | following error window [counts]
-/// | | 0x606C:00 | i32  | ro     | velocity actual [counts/s]                       | | 0x607A:00 |
-/// i32  | rw     | target position [counts]                         | | 0x607D:01/02 | i32 | rw   |
-/// software position limits min / max [counts]      | | 0x60C2:01 | u8   | rw     | interpolation
-/// period mantissa                    | | 0x60C2:02 | i8   | rw     | interpolation period exponent
-/// (-6..-3)           | | 0x1400:01/02, 0x1800:01/02, 0x1801:01/02 | u32/u8 | rw | PDO COB-ID,
-/// transmission type | | 0x1600, 0x1A00, 0x1A01 :00..02 | u8/u32 | rw | PDO mapping (count,
-/// entries)          | Sub-index 0 of 0x1016, 0x1018, 0x607D, 0x60C2 reads the highest sub-index
-/// (ro). The PDO objects default to the layout of drivers/can/pdo_mapping.h, enabled;
-/// SimulatedDrive enforces the CiA 301 rules for changing them (pdo_write_abort_code).
+/// | 0x6007:00 | i16  | rw     | abort connection option (0..3, default 1 fault)  |
+/// | 0x6040:00 | u16  | rw     | controlword                                      |
+/// | 0x6041:00 | u16  | ro     | statusword                                       |
+/// | 0x6060:00 | i8   | rw     | modes of operation (only 8, CSP, is accepted)    |
+/// | 0x6061:00 | i8   | ro     | modes of operation display                       |
+/// | 0x6064:00 | i32  | ro     | position actual [counts]                         |
+/// | 0x6065:00 | u32  | rw     | following error window [counts]                  |
+/// | 0x606C:00 | i32  | ro     | velocity actual [counts/s]                       |
+/// | 0x607A:00 | i32  | rw     | target position [counts]                         |
+/// | 0x607D:01/02 | i32 | rw   | software position limits min / max [counts]      |
+/// | 0x60C2:01 | u8   | rw     | interpolation period mantissa                    |
+/// | 0x60C2:02 | i8   | rw     | interpolation period exponent (-6..-3)           |
+/// | 0x1400:01/02, 0x1800:01/02, 0x1801:01/02 | u32/u8 | rw | PDO COB-ID, transmission type |
+/// | 0x1600, 0x1A00, 0x1A01 :00..02 | u8/u32 | rw | PDO mapping (count, entries)          |
+/// Sub-index 0 of 0x1016, 0x1018, 0x607D, 0x60C2 reads the highest sub-index (ro). The PDO objects
+/// default to the layout of drivers/can/pdo_mapping.h, enabled; SimulatedDrive enforces the
+/// CiA 301 rules for changing them (pdo_write_abort_code).
 ///
 /// read() / write() return 0 or the CiA 301 abort code (no object 0x06020000, no sub-index
 /// 0x06090011, read only 0x06010002, length mismatch 0x06070010, value range 0x06090030).

@@ -202,5 +202,54 @@ TEST_F(JointFaults, LostAndDelayedFramesAreReportedAsMissingFeedback) {
   EXPECT_LE(*dt, 2 * period);
 }
 
+TEST_F(JointFaults, MasterThatStopsCyclingQuickStopsEveryDrive) {
+  // The drives consume the master's heartbeat (0x1016:01, 0x6007 = 3 written at start-up).
+  const can::MasterConfig& config = joints.master.config();
+  const can::Nanoseconds t0 = joints.clock.now();
+  std::optional<can::Nanoseconds> stopped;
+  for (int c = 0; c < 100 && !stopped; ++c) {
+    joints.sim.run_for(joints.clock, period);  // the master is stuck: no cycle()
+    bool all = true;
+    for (std::size_t k = 0; k < 4; ++k)
+      all &= joints.sim.drive(k).power_state() == can::cia402::PowerState::kQuickStopActive;
+    if (all) stopped = joints.clock.now() - t0;
+  }
+  ASSERT_TRUE(stopped.has_value()) << "drives still enabled with no master";
+  // The last master heartbeat went out at most one heartbeat period before t0.
+  EXPECT_GT(*stopped, config.drive_heartbeat_consumer_time - config.master_heartbeat_time);
+  EXPECT_LE(*stopped, config.drive_heartbeat_consumer_time + period);
+  joints.sim.run_for(joints.clock, 100ms);
+  const auto held = joints.sim.joint_positions();
+  joints.sim.run_for(joints.clock, 200ms);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_NEAR(joints.sim.drive(k).position(), held[k], 1e-9) << "joint " << k;
+    EXPECT_NEAR(joints.sim.drive(k).velocity(), 0.0, 1e-9) << "joint " << k;
+  }
+  // The master, back, knows it stalled and hears why from each drive (EMCY 0x8130); it does
+  // not re-enable them by itself.
+  int emcys = 0, stalls = 0;
+  for (int c = 0; c < 10; ++c) {
+    gait_cycle();
+    for (const MasterEvent& e : joints.master.take_events()) {
+      if (e.kind == Kind::kEmergency &&
+          e.emergency->error_code == can::canopen::emcy_code::kHeartbeatError) {
+        EXPECT_TRUE(e.requires_safe_stop());
+        ++emcys;
+      }
+      if (e.kind == Kind::kMasterStalled) {
+        EXPECT_TRUE(e.requires_safe_stop());
+        ++stalls;
+      }
+    }
+  }
+  EXPECT_EQ(emcys, 4);
+  EXPECT_EQ(stalls, 1);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_EQ(joints.sim.drive(k).power_state(), can::cia402::PowerState::kQuickStopActive);
+  joints.master.enable();
+  for (int c = 0; c < 40 && !joints.master.all_operation_enabled(); ++c) gait_cycle();
+  EXPECT_TRUE(joints.master.all_operation_enabled());
+}
+
 }  // namespace
 }  // namespace anguilla

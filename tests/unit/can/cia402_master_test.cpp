@@ -299,5 +299,44 @@ TEST_F(MasterTest, FaultResetLeavesTheDriveDisabledUntilEnable) {
   EXPECT_EQ(controlword_after(kSwitchOnDisabled), cia402::controlword::kShutdown);
 }
 
+TEST_F(MasterTest, StalledMasterLowersGoalsInsteadOfEnablingOnStaleStates) {
+  configure();
+  master.enable();
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  master.take_events();
+  // No cycle() for longer than the drives wait for the master's heartbeat: they may have
+  // quick-stopped, and 0x000F would re-enable them (T16) before the master sees it.
+  clock.advance(master.config().drive_heartbeat_consumer_time);
+  cycle();
+  bool stalled = false;
+  for (const MasterEvent& e : master.take_events())
+    if (e.kind == Kind::kMasterStalled) stalled = e.requires_safe_stop();
+  EXPECT_TRUE(stalled);
+  int cw = -1;
+  for (const CanFrame& f : drain())
+    if (f.id == 0x205) cw = co::decode_control_pdo(f, 5)->controlword;
+  EXPECT_EQ(cw, cia402::controlword::kQuickStop);
+  EXPECT_EQ(controlword_after(kQuickStopActive), 0x0002);
+  EXPECT_FALSE(has_event(Kind::kMasterStalled));  // once per stall
+  master.enable();
+  EXPECT_EQ(controlword_after(kQuickStopActive), 0x0000);  // from the bottom again
+}
+
+TEST_F(MasterTest, ProducesItsHeartbeatEveryMasterHeartbeatTime) {
+  configure();
+  drain();
+  int beats = 0;
+  for (int c = 0; c < 40; ++c) {  // 200 ms
+    cycle();
+    for (const CanFrame& f : drain()) {
+      if (f.id != 0x77F) continue;
+      ++beats;
+      EXPECT_EQ(f.to_string(), "77F#05");
+    }
+  }
+  EXPECT_EQ(beats, 4);  // every 50 ms
+}
+
 }  // namespace
 }  // namespace anguilla::can

@@ -189,5 +189,65 @@ TEST(SimulatedDriveEncoder, QuantisesAndAddsSeededNoise) {
   EXPECT_NEAR(std::sqrt(var), 0.001, 0.0003);
 }
 
+TEST_F(DriveTest, QuickStopsAndSendsEmcyWhenTheMastersHeartbeatStops) {
+  operational_and_enabled();
+  ASSERT_EQ(
+      co::decode_sdo_response(feed(co::encode_sdo_download(3, {0x6007, 0}, 3, 2)).at(0), 3)->kind,
+      co::SdoResponse::Kind::kDownloadDone);
+  ASSERT_EQ(
+      co::decode_sdo_response(feed(co::encode_sdo_download(3, {0x1016, 1}, 0x007F0064, 4)).at(0), 3)
+          ->kind,
+      co::SdoResponse::Kind::kDownloadDone);  // master 0x7F, 100 ms
+  const CanFrame master_heartbeat = co::encode_heartbeat(0x7F, co::NmtState::kOperational);
+  for (int k = 0; k < 10; ++k) {  // 200 ms of heartbeats every 20 ms: no reaction
+    feed(master_heartbeat);
+    run(20);
+  }
+  EXPECT_EQ(drive.power_state(), PowerState::kOperationEnabled);
+  feed(master_heartbeat);
+  out.clear();
+  run(100);  // silent for exactly the consumer time: still fine
+  EXPECT_EQ(drive.power_state(), PowerState::kOperationEnabled);
+  run(2);
+  EXPECT_EQ(drive.power_state(), PowerState::kQuickStopActive);
+  int emcys = 0;
+  for (const CanFrame& f : out) {
+    if (f.id != 0x083) continue;
+    ++emcys;
+    const auto e = co::decode_emcy(f);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->error_code, co::emcy_code::kHeartbeatError);
+    EXPECT_EQ(e->error_register & 0x10, 0x10);  // communication error
+  }
+  EXPECT_EQ(emcys, 1);
+  out.clear();
+  run(300);  // one reaction per loss; the joint holds
+  for (const CanFrame& f : out) EXPECT_NE(f.id, 0x083u) << f.to_string();
+  EXPECT_NEAR(drive.velocity(), 0.0, 1e-9);
+}
+
+TEST_F(DriveTest, ConsumerWatchesOnlyAfterTheFirstHeartbeatAndFaultsByDefault) {
+  operational_and_enabled();
+  feed(co::encode_sdo_download(3, {0x1016, 1}, 0x007F0064, 4));
+  run(500);  // no heartbeat of the master yet: not monitored
+  EXPECT_EQ(drive.power_state(), PowerState::kOperationEnabled);
+  feed(co::encode_heartbeat(0x7F, co::NmtState::kOperational));
+  feed(co::encode_heartbeat(0x05, co::NmtState::kOperational));  // another node: ignored
+  run(102);
+  EXPECT_EQ(drive.power_state(), PowerState::kFault);  // 0x6007 default 1: fault
+  EXPECT_EQ(drive.object_dictionary().get(0x603F), co::emcy_code::kHeartbeatError);
+}
+
+TEST_F(DriveTest, ConsumerAndAbortOptionObjectsRefuseBadValues) {
+  auto code = [&](co::OdAddress a, std::uint32_t v, int size) {
+    const auto r = co::decode_sdo_response(feed(co::encode_sdo_download(3, a, v, size)).at(0), 3);
+    return r->kind == co::SdoResponse::Kind::kAbort ? r->value : 0u;
+  };
+  EXPECT_EQ(code({0x6007, 0}, 4, 2), co::sdo_abort::kValueRange);
+  EXPECT_EQ(code({0x1016, 1}, 0x017F0064, 4), co::sdo_abort::kValueRange);  // reserved bits
+  EXPECT_EQ(code({0x1016, 0}, 2, 1), co::sdo_abort::kReadOnly);
+  EXPECT_EQ(code({0x6007, 0}, 2, 2), 0u);
+}
+
 }  // namespace
 }  // namespace anguilla::sim
