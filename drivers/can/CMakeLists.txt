@@ -7,6 +7,7 @@ anguilla_add_library(can
     clock.cpp
     virtual_can_bus.cpp
     socket_can_channel.cpp
+    socket_send_error.cpp
     canopen_frames.cpp
     sdo_frames.cpp
     sdo_client.cpp

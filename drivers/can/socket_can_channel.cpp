@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -18,6 +19,7 @@
 
 #include "drivers/can/can_bus_error.h"
 #include "drivers/can/clock.h"
+#include "drivers/can/socket_send_error.h"
 
 namespace anguilla::can {
 
@@ -48,10 +50,11 @@ SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interfac
     throw std::runtime_error(
         fmt::format("SocketCAN: no interface '{}': {}", interface_name, std::strerror(err)));
   }
-  can_err_mask_t err_mask = CAN_ERR_MASK;
-  ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask));
+  const can_err_mask_t err_mask = CAN_ERR_MASK;
+  set_option(SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask), "CAN_RAW_ERR_FILTER");
   const int on = 1;
-  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
+  set_option(SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on), "SO_TIMESTAMPNS");
+  set_option(SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on), "SO_RXQ_OVFL");
   refresh_clock_offset();
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
@@ -62,6 +65,16 @@ SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interfac
     throw std::runtime_error(
         fmt::format("SocketCAN: bind to '{}' failed: {}", interface_name, std::strerror(err)));
   }
+}
+
+void SocketCanChannel::set_option(int level, int name, const void* value, std::size_t size,
+                                  const char* what) {
+  if (::setsockopt(fd_, level, name, value, static_cast<socklen_t>(size)) == 0) return;
+  const int err = errno;
+  ::close(fd_);
+  fd_ = -1;
+  throw std::runtime_error(fmt::format("SocketCAN: {}: setsockopt({}) failed: {}", interface_, what,
+                                       std::strerror(err)));
 }
 
 SocketCanChannel::~SocketCanChannel() {
@@ -93,40 +106,72 @@ constexpr unsigned kBatch = 32;
 
 bool SocketCanChannel::send(const CanFrame& frame) { return send_batch(std::span(&frame, 1)) == 1; }
 
-std::size_t SocketCanChannel::send_batch(std::span<const CanFrame> frames) {
+std::size_t SocketCanChannel::write_frames(std::span<const CanFrame> frames, int* err) {
   std::size_t done = 0;
+  *err = 0;
   while (done < frames.size()) {
     can_frame raw[kBatch];
     iovec iov[kBatch];
     mmsghdr msgs[kBatch];
     unsigned n = 0;
-    bool invalid = false;
     for (; n < kBatch && done + n < frames.size(); ++n) {
-      if (!to_raw(frames[done + n], raw[n], last_error_)) {
-        invalid = true;
-        break;
-      }
+      to_raw(frames[done + n], raw[n], last_error_);  // validated by send_batch()
       iov[n] = {&raw[n], sizeof(can_frame)};
       msgs[n] = mmsghdr{};
       msgs[n].msg_hdr.msg_iov = &iov[n];
       msgs[n].msg_hdr.msg_iovlen = 1;
     }
-    if (n > 0) {
-      const int sent = ::sendmmsg(fd_, msgs, n, 0);
-      if (sent < 0) {
-        last_error_ = fmt::format("{}: write failed: {}", interface_, std::strerror(errno));
-        return done;
-      }
-      done += static_cast<std::size_t>(sent);
-      if (static_cast<unsigned>(sent) < n) {
-        last_error_ = fmt::format("{}: transmit queue full after {} frames", interface_, done);
-        return done;
-      }
+    const int sent = ::sendmmsg(fd_, msgs, n, 0);
+    if (sent < 0) {
+      *err = errno;
+      return done;
     }
-    if (invalid) return done;
+    done += static_cast<std::size_t>(sent);
+    if (static_cast<unsigned>(sent) < n) {
+      *err = ENOBUFS;  // the queue filled part-way
+      return done;
+    }
+  }
+  return done;
+}
+
+std::size_t SocketCanChannel::send_batch(std::span<const CanFrame> frames) {
+  // Invalid frames end the batch before anything of it is sent or carried over.
+  std::size_t valid = 0;
+  for (; valid < frames.size(); ++valid) {
+    can_frame raw{};
+    if (!to_raw(frames[valid], raw, last_error_)) break;
+  }
+  const bool invalid = valid < frames.size();
+  const std::string invalid_error = invalid ? last_error_ : "";
+  // Carried-over frames first, so the order on the bus is the order given.
+  tx_pending_.insert(tx_pending_.end(), frames.begin(), frames.begin() + valid);
+  int err = 0;
+  const std::size_t written = write_frames(tx_pending_, &err);
+  tx_pending_.erase(tx_pending_.begin(), tx_pending_.begin() + written);
+  if (err != 0 && classify_send_errno(err) == SendErrorKind::kFatal) {
+    // Nothing waiting survives an interface that is down or gone.
+    const std::size_t lost = std::min(tx_pending_.size(), valid);
+    last_error_ = fmt::format("{}: write failed: {} ({} frames not sent)", interface_,
+                              std::strerror(err), tx_pending_.size());
+    tx_pending_.clear();
+    return valid - lost;
+  }
+  if (tx_pending_.size() > kMaxCarryOver) {
+    const std::size_t excess = tx_pending_.size() - kMaxCarryOver;
+    const std::size_t refused = std::min(excess, valid);
+    last_error_ = fmt::format(
+        "{}: transmit queue full: {} frames waiting (limit {}), no frame leaves the controller",
+        interface_, tx_pending_.size(), kMaxCarryOver);
+    tx_pending_.resize(tx_pending_.size() - refused);  // drop the newest: they were not accepted
+    return valid - refused;
+  }
+  if (invalid) {
+    last_error_ = invalid_error;
+    return valid;
   }
   last_error_.clear();
-  return done;
+  return valid;
 }
 
 void SocketCanChannel::refresh_clock_offset() {
@@ -140,7 +185,8 @@ void SocketCanChannel::refresh_clock_offset() {
 bool SocketCanChannel::read_batch() {
   can_frame raw[kBatch];
   iovec iov[kBatch];
-  alignas(cmsghdr) char control[kBatch][CMSG_SPACE(sizeof(timespec))];
+  alignas(cmsghdr) char control[kBatch]
+                               [CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
   mmsghdr msgs[kBatch];
   for (unsigned i = 0; i < kBatch; ++i) {
     iov[i] = {&raw[i], sizeof(can_frame)};
@@ -174,6 +220,11 @@ bool SocketCanChannel::read_batch() {
     std::int64_t stamp = -1;
     msghdr& h = msgs[i].msg_hdr;
     for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t dropped = 0;  // cumulative count of the socket
+        std::memcpy(&dropped, CMSG_DATA(c), sizeof(dropped));
+        rx_dropped_ = dropped;
+      }
       if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
         timespec kernel{};
         std::memcpy(&kernel, CMSG_DATA(c), sizeof(kernel));
@@ -207,14 +258,11 @@ std::optional<CanFrame> SocketCanChannel::receive(Nanoseconds timeout) {
 void SocketCanChannel::set_filters(const std::vector<CanFilter>& filters) {
   std::vector<can_filter> raw;
   for (const CanFilter& f : filters) raw.push_back({f.id, f.mask});
-  if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, raw.empty() ? nullptr : raw.data(),
+  if (raw.empty()) raw.push_back({0, 0});  // an empty list would drop everything: accept all
+  if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, raw.data(),
                    static_cast<socklen_t>(raw.size() * sizeof(can_filter))) < 0)
-    throw std::runtime_error(
-        fmt::format("{}: CAN_RAW_FILTER failed: {}", interface_, std::strerror(errno)));
-  if (raw.empty()) {  // an empty list would drop everything; accept all instead
-    can_filter all{0, 0};
-    ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, &all, sizeof(all));
-  }
+    throw std::runtime_error(fmt::format("{}: setsockopt(CAN_RAW_FILTER, {} filters) failed: {}",
+                                         interface_, raw.size(), std::strerror(errno)));
 }
 
 }  // namespace anguilla::can

@@ -11,12 +11,20 @@
 ///   converted to CLOCK_MONOTONIC (SteadyClock) by the realtime-monotonic offset, re-read
 ///   every 256 batches, so they compare with SteadyClock::now() on the same host (an NTP
 ///   step of the realtime clock shows until the next re-read).
+/// - Send errors are classified (socket_send_error.h): a full transmit queue (ENOBUFS) keeps
+///   the unsent frames and sends them, in order, before the next batch (so a SYNC stays behind
+///   its RPDOs); they count as sent. Only more than kMaxCarryOver frames waiting, or a fatal
+///   error (ENETDOWN, ENXIO, ...), makes send_batch() return fewer than it was given.
+/// - Frames the kernel dropped because the socket's receive queue was full are counted
+///   (SO_RXQ_OVFL) in rx_dropped().
+/// Every socket option the channel relies on is checked: a failure throws naming it and errno.
 ///
 /// Example:
 ///   SocketCanChannel channel("vcan0");   // throws std::runtime_error naming the interface
 ///   channel.send(CanFrame::make(0x000, {0x01, 0x00}));   // NMT start all nodes
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -44,9 +52,17 @@ class SocketCanChannel final : public CanChannel {
 
   /// File descriptor, for callers that multiplex several channels with poll(2).
   int fd() const { return fd_; }
+  /// Frames the kernel dropped on reception (receive queue full) since the socket was opened.
+  std::uint32_t rx_dropped() const { return rx_dropped_; }
+  /// Frames waiting for room in the transmit queue (see the file comment).
+  std::size_t tx_carried_over() const { return tx_pending_.size(); }
+  static constexpr std::size_t kMaxCarryOver = 64;
 
  private:
   bool read_batch();  ///< recvmmsg into rx_; false if nothing was pending
+  /// sendmmsg of valid frames; returns how many left, sets *err to errno if not all did.
+  std::size_t write_frames(std::span<const CanFrame> frames, int* err);
+  void set_option(int level, int name, const void* value, std::size_t size, const char* what);
   void refresh_clock_offset();
 
   std::string interface_;
@@ -56,7 +72,9 @@ class SocketCanChannel final : public CanChannel {
   std::size_t rx_next_ = 0;
   std::int64_t realtime_minus_monotonic_ns_ = 0;
   unsigned batches_since_offset_ = 0;
-  bool read_failed_ = false;  ///< the last read failed for another reason than "no frame"
+  bool read_failed_ = false;          ///< the last read failed for another reason than "no frame"
+  std::vector<CanFrame> tx_pending_;  ///< carried over: the transmit queue was full
+  std::uint32_t rx_dropped_ = 0;
 };
 
 }  // namespace anguilla::can

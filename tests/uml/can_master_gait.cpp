@@ -5,6 +5,7 @@
 //
 //   can_master_gait --can vcan0 [--seconds 5] [--omega 1.0] [--nodes 1,2,3,4]
 //                   [--heartbeat-timeout-ms 150] [--sdo-timeout-ms 100] [--period-us 5000]
+//                   [--drive-consumer-timeout-ms 200]   the drives' watch on the master (0x1016)
 //                   [--expect-fault KIND:NODE]   e.g. heartbeat-lost:2 (MasterEvent kind,
 //                                                dashes for spaces): pass iff it is reported
 #include <cstdio>
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   double seconds = 5.0, omega = 1.0;
   std::vector<int> nodes{1, 2, 3, 4};
   int heartbeat_timeout_ms = 150, sdo_timeout_ms = 100, period_us = 5000;
+  int drive_consumer_timeout_ms = 200;
   std::string expect_kind;
   int expect_node = 0;
   for (int i = 1; i < argc; ++i) {
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
       for (std::string id; std::getline(ss, id, ',');) nodes.push_back(std::atoi(id.c_str()));
     } else if (arg == "--heartbeat-timeout-ms") {
       heartbeat_timeout_ms = std::atoi(value);
+    } else if (arg == "--drive-consumer-timeout-ms") {
+      drive_consumer_timeout_ms = std::atoi(value);
     } else if (arg == "--period-us") {
       period_us = std::atoi(value);
     } else if (arg == "--sdo-timeout-ms") {
@@ -76,6 +80,7 @@ int main(int argc, char** argv) {
     can::MasterConfig config = can::MasterConfig::with_nodes(nodes);
     config.heartbeat_timeout = std::chrono::milliseconds(heartbeat_timeout_ms);
     config.sdo_timeout = std::chrono::milliseconds(sdo_timeout_ms);
+    config.drive_heartbeat_consumer_time = std::chrono::milliseconds(drive_consumer_timeout_ms);
     config.control_period = std::chrono::microseconds(period_us);
     can::Cia402Master master(channel, clock, config);
     if (!testing::bring_up_realtime(master, clock, 10s)) {
