@@ -3,10 +3,13 @@
 // $ANGUILLA_CAN_INTERFACE, default vcan0.
 #include "drivers/can/socket_can_channel.h"
 
+#include <net/if.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +70,32 @@ TEST(SocketCanChannel, FiltersSelectFrames) {
   b.set_filters({});
   a.send(CanFrame::make(0x080, {}));
   EXPECT_TRUE(b.receive(1s));
+}
+
+TEST(SocketCanChannel, SendOnADownInterfaceFailsAtOnceNamingTheError) {
+  // tests/uml/guest creates vcan1 and leaves it down.
+  if (if_nametoindex("vcan1") == 0) GTEST_SKIP() << "no vcan1";
+  SocketCanChannel down("vcan1");
+  const std::vector<CanFrame> batch{CanFrame::make(0x205, {0x0F, 0, 0, 0, 0, 0}),
+                                    CanFrame::make(0x080, {})};
+  EXPECT_EQ(down.send_batch(batch), 0u);  // ENETDOWN is fatal: nothing carried over
+  EXPECT_NE(down.last_error().find("Network is down"), std::string::npos) << down.last_error();
+  EXPECT_EQ(down.tx_carried_over(), 0u);
+}
+
+TEST(SocketCanChannel, FramesDroppedByAFullReceiveQueueAreCounted) {
+  SocketCanChannel a(interface_name()), b(interface_name());
+  // b does not read while a floods: its receive queue (SO_RCVBUF) overflows.
+  std::vector<CanFrame> burst(32, CanFrame::make(0x181, {1, 2, 3, 4, 5, 6, 7, 8}));
+  for (int k = 0; k < 400; ++k) a.send_batch(burst);
+  std::size_t received = 0;
+  while (b.receive(0ns)) ++received;
+  // The kernel stamps each queued frame with the drops before it: one more frame reports all.
+  ASSERT_TRUE(a.send(CanFrame::make(0x182, {})));
+  ASSERT_TRUE(b.receive(1s));
+  ++received;
+  EXPECT_GT(b.rx_dropped(), 0u) << received << " frames received";
+  EXPECT_EQ(received + b.rx_dropped(), 400u * 32u + 1u - a.tx_carried_over());
 }
 
 TEST(SocketCanChannel, ReceiveTimesOutWithoutTraffic) {
