@@ -18,7 +18,9 @@
 /// A drive that leaves operation enabled without being told to (it reports quick stop
 /// active, switch on disabled, ... while the goal is enabled) is not driven back up: its goal
 /// becomes quick stop (disabled if it faulted) and kLeftOperationEnabled (or kDriveFault) is
-/// reported, both requiring a safe stop. Only an explicit enable() re-enables it.
+/// reported, both requiring a safe stop. Only an explicit enable() re-enables it. An EMCY
+/// 0x8130 (the drive lost the master's heartbeat and reacted per 0x6007) lowers that node's
+/// goal to quick stop at once, before its new statusword arrives.
 ///
 /// Each cycle(): drain received frames, supervise (boot and SDO timeouts, heartbeat consumer,
 /// one TPDO1 per drive per SYNC, following error), send the master's own heartbeat when due

@@ -64,6 +64,12 @@ void Cia402Master::handle(const CanFrame& f) {
                               co::describe_emcy_code(em->error_code), em->error_register));
         e.emergency = *em;
         emit(std::move(e));
+        if (em->error_code == co::emcy_code::kHeartbeatError &&
+            n.goal == cia402::PowerGoal::kOperationEnabled) {
+          // The drive lost our heartbeat and reacted (0x6007): it is leaving operation enabled.
+          // Enabling it on its last statusword would undo that (T16) before we see it.
+          n.goal = cia402::PowerGoal::kQuickStop;
+        }
       } else {
         reject(why);
       }

@@ -338,5 +338,18 @@ TEST_F(MasterTest, ProducesItsHeartbeatEveryMasterHeartbeatTime) {
   EXPECT_EQ(beats, 4);  // every 50 ms
 }
 
+TEST_F(MasterTest, HeartbeatErrorEmcyLowersThatDrivesGoalBeforeItsStatuswordArrives) {
+  configure();
+  master.enable();
+  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  co::Emergency em;
+  em.node = 5;
+  em.error_code = co::emcy_code::kHeartbeatError;
+  em.error_register = 0x11;
+  drive->send(co::encode_emcy(em));
+  // Its last statusword still says operation enabled; 0x000F would re-enable it (T16).
+  EXPECT_EQ(controlword_after(kOperationEnabled), cia402::controlword::kQuickStop);
+}
+
 }  // namespace
 }  // namespace anguilla::can
