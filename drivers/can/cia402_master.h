@@ -13,13 +13,27 @@
 ///             commanded targets move at most max_joint_velocity * period per cycle.
 ///   set_target_positions() joint setpoints [rad], clamped to the configured limits.
 ///   quick_stop() every drive to quick stop active (the runtime's safe stop);
-///   fault_reset() resets faulted drives (then enable() again).
+///   fault_reset() resets faulted drives to switch on disabled and sets every drive's goal to
+///             disabled: nothing moves again before the next enable().
+/// A drive that leaves operation enabled without being told to (it reports quick stop
+/// active, switch on disabled, ... while the goal is enabled) is not driven back up: its goal
+/// becomes quick stop (disabled if it faulted) and kLeftOperationEnabled (or kDriveFault) is
+/// reported, both requiring a safe stop. Only an explicit enable() re-enables it. An EMCY
+/// 0x8130 (the drive lost the master's heartbeat and reacted per 0x6007) lowers that node's
+/// goal to quick stop at once, before its new statusword arrives.
 ///
 /// Each cycle(): drain received frames, supervise (boot and SDO timeouts, heartbeat consumer,
-/// one TPDO1 per drive per SYNC, following error), send RPDO1 to every operational node,
-/// then SYNC. A silent drive, EMCY, fault or bus-off is therefore reported by the next
-/// cycle(), i.e. within one control period. Malformed or unexpected frames are counted and
-/// dropped; they never change a setpoint or feedback.
+/// one TPDO1 per drive per SYNC, following error), send the master's own heartbeat when due
+/// (0x700 + master_node_id, every master_heartbeat_time), RPDO1 to every operational node,
+/// then SYNC (last in the batch). The drives consume the master's heartbeat (0x1016, written
+/// at start-up): a master that stops cycling makes them quick-stop on their own. A silent drive,
+/// A cycle() coming so late that they may have (more than drive_heartbeat_consumer_time -
+/// master_heartbeat_time - control_period after the previous one) reports kMasterStalled and
+/// lowers every goal to quick stop: its last statuswords are stale, and enabling on them would
+/// re-enable a quick-stopped drive (CiA 402 T16) before its new state is seen.
+/// EMCY, fault or bus-off is therefore reported by the next cycle(), i.e. within one control
+/// period. Malformed or unexpected frames are counted and dropped; they never change a setpoint or
+/// feedback.
 ///
 /// Example (stepped, in-process; see tests/integration):
 ///   Cia402Master master(*channel, clock, MasterConfig::with_nodes({1, 2, 3, 4}));
@@ -139,6 +153,7 @@ class Cia402Master {
   void handle_tpdo1(Node& n, const CanFrame& f);
   void handle_sdo(Node& n, const CanFrame& f);
   void supervise(Nanoseconds now);
+  void check_stall(Nanoseconds now);
   void advance_startup(Node& n, Nanoseconds now);
   void send_setpoints(std::vector<CanFrame>& out);
   void send(const CanFrame& f);
@@ -155,11 +170,13 @@ class Cia402Master {
   std::vector<double> targets_;
   std::vector<MasterEvent> events_;
   MasterCounters counters_;
-  cia402::PowerGoal goal_ = cia402::PowerGoal::kDisabled;
+  void set_goal(cia402::PowerGoal goal);
   bool fault_reset_requested_ = false;
   bool started_ = false;
   bool bus_off_ = false;
   Nanoseconds last_sync_time_{0};
+  Nanoseconds next_master_heartbeat_{0};
+  std::optional<Nanoseconds> last_cycle_time_;  ///< cleared by start()
 };
 
 }  // namespace anguilla::can
