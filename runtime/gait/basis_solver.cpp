@@ -150,8 +150,7 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
 
 void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
                                     const Eigen::VectorXd& z_target, Clock::time_point start,
-                                    const ProgressFn& progress, SolveReport* report,
-                                    const std::function<void(const Eigen::VectorXd&)>& evaluate) {
+                                    const ProgressFn& progress, SolveReport* report) {
   const int na = flow_.alpha_dim();
   Eigen::VectorXd alpha = report->alpha;
   ceres::Problem::Options problem_options;
@@ -177,15 +176,14 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::V
   report->gamma = gamma;
   if (alpha.allFinite()) {
     report->alpha = alpha;
-    evaluate(report->alpha);
+    evaluate(report->alpha, z0, z_target, report);
   }
   report->stages.push_back({gamma, report->j, report->terminal_error, stage_iterations});
 }
 
 bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                              Clock::time_point start, const ProgressFn& progress,
-                             SolveReport* report,
-                             const std::function<void(const Eigen::VectorXd&)>& evaluate) {
+                             SolveReport* report) {
   // SQP on min |alpha|^2 s.t. c(alpha) = W (z(nT) - z_f) = 0 over the weighted pose and
   // momentum rows (the shape rows vanish: the shape returns by itself). Each iteration solves
   // the KKT system [H A^T; A 0] [d; lambda] = [-2 alpha; -c] with A = dc/dalpha and H a damped
@@ -286,7 +284,7 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   }
   if (converged || (steps > 0 && c.allFinite())) {
     report->alpha = alpha;
-    evaluate(report->alpha);
+    evaluate(report->alpha, z0, z_target, report);
   }
   const bool reached = converged && report->terminal_error <= options_.tolerance;
   if (!reached) {
@@ -296,6 +294,14 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   }
   report->stages.push_back({0.0, report->j, report->terminal_error, steps});
   return reached;
+}
+
+void BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+                           const Eigen::VectorXd& z_target, SolveReport* report) {
+  report->end_state = flow_.end_state(alpha, z0);
+  report->component_error = state_error(report->end_state, z_target);
+  report->terminal_error = options_.weights.cwiseProduct(report->component_error).norm();
+  report->j = alpha.squaredNorm();
 }
 
 SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
@@ -329,13 +335,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
 
   SolveReport report;
   report.alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
-  const std::function<void(const Eigen::VectorXd&)> evaluate = [&](const Eigen::VectorXd& alpha) {
-    report.end_state = flow_.end_state(alpha, z0);
-    report.component_error = state_error(report.end_state, z_target);
-    report.terminal_error = w.cwiseProduct(report.component_error).norm();
-    report.j = alpha.squaredNorm();
-  };
-  evaluate(report.alpha);
+  evaluate(report.alpha, z0, z_target, &report);
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
 
   // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP
@@ -347,12 +347,11 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   for (double gamma = options_.gamma_initial; gamma <= options_.gamma_max;
        gamma *= options_.gamma_factor) {
     const bool coarse = sqp && !tried_sqp;
-    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report,
-                      evaluate);
+    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report);
     if (report.terminal_error <= options_.tolerance || out_of_time()) break;
     if (sqp && !tried_sqp && gamma >= options_.sqp_finish_gamma) {
       tried_sqp = true;
-      if (sqp_finish(z0, z_target, start, progress, &report, evaluate)) break;
+      if (sqp_finish(z0, z_target, start, progress, &report)) break;
     }
   }
   report.time_s = seconds_since(start);

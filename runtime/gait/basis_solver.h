@@ -116,11 +116,12 @@ class BasisSolver {
  private:
   void run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
                          const Eigen::VectorXd& z_target, Clock::time_point start,
-                         const ProgressFn& progress, SolveReport* report,
-                         const std::function<void(const Eigen::VectorXd&)>& evaluate);
+                         const ProgressFn& progress, SolveReport* report);
   bool sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                  Clock::time_point start, const ProgressFn& progress, SolveReport* report,
-                  const std::function<void(const Eigen::VectorXd&)>& evaluate);
+                  Clock::time_point start, const ProgressFn& progress, SolveReport* report);
+  /// Sets report's alpha-dependent fields (end state, errors, J) for alpha on the fine model.
+  void evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+                const Eigen::VectorXd& z_target, SolveReport* report);
 
   model::EelParameters params_;
   FourierBasis basis_;

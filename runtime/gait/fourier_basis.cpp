@@ -33,18 +33,23 @@ void FourierBasis::integrals(double t, double* out) const {
   }
 }
 
-namespace {
-Eigen::VectorXd combine(const Eigen::VectorXd& alpha, int joints, int per_joint,
-                        const std::vector<double>& phi) {
-  if (alpha.size() != joints * per_joint)
-    throw std::invalid_argument(fmt::format("alpha has {} entries, expected {} joints x {}",
-                                            alpha.size(), joints, per_joint));
-  Eigen::VectorXd out(joints);
+void FourierBasis::combine(const double* alpha, int joints, int per_joint, const double* phi,
+                           double* out) {
   for (int j = 0; j < joints; ++j) {
     double sum = 0.0;
     for (int k = 0; k < per_joint; ++k) sum += alpha[j * per_joint + k] * phi[k];
     out[j] = sum;
   }
+}
+
+namespace {
+Eigen::VectorXd combine_checked(const Eigen::VectorXd& alpha, int joints, int per_joint,
+                                const std::vector<double>& phi) {
+  if (alpha.size() != joints * per_joint)
+    throw std::invalid_argument(fmt::format("alpha has {} entries, expected {} joints x {}",
+                                            alpha.size(), joints, per_joint));
+  Eigen::VectorXd out(joints);
+  FourierBasis::combine(alpha.data(), joints, per_joint, phi.data(), out.data());
   return out;
 }
 }  // namespace
@@ -52,14 +57,14 @@ Eigen::VectorXd combine(const Eigen::VectorXd& alpha, int joints, int per_joint,
 Eigen::VectorXd FourierBasis::velocity(const Eigen::VectorXd& alpha, int joints, double t) const {
   std::vector<double> phi(per_joint());
   values(t, phi.data());
-  return combine(alpha, joints, per_joint(), phi);
+  return combine_checked(alpha, joints, per_joint(), phi);
 }
 
 Eigen::VectorXd FourierBasis::displacement(const Eigen::VectorXd& alpha, int joints,
                                            double t) const {
   std::vector<double> phi(per_joint());
   integrals(t, phi.data());
-  return combine(alpha, joints, per_joint(), phi);
+  return combine_checked(alpha, joints, per_joint(), phi);
 }
 
 }  // namespace anguilla::gait

@@ -41,6 +41,11 @@ class FourierBasis {
   /// Shape displacement r(t) - r(0).
   Eigen::VectorXd displacement(const Eigen::VectorXd& alpha, int joints, double t) const;
 
+  /// out_j = sum_k alpha[j * per_joint + k] phi[k] for j < joints: a joint-major alpha applied
+  /// to basis values (or their integrals) phi. No checks: the hot path of the solver.
+  static void combine(const double* alpha, int joints, int per_joint, const double* phi,
+                      double* out);
+
  private:
   int harmonics_;
   double period_;

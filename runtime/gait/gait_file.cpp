@@ -30,6 +30,72 @@ Eigen::VectorXd vector_from_json(const json& j, const std::string& what) {
   return v;
 }
 
+namespace {
+
+// Typed, range-checked field readers: every error names the field and the value.
+class Fields {
+ public:
+  /// `owner` names the object in "has no" errors ("gait file", "model"); `key_prefix` is put
+  /// before every key in value errors ("" or "model.").
+  Fields(const json& j, std::string owner, std::string key_prefix = "")
+      : j_(j), owner_(std::move(owner)), prefix_(std::move(key_prefix)) {}
+
+  bool has(const char* key) const { return j_.contains(key); }
+  const json& need(const char* key) const {
+    if (!j_.contains(key))
+      throw std::invalid_argument(fmt::format("{} has no \"{}\"", owner_, key));
+    return j_[key];
+  }
+  int integer(const char* key, int fallback, long min, long max) const {
+    if (!j_.contains(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_number_integer())
+      throw std::invalid_argument(
+          fmt::format("{}{} = {} is not an integer", prefix_, key, v.dump()));
+    const long long x = v.get<long long>();
+    if (x < min || x > max)
+      throw std::invalid_argument(
+          fmt::format("{}{} = {} is outside {}..{}", prefix_, key, x, min, max));
+    return static_cast<int>(x);
+  }
+  double number(const char* key, double fallback) const {
+    if (!j_.contains(key)) return fallback;
+    const json& v = j_[key];
+    if (!v.is_number())
+      throw std::invalid_argument(fmt::format("{}{} = {} is not a number", prefix_, key, v.dump()));
+    return v.get<double>();
+  }
+  bool boolean(const char* key, bool fallback) const {
+    if (!j_.contains(key)) return fallback;
+    if (!j_[key].is_boolean())
+      throw std::invalid_argument(
+          fmt::format("{}{} = {} is not true/false", prefix_, key, j_[key].dump()));
+    return j_[key].get<bool>();
+  }
+  std::string text(const char* key) const {
+    if (!j_.contains(key)) return {};
+    if (!j_[key].is_string())
+      throw std::invalid_argument(
+          fmt::format("{}{} = {} is not a string", prefix_, key, j_[key].dump()));
+    return j_[key].get<std::string>();
+  }
+  /// An optional state-sized vector.
+  Eigen::VectorXd state(const char* key, int size) const {
+    if (!j_.contains(key)) return {};
+    Eigen::VectorXd v = vector_from_json(j_[key], key);
+    if (v.size() != size)
+      throw std::invalid_argument(
+          fmt::format("{}{} has {} entries, expected {}", prefix_, key, v.size(), size));
+    return v;
+  }
+
+ private:
+  const json& j_;
+  std::string owner_, prefix_;
+};
+
+}  // namespace
+
 json model_to_json(const model::EelParameters& p) {
   return {{"n_links", p.n_links},         {"body_link", p.body()},
           {"half_length", p.half_length}, {"mass", p.mass},
@@ -38,33 +104,17 @@ json model_to_json(const model::EelParameters& p) {
 }
 
 model::EelParameters model_from_json(const json& j) {
-  model::EelParameters p;
   if (!j.is_object()) throw std::invalid_argument("model must be an object");
-  auto number = [&](const char* key, double& out) {
-    if (!j.contains(key)) return;
-    if (!j[key].is_number())
-      throw std::invalid_argument(fmt::format("model.{} = {} is not a number", key, j[key].dump()));
-    out = j[key].get<double>();
-  };
-  auto integer = [&](const char* key, int& out) {
-    if (!j.contains(key)) return;
-    if (!j[key].is_number_integer())
-      throw std::invalid_argument(
-          fmt::format("model.{} = {} is not an integer", key, j[key].dump()));
-    out = j[key].get<int>();
-  };
-  integer("n_links", p.n_links);
-  integer("body_link", p.body_link);
-  number("half_length", p.half_length);
-  number("mass", p.mass);
-  number("inertia", p.inertia);
-  number("mu_perp", p.mu_perp);
-  number("mu_par", p.mu_par);
-  if (j.contains("drag")) {
-    if (!j["drag"].is_string())
-      throw std::invalid_argument(fmt::format("model.drag = {} is not a string", j["drag"].dump()));
-    p.drag = model::drag_law_from_string(j["drag"].get<std::string>());
-  }
+  const Fields fields(j, "model", "model.");
+  model::EelParameters p;
+  p.n_links = fields.integer("n_links", p.n_links, 3, model::kMaxLinks);
+  p.body_link = fields.integer("body_link", p.body_link, -1, model::kMaxLinks - 1);
+  p.half_length = fields.number("half_length", p.half_length);
+  p.mass = fields.number("mass", p.mass);
+  p.inertia = fields.number("inertia", p.inertia);
+  p.mu_perp = fields.number("mu_perp", p.mu_perp);
+  p.mu_par = fields.number("mu_par", p.mu_par);
+  if (fields.has("drag")) p.drag = model::drag_law_from_string(fields.text("drag"));
   p.validate();
   return p;
 }
@@ -95,68 +145,9 @@ json to_json(const GaitFile& f) {
   return j;
 }
 
-namespace {
-
-// Typed, range-checked field readers: every error names the field and the value.
-class Fields {
- public:
-  Fields(const json& j, std::string prefix) : j_(j), prefix_(std::move(prefix)) {}
-
-  bool has(const char* key) const { return j_.contains(key); }
-  const json& need(const char* key) const {
-    if (!j_.contains(key))
-      throw std::invalid_argument(fmt::format("{}has no \"{}\"", prefix_, key));
-    return j_[key];
-  }
-  int integer(const char* key, int fallback, long min, long max) const {
-    if (!j_.contains(key)) return fallback;
-    const json& v = j_[key];
-    if (!v.is_number_integer())
-      throw std::invalid_argument(fmt::format("{} = {} is not an integer", key, v.dump()));
-    const long long x = v.get<long long>();
-    if (x < min || x > max)
-      throw std::invalid_argument(fmt::format("{} = {} is outside {}..{}", key, x, min, max));
-    return static_cast<int>(x);
-  }
-  double number(const char* key, double fallback) const {
-    if (!j_.contains(key)) return fallback;
-    const json& v = j_[key];
-    if (!v.is_number())
-      throw std::invalid_argument(fmt::format("{} = {} is not a number", key, v.dump()));
-    return v.get<double>();
-  }
-  bool boolean(const char* key, bool fallback) const {
-    if (!j_.contains(key)) return fallback;
-    if (!j_[key].is_boolean())
-      throw std::invalid_argument(fmt::format("{} = {} is not true/false", key, j_[key].dump()));
-    return j_[key].get<bool>();
-  }
-  std::string text(const char* key) const {
-    if (!j_.contains(key)) return {};
-    if (!j_[key].is_string())
-      throw std::invalid_argument(fmt::format("{} = {} is not a string", key, j_[key].dump()));
-    return j_[key].get<std::string>();
-  }
-  /// An optional state-sized vector.
-  Eigen::VectorXd state(const char* key, int size) const {
-    if (!j_.contains(key)) return {};
-    Eigen::VectorXd v = vector_from_json(j_[key], key);
-    if (v.size() != size)
-      throw std::invalid_argument(
-          fmt::format("{} has {} entries, expected {}", key, v.size(), size));
-    return v;
-  }
-
- private:
-  const json& j_;
-  std::string prefix_;
-};
-
-}  // namespace
-
 GaitFile gait_file_from_json(const json& j) {
   if (!j.is_object()) throw std::invalid_argument("a gait file is a JSON object");
-  const Fields fields(j, "gait file ");
+  const Fields fields(j, "gait file");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
   const int n = f.params.state_dim();

@@ -30,13 +30,7 @@ GaitFlow::GaitFlow(const model::EelParameters& params, const FourierBasis& basis
 }
 
 void GaitFlow::joint_velocity(const Eigen::VectorXd& alpha, int half_step, double* u) const {
-  const int m = basis_.per_joint();
-  const double* phi = basis_at(half_step);
-  for (int j = 0; j < joints_; ++j) {
-    double sum = 0.0;
-    for (int k = 0; k < m; ++k) sum += alpha[j * m + k] * phi[k];
-    u[j] = sum;
-  }
+  FourierBasis::combine(alpha.data(), joints_, basis_.per_joint(), basis_at(half_step), u);
 }
 
 Eigen::VectorXd GaitFlow::end_state(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0) const {
