@@ -54,7 +54,6 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
       travelling_wave(params, request.primitive, request.harmonics, request.period, reverse),
       {},
       {},
-      {},
       {}};
   const int n = params.state_dim();
   problem.z0 = request.z0.size() == 0 ? rest_state(params, problem.wave.shape0) : request.z0;
@@ -65,14 +64,12 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
     if (!std::isfinite(problem.z0[i]))
       throw std::invalid_argument(fmt::format("z0[{}] = {} is not finite", i, problem.z0[i]));
 
-  const int steps = request.steps_per_period > 0 ? request.steps_per_period
-                                                 : default_steps_per_period(request.period);
-  const GaitFlow flow(params, problem.wave.gait.basis, request.periods, steps);
-  problem.wave_end_state = flow.end_state(problem.wave.gait.alpha, problem.z0);
-
   problem.weights = Eigen::VectorXd::Zero(n);
-  if (request.target_from_wave) {
-    problem.z_target = problem.wave_end_state;
+  if (request.target_from_wave) {  // the only case that needs the wave played
+    const int steps = request.steps_per_period > 0 ? request.steps_per_period
+                                                   : default_steps_per_period(request.period);
+    const GaitFlow flow(params, problem.wave.gait.basis, request.periods, steps);
+    problem.z_target = flow.end_state(problem.wave.gait.alpha, problem.z0);
     problem.weights.setOnes();
     return problem;
   }

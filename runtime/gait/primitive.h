@@ -40,7 +40,6 @@ struct PrimitiveProblem {
   Eigen::VectorXd z0;
   Eigen::VectorXd z_target;
   Eigen::VectorXd weights;
-  Eigen::VectorXd wave_end_state;  ///< the wave played from z0
 };
 
 /// Builds the problem; throws std::invalid_argument naming a missing, extra or bad value.

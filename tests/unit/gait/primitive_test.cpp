@@ -1,5 +1,7 @@
 #include "runtime/gait/primitive.h"
 
+#include "runtime/gait/gait.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -37,7 +39,9 @@ TEST(Primitive, PapersSettingTargetsTheWavesOwnEndState) {
   PrimitiveRequest request;
   request.target_from_wave = true;
   const auto p = make_primitive_problem(kReel, request);
-  EXPECT_EQ(p.z_target, p.wave_end_state);
+  // The wave played by the generic simulation (not the solver's flow) ends there.
+  const Eigen::VectorXd played = simulate_gait(kReel, p.wave.gait, p.z0);
+  EXPECT_LT((p.z_target - played).norm(), 1e-12);
   EXPECT_EQ(p.weights, Eigen::VectorXd::Ones(10));
   EXPECT_LT(p.z_target[0], -1.0);
 }
