@@ -46,6 +46,18 @@ set -e
 grep -q "target not reached" "$tmp/far.err" || fail "no clear message: $(cat "$tmp/far.err")"
 $py -c "import json,sys; g=json.load(open(sys.argv[1])); assert g['success'] is False" "$tmp/far.json"
 
+# A solve that runs past a second shows progress on stderr (checked whenever it did run that
+# long: the file records its time).
+set +e
+"$anguilla" gait solve --primitive forward --distance 80 --periods 8 --time-limit 6 -o "$tmp/slow.json" > /dev/null 2> "$tmp/slow.err"
+set -e
+slow_s=$($py -c "import json,sys; print(json.load(open(sys.argv[1]))['solve_time_s'])" "$tmp/slow.json")
+if $py -c "import sys; sys.exit(0 if float(sys.argv[1]) > 1.5 else 1)" "$slow_s"; then
+  grep -q "^gait solve \[ *[0-9.]* s\] " "$tmp/slow.err" || fail "a ${slow_s} s solve printed no progress: $(cat "$tmp/slow.err")"
+else
+  echo "note: the slow solve took only ${slow_s} s here; progress not checked"
+fi
+
 # Bad input names the offending value.
 set +e
 "$anguilla" gait solve --primitive forward --distance nan > /dev/null 2> "$tmp/nan.err"; rc_nan=$?
