@@ -25,13 +25,27 @@ foreach(idl IN LISTS ANGUILLA_IDL_FILES)
   list(APPEND generated_headers ${generated_dir}/${stem}.h ${generated_dir}/${stem}PubSubTypes.h)
 endforeach()
 
-# One fastddsgen run for all files: it also regenerates every included IDL, so per-file
-# commands would write the same outputs twice. -cs: case-sensitive names (member "pose" vs
-# type "Pose_"); -replace: overwrite the previous generation.
+# fastddsgen also regenerates every IDL a file includes, so one run over all files writes
+# builtin_interfaces.* several times, and a corrupt file was seen from a -j2 build. Instead
+# each file is generated on its own into a scratch folder, one after the other, and only its
+# own four outputs are copied into generated/idl: every output is written exactly once.
+# -cs: case-sensitive names (member "pose" vs type "Pose_"); -replace: overwrite.
+set(scratch_root ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen-scratch)
+set(generate_commands COMMAND ${CMAKE_COMMAND} -E make_directory ${generated_dir})
+foreach(idl IN LISTS ANGUILLA_IDL_FILES)
+  get_filename_component(stem ${idl} NAME_WE)
+  set(scratch ${scratch_root}/${stem})
+  list(APPEND generate_commands
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch}
+    COMMAND ${FASTDDSGEN} -d ${scratch} -I ${CMAKE_CURRENT_SOURCE_DIR} -cs -replace
+            ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
+    COMMAND ${CMAKE_COMMAND} -E copy ${scratch}/${stem}.h ${scratch}/${stem}.cxx
+            ${scratch}/${stem}PubSubTypes.h ${scratch}/${stem}PubSubTypes.cxx ${generated_dir})
+endforeach()
 add_custom_command(
   OUTPUT ${generated_sources} ${generated_headers}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${generated_dir}
-  COMMAND ${FASTDDSGEN} -d ${generated_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} -cs -replace ${idl_paths}
+  ${generate_commands}
   DEPENDS ${idl_paths}
   COMMENT "fastddsgen: generating C++ for ${ANGUILLA_IDL_FILES}"
   VERBATIM)
