@@ -143,20 +143,24 @@ std::unique_ptr<CanChannel> VirtualCanBus::open(const std::string& name) {
   return std::make_unique<VirtualEndpoint>(state_, ep);
 }
 
-void VirtualCanBus::set_loss_probability(double p) {
-  std::lock_guard lock(state_->mutex);
-  VirtualCanBusOptions o = state_->options;
-  o.loss_probability = p;
+namespace {
+/// Applies `change` to a copy of the bus options and keeps it only if it is valid.
+template <typename Change>
+void update_options(VirtualCanBus::State& state, Change change) {
+  std::lock_guard lock(state.mutex);
+  VirtualCanBusOptions o = state.options;
+  change(o);
   check_options(o);
-  state_->options = o;
+  state.options = o;
+}
+}  // namespace
+
+void VirtualCanBus::set_loss_probability(double p) {
+  update_options(*state_, [p](VirtualCanBusOptions& o) { o.loss_probability = p; });
 }
 
 void VirtualCanBus::set_delay(Nanoseconds delay) {
-  std::lock_guard lock(state_->mutex);
-  VirtualCanBusOptions o = state_->options;
-  o.delay = delay;
-  check_options(o);
-  state_->options = o;
+  update_options(*state_, [delay](VirtualCanBusOptions& o) { o.delay = delay; });
 }
 
 void VirtualCanBus::inject_error(const std::string& endpoint, const CanBusError& error) {
