@@ -46,6 +46,7 @@ Cia402Master::Cia402Master(CanChannel& channel, const Clock& clock, MasterConfig
     joints_.emplace_back();
   }
   targets_.assign(nodes_.size(), 0.0);
+  tx_frames_.reserve(nodes_.size() + 2);  // heartbeat, one RPDO1 per node, SYNC
 }
 
 Cia402Master::~Cia402Master() = default;
@@ -294,8 +295,8 @@ void Cia402Master::cycle() {
   check_stall(now);
   supervise(now);
   // RPDOs first, then SYNC (the drives take the targets at the SYNC), in one batch.
-  std::vector<CanFrame> frames;
-  frames.reserve(nodes_.size() + 2);
+  std::vector<CanFrame>& frames = tx_frames_;  // reused: no allocation per cycle
+  frames.clear();
   if (now >= next_master_heartbeat_) {
     frames.push_back(co::encode_heartbeat(config_.master_node_id, co::NmtState::kOperational));
     next_master_heartbeat_ += config_.master_heartbeat_time;

@@ -169,6 +169,7 @@ class Cia402Master {
   std::vector<Node> nodes_;
   std::vector<double> targets_;
   std::vector<MasterEvent> events_;
+  std::vector<CanFrame> tx_frames_;  ///< cycle()'s batch, kept to reuse its capacity
   MasterCounters counters_;
   void set_goal(cia402::PowerGoal goal);
   bool fault_reset_requested_ = false;
