@@ -17,6 +17,11 @@ using namespace std::chrono_literals;
 namespace co = canopen;
 using Kind = MasterEvent::Kind;
 
+constexpr std::uint16_t kOperationEnabled = 0x0637;
+constexpr std::uint16_t kQuickStopActive = 0x0217;
+constexpr std::uint16_t kSwitchOnDisabled = 0x0250;
+constexpr std::uint16_t kFault = 0x0208;
+
 class MasterTest : public ::testing::Test {
  protected:
   MasterTest()
@@ -67,6 +72,14 @@ class MasterTest : public ::testing::Test {
       if (f.id == 0x205)
         if (const auto rpdo = co::decode_control_pdo(f, 5)) cw = rpdo->controlword;
     return cw;
+  }
+  /// configure(), enable() and the drive reporting operation enabled, answered with "enable
+  /// operation"; the events so far are taken. Call it inside ASSERT_NO_FATAL_FAILURE.
+  void operation_enabled() {
+    ASSERT_NO_FATAL_FAILURE(configure());
+    master.enable();
+    ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+    master.take_events();
   }
   bool has_event(Kind kind) {
     for (const MasterEvent& e : master.take_events())
@@ -236,16 +249,8 @@ TEST_F(MasterTest, BadSetpointsAreRefusedNamingTheValue) {
   }
 }
 
-constexpr std::uint16_t kOperationEnabled = 0x0637;
-constexpr std::uint16_t kQuickStopActive = 0x0217;
-constexpr std::uint16_t kSwitchOnDisabled = 0x0250;
-constexpr std::uint16_t kFault = 0x0208;
-
 TEST_F(MasterTest, DriveLeavingOperationEnabledOnItsOwnIsHeldStoppedUntilEnable) {
-  configure();
-  master.enable();
-  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
-  master.take_events();
+  ASSERT_NO_FATAL_FAILURE(operation_enabled());
   // The drive drops to quick stop active by itself (local quick stop input, STO, ...).
   EXPECT_EQ(controlword_after(kQuickStopActive), cia402::controlword::kQuickStop);
   bool reported = false;
@@ -267,29 +272,21 @@ TEST_F(MasterTest, DriveLeavingOperationEnabledOnItsOwnIsHeldStoppedUntilEnable)
 }
 
 TEST_F(MasterTest, DriveDroppingToSwitchOnDisabledIsReportedAndNotReEnabled) {
-  configure();
-  master.enable();
-  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
-  master.take_events();
+  ASSERT_NO_FATAL_FAILURE(operation_enabled());
   EXPECT_NE(controlword_after(kSwitchOnDisabled), cia402::controlword::kShutdown);
   EXPECT_TRUE(has_event(Kind::kLeftOperationEnabled));
   for (int c = 0; c < 5; ++c) EXPECT_NE(controlword_after(kSwitchOnDisabled), 0x0006);
 }
 
 TEST_F(MasterTest, CommandedQuickStopIsNoDropOut) {
-  configure();
-  master.enable();
-  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  ASSERT_NO_FATAL_FAILURE(operation_enabled());
   master.quick_stop();
-  master.take_events();
   EXPECT_EQ(controlword_after(kQuickStopActive), 0x0002);
   EXPECT_FALSE(has_event(Kind::kLeftOperationEnabled));
 }
 
 TEST_F(MasterTest, FaultResetLeavesTheDriveDisabledUntilEnable) {
-  configure();
-  master.enable();
-  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  ASSERT_NO_FATAL_FAILURE(operation_enabled());
   EXPECT_EQ(controlword_after(kFault), 0x0000);
   EXPECT_TRUE(has_event(Kind::kDriveFault));
   master.fault_reset();
@@ -300,9 +297,7 @@ TEST_F(MasterTest, FaultResetLeavesTheDriveDisabledUntilEnable) {
 }
 
 TEST_F(MasterTest, StalledMasterLowersGoalsInsteadOfEnablingOnStaleStates) {
-  configure();
-  master.enable();
-  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  ASSERT_NO_FATAL_FAILURE(operation_enabled());
   ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
   master.take_events();
   // No cycle() for longer than the drives wait for the master's heartbeat: they may have
@@ -339,9 +334,7 @@ TEST_F(MasterTest, ProducesItsHeartbeatEveryMasterHeartbeatTime) {
 }
 
 TEST_F(MasterTest, HeartbeatErrorEmcyLowersThatDrivesGoalBeforeItsStatuswordArrives) {
-  configure();
-  master.enable();
-  ASSERT_EQ(controlword_after(kOperationEnabled), 0x000F);
+  ASSERT_NO_FATAL_FAILURE(operation_enabled());
   co::Emergency em;
   em.node = 5;
   em.error_code = co::emcy_code::kHeartbeatError;
