@@ -59,11 +59,13 @@ void SimulatedJointDriver::power_on() {
   flush();
 }
 
+void SimulatedJointDriver::deliver(const can::CanFrame& f, Nanoseconds at) {
+  for (SimulatedDrive& d : drives_) d.on_frame(f, at, out_);
+  flush();  // answer at once (SYNC -> TPDOs, SDO responses)
+}
+
 void SimulatedJointDriver::poll() {
-  while (auto f = channel_.receive(Nanoseconds{0})) {
-    for (SimulatedDrive& d : drives_) d.on_frame(*f, clock_.now(), out_);
-    flush();  // answer at once (SYNC -> TPDOs, SDO responses)
-  }
+  while (auto f = channel_.receive(Nanoseconds{0})) deliver(*f, clock_.now());
 }
 
 void SimulatedJointDriver::step() {
@@ -99,8 +101,7 @@ void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop,
     while (now < next) {
       const auto f = channel_.receive(next - now);
       if (!f) break;  // the wait reached the tick
-      for (SimulatedDrive& d : drives_) d.on_frame(*f, f->timestamp, out_);
-      flush();
+      deliver(*f, f->timestamp);
       now = clock_.now();
     }
     now = std::max(now, next);

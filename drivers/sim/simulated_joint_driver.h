@@ -82,6 +82,8 @@ class SimulatedJointDriver {
 
  private:
   void flush();
+  /// Hands `f` to every drive as received at `at` and sends their answers.
+  void deliver(const can::CanFrame& f, can::Nanoseconds at);
   void advance(can::Nanoseconds now);  ///< servos and body by one servo period, then transmit
 
   can::CanChannel& channel_;
