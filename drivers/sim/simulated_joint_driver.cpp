@@ -76,7 +76,8 @@ void SimulatedJointDriver::step() {
 void SimulatedJointDriver::advance(Nanoseconds now) {
   const double dt = std::chrono::duration<double>(config_.servo_period).count();
   for (SimulatedDrive& d : drives_) d.step(now, dt, out_);
-  eel_.step(dt, joint_positions());
+  read_positions(positions_);  // reused buffer: no allocation per servo step
+  eel_.step(dt, positions_);
   flush();
   ++steps_;
 }
@@ -115,10 +116,15 @@ void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop,
   }
 }
 
-std::vector<double> SimulatedJointDriver::joint_positions() const {
-  std::vector<double> q;
+void SimulatedJointDriver::read_positions(std::vector<double>& q) const {
+  q.clear();
   q.reserve(drives_.size());
   for (const SimulatedDrive& d : drives_) q.push_back(d.position());
+}
+
+std::vector<double> SimulatedJointDriver::joint_positions() const {
+  std::vector<double> q;
+  read_positions(q);
   return q;
 }
 

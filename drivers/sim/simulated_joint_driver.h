@@ -82,6 +82,7 @@ class SimulatedJointDriver {
 
  private:
   void flush();
+  void read_positions(std::vector<double>& q) const;  ///< q = every drive's position
   /// Hands `f` to every drive as received at `at` and sends their answers.
   void deliver(const can::CanFrame& f, can::Nanoseconds at);
   void advance(can::Nanoseconds now);  ///< servos and body by one servo period, then transmit
@@ -92,6 +93,7 @@ class SimulatedJointDriver {
   std::vector<SimulatedDrive> drives_;
   SimulatedEel eel_;
   std::vector<can::CanFrame> out_;
+  std::vector<double> positions_;  ///< advance()'s joint angles, kept to reuse its capacity
   std::uint64_t send_failures_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t resyncs_ = 0;
