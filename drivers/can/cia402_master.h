@@ -26,13 +26,13 @@
 /// one TPDO1 per drive per SYNC, following error), send the master's own heartbeat when due
 /// (0x700 + master_node_id, every master_heartbeat_time), RPDO1 to every operational node,
 /// then SYNC (last in the batch). The drives consume the master's heartbeat (0x1016, written
-/// at start-up): a master that stops cycling makes them quick-stop on their own. A silent drive,
-/// A cycle() coming so late that they may have (more than drive_heartbeat_consumer_time -
+/// at start-up): a master that stops cycling makes them quick-stop on their own. A cycle()
+/// coming so late that they may have (more than drive_heartbeat_consumer_time -
 /// master_heartbeat_time - control_period after the previous one) reports kMasterStalled and
 /// lowers every goal to quick stop: its last statuswords are stale, and enabling on them would
 /// re-enable a quick-stopped drive (CiA 402 T16) before its new state is seen.
-/// EMCY, fault or bus-off is therefore reported by the next cycle(), i.e. within one control
-/// period. Malformed or unexpected frames are counted and dropped; they never change a setpoint or
+/// A silent drive, EMCY, fault or bus-off is therefore reported by the next cycle(), i.e. within
+/// one control period. Malformed or unexpected frames are counted and dropped; they never change a setpoint or
 /// feedback.
 ///
 /// Example (stepped, in-process; see tests/integration):
