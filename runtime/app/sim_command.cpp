@@ -1,12 +1,13 @@
 // `anguilla sim`: the simulated joint driver as its own process on a SocketCAN interface.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -47,12 +48,15 @@ struct SimOptions {
 struct ScheduledFault {
   std::string kind;
   int node = 0;
-  double at = 0.0;  ///< seconds after start
+  std::size_t joint = 0;  ///< index of `node` in --nodes
+  double at = 0.0;        ///< seconds after start
   bool done = false;
 };
 
-constexpr const char* kFaultKinds =
-    "drop-heartbeat, stuck, refuse-sdo, bus-off, corrupt, emcy, fault";
+constexpr std::array<std::string_view, 7> kFaultKinds{
+    "drop-heartbeat", "stuck", "refuse-sdo", "bus-off", "corrupt", "emcy", "fault"};
+
+std::string fault_kinds() { return fmt::format("{}", fmt::join(kFaultKinds, ", ")); }
 
 ScheduledFault parse_fault(const std::string& spec) {
   const auto colon = spec.find(':');
@@ -62,11 +66,9 @@ ScheduledFault parse_fault(const std::string& spec) {
         fmt::format("--fault '{}': expected <kind>:<node>@<seconds>", spec));
   ScheduledFault f;
   f.kind = spec.substr(0, colon);
-  static const std::set<std::string> kinds{"drop-heartbeat", "stuck", "refuse-sdo", "bus-off",
-                                           "corrupt",        "emcy",  "fault"};
-  if (!kinds.count(f.kind))
+  if (std::find(kFaultKinds.begin(), kFaultKinds.end(), f.kind) == kFaultKinds.end())
     throw std::invalid_argument(
-        fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec, f.kind, kFaultKinds));
+        fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec, f.kind, fault_kinds()));
   try {
     f.node = std::stoi(spec.substr(colon + 1, at - colon - 1));
     f.at = std::stod(spec.substr(at + 1));
@@ -78,12 +80,8 @@ ScheduledFault parse_fault(const std::string& spec) {
   return f;
 }
 
-void apply_fault(sim::SimulatedJointDriver& driver, const std::vector<int>& nodes,
-                 const ScheduledFault& f) {
-  std::size_t k = 0;
-  while (k < nodes.size() && nodes[k] != f.node) ++k;
-  if (k == nodes.size())
-    throw std::invalid_argument(fmt::format("--fault: node {} is not simulated", f.node));
+void apply_fault(sim::SimulatedJointDriver& driver, const ScheduledFault& f) {
+  const std::size_t k = f.joint;
   sim::SimulatedDrive& d = driver.drive(k);
   if (f.kind == "drop-heartbeat")
     d.set_heartbeat_dropped(true);
@@ -122,10 +120,12 @@ void run_sim(const SimOptions& o) {
   config.validate();
   std::vector<ScheduledFault> faults;
   for (const std::string& spec : o.faults) {
-    faults.push_back(parse_fault(spec));
-    if (std::find(o.nodes.begin(), o.nodes.end(), faults.back().node) == o.nodes.end())
+    ScheduledFault& f = faults.emplace_back(parse_fault(spec));
+    const auto node = std::find(o.nodes.begin(), o.nodes.end(), f.node);
+    if (node == o.nodes.end())
       throw std::invalid_argument(
-          fmt::format("--fault '{}': node {} is not one of --nodes", spec, faults.back().node));
+          fmt::format("--fault '{}': node {} is not one of --nodes", spec, f.node));
+    f.joint = static_cast<std::size_t>(node - o.nodes.begin());
   }
 
   can::SocketCanChannel channel(o.interface);
@@ -147,7 +147,7 @@ void run_sim(const SimOptions& o) {
     for (ScheduledFault& f : faults) {
       if (f.done || t < f.at) continue;
       f.done = true;
-      apply_fault(driver, o.nodes, f);
+      apply_fault(driver, f);
     }
     if (o.report_period > 0.0 && now >= next_report) {
       next_report += can::Nanoseconds{static_cast<std::int64_t>(o.report_period * 1e9)};
@@ -205,7 +205,7 @@ void add_sim_command(CLI::App& app) {
                   "seconds between pose reports on stdout (0 = off)")
       ->capture_default_str();
   cmd->add_option("--fault", o->faults,
-                  fmt::format("schedule a fault <kind>:<node>@<seconds>; kinds: {}", kFaultKinds));
+                  fmt::format("schedule a fault <kind>:<node>@<seconds>; kinds: {}", fault_kinds()));
   cmd->add_option("--seed", o->seed, "seed of the encoder noise")->capture_default_str();
   cmd->callback([o] { run_sim(*o); });
 }
