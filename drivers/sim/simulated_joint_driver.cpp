@@ -59,11 +59,13 @@ void SimulatedJointDriver::power_on() {
   flush();
 }
 
+void SimulatedJointDriver::deliver(const can::CanFrame& f, Nanoseconds at) {
+  for (SimulatedDrive& d : drives_) d.on_frame(f, at, out_);
+  flush();  // answer at once (SYNC -> TPDOs, SDO responses)
+}
+
 void SimulatedJointDriver::poll() {
-  while (auto f = channel_.receive(Nanoseconds{0})) {
-    for (SimulatedDrive& d : drives_) d.on_frame(*f, clock_.now(), out_);
-    flush();  // answer at once (SYNC -> TPDOs, SDO responses)
-  }
+  while (auto f = channel_.receive(Nanoseconds{0})) deliver(*f, clock_.now());
 }
 
 void SimulatedJointDriver::step() {
@@ -74,7 +76,8 @@ void SimulatedJointDriver::step() {
 void SimulatedJointDriver::advance(Nanoseconds now) {
   const double dt = std::chrono::duration<double>(config_.servo_period).count();
   for (SimulatedDrive& d : drives_) d.step(now, dt, out_);
-  eel_.step(dt, joint_positions());
+  read_positions(positions_);  // reused buffer: no allocation per servo step
+  eel_.step(dt, positions_);
   flush();
   ++steps_;
 }
@@ -99,8 +102,7 @@ void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop,
     while (now < next) {
       const auto f = channel_.receive(next - now);
       if (!f) break;  // the wait reached the tick
-      for (SimulatedDrive& d : drives_) d.on_frame(*f, f->timestamp, out_);
-      flush();
+      deliver(*f, f->timestamp);
       now = clock_.now();
     }
     now = std::max(now, next);
@@ -114,10 +116,15 @@ void SimulatedJointDriver::run_realtime(const std::atomic<bool>& stop,
   }
 }
 
-std::vector<double> SimulatedJointDriver::joint_positions() const {
-  std::vector<double> q;
+void SimulatedJointDriver::read_positions(std::vector<double>& q) const {
+  q.clear();
   q.reserve(drives_.size());
   for (const SimulatedDrive& d : drives_) q.push_back(d.position());
+}
+
+std::vector<double> SimulatedJointDriver::joint_positions() const {
+  std::vector<double> q;
+  read_positions(q);
   return q;
 }
 
