@@ -39,10 +39,22 @@ StatePublisher::~StatePublisher() {
   }
 }
 
+// Puts `sample` in `slot`; a sample the thread has not taken yet is swapped out into
+// `sample` rather than overwritten, so its buffers are freed by the caller's destructor of
+// `sample`, after the lock is released, not under it.
+template <typename Sample>
+static void post(std::optional<Sample>& slot, Sample& sample) {
+  if (slot) {
+    std::swap(*slot, sample);
+  } else {
+    slot.emplace(std::move(sample));
+  }
+}
+
 void StatePublisher::publish_state(EelStateSample sample) {
   {
     std::lock_guard lock(mutex_);
-    pending_state_ = std::move(sample);  // replaces one the thread has not written yet
+    post(pending_state_, sample);  // replaces one the thread has not written yet
   }
   wake_.notify_one();
 }
@@ -50,7 +62,7 @@ void StatePublisher::publish_state(EelStateSample sample) {
 void StatePublisher::publish_mission_status(MissionStatusSample status) {
   {
     std::lock_guard lock(mutex_);
-    pending_status_ = std::move(status);
+    post(pending_status_, status);
   }
   wake_.notify_one();
 }
