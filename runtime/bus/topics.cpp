@@ -28,30 +28,38 @@ constexpr std::array kTopics{
               "mission command: pause, resume, abort"},
 };
 
-// Depths of ROS 2's profiles (rmw_qos_profile_sensor_data: 5, rmw_qos_profile_default: 10).
-constexpr int kSensorDepth = 5;
-constexpr int kCommandDepth = 10;
+// The QoS of each kind, and how to_string() names it: one row per kind, so the text cannot
+// drift from the values. Depths are ROS 2's (rmw_qos_profile_sensor_data: 5,
+// rmw_qos_profile_default: 10).
+struct QosProfile {
+  dds::ReliabilityQosPolicyKind reliability;
+  dds::DurabilityQosPolicyKind durability;
+  int depth;
+  std::string_view text;
+};
+
+constexpr QosProfile profile(QosKind kind) {
+  switch (kind) {
+    case QosKind::kSensorData:
+      return {dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 5,
+              "best effort, volatile, keep last 5"};
+    case QosKind::kCommand:
+      return {dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 10,
+              "reliable, volatile, keep last 10"};
+    case QosKind::kStatus:
+      return {dds::RELIABLE_RELIABILITY_QOS, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 1,
+              "reliable, transient local, keep last 1"};
+  }
+  return {dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 1, "?"};
+}
 
 template <typename Qos>
 void apply(Qos& qos, QosKind kind) {
+  const QosProfile p = profile(kind);
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  switch (kind) {
-    case QosKind::kSensorData:
-      qos.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-      qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-      qos.history().depth = kSensorDepth;
-      break;
-    case QosKind::kCommand:
-      qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-      qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-      qos.history().depth = kCommandDepth;
-      break;
-    case QosKind::kStatus:
-      qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      qos.history().depth = 1;
-      break;
-  }
+  qos.history().depth = p.depth;
+  qos.reliability().kind = p.reliability;
+  qos.durability().kind = p.durability;
 }
 
 // XCDR1 (classic CDR) stated explicitly rather than left to Fast DDS's default: ROS 2
@@ -97,16 +105,6 @@ dds::DataReaderQos reader_qos(QosKind kind) {
   return qos;
 }
 
-std::string_view to_string(QosKind kind) {
-  switch (kind) {
-    case QosKind::kSensorData:
-      return "best effort, volatile, keep last 5";
-    case QosKind::kCommand:
-      return "reliable, volatile, keep last 10";
-    case QosKind::kStatus:
-      return "reliable, transient local, keep last 1";
-  }
-  return "?";
-}
+std::string_view to_string(QosKind kind) { return profile(kind).text; }
 
 }  // namespace anguilla::bus
