@@ -44,7 +44,7 @@ grep -q "unknown topic 'eel/posse'" "$work/err.txt" || fail "unclear error: $(ca
 if "$ANGUILLA" publish eel/cmd_vel '{"linear":{"w":1}}' 2>"$work/err.txt"; then fail "bad field accepted"; fi
 grep -q "linear: unknown field 'w'" "$work/err.txt" || fail "unclear error: $(cat "$work/err.txt")"
 echo "ok: clear errors for an unknown topic and a field the type lacks"
-kill "$peer"; wait "$peer" 2>/dev/null || true
+stop_job "$peer"
 
 "$EEL_PEER" --domain 7 --duration 30 >/dev/null &
 peer=$!
@@ -60,4 +60,4 @@ grep -q '"rt/eel/state"' "$work/topics_ros7.json" || fail "ROS_DOMAIN_ID=7 does 
   fail "ROS_DOMAIN_ID took precedence over ANGUILLA_DDS_DOMAIN: $(cat "$work/topics_ros7_anguilla0.json")"
 if ROS_DOMAIN_ID=400 "$ANGUILLA" topics --wait 0.1 2>"$work/err.txt"; then fail "ROS_DOMAIN_ID=400 accepted"; fi
 echo "ok: domain id (option, ANGUILLA_DDS_DOMAIN, else ROS_DOMAIN_ID) separates buses"
-kill "$peer"; wait "$peer" 2>/dev/null || true
+stop_job "$peer"

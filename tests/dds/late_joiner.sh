@@ -12,7 +12,7 @@ peer=$!
 sleep 3  # the three statuses went out at about 0, 0.2 and 0.4 s
 # Without --count, echo listens for the whole --timeout and exits 0.
 "$ANGUILLA" echo rt/eel/mission/status --json --timeout 3 >"$work/late.recv"
-kill "$peer"; wait "$peer" 2>/dev/null || true
+stop_job "$peer"
 "$PY" - "$work/late.recv" "$s3" <<'PYEOF' || fail "late joiner did not get exactly the latest status"
 import json, sys
 lines = [l for l in open(sys.argv[1]) if l.strip()]

@@ -23,3 +23,10 @@ require_private_netns() {
   [[ "$links" == "lo " ]] || fail "not in a private network namespace (links: $links); run through in_netns.sh"
 }
 require_private_netns
+
+# stop_job PID: ends a background job of this script, which must still be running (a peer
+# that died early fails the test here), and reaps it.
+stop_job() {
+  kill "$1"
+  wait "$1" 2>/dev/null || true
+}

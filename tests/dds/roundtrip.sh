@@ -46,7 +46,7 @@ for topic in rt/eel/pose rt/eel/joint_states rt/eel/state; do
   "$ANGUILLA" echo "$topic" --json --count 1 --timeout 6 >"$work/peer_${topic##*/}.recv" ||
     fail "$topic: nothing from the eel peer's StatePublisher"
 done
-kill "$peer"; wait "$peer" 2>/dev/null || true
+stop_job "$peer"
 "$PY" - "$work" <<'PYEOF' || fail "StatePublisher samples differ from what the peer published"
 import json, struct, sys
 work = sys.argv[1]
