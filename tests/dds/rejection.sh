@@ -36,22 +36,22 @@ lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 counts = {c["topic"]: c for c in lines[-1]["counts"]}
 handled = lines[:-1]
 errors = []
-def expect(topic, field, want, reason=None):
+def expect(topic, want, reason=None):
     c = counts[topic]
     got = c["accepted"] if reason is None else c["rejected"][reason]
     if not want(got):
         errors.append(f"{topic} {reason or 'accepted'} = {got}")
 r = lambda n: (lambda got: got == n)
-expect("rt/eel/cmd_vel", None, r(2))
-expect("rt/eel/cmd_vel", None, r(4), "not_finite")
-expect("rt/eel/cmd_vel", None, r(3), "out_of_range")
-expect("rt/eel/mission/command", None, r(1))
-expect("rt/eel/mission/command", None, r(2), "unknown_command")
-expect("rt/eel/mission/command", None, r(2), "stale")
-expect("rt/eel/mission/command", None, r(2), "out_of_range")  # nanosec >= 1e9, long reason
-expect("rt/eel/mission/command", None, r(4), "malformed")
-expect("rt/eel/pose_fix", None, lambda n: n >= 1)               # best effort: at least one
-expect("rt/eel/pose_fix", None, lambda n: n >= 1, "not_finite")
+expect("rt/eel/cmd_vel", r(2))
+expect("rt/eel/cmd_vel", r(4), "not_finite")
+expect("rt/eel/cmd_vel", r(3), "out_of_range")
+expect("rt/eel/mission/command", r(1))
+expect("rt/eel/mission/command", r(2), "unknown_command")
+expect("rt/eel/mission/command", r(2), "stale")
+expect("rt/eel/mission/command", r(2), "out_of_range")  # nanosec >= 1e9, long reason
+expect("rt/eel/mission/command", r(4), "malformed")
+expect("rt/eel/pose_fix", lambda n: n >= 1)               # best effort: at least one
+expect("rt/eel/pose_fix", lambda n: n >= 1, "not_finite")
 cmd = [h["cmd_vel"] for h in handled if "cmd_vel" in h]
 if cmd != [{"forward": 0.25, "lateral": 0.0, "yaw_rate": -0.5}] * 2:
     errors.append(f"cmd_vel handler got {cmd}")
