@@ -60,6 +60,16 @@ TEST(Topics, QosMatchesRos2Profiles) {
   EXPECT_EQ(status_reader.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(reader_qos(find_topic(kCmdVelTopic).qos).reliability().kind,
             dds::RELIABLE_RELIABILITY_QOS);
+  // Depths of rmw_qos_profile_sensor_data (5) and rmw_qos_profile_default (10).
+  EXPECT_EQ(sensor.history().depth, 5);
+  const auto command = writer_qos(find_topic(kCmdVelTopic).qos);
+  EXPECT_EQ(command.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(command.history().depth, 10);
+  EXPECT_EQ(reader_qos(find_topic(kMissionCommandTopic).qos).history().depth, 10);
+  // What the tools print (and the README's topic table says) for each kind.
+  EXPECT_EQ(to_string(QosKind::kSensorData), "best effort, volatile, keep last 5");
+  EXPECT_EQ(to_string(QosKind::kCommand), "reliable, volatile, keep last 10");
+  EXPECT_EQ(to_string(QosKind::kStatus), "reliable, transient local, keep last 1");
 }
 
 // ROS 2 Humble's rmw_fastrtps speaks XCDR1 only; the default would leave it to Fast DDS.
