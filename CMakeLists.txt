@@ -72,6 +72,7 @@ endfunction()
 
 # The layout, in dependency order (dependencies point one way: model <- gait <- ...).
 set(ANGUILLA_FOLDERS
+  runtime/clock
   runtime/model
   runtime/gait
   idl

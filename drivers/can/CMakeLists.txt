@@ -1,10 +1,10 @@
 # drivers/can: CanChannel (SocketCAN, in-process VirtualCanBus), CANopen frames, the CiA 402
-# power state machine and master. Depends on nothing of runtime/.
+# power state machine and master. Depends on nothing of runtime/ but
+# runtime/clock.
 anguilla_add_library(can
   SOURCES
     can_frame.cpp
     can_bus_error.cpp
-    clock.cpp
     virtual_can_bus.cpp
     socket_can_channel.cpp
     socket_send_error.cpp
@@ -16,4 +16,4 @@ anguilla_add_library(can
     master_event.cpp
     cia402_master.cpp
     cia402_master_frames.cpp
-  DEPS fmt::fmt Threads::Threads)
+  DEPS anguilla_clock fmt::fmt Threads::Threads)

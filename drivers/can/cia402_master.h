@@ -51,7 +51,7 @@
 
 #include "drivers/can/can_channel.h"
 #include "drivers/can/canopen_frames.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 #include "drivers/can/master_config.h"
 #include "drivers/can/master_event.h"
 #include "drivers/can/sdo_client.h"

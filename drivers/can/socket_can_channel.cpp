@@ -18,7 +18,7 @@
 #include <fmt/format.h>
 
 #include "drivers/can/can_bus_error.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 #include "drivers/can/socket_send_error.h"
 
 namespace anguilla::can {

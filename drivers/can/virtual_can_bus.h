@@ -23,7 +23,7 @@
 
 #include "drivers/can/can_bus_error.h"
 #include "drivers/can/can_channel.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 
 namespace anguilla::can {
 

@@ -12,7 +12,7 @@
 #include <memory>
 
 #include "drivers/can/cia402_master.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 #include "drivers/can/virtual_can_bus.h"
 #include "drivers/sim/simulated_joint_driver.h"
 
@@ -33,7 +33,7 @@ struct InProcessJoints {
   /// Returns false if that takes more than max_cycles.
   bool bring_up(int max_cycles = 400);
 
-  can::SteppedClock clock;
+  SteppedClock clock;
   can::VirtualCanBus bus;
   std::unique_ptr<can::CanChannel> master_channel;  ///< endpoint "master"
   std::unique_ptr<can::CanChannel> sim_channel;     ///< endpoint "sim"

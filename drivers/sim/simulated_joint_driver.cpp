@@ -40,7 +40,7 @@ std::vector<double> zeros_for(const SimulatedJointDriverConfig& c) {
 }
 }  // namespace
 
-SimulatedJointDriver::SimulatedJointDriver(can::CanChannel& channel, const can::Clock& clock,
+SimulatedJointDriver::SimulatedJointDriver(can::CanChannel& channel, const Clock& clock,
                                            const SimulatedJointDriverConfig& config)
     : channel_(channel), clock_(clock), config_(config), eel_(config.body, zeros_for(config)) {
   for (std::size_t k = 0; k < config_.node_ids.size(); ++k)
@@ -82,7 +82,7 @@ void SimulatedJointDriver::advance(Nanoseconds now) {
   ++steps_;
 }
 
-void SimulatedJointDriver::run_for(can::SteppedClock& clock, Nanoseconds duration) {
+void SimulatedJointDriver::run_for(SteppedClock& clock, Nanoseconds duration) {
   for (Nanoseconds t{0}; t + config_.servo_period <= duration; t += config_.servo_period) {
     step();
     clock.advance(config_.servo_period);

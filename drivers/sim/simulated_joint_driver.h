@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "drivers/can/can_channel.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 #include "drivers/can/joint_scaling.h"
 #include "drivers/sim/servo_axis.h"
 #include "drivers/sim/simulated_drive.h"
@@ -46,7 +46,7 @@ struct SimulatedJointDriverConfig {
 
 class SimulatedJointDriver {
  public:
-  SimulatedJointDriver(can::CanChannel& channel, const can::Clock& clock,
+  SimulatedJointDriver(can::CanChannel& channel, const Clock& clock,
                        const SimulatedJointDriverConfig& config);
 
   /// Every drive sends its boot-up message.
@@ -57,7 +57,7 @@ class SimulatedJointDriver {
   void step();
   /// Stepped clock only: step() and advance the clock, servo period by servo period, for
   /// `duration` (rounded down to whole servo periods).
-  void run_for(can::SteppedClock& clock, can::Nanoseconds duration);
+  void run_for(SteppedClock& clock, can::Nanoseconds duration);
   /// Real time (SteadyClock): step() every servo period, answering frames as they arrive,
   /// until `stop` becomes true. `after_step` (optional) runs in the same thread after each
   /// step with the step's time: the place to inject faults or read the pose without data races.
@@ -88,7 +88,7 @@ class SimulatedJointDriver {
   void advance(can::Nanoseconds now);  ///< servos and body by one servo period, then transmit
 
   can::CanChannel& channel_;
-  const can::Clock& clock_;
+  const Clock& clock_;
   SimulatedJointDriverConfig config_;
   std::vector<SimulatedDrive> drives_;
   SimulatedEel eel_;

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 #include "drivers/can/socket_can_channel.h"
 #include "drivers/sim/simulated_joint_driver.h"
 #include "runtime/app/cli_common.h"
@@ -129,7 +129,7 @@ void run_sim(const SimOptions& o) {
   }
 
   can::SocketCanChannel channel(o.interface);
-  can::SteadyClock clock;
+  SteadyClock clock;
   sim::SimulatedJointDriver driver(channel, clock, config);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);

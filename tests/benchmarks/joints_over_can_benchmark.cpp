@@ -46,7 +46,7 @@ BENCHMARK(BM_ControlCycleStepped)->Unit(benchmark::kMicrosecond);
 
 void BM_RealTime200Hz(benchmark::State& state) {
   for (auto _ : state) {
-    can::SteadyClock clock;
+    SteadyClock clock;
     can::VirtualCanBus bus(clock);
     auto master_channel = bus.open("master");
     auto sim_channel = bus.open("sim");

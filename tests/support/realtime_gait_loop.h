@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "drivers/can/cia402_master.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 #include "tests/support/gait_reference.h"
 
 namespace anguilla::testing {
@@ -60,14 +60,14 @@ inline double thread_cpu_us() {
 }
 
 /// Brings the drives up in real time (start + enable); false after `timeout`.
-inline bool bring_up_realtime(can::Cia402Master& master, const can::SteadyClock& clock,
+inline bool bring_up_realtime(can::Cia402Master& master, const SteadyClock& clock,
                               can::Nanoseconds timeout) {
   const can::Nanoseconds period = master.config().control_period;
   master.start();
   master.enable();
   const can::Nanoseconds end = clock.now() + timeout;
   for (can::Nanoseconds next = clock.now(); clock.now() < end; next += period) {
-    can::SteadyClock::sleep_until(next);
+    SteadyClock::sleep_until(next);
     master.cycle();
     master.wait_for_feedback(period * 8 / 10);
     if (master.all_operation_enabled()) return true;
@@ -76,7 +76,7 @@ inline bool bring_up_realtime(can::Cia402Master& master, const can::SteadyClock&
 }
 
 /// Streams the travelling wave (angular frequency omega [rad/s]) for `seconds`.
-inline GaitRunReport stream_gait_realtime(can::Cia402Master& master, const can::SteadyClock& clock,
+inline GaitRunReport stream_gait_realtime(can::Cia402Master& master, const SteadyClock& clock,
                                           double seconds, double omega = 1.0) {
   GaitRunReport r;
   const can::Nanoseconds period = master.config().control_period;
@@ -93,7 +93,7 @@ inline GaitRunReport stream_gait_realtime(can::Cia402Master& master, const can::
       if (k >= cycles) break;
     }
     const can::Nanoseconds ideal = t0 + k * period;
-    can::SteadyClock::sleep_until(ideal);
+    SteadyClock::sleep_until(ideal);
     const double cpu0 = thread_cpu_us();
     const double t = k * T;
     master.set_target_positions(travelling_wave_joint_angles(t, omega));

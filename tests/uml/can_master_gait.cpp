@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   if (interface.empty()) usage("--can is required");
   try {
     can::SocketCanChannel channel(interface);
-    can::SteadyClock clock;
+    SteadyClock clock;
     can::MasterConfig config = can::MasterConfig::with_nodes(nodes);
     config.heartbeat_timeout = std::chrono::milliseconds(heartbeat_timeout_ms);
     config.sdo_timeout = std::chrono::milliseconds(sdo_timeout_ms);

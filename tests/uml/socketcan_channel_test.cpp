@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "drivers/can/can_bus_error.h"
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 
 namespace anguilla::can {
 namespace {

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Time sources for the CAN drivers and the simulated joint driver.
+/// Time sources shared by the CAN drivers, the simulated joint driver, the control loop and
+/// the estimator (runtime/clock depends on nothing, so drivers/can can use it too).
 ///
 /// - SteadyClock: CLOCK_MONOTONIC, for processes talking to a real bus (can0, vcan0).
 /// - SteppedClock: time moves only when the owner calls advance(); in-process tests and the
@@ -11,9 +12,12 @@
 ///   SteppedClock clock;
 ///   for (int k = 0; k < 200; ++k) { master.cycle(); sim.run_for(5ms); clock.advance(5ms); }
 
-#include "drivers/can/can_frame.h"
+#include <chrono>
 
-namespace anguilla::can {
+namespace anguilla {
+
+/// Time on a Clock [ns] since that clock's epoch.
+using Nanoseconds = std::chrono::nanoseconds;
 
 class Clock {
  public:
@@ -45,4 +49,4 @@ class SteppedClock final : public Clock {
   Nanoseconds now_;
 };
 
-}  // namespace anguilla::can
+}  // namespace anguilla

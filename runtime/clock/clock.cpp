@@ -1,4 +1,4 @@
-#include "drivers/can/clock.h"
+#include "runtime/clock/clock.h"
 
 #include <cerrno>
 #include <ctime>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-namespace anguilla::can {
+namespace anguilla {
 
 Nanoseconds SteadyClock::now() const {
   timespec ts{};
@@ -28,4 +28,4 @@ void SteppedClock::advance(Nanoseconds dt) {
   now_ += dt;
 }
 
-}  // namespace anguilla::can
+}  // namespace anguilla

@@ -1,0 +1,144 @@
+#pragma once
+/// \file
+/// The robot's configuration: one YAML file (yaml-cpp) describing a robot, checked on load.
+/// REEL II's file (runtime/config/robots/reel2.yaml) ships with the project, is embedded in
+/// the binary and is the default; `--config FILE` loads another.
+///
+/// Every value is checked on load: an unknown key, a wrong type, a missing required key or a
+/// value out of range throws ConfigError, whose message reads
+///   "<file>:<line>: <key.path>: <why> (got <value>)"
+/// e.g. "robot.yaml:14: control.rate_hz: must be in [10, 2000] Hz (got 0)".
+/// Keys left out take REEL II's defaults (the struct defaults below), so a user's file lists
+/// only what differs.
+///
+/// Units: the YAML file states lengths, times and rates in SI (m, s, rad, Hz) except the
+/// `model` section, which is in the nondimensional model's own units, and `units`, which
+/// says what one model unit is in SI (runtime/model/units.h).
+///
+/// Example:
+///   RobotConfig config = load_robot_config("robots/mine.yaml");   // or default_robot_config()
+///   can::MasterConfig master = master_config(config);
+///   sim::SimulatedJointDriverConfig sim = sim_driver_config(config);
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "drivers/can/master_config.h"
+#include "drivers/sim/simulated_joint_driver.h"
+#include "runtime/model/eel_parameters.h"
+#include "runtime/model/joint_limits.h"
+#include "runtime/model/units.h"
+
+namespace anguilla::config {
+
+/// A bad configuration value; what() is "<file>:<line>: <key>: <why> (got <value>)".
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string file, int line, std::string key, const std::string& what)
+      : std::runtime_error(what), file_(std::move(file)), line_(line), key_(std::move(key)) {}
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }  ///< 1-based; 0 if unknown
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+struct CanSection {
+  std::string interface = "can0";         ///< `can.interface`
+  std::vector<int> node_ids{1, 2, 3, 4};  ///< joint k is driven by node_ids[k], 1..127, unique
+  double counts_per_radian = 65536.0 / (2.0 * 3.141592653589793);  ///< every drive
+  int master_node_id = 0x7F;
+  double heartbeat_timeout_s = 0.15;
+  double drive_heartbeat_consumer_time_s = 0.2;
+  double following_error_limit_rad = 0.3;
+};
+
+struct GaitSection {
+  double period_s = 6.283185307179586;  ///< gait period T in SI seconds (REEL II: 2 pi s)
+  int harmonics = 5;                    ///< F, 1..12
+};
+
+struct SolverSection {
+  double tolerance = 1e-6;   ///< terminal error to reach (model units), (0, 1]
+  double time_limit_s = 2.0; ///< wall-clock cap per solve, (0, 600]
+};
+
+/// Noise densities of the estimator (state_estimator.h), in model units.
+struct EstimatorSection {
+  double pose_process_noise = 1e-4;      ///< position/heading random walk per unit time
+  double momentum_process_noise = 1e-2;  ///< momentum random walk per unit time
+  double fix_position_std_m = 0.02;      ///< expected pose-fix noise (SI)
+  double fix_heading_std_rad = 0.02;
+  double outlier_gate = 16.27;           ///< chi-square (3 dof) Mahalanobis gate, p = 0.001
+  double history_s = 2.0;                ///< how late a fix may be and still be applied (SI)
+};
+
+/// The simulated tracker of `--sim` (a video camera looking at the tank).
+struct TrackerSection {
+  double rate_hz = 5.0;         ///< 0 = no fixes
+  double position_std_m = 0.02; ///< noise on x, y
+  double heading_std_rad = 0.02;
+  double latency_s = 0.1;       ///< a fix stamped t arrives at t + latency
+};
+
+/// The simulated joint driver of `--sim` and `anguilla sim`.
+struct SimSection {
+  model::DragLaw drag = model::DragLaw::kQuadratic;  ///< the plant's drag law
+  double mu_perp = 18.0;
+  double mu_par = 1.8;
+  sim::ServoParameters servo;
+  sim::EncoderModel encoder;
+  double servo_period_s = 0.001;
+  std::uint64_t seed = 1;
+};
+
+struct DdsSection {
+  int domain_id = 0;     ///< 0..232; the command line and ROS_DOMAIN_ID may override
+  bool network = false;  ///< true = reach other hosts (profile anguilla_network)
+  double state_rate_hz = 100.0;
+};
+
+struct RobotConfig {
+  std::string name = "eel";   ///< topic namespace (rt/<name>/state); [a-z][a-z0-9_]*
+  std::string source = "reel2.yaml (built in)";  ///< where it was loaded from, for messages
+  model::EelParameters model;                   ///< `model`: links, body_link, half_length,
+                                                ///< mass, inertia, mu_perp, mu_par, drag
+  model::Units units;                           ///< `units`
+  model::JointLimits limits = model::JointLimits::uniform(4, 1.4, 2.5, 20.0);  ///< `joints`
+  CanSection can;
+  double control_rate_hz = 200.0;  ///< `control.rate_hz`, [10, 2000]; also the CiA 402 SYNC
+  GaitSection gait;
+  SolverSection solver;
+  EstimatorSection estimator;
+  TrackerSection tracker;
+  SimSection sim;
+  DdsSection dds;
+  std::string cache_dir = "~/.cache/anguilla/gaits";  ///< `cache.dir`; "~" is $HOME
+  bool cache_enabled = true;                          ///< `cache.enabled`
+
+  /// Gait period in model time units (gait.period_s / units.seconds_per_unit).
+  double model_period() const { return units.time_from_si(gait.period_s); }
+};
+
+/// REEL II's embedded file.
+RobotConfig default_robot_config();
+/// Loads and checks a file; throws ConfigError (file, line, key, why).
+RobotConfig load_robot_config(const std::string& path);
+/// Parses YAML text (`source` names it in messages); throws ConfigError.
+RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source);
+/// The embedded REEL II YAML text (for `anguilla config --print` and tests).
+const std::string& reel2_yaml();
+
+/// The CiA 402 master's configuration from the robot's (node ids, scaling, limits, rate,
+/// heartbeat timing). Validated.
+can::MasterConfig master_config(const RobotConfig& config);
+/// The simulated joint driver's options from the robot's (node ids and scaling matching the
+/// master, servo, encoder, the plant: `model` with the `sim` drag law and coefficients).
+sim::SimulatedJointDriverConfig sim_driver_config(const RobotConfig& config);
+
+}  // namespace anguilla::config
