@@ -1,0 +1,240 @@
+#pragma once
+/// \file
+/// Executor: the runtime core. It runs the fixed-rate control loop (joint feedback -> state
+/// estimate -> gait playback -> joint setpoints), turns steps into one-period gaits solved on
+/// demand, and is the C++ API that `--do`, Lua missions and teleop call.
+///
+/// One control cycle (cycle(), at the CiA 402 SYNC rate):
+///   1. drain the CAN feedback; a master event that requires a safe stop quick-stops every
+///      drive now (before this cycle's RPDOs go out) and ends the running step failed;
+///   2. propagate the estimator with the measured joint angles and velocities (and pose fixes);
+///   3. advance the running step (below), sample the setpoint timeline at t + one period;
+///   4. check the setpoint against the joint limits (outside: safe stop, step failed);
+///   5. send it (master.cycle(): RPDOs then SYNC); report the cycle to the observer.
+/// The loop never waits on a solve, a file or DDS: solves run on the GaitService's worker,
+/// observers must only queue. In real time (`run_realtime()`), cycle() runs in a thread of its
+/// own on the SteadyClock; with a stepped backend (`--sim --fast`) cycles run in the caller's
+/// thread inside wait(), and simulated time waits for a solve still running at a period's
+/// start (deterministic; in real time the loop would fall back instead).
+///
+/// A swimming step (forward, turn, parallel): its target is fixed in the world frame when it
+/// starts (relative to the pose there). If the shape differs from the primitive wave's
+/// starting shape, a smooth move gets there first. Then n one-period gaits play back to back;
+/// the gait of period k is solved from the state predicted at its start (the estimate, pushed
+/// along the planned joint motion with the estimator's model; body_predictor.h), towards
+/// (remaining target)/(n - k) of the way: model error and disturbances are corrected period
+/// by period. The solve for period k+1 is submitted `replan_fraction` into period k, with the
+/// start of period k+1 as its deadline; a late or failed solve falls back (gait_service.h).
+/// With `open_loop` every gait is solved from the nominal state instead (the planning model's
+/// own prediction), without the estimator: the baseline that shows what feedback buys.
+/// The step ends when its last period does: succeeded if the pose is within
+/// position_tolerance / heading_tolerance of the target (truth when simulated, else estimate).
+///
+/// pause(): joints held (velocity blended to zero); resume(): the step goes on from the
+/// estimate with its remaining periods; abort(reason): the step ends aborted, the shape
+/// straightens at limited speed and the joints are held. quick_stop(reason): every drive at
+/// once (a fault, a second Ctrl-C).
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "drivers/sim/simulated_tracker.h"
+#include "runtime/control/joints.h"
+#include "runtime/control/setpoint_timeline.h"
+#include "runtime/control/step.h"
+#include "runtime/estimate/state_estimator.h"
+#include "runtime/gait/gait_service.h"
+#include "runtime/model/joint_limits.h"
+#include "runtime/model/units.h"
+
+namespace anguilla::control {
+
+struct ExecutorOptions {
+  model::EelParameters planning_model;  ///< the solver's model (linear drag)
+  model::Units units;
+  model::JointLimits limits;
+  double replan_fraction = 0.5;   ///< when in a period the next period's solve starts
+  double start_delay = 0.25;      ///< [s] from a step's start to its first gait (no move)
+  double position_tolerance = 0.3;  ///< [m] step success (executor.h; README justifies it)
+  double heading_tolerance = 0.15;  ///< [rad]
+  double bring_up_timeout = 5.0;    ///< [s] drives to operation enabled
+  bool open_loop = false;
+  /// Pose fixes from the simulated tracker (sim backends): where they go. Default: straight
+  /// into the estimator; the app may route them over DDS instead.
+  std::function<void(double t_stamp, const Eigen::Vector3d& pose_si)> fix_sink;
+  struct Tracker {
+    double rate_hz = 0.0;  ///< 0 = no simulated fixes
+    double position_std = 0.02, heading_std = 0.02, latency = 0.1;
+    std::uint64_t seed = 1;
+  } tracker;
+};
+
+/// One period's gait as it started (the run log's "period" event).
+struct PeriodEvent {
+  std::uint64_t step = 0;
+  StepKind kind = StepKind::kForward;
+  int period = 0;  ///< 0-based within the step
+  gait::GaitSource source = gait::GaitSource::kWave;
+  double solve_ms = 0.0, j = 0.0;
+  std::string note;
+  double t = 0.0;
+  Pose2 estimate{}, target{};
+  std::optional<Pose2> truth;
+};
+
+/// Every cycle (the run log's "state" lines are decimated from these).
+struct CycleSample {
+  double t = 0.0;
+  Eigen::VectorXd z_estimate;   ///< SI
+  Eigen::MatrixXd covariance;   ///< SI
+  Eigen::Vector3d body_velocity;  ///< (vx, vy, omega) of the middle link, its body frame, SI
+  std::optional<Pose2> truth;
+  Eigen::VectorXd joints, joint_velocities, setpoints, setpoint_velocities;
+};
+
+/// What the app listens to; called on the control thread: must only queue.
+struct ExecutorObserver {
+  std::function<void(const CycleSample&)> on_cycle;
+  std::function<void(const PeriodEvent&)> on_period;
+  std::function<void(const StepResult&)> on_step_end;
+  std::function<void(double t, const std::string& reason)> on_fault;
+};
+
+enum class ExecutorState { kIdle, kRunning, kPaused, kStopping, kFaulted };
+const char* to_string(ExecutorState state);
+
+struct ExecutorStatus {
+  ExecutorState state = ExecutorState::kIdle;
+  std::uint64_t step = 0;  ///< running step id (0: none)
+  std::string step_label;
+  StepKind kind = StepKind::kHold;
+  double progress = 0.0;  ///< of the running step, [0, 1]
+  std::string last_error;
+  double t = 0.0;
+};
+
+struct ExecutorCounters {
+  std::uint64_t cycles = 0, deadline_misses = 0, periods = 0, fallbacks = 0, faults = 0;
+  double max_velocity_jump = 0.0;  ///< [rad/s] largest setpoint velocity change at a gait change
+  double max_velocity_change = 0.0;  ///< [rad/s] largest cycle-to-cycle change anywhere
+  std::vector<double> cycle_cpu_us;  ///< real-time loop only (kept for the summary)
+};
+
+class Executor {
+ public:
+  Executor(Joints& joints, estimate::StateEstimator& estimator, gait::GaitService& gaits,
+           ExecutorOptions options, ExecutorObserver observer = {});
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  /// Starts the drives and cycles until every drive is operation enabled; then the estimate
+  /// starts at rest at the world origin with the measured shape. Throws std::runtime_error
+  /// (with the master's events) if that takes longer than bring_up_timeout.
+  void bring_up();
+  /// Real time: starts the control thread (cycles at the master's control period).
+  void run_realtime();
+  void stop_realtime();
+
+  /// Queues a step (it starts after the steps before it). Thread-safe. Throws
+  /// std::invalid_argument naming the value for a malformed request (NaN, |turn| > pi, ...),
+  /// std::runtime_error if the executor is faulted.
+  std::uint64_t start_step(const StepRequest& request);
+  /// The step's result once it ended (handed out once).
+  std::optional<StepResult> result(std::uint64_t id);
+  /// Stepped: runs cycles for at most `slice_s` of wall time or until step `id` ended.
+  /// Real time: waits on the control thread for at most `slice_s`.
+  std::optional<StepResult> wait(std::uint64_t id, double slice_s);
+  /// Runs (stepped) or waits (real time) for `seconds` of run time.
+  void wait_for(double seconds);
+
+  void pause();
+  void resume();
+  void abort(const std::string& reason);
+  void quick_stop(const std::string& reason);
+
+  ExecutorStatus status() const;
+  ExecutorCounters counters() const;
+  /// The latest cycle's sample (SI).
+  CycleSample latest() const;
+  /// Run time [s] of the latest cycle.
+  double now() const;
+  bool stepped() const { return joints_.stepped(); }
+  Joints& joints() { return joints_; }
+
+  /// One control cycle (the control thread, or the stepped caller).
+  void cycle();
+
+ private:
+  struct Active;
+  enum class Command { kNone, kPause, kResume, kAbort, kQuickStop };
+  void apply_command(Command command, const std::string& reason);
+  void feed_tracker();
+  sim::TrackerOptions tracker_options() const;
+  void handle_master_events();
+  void fault(const std::string& reason);
+  void take_requests();
+  void begin(Active& a);
+  void advance(Active& a);
+  void schedule_period(Active& a);
+  void finish(Active& a, StepOutcome outcome, const std::string& reason);
+  Pose2 estimate_pose() const;
+  std::optional<Pose2> truth_pose() const;
+  Eigen::VectorXd predicted_start(const Active& a, double t_start);
+  gait::GaitQuery period_query(const Active& a, const Eigen::VectorXd& z0) const;
+  void publish_status();
+
+  Joints& joints_;
+  can::Cia402Master& master_;
+  estimate::StateEstimator& estimator_;
+  gait::GaitService& gaits_;
+  ExecutorOptions options_;
+  ExecutorObserver observer_;
+  double period_s_;      ///< control period [s]
+  double gait_period_s_; ///< gait period [s]
+  Nanoseconds t0_{0};    ///< clock time of run time 0
+  double t_ = 0.0;       ///< run time of the current cycle
+  std::unique_ptr<SetpointTimeline> timeline_;
+  std::unique_ptr<Active> active_;
+  Eigen::VectorXd z_nominal_;  ///< open loop: the planning model's own state
+  double t_nominal_ = 0.0;
+  Eigen::VectorXd last_setpoint_, last_setpoint_velocity_;
+  bool faulted_ = false;
+  std::string fault_reason_;
+  std::unique_ptr<sim::SimulatedTracker> tracker_;
+  double next_fix_time_ = 0.0;
+
+  mutable std::mutex mutex_;  // guards everything below
+  std::condition_variable changed_;
+  std::deque<std::pair<std::uint64_t, StepRequest>> requests_;
+  std::map<std::uint64_t, StepResult> results_;
+  std::uint64_t next_id_ = 1;
+  std::deque<std::pair<Command, std::string>> commands_;
+  ExecutorStatus status_;
+  ExecutorCounters counters_;
+  CycleSample latest_;
+
+  std::atomic<bool> loop_stop_{false};
+  std::thread loop_;
+};
+
+/// The number of periods the runtime chooses for a step of `amount` (m or rad) when none is
+/// given: enough that each period asks for at most `fraction` of what the primitive's wave
+/// does in one period from rest (so each per-period target is comfortably reachable).
+int default_periods(const model::EelParameters& params, const gait::FourierBasis& basis,
+                    const model::Units& units, StepKind kind, double amount,
+                    double fraction = 0.8);
+
+}  // namespace anguilla::control

@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// Steps: what a mission, `--do` or teleop asks the executor for, and how each one ended.
+///
+/// Units SI (m, rad, s), world frame (ROS REP 103). Swimming steps are relative to the pose
+/// where the step begins: forward towards the head (negative = tail first), turn
+/// counter-clockwise positive (|angle| <= pi), parallel towards the body's left (+y of the
+/// body frame). Each swims one or more gait periods (eel parameters: the period of the
+/// robot's configuration); `periods` unset lets the runtime choose (executor.h).
+///
+///   StepRequest{StepKind::kForward, 3.0}             // 3 m ahead, periods chosen
+///   StepRequest{StepKind::kTurn, M_PI / 2, 4}        // a quarter turn in 4 periods
+///   StepRequest{StepKind::kHold, 2.0}                // joints held 2 s, the body glides
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace anguilla::control {
+
+enum class StepKind { kForward, kTurn, kParallel, kHold, kStop };
+const char* to_string(StepKind kind);
+
+struct StepRequest {
+  StepKind kind = StepKind::kHold;
+  double amount = 0.0;  ///< forward/parallel [m], turn [rad], hold [s]; unused for stop
+  std::optional<int> periods;
+  std::optional<double> timeout;  ///< [s] from the step's start; nullopt = none
+  std::string label;              ///< how the user wrote it ("forward:3.0", "mission.lua:7")
+};
+
+enum class StepOutcome { kSucceeded, kFailed, kAborted };
+const char* to_string(StepOutcome outcome);
+
+using Pose2 = std::array<double, 3>;  ///< x [m], y [m], theta [rad], world frame
+
+struct StepResult {
+  std::uint64_t id = 0;
+  StepRequest request;
+  StepOutcome outcome = StepOutcome::kFailed;
+  std::string reason;  ///< "" when succeeded
+  Pose2 target{}, estimate{};
+  std::optional<Pose2> truth;  ///< simulated runs only
+  double position_error = 0.0;  ///< [m]: truth-to-target when known, else estimate-to-target
+  double heading_error = 0.0;   ///< [rad], wrapped to (-pi, pi]
+  int periods = 0;              ///< gait periods played
+  double energy = 0.0;          ///< sum of the played gaits' |alpha|^2 (model units)
+  double t_start = 0.0, t_end = 0.0;  ///< run time [s]
+};
+
+}  // namespace anguilla::control
