@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <stdexcept>
@@ -17,6 +18,7 @@
 #include "drivers/can/socket_can_channel.h"
 #include "drivers/sim/simulated_joint_driver.h"
 #include "runtime/app/cli_common.h"
+#include "runtime/config/robot_config.h"
 #include "runtime/app/commands.h"
 
 namespace anguilla::app {
@@ -27,6 +29,10 @@ std::atomic<bool> g_stop{false};
 void request_stop(int) { g_stop.store(true); }
 
 struct SimOptions {
+  std::string config;  ///< --config FILE; empty = REEL II's built-in file
+  /// The robot config's simulated driver: what no option sets (servo inertia and damping,
+  /// link mass, inertia, length, body link) comes from here.
+  sim::SimulatedJointDriverConfig base;
   std::string interface;
   std::vector<int> nodes{1, 2, 3, 4};
   double counts_per_radian = can::JointScaling{}.counts_per_radian;
@@ -100,8 +106,34 @@ void apply_fault(sim::SimulatedJointDriver& driver, const ScheduledFault& f) {
   std::fprintf(stderr, "anguilla sim: injected %s on node %d\n", f.kind.c_str(), f.node);
 }
 
+/// Every option the command line left out takes the robot config's value (`--config FILE`,
+/// else REEL II's); a bad file throws config::ConfigError here, before any socket is opened.
+void apply_robot_config(const CLI::App& cmd, SimOptions* o) {
+  const config::RobotConfig robot = config::load_robot_config_or_default(o->config);
+  const sim::SimulatedJointDriverConfig& s = o->base = config::sim_driver_config(robot);
+  const auto unset = [&](const char* flag) { return cmd.count(flag) == 0; };
+  if (unset("--can")) o->interface = robot.can.interface;
+  if (unset("--nodes")) o->nodes = s.node_ids;
+  if (unset("--counts-per-radian")) o->counts_per_radian = s.scaling.counts_per_radian;
+  if (unset("--servo-period-us")) o->servo_period_us = robot.sim.servo_period_s * 1e6;
+  if (unset("--bandwidth-hz")) o->bandwidth_hz = s.servo.bandwidth_hz;
+  if (unset("--max-velocity")) o->max_velocity = s.servo.max_velocity;
+  if (unset("--max-torque")) o->max_torque = s.servo.max_torque;
+  if (unset("--encoder-noise")) o->encoder_noise = s.encoder.noise_std;
+  if (unset("--encoder-resolution")) o->encoder_resolution = s.encoder.resolution;
+  model::EelParameters body = s.body;
+  if (!unset("--links")) body.n_links = o->body.n_links;
+  if (!unset("--mu-perp")) body.mu_perp = o->body.mu_perp;
+  if (!unset("--mu-par")) body.mu_par = o->body.mu_par;
+  o->body = body;
+  if (unset("--drag")) o->drag = model::to_string(s.body.drag);
+  if (unset("--seed")) o->seed = s.seed;
+  std::fprintf(stderr, "anguilla sim: robot '%s' from %s, CAN interface %s\n", robot.name.c_str(),
+               robot.source.c_str(), o->interface.c_str());
+}
+
 void run_sim(const SimOptions& o) {
-  sim::SimulatedJointDriverConfig config;
+  sim::SimulatedJointDriverConfig config = o.base;
   config.node_ids = o.nodes;
   config.scaling.counts_per_radian = o.counts_per_radian;
   config.servo.bandwidth_hz = o.bandwidth_hz;
@@ -116,7 +148,7 @@ void run_sim(const SimOptions& o) {
   if (!(o.servo_period_us >= 10.0 && o.servo_period_us <= 100000.0))
     throw std::invalid_argument(
         fmt::format("--servo-period-us {} not in [10, 100000]", o.servo_period_us));
-  config.servo_period = can::Nanoseconds{static_cast<std::int64_t>(o.servo_period_us * 1000.0)};
+  config.servo_period = can::Nanoseconds{std::llround(o.servo_period_us * 1000.0)};
   config.validate();
   std::vector<ScheduledFault> faults;
   for (const std::string& spec : o.faults) {
@@ -177,9 +209,13 @@ void add_sim_command(CLI::App& app) {
       "Answers a CiA 402 master (e.g. the runtime) on the interface like the robot's four drives: "
       "NMT, SDO, SYNC-driven PDOs, heartbeat, EMCY. Prints the simulated eel's ground-truth pose "
       "every --report-period seconds. Example: anguilla sim --can vcan0 --fault "
-      "drop-heartbeat:2@3\n");
-  cmd->add_option("--can", o->interface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
-      ->required();
+      "drop-heartbeat:2@3\n"
+      "Defaults come from the robot configuration (--config FILE, else REEL II's built-in "
+      "file; the defaults shown are REEL II's); a flag given overrides it.\n");
+  cmd->add_option("--config", o->config, "robot configuration file (YAML); default: REEL II's");
+  cmd->add_option("--can", o->interface,
+                  "CAN interface (SocketCAN), e.g. vcan0 or can0; default: the config's "
+                  "can.interface");
   cmd->add_option("--nodes", o->nodes, "node ids of the joints' drives, in joint order")
       ->delimiter(',')
       ->capture_default_str();
@@ -207,7 +243,10 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--fault", o->faults,
                   fmt::format("schedule a fault <kind>:<node>@<seconds>; kinds: {}", fault_kinds()));
   cmd->add_option("--seed", o->seed, "seed of the encoder noise")->capture_default_str();
-  cmd->callback([o] { run_sim(*o); });
+  cmd->callback([o, cmd] {
+    apply_robot_config(*cmd, o.get());
+    run_sim(*o);
+  });
 }
 
 }  // namespace anguilla::app

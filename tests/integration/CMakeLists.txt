@@ -2,6 +2,10 @@
 # and stepped (deterministic, faster than real time).
 add_test(NAME gait_cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gait_cli_test.sh $<TARGET_FILE:anguilla>)
+# `anguilla sim --config`: bad robot files refused before any socket; flags override the file.
+add_test(NAME sim_config_cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_config_cli_test.sh $<TARGET_FILE:anguilla>)
+set_tests_properties(sim_config_cli_test PROPERTIES LABELS integration)
 
 anguilla_add_test(joints_over_virtual_can_test
   SOURCES joints_over_virtual_can_test.cpp
