@@ -14,7 +14,7 @@
 /// timing, ...): the message names the key of the pair that the file gives. Two messages have
 /// no key: a YAML syntax error, "<file>:<line>: (yaml): <why> (got <that line>)", and a file
 /// that cannot be read, "<file>:0: (file): cannot read: <reason> (got <path>)"; key() is ""
-/// for both. The ranges are listed beside each key in robots/reel2.yaml.
+/// for both (and for a file that is not a map of sections, shown as "(top level)"). The ranges are listed beside each key in robots/reel2.yaml.
 /// Keys left out take REEL II's defaults (the struct defaults below, which equal the embedded
 /// file's values: tests/unit/config checks it), so a user's file lists only what differs.
 ///
@@ -139,6 +139,8 @@ struct RobotConfig {
   std::string cache_dir = "~/.cache/anguilla/gaits";  ///< `cache.dir`; "~" is $HOME
   bool cache_enabled = true;                          ///< `cache.enabled`
 
+  /// The DDS topic namespace "rt/<name>/", e.g. topic_prefix() + "state" == "rt/eel/state".
+  std::string topic_prefix() const { return "rt/" + name + "/"; }
   /// Gait period in model time units (gait.period_s / units.seconds_per_unit).
   double model_period() const { return units.time_from_si(gait.period_s); }
 };

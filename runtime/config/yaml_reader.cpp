@@ -99,7 +99,7 @@ std::string YamlValue::kind() const {
   if (node_.IsMap()) return "a map";
   if (node_.Tag() == "!") return "quoted text";
   if (node_.Tag() != "?") return fmt::format("a value tagged {}", node_.Tag());
-  return "text";
+  return "a single value";
 }
 
 std::string YamlValue::plain_scalar(const char* expected) const {

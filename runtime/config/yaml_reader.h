@@ -9,12 +9,11 @@
 /// in the file is the one reported; an unknown key names the nearest known one.
 ///
 /// Example:
-///   YamlValue root(parse_yaml(text, "mine.yaml"), "", 1, "mine.yaml");
-///   std::vector<KeySpec> keys{
-///       KeySpec::leaf("rate_hz", [&](const YamlValue& v) { rate = v.number(closed(10, 2000,
-///       "Hz")); }),
-///   };
-///   read_section(root, keys, leaf_paths(keys), {});
+///   const std::string file = "mine.yaml";  // must outlive every YamlValue of it
+///   double rate = 0;
+///   std::vector<KeySpec> keys{KeySpec::leaf(
+///       "rate_hz", [&](const YamlValue& v) { rate = v.number(closed(10, 2000, "Hz")); })};
+///   read_section(YamlValue(parse_yaml(text, file), "", 1, file), keys, key_paths(keys), {});
 
 #include <cstdint>
 #include <functional>
@@ -59,7 +58,7 @@ inline Range open_closed(double lo, double hi, std::string_view unit = {}) {
 
 /// One value of a YAML file and where it is: its file, its line (1-based; for a key's value,
 /// the key's line) and its dotted key path. Every accessor checks the type and throws
-/// ConfigError naming the path, the line and the value.
+/// ConfigError naming the path, the line and the value. `file` is held by reference.
 class YamlValue {
  public:
   YamlValue(YAML::Node node, std::string path, int line, const std::string& file);

@@ -139,6 +139,7 @@ TEST(RobotConfig, UserFileOverridesOnlyItsKeys) {
   expected.units.seconds_per_unit = 0.5;
   expect_same(got, expected);
   EXPECT_EQ(got.source, "mini.yaml");
+  EXPECT_EQ(got.topic_prefix() + "state", "rt/mini/state");
   EXPECT_DOUBLE_EQ(got.model_period(), 2.0 * M_PI / 0.5);
 }
 
@@ -213,6 +214,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "unknown key; did you mean control.rate_hz?", "200"},
         BadCase{"UnknownKeyInAnotherSection", "rate_hz: 200\n", 1, "rate_hz",
                 "did you mean control.rate_hz?", "200"},
+        BadCase{"UnknownKeyPrefersItsSection", "dds:\n  rate_hz: 50\n", 2, "dds.rate_hz",
+                "did you mean dds.state_rate_hz?", "50"},
         BadCase{"UnknownSection", "modle:\n  links: 5\n", 1, "modle", "did you mean model?",
                 "{links: 5}"},
         BadCase{"UnknownNestedKey", "sim:\n  servo:\n    bandwith_hz: 10\n", 3,
@@ -227,6 +230,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "expected a section (a map of keys), got a list", "[1, 2]"},
         BadCase{"WrongTypeMapForNumber", "solver:\n  tolerance: {a: 1}\n", 2, "solver.tolerance",
                 "expected a number, got a map", "{a: 1}"},
+        BadCase{"WrongTypeNumberForList", "can:\n  node_ids: 1\n", 2, "can.node_ids",
+                "expected a list, got a single value", "1"},
         BadCase{"WrongTypeListForText", "name: [eel]\n", 1, "name", "expected text, got a list",
                 "[eel]"},
         BadCase{"WrongTypeFraction", "model:\n  links: 5.5\n", 2, "model.links",
