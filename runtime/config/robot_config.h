@@ -14,7 +14,8 @@
 /// timing, ...): the message names the key of the pair that the file gives. Two messages have
 /// no key: a YAML syntax error, "<file>:<line>: (yaml): <why> (got <that line>)", and a file
 /// that cannot be read, "<file>:0: (file): cannot read: <reason> (got <path>)"; key() is ""
-/// for both (and for a file that is not a map of sections, shown as "(top level)"). The ranges are listed beside each key in robots/reel2.yaml.
+/// for both (and for a file that is not a map of sections, shown as "(top level)").
+/// The ranges are listed beside each key in robots/reel2.yaml.
 /// Keys left out take REEL II's defaults (the struct defaults below, which equal the embedded
 /// file's values: tests/unit/config checks it), so a user's file lists only what differs.
 ///
