@@ -10,6 +10,7 @@
 namespace anguilla::app {
 
 void add_gait_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_topics_command(CLI::App& app);

@@ -21,12 +21,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "anguilla 0.1.0");
   anguilla::app::add_gait_command(app);
+  anguilla::app::add_run_command(app);
   anguilla::app::add_sim_command(app);
   anguilla::app::add_echo_command(app);
   anguilla::app::add_topics_command(app);
   anguilla::app::add_publish_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // the command has said why
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::exception& e) {

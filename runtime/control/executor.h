@@ -66,11 +66,17 @@ struct ExecutorOptions {
   model::Units units;
   model::JointLimits limits;
   double replan_fraction = 0.5;   ///< when in a period the next period's solve starts
-  double start_delay = 0.25;      ///< [s] from a step's start to its first gait (no move)
+  double start_delay = 0.3;       ///< [s] from a step's start to its first gait (its solve)
+  /// Real time: how much longer a step's first gait may wait for its solve, joints held,
+  /// before the fallback is played (later periods never wait: they follow a moving body).
+  double first_gait_wait = 2.0;
   double position_tolerance = 0.3;  ///< [m] step success (executor.h; README justifies it)
   double heading_tolerance = 0.15;  ///< [rad]
   double bring_up_timeout = 5.0;    ///< [s] drives to operation enabled
   bool open_loop = false;
+  /// Model-error feedforward gain: after each period, bias += gain * (estimate - intended end)
+  /// (body frame), and the next period aims at its intended end minus the bias. 0 = off.
+  double bias_gain = 0.7;
   /// Pose fixes from the simulated tracker (sim backends): where they go. Default: straight
   /// into the estimator; the app may route them over DDS instead.
   std::function<void(double t_stamp, const Eigen::Vector3d& pose_si)> fix_sink;

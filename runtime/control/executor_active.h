@@ -27,11 +27,17 @@ struct Executor::Active {
   int completed = 0;       ///< periods played to their end (pause/resume keeps count)
   double next_boundary = 0.0;  ///< start time of the next period's gait
   double replan_at = 0.0;      ///< when to submit the next period's solve
+  double first_deadline = 0.0; ///< real time: the latest start of the first gait before a fallback
+  int first_period = 0;        ///< the period the step (or its resume) began with
   double last_end = 0.0;       ///< end of the last queued gait
   std::vector<double> period_ends;  ///< end time of each queued period's gait
   std::optional<gait::GaitService::Ticket> ticket;
   gait::GaitQuery query;  ///< of the ticket, for its fallback
-  Pose2 period_target{};
+  Pose2 period_target{};   ///< the queued solve's period: its intended end pose (SI, world)
+  Pose2 playing_target{};  ///< the same for the period now playing
+  /// Model-error feedforward (executor.h): the accumulated miss of this step's periods, in the
+  /// body frame (dx, dy [m], dtheta [rad]); subtracted from the next targets.
+  Pose2 bias{};
   double energy = 0.0;
 };
 

@@ -176,20 +176,12 @@ void Executor::begin(Active& a) {
                         a.request.amount));
   }
   a.started = a.completed;
-  const gait::TravellingWave wave =
-      gait::travelling_wave(options_.planning_model, a.primitive, gaits_.basis().harmonics(),
-                            gaits_.basis().period(), reversed(a.request.kind, a.request.amount));
-  a.shape0 = wave.shape0;
-  const Eigen::VectorXd from = timeline_->sample(start).position;
-  if ((from - a.shape0).cwiseAbs().maxCoeff() > 1e-3) {
-    a.next_boundary = timeline_->append_move(
-        a.shape0,
-        SetpointTimeline::move_duration(from, a.shape0, options_.limits.max_velocity,
-                                        options_.limits.max_acceleration),
-        start);
-  } else {
-    a.next_boundary = timeline_->append_hold(options_.start_delay, start);
-  }
+  a.first_period = a.completed;
+  // Gaits start from the current shape: the solver finds a gait from any shape (a reshaping
+  // move first would itself swim the body, up to a metre between the turn's and the parallel
+  // wave's shapes, measured). The first gait starts after start_delay, time for its solve.
+  a.next_boundary = timeline_->append_hold(options_.start_delay, start);
+  a.first_deadline = a.next_boundary + options_.first_gait_wait;
   schedule_period(a);
 }
 
@@ -217,6 +209,11 @@ gait::GaitQuery Executor::period_query(const Active& a, const Eigen::VectorXd& z
   q.z_target[si::kX] = z0[si::kX] + (tx - z0[si::kX]) / left;
   q.z_target[si::kY] = z0[si::kY] + (ty - z0[si::kY]) / left;
   q.z_target[si::kTheta] = z0[si::kTheta] + gait::wrap_angle(a.target[2] - z0[si::kTheta]) / left;
+  // Aim off by the model error the previous periods showed (a repeatable miss is taken out).
+  const double c = std::cos(z0[si::kTheta]), s = std::sin(z0[si::kTheta]);
+  q.z_target[si::kX] -= u.length_from_si(c * a.bias[0] - s * a.bias[1]);
+  q.z_target[si::kY] -= u.length_from_si(s * a.bias[0] + c * a.bias[1]);
+  q.z_target[si::kTheta] -= a.bias[2];
   q.weights = Eigen::VectorXd::Zero(z0.size());
   q.weights.head<3>().setOnes();
   return q;
@@ -225,9 +222,12 @@ gait::GaitQuery Executor::period_query(const Active& a, const Eigen::VectorXd& z
 void Executor::schedule_period(Active& a) {
   const Eigen::VectorXd z0 = predicted_start(a, a.next_boundary);
   a.query = period_query(a, z0);
+  // The intended end: the query's target with the feedforward taken back out.
   const model::Units& u = options_.units;
-  a.period_target = {u.length_to_si(a.query.z_target[si::kX]),
-                     u.length_to_si(a.query.z_target[si::kY]), a.query.z_target[si::kTheta]};
+  const double c = std::cos(z0[si::kTheta]), s = std::sin(z0[si::kTheta]);
+  a.period_target = {u.length_to_si(a.query.z_target[si::kX]) + c * a.bias[0] - s * a.bias[1],
+                     u.length_to_si(a.query.z_target[si::kY]) + s * a.bias[0] + c * a.bias[1],
+                     a.query.z_target[si::kTheta] + a.bias[2]};
   a.ticket = gaits_.submit(a.query);
 }
 
@@ -253,12 +253,20 @@ void Executor::advance(Active& a) {
   }
   // The next period's gait is needed by the next setpoint: take the solve (stepped: wait for
   // it; real time: whatever is ready, else a fallback).
-  if (a.ticket && t_sp >= a.next_boundary) {
+  if (a.ticket && t_sp >= a.next_boundary - 1e-9) {
     std::optional<gait::GaitPlan> plan;
     if (joints_.stepped()) {
       plan = gaits_.take(*a.ticket);
     } else {
       plan = gaits_.poll(*a.ticket);
+      if (!plan && a.started == a.first_period &&
+          t_sp < a.first_deadline) {
+        // The step's first gait may wait for its solve (the joints are held, nothing is
+        // interrupted): push its start back by a control period.
+        timeline_->hold_at(t_sp);
+        a.next_boundary = t_sp + period_s_;
+        return;
+      }
       if (!plan) {
         gaits_.cancel(*a.ticket);
         plan = gaits_.fallback(a.query, fmt::format("the solve missed its deadline ({:.3f} s)",
@@ -266,6 +274,16 @@ void Executor::advance(Active& a) {
       }
     }
     a.ticket.reset();
+    if (a.started > a.first_period && !options_.open_loop && options_.bias_gain > 0.0) {
+      // The previous period ends now: its miss, in the body frame, feeds the next targets.
+      const Pose2 now = estimate_pose();
+      const double c = std::cos(now[2]), s = std::sin(now[2]);
+      const double dx = now[0] - a.playing_target[0], dy = now[1] - a.playing_target[1];
+      a.bias[0] += options_.bias_gain * (c * dx + s * dy);
+      a.bias[1] += options_.bias_gain * (-s * dx + c * dy);
+      a.bias[2] += options_.bias_gain * gait::wrap_angle(now[2] - a.playing_target[2]);
+    }
+    a.playing_target = a.period_target;
     const bool fallback =
         plan->source == gait::GaitSource::kFallback || plan->source == gait::GaitSource::kWave;
     a.last_end = timeline_->append_gait(plan->gait, a.next_boundary);

@@ -85,7 +85,7 @@ void SetpointTimeline::push(Segment s, std::optional<double> start) {
   const Eigen::VectorXd du = end.velocity - first.velocity;
   if (du.cwiseAbs().maxCoeff() > 1e-12) {
     s.blend_du = du;
-    s.blend_tau = std::min(blend_time_, 0.5 * length);
+    s.blend_tau = s.kind == Kind::kHold ? blend_time_ : std::min(blend_time_, 0.5 * length);
   }
   segments_.push_back(std::move(s));
 }
@@ -142,9 +142,17 @@ const SetpointTimeline::Segment* SetpointTimeline::active(double t) const {
 
 JointSetpoint SetpointTimeline::sample(double t) const {
   const Segment* s = active(t);
-  if (t >= s->t1) {  // past the end: hold the final shape
+  if (t >= s->t1) {
+    // Past the end: hold the final shape, the end velocity blended to zero like a hold
+    // segment appended there would (push()).
     JointSetpoint out = sample_segment(*s, s->t1, true);
-    out.velocity.setZero();
+    const double x = (t - s->t1) / blend_time_;
+    if (x < 1.0) {
+      out.position += out.velocity * (blend_time_ * x * (1.0 - x) * (1.0 - x));
+      out.velocity *= (1.0 - x) * (1.0 - 3.0 * x);
+    } else {
+      out.velocity.setZero();
+    }
     return out;
   }
   return sample_segment(*s, t, true);

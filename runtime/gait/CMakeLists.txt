@@ -1,4 +1,4 @@
 anguilla_add_library(gait
   SOURCES fourier_basis.cpp gait.cpp gait_flow.cpp travelling_wave.cpp basis_solver.cpp primitive.cpp
-          gait_file.cpp paper_reproduction.cpp gait_limits.cpp gait_cache.cpp gait_service.cpp
+          gait_file.cpp paper_reproduction.cpp gait_limits.cpp gait_cache.cpp gait_service.cpp shape_limits.cpp
   DEPS anguilla_model Ceres::ceres nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog Threads::Threads)

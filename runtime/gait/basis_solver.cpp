@@ -64,6 +64,40 @@ class PenaltyCost final : public ceres::CostFunction {
   mutable Eigen::MatrixXd jacobian_;
 };
 
+// Hinge residuals sqrt(w) max(0, excess) of the sampled joint limits (shape_limits.h): linear
+// in alpha where active, so their Jacobian rows are the limits' gradients.
+class LimitCost final : public ceres::CostFunction {
+ public:
+  LimitCost(const std::vector<LimitRow>* rows, int per_joint, int na, double weight)
+      : rows_(rows), per_joint_(per_joint), scale_(std::sqrt(weight)) {
+    set_num_residuals(static_cast<int>(rows->size()));
+    mutable_parameter_block_sizes()->push_back(na);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const int na = parameter_block_sizes()[0];
+    const Eigen::Map<const Eigen::VectorXd> alpha(parameters[0], na);
+    const Eigen::VectorXd a = alpha;
+    const bool want = jacobians != nullptr && jacobians[0] != nullptr;
+    for (std::size_t i = 0; i < rows_->size(); ++i) {
+      const LimitRow& row = (*rows_)[i];
+      const double e = row.excess(a, per_joint_);
+      residuals[i] = scale_ * e;
+      if (want) {
+        Eigen::Map<Eigen::VectorXd> jrow(jacobians[0] + i * na, na);
+        jrow.setZero();
+        if (e != 0.0) jrow.segment(row.joint * per_joint_, per_joint_) = scale_ * row.g;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const std::vector<LimitRow>* rows_;
+  int per_joint_;
+  double scale_;
+};
+
 class ProgressCallback final : public ceres::IterationCallback {
  public:
   ProgressCallback(const double* alpha, int na, double gamma, int* iterations,
@@ -158,6 +192,10 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::V
   ceres::Problem problem(problem_options);
   problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma), nullptr,
                            alpha.data());
+  if (!limit_rows_.empty())
+    problem.AddResidualBlock(
+        new LimitCost(&limit_rows_, basis_.per_joint(), na, options_.limit_weight), nullptr,
+        alpha.data());
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options_.max_iterations_per_stage;
@@ -201,7 +239,11 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   std::vector<int> rows;
   for (int i = 0; i < model::state_index::kR && i < n; ++i)
     if (w[i] > 0.0) rows.push_back(i);
-  const int k = static_cast<int>(rows.size());
+  const int k_state = static_cast<int>(rows.size());
+  int k = k_state;
+  // Joint limits: sampled inequalities that became active, held as equalities at their bound.
+  const int per = basis_.per_joint();
+  std::vector<std::pair<const LimitRow*, double>> active;
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
   auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
@@ -212,26 +254,58 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     }
     const Eigen::VectorXd e = state_error(end, z_target);
     c->resize(k);
-    if (a) a->resize(k, na);
-    for (int r = 0; r < k; ++r) {
+    if (a) a->setZero(k, na);
+    for (int r = 0; r < k_state; ++r) {
       (*c)[r] = w[rows[r]] * e[rows[r]];
       if (a) a->row(r) = w[rows[r]] * jac.row(rows[r]);
     }
+    for (int r = 0; r < static_cast<int>(active.size()); ++r) {
+      const LimitRow& row = *active[r].first;
+      (*c)[k_state + r] = row.value(alpha, per) - active[r].second;
+      if (a) a->row(k_state + r).segment(row.joint * per, per) = row.g.transpose();
+    }
     return c->allFinite() && (!a || a->allFinite());
+  };
+  // Adds the most violated sample of each joint (if any) to the active set; true if it grew.
+  auto activate = [&](const Eigen::VectorXd& alpha) {
+    bool grew = false;
+    const int joints = params_.shape_dim();
+    for (int j = 0; j < joints; ++j) {
+      const LimitRow* worst = nullptr;
+      double worst_excess = 1e-9;
+      for (const LimitRow& row : limit_rows_) {
+        if (row.joint != j) continue;
+        const double e = std::abs(row.excess(alpha, per));
+        bool already = false;
+        for (const auto& act : active) already = already || act.first == &row;
+        if (!already && e > worst_excess) {
+          worst_excess = e;
+          worst = &row;
+        }
+      }
+      if (worst) {
+        active.emplace_back(worst, worst->excess(alpha, per) > 0.0 ? worst->hi : worst->lo);
+        grew = true;
+      }
+    }
+    k = k_state + static_cast<int>(active.size());
+    return grew;
   };
 
   const SolveReport before = *report;
   Eigen::VectorXd alpha = report->alpha, c, c_next, d, lambda;
   Eigen::MatrixXd a, a_next;
   Eigen::MatrixXd h = 2.0 * Eigen::MatrixXd::Identity(na, na);
-  Eigen::MatrixXd kkt(na + k, na + k);
-  Eigen::VectorXd rhs(na + k);
+  Eigen::MatrixXd kkt;
+  Eigen::VectorXd rhs;
   bool converged = false;
   int steps = 0;
+  activate(alpha);
   if (constraints(alpha, &c, &a)) {
-    for (int it = 0; it < 60; ++it) {
+    for (int it = 0; it < 80; ++it) {
       if (seconds_since(start) >= options_.time_limit_s) break;
-      kkt.setZero();
+      kkt.setZero(na + k, na + k);
+      rhs.resize(na + k);
       kkt.topLeftCorner(na, na) = h;
       kkt.topRightCorner(na, k) = a.transpose();
       kkt.bottomLeftCorner(k, na) = a;
@@ -242,6 +316,10 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
       lambda = sol.tail(k);
       const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
       if (c.norm() <= 0.1 * options_.tolerance && kkt_residual <= 1e-4 * alpha.norm()) {
+        // Optimal for the active set; go on if another limit sample is now violated.
+        if (static_cast<int>(active.size()) < 4 * params_.shape_dim() && activate(alpha) &&
+            constraints(alpha, &c, &a))
+          continue;
         converged = true;
         break;
       }
@@ -286,7 +364,8 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     report->alpha = alpha;
     evaluate(report->alpha, z0, z_target, report);
   }
-  const bool reached = converged && report->terminal_error <= options_.tolerance;
+  const bool reached = converged && report->terminal_error <= options_.tolerance &&
+                       report->limit_excess <= options_.limits.margin;
   if (!reached) {
     const int iterations = report->iterations;
     *report = before;
@@ -302,6 +381,14 @@ void BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& 
   report->component_error = state_error(report->end_state, z_target);
   report->terminal_error = options_.weights.cwiseProduct(report->component_error).norm();
   report->j = alpha.squaredNorm();
+  report->limit_excess = limit_excess(alpha);
+}
+
+double BasisSolver::limit_excess(const Eigen::VectorXd& alpha) const {
+  double worst = 0.0;
+  for (const LimitRow& row : limit_rows_)
+    worst = std::max(worst, std::abs(row.excess(alpha, basis_.per_joint())));
+  return worst;
 }
 
 SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
@@ -333,6 +420,13 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
           j, z_target[i], z0[i], gap));
   }
 
+  limit_rows_.clear();
+  if (!options_.limits.empty()) {
+    if (options_.limits.max_angle.size() != s || options_.limits.min_angle.size() != s)
+      throw std::invalid_argument(fmt::format("limits list {} joints, the model has {}",
+                                              options_.limits.max_angle.size(), s));
+    limit_rows_ = limit_rows(basis_, z0.tail(s), options_.limits);
+  }
   SolveReport report;
   report.alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
   evaluate(report.alpha, z0, z_target, &report);
@@ -348,23 +442,36 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
        gamma *= options_.gamma_factor) {
     const bool coarse = sqp && !tried_sqp;
     run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report);
-    if (report.terminal_error <= options_.tolerance || out_of_time()) break;
+    if ((report.terminal_error <= options_.tolerance &&
+         report.limit_excess <= options_.limits.margin) ||
+        out_of_time())
+      break;
     if (sqp && !tried_sqp && gamma >= options_.sqp_finish_gamma) {
       tried_sqp = true;
       if (sqp_finish(z0, z_target, start, progress, &report)) break;
     }
   }
   report.time_s = seconds_since(start);
-  report.success = report.terminal_error <= options_.tolerance;
+  report.success = report.terminal_error <= options_.tolerance &&
+                   report.limit_excess <= options_.limits.margin;
   if (report.success) {
     report.message = fmt::format("reached the target: terminal error {:.3g} <= {:.3g}, J = {:.6g}",
                                  report.terminal_error, options_.tolerance, report.j);
   } else {
-    report.message = fmt::format(
-        "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "
-        "iterations{} (returning the best gait found, J = {:.6g})",
-        report.terminal_error, options_.tolerance, report.time_s, report.iterations,
-        out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s) : "", report.j);
+    if (report.terminal_error <= options_.tolerance) {
+      report.message = fmt::format(
+          "the joint limits are not kept: {:.3g} rad beyond them after {:.2f} s and {} "
+          "iterations (returning the best gait found, J = {:.6g})",
+          report.limit_excess - options_.limits.margin, report.time_s, report.iterations,
+          report.j);
+    } else {
+      report.message = fmt::format(
+          "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "
+          "iterations{} (returning the best gait found, J = {:.6g})",
+          report.terminal_error, options_.tolerance, report.time_s, report.iterations,
+          out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s) : "",
+          report.j);
+    }
   }
   return report;
 }

@@ -29,6 +29,7 @@
 
 #include "runtime/gait/fourier_basis.h"
 #include "runtime/gait/gait_flow.h"
+#include "runtime/gait/shape_limits.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
@@ -60,6 +61,11 @@ struct SolveOptions {
   /// Per-component weights W (state_dim entries, >= 0; empty = all ones). A zero leaves that
   /// component of the end state free.
   Eigen::VectorXd weights;
+  /// Joint limits the gait must keep (shape_limits.h; empty = none): hinge residuals of weight
+  /// `limit_weight` in the penalty stages, active constraints in the SQP finish. A gait that
+  /// leaves them by more than their margin is not a success.
+  ShapeLimits limits;
+  double limit_weight = 1e4;
 };
 
 /// One line of progress: after every Ceres iteration and every exact-finish step.
@@ -90,6 +96,8 @@ struct SolveReport {
   int iterations = 0;
   double gamma = 0.0;  ///< last penalty weight used
   double time_s = 0.0;
+  /// Largest sampled excess over the joint limits (0: within; only with SolveOptions::limits).
+  double limit_excess = 0.0;
   std::vector<SolveStage> stages;
 };
 
@@ -126,8 +134,11 @@ class BasisSolver {
   model::EelParameters params_;
   FourierBasis basis_;
   SolveOptions options_;
+  double limit_excess(const Eigen::VectorXd& alpha) const;
+
   GaitFlow flow_;
   GaitFlow coarse_flow_;
+  std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape
 };
 
 /// Wraps an angle to (-pi, pi].

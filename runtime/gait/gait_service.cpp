@@ -160,6 +160,14 @@ GaitPlan GaitService::solve(const Job& job) {
 
   SolveOptions options = options_;
   options.weights = q.weights;
+  // The joint limits in model units (gait_limits.h checks the result in SI afterwards).
+  options.limits.min_angle = Eigen::Map<const Eigen::VectorXd>(limits_.min_angle.data(),
+                                                               limits_.joints());
+  options.limits.max_angle = Eigen::Map<const Eigen::VectorXd>(limits_.max_angle.data(),
+                                                               limits_.joints());
+  options.limits.max_velocity = limits_.max_velocity * units_.seconds_per_unit;
+  options.limits.max_acceleration =
+      limits_.max_acceleration * units_.seconds_per_unit * units_.seconds_per_unit;
   BasisSolver solver(params_, basis_, options);
   const auto start = std::chrono::steady_clock::now();
   SolveReport report;

@@ -1,0 +1,389 @@
+#include "runtime/app/run_session.h"
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "runtime/app/bus_cli.h"
+#include "runtime/app/python_script.h"
+#include "runtime/app/run_log.h"
+#include "runtime/bus/bus_time.h"
+#include "runtime/bus/command_subscriber.h"
+#include "runtime/bus/conversions.h"
+#include "runtime/bus/state_publisher.h"
+#include "runtime/bus/topics.h"
+#include "runtime/control/joints.h"
+#include "runtime/estimate/state_estimator.h"
+#include "runtime/gait/gait_service.h"
+
+namespace anguilla::app {
+
+using json = nlohmann::json;
+namespace si = model::state_index;
+
+namespace {
+
+std::atomic<int> g_interrupts{0};
+extern "C" void on_sigint(int) { g_interrupts.fetch_add(1); }
+
+json pose_json(const control::Pose2& p) { return json::array({p[0], p[1], p[2]}); }
+json vec_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+}  // namespace
+
+void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
+  cmd->add_flag("--sim", o.sim, "The simulated eel in-process (the default)");
+  cmd->add_flag("--fast", o.fast,
+                "With --sim: stepped simulated time, as fast as the CPU allows (deterministic)");
+  cmd->add_option("--can", o.can_interface, "The robot's drives on this SocketCAN interface");
+  cmd->add_option("--config", o.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...");
+  cmd->add_flag("--open-loop", o.open_loop,
+                "Solve every gait from the nominal state, without the estimator (baseline)");
+  cmd->add_flag("--no-cache", o.no_cache, "Solve every gait afresh (no gait cache)");
+  cmd->add_option("--fixes", o.fixes_hz, "Simulated pose-fix rate [Hz] (0: none; default: config)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--log", o.log_path, "Write the run log (JSON lines) here");
+  cmd->add_option("--log-rate", o.log_rate_hz, "Rate of the log's state lines [Hz]")
+      ->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--plot", o.plot_path, "Plot the path and the estimate's error to FILE.png");
+  cmd->add_option("--seed", o.seed, "Seed of the simulated noise (encoders, tracker)")
+      ->check(CLI::Range(static_cast<std::int64_t>(0), static_cast<std::int64_t>(1) << 53));
+  cmd->add_flag("--no-dds", o.no_dds, "Run without the DDS bus");
+  cmd->add_flag("--quiet", o.quiet, "No progress line");
+  add_participant_options(cmd, o.participant);
+}
+
+struct RunSession::Impl {
+  RunSessionOptions options;
+  config::RobotConfig config;
+  std::unique_ptr<control::Joints> joints;
+  std::unique_ptr<estimate::StateEstimator> estimator;
+  std::unique_ptr<gait::GaitService> gaits;
+  std::unique_ptr<bus::Participant> participant;
+  std::unique_ptr<bus::StatePublisher> publisher;
+  std::unique_ptr<bus::CommandSubscriber> commands;
+  eprosima::fastdds::dds::DataWriter* fix_writer = nullptr;
+  std::unique_ptr<RunLog> log;
+  std::unique_ptr<PrivateTempDir> plot_tmp;
+  std::unique_ptr<control::Executor> executor;
+  std::int64_t t0_ns = 0;  ///< bus time of run time 0
+  double last_state_log = -1e9;
+  std::chrono::steady_clock::time_point wall_start;
+  bus::MissionStatusSample last_status;
+
+  std::int64_t stamp(double t) const { return t0_ns + static_cast<std::int64_t>(t * 1e9); }
+  void log_event(json e) {
+    if (log) log->write(std::move(e));
+  }
+};
+
+RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.options = options;
+  s.wall_start = std::chrono::steady_clock::now();
+  if (!options.can_interface.empty() && (options.sim || options.fast))
+    throw std::invalid_argument("--can and --sim/--fast exclude each other");
+  if (options.fast && !options.can_interface.empty())
+    throw std::invalid_argument("--fast needs the simulated eel (--sim)");
+  s.config = options.config_path.empty() ? config::default_robot_config()
+                                         : config::load_robot_config(options.config_path);
+  if (!options.name.empty()) s.config.name = options.name;
+  if (options.seed) s.config.sim.seed = static_cast<std::uint64_t>(*options.seed);
+  const config::RobotConfig& c = s.config;
+  const model::Units& units = c.units;
+
+  // Joints.
+  can::MasterConfig master = config::master_config(c);
+  sim::SimulatedJointDriverConfig simc = config::sim_driver_config(c);
+  if (!options.can_interface.empty()) {
+    s.joints = std::make_unique<control::SocketCanJoints>(options.can_interface, master);
+  } else if (options.fast) {
+    sim::InProcessJointsConfig in;
+    in.master = master;
+    in.sim = simc;
+    s.joints = std::make_unique<control::SimulatedJoints>(in);
+  } else {
+    s.joints = std::make_unique<control::RealtimeSimulatedJoints>(master, simc);
+  }
+
+  // Estimator (model units).
+  estimate::EstimatorOptions eo;
+  eo.drag = model::DragLaw::kQuadratic;
+  eo.pose_process_noise = c.estimator.pose_process_noise;
+  eo.momentum_process_noise = c.estimator.momentum_process_noise;
+  eo.fix_position_std = units.length_from_si(c.estimator.fix_position_std_m);
+  eo.fix_heading_std = c.estimator.fix_heading_std_rad;
+  eo.joint_angle_std = c.estimator.joint_angle_std_rad;
+  eo.outlier_gate = c.estimator.outlier_gate;
+  eo.history = units.time_from_si(c.estimator.history_s);
+  s.estimator = std::make_unique<estimate::StateEstimator>(c.model, eo);
+
+  // Gait service: the plan uses the linear drag of the paper's simulations.
+  model::EelParameters planning = c.model;
+  planning.drag = model::DragLaw::kLinear;
+  gait::SolveOptions so;
+  so.tolerance = c.solver.tolerance;
+  so.time_limit_s = c.solver.time_limit_s;
+  gait::GaitCacheOptions cache;
+  cache.enabled = c.cache_enabled && !options.no_cache;
+  cache.directory = cache.enabled ? config::expand_home(c.cache_dir) : "";
+  s.gaits = std::make_unique<gait::GaitService>(
+      planning, gait::FourierBasis(c.gait.harmonics, c.model_period()), so, c.limits, units,
+      cache);
+
+  // DDS.
+  s.t0_ns = bus::now_ns();
+  if (!options.no_dds) {
+    bus::ParticipantOptions po = options.participant;
+    po.name = "anguilla run " + c.name;
+    s.participant = std::make_unique<bus::Participant>(po);
+    bus::StatePublisherOptions spo;
+    spo.rate_hz = c.dds.state_rate_hz;
+    s.publisher = std::make_unique<bus::StatePublisher>(*s.participant, spo);
+    bus::CommandHandlers handlers;
+    handlers.on_pose_fix = [&s, units](const bus::PoseFix& f) {
+      const double t = static_cast<double>(f.stamp_ns - s.t0_ns) * 1e-9;
+      s.estimator->submit_fix(units.time_from_si(t),
+                              Eigen::Vector3d(units.length_from_si(f.x), units.length_from_si(f.y), f.theta));
+    };
+    handlers.on_mission_command = [&s](const bus::MissionCommand& m) {
+      if (!s.executor) return;
+      switch (m.kind) {
+        case bus::MissionCommandKind::kPause: s.executor->pause(); break;
+        case bus::MissionCommandKind::kResume: s.executor->resume(); break;
+        case bus::MissionCommandKind::kAbort:
+          s.executor->abort(m.reason.empty() ? "DDS mission command" : m.reason);
+          break;
+      }
+    };
+    s.commands = std::make_unique<bus::CommandSubscriber>(*s.participant, handlers);
+    if (!options.fast) s.fix_writer = s.participant->create_writer(bus::find_topic(bus::kPoseFixTopic));
+  }
+
+  // Log and plot.
+  if (!options.plot_path.empty() && options.log_path.empty()) {
+    s.plot_tmp = std::make_unique<PrivateTempDir>();
+    s.options.log_path = (s.plot_tmp->path() / "run.jsonl").string();
+  }
+  if (!s.options.log_path.empty()) s.log = std::make_unique<RunLog>(s.options.log_path);
+
+  // Executor.
+  control::ExecutorOptions xo;
+  xo.planning_model = planning;
+  xo.units = units;
+  xo.limits = c.limits;
+  xo.open_loop = options.open_loop;
+  xo.tracker.rate_hz = options.fixes_hz.value_or(c.tracker.rate_hz);
+  xo.tracker.position_std = c.tracker.position_std_m;
+  xo.tracker.heading_std = c.tracker.heading_std_rad;
+  xo.tracker.latency = c.tracker.latency_s;
+  xo.tracker.seed = c.sim.seed + 1000;
+  if (s.fix_writer) {
+    xo.fix_sink = [&s](double t, const Eigen::Vector3d& pose) {
+      bus::EelStateSample fix;
+      fix.stamp_ns = s.stamp(t);
+      fix.x = pose[0];
+      fix.y = pose[1];
+      fix.theta = pose[2];
+      auto msg = bus::to_pose_msg(fix, "world");
+      s.fix_writer->write(&msg);
+    };
+  }
+  const bool sim_truth = options.can_interface.empty();
+  control::ExecutorObserver ob;
+  const double log_period = 1.0 / options.log_rate_hz;
+  ob.on_cycle = [&s, log_period, sim_truth](const control::CycleSample& c) {
+    if (s.publisher) {
+      bus::EelStateSample st;
+      st.stamp_ns = s.stamp(c.t);
+      st.x = c.z_estimate[si::kX];
+      st.y = c.z_estimate[si::kY];
+      st.theta = c.z_estimate[si::kTheta];
+      st.px = c.z_estimate[si::kP];
+      st.py = c.z_estimate[si::kP + 1];
+      st.ptheta = c.z_estimate[si::kP + 2];
+      st.shape.assign(c.joints.data(), c.joints.data() + c.joints.size());
+      st.shape_velocity.assign(c.joint_velocities.data(),
+                               c.joint_velocities.data() + c.joint_velocities.size());
+      st.covariance.assign(c.covariance.data(), c.covariance.data() + c.covariance.size());
+      s.publisher->publish_state(std::move(st));
+    }
+    if (s.log && c.t - s.last_state_log >= log_period - 1e-9) {
+      s.last_state_log = c.t;
+      json e = {{"t", c.t},
+                {"event", "state"},
+                {"estimate", json::array({c.z_estimate[0], c.z_estimate[1], c.z_estimate[2]})},
+                {"joints", vec_json(c.joints)},
+                {"setpoints", vec_json(c.setpoints)}};
+      if (sim_truth && c.truth) e["truth"] = pose_json(*c.truth);
+      s.log->write(std::move(e));
+    }
+  };
+  ob.on_period = [&s, sim_truth](const control::PeriodEvent& p) {
+    json e = {{"t", p.t},
+              {"event", "period"},
+              {"step", p.step},
+              {"primitive", control::to_string(p.kind)},
+              {"period", p.period},
+              {"source", gait::to_string(p.source)},
+              {"solve_ms", p.solve_ms},
+              {"j", p.j},
+              {"estimate", pose_json(p.estimate)},
+              {"target", pose_json(p.target)}};
+    if (sim_truth && p.truth) e["truth"] = pose_json(*p.truth);
+    if (!p.note.empty()) e["note"] = p.note;
+    if (p.source == gait::GaitSource::kFallback || p.source == gait::GaitSource::kWave)
+      spdlog::warn("step {} period {}: {}", p.step, p.period + 1, p.note);
+    s.log_event(std::move(e));
+  };
+  ob.on_step_end = [&s, sim_truth](const control::StepResult& r) {
+    json e = {{"t", r.t_end},
+              {"event", "step_end"},
+              {"step", r.id},
+              {"label", r.request.label},
+              {"primitive", control::to_string(r.request.kind)},
+              {"outcome", control::to_string(r.outcome)},
+              {"reason", r.reason},
+              {"estimate", pose_json(r.estimate)},
+              {"target", pose_json(r.target)},
+              {"position_error", r.position_error},
+              {"heading_error", r.heading_error},
+              {"periods", r.periods},
+              {"energy", r.energy}};
+    if (sim_truth && r.truth) e["truth"] = pose_json(*r.truth);
+    s.log_event(std::move(e));
+  };
+  ob.on_fault = [&s](double t, const std::string& reason) {
+    spdlog::error("fault at t = {:.3f} s: {}; every drive quick-stopped", t, reason);
+    s.log_event({{"t", t}, {"event", "fault"}, {"reason", reason}});
+  };
+  s.executor = std::make_unique<control::Executor>(*s.joints, *s.estimator, *s.gaits, xo, ob);
+  s.executor->bring_up();
+  if (!s.joints->stepped()) s.executor->run_realtime();
+}
+
+RunSession::~RunSession() {
+  if (impl_->executor) impl_->executor->stop_realtime();
+}
+
+control::Executor& RunSession::executor() { return *impl_->executor; }
+const config::RobotConfig& RunSession::config() const { return impl_->config; }
+
+int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
+  Impl& s = *impl_;
+  control::Executor& x = *s.executor;
+  g_interrupts = 0;
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+  std::vector<std::uint64_t> ids;
+  for (const control::StepRequest& r : steps) ids.push_back(x.start_step(r));
+  int succeeded = 0;
+  std::string first_failure;
+  auto last_progress = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point first_interrupt{};
+  bool aborted = false, quick = false;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    for (;;) {
+      const auto r = x.wait(ids[k], 0.1);
+      // Ctrl-C: abort with a controlled stop; a second one within a second: quick stop.
+      const int interrupts = g_interrupts.load();
+      if (interrupts >= 1 && !aborted) {
+        aborted = true;
+        first_interrupt = std::chrono::steady_clock::now();
+        std::fprintf(stderr, "\nanguilla run: Ctrl-C: aborting (controlled stop; Ctrl-C again to quick-stop)\n");
+        x.abort("Ctrl-C");
+      }
+      if (interrupts >= 2 && !quick &&
+          std::chrono::steady_clock::now() - first_interrupt < std::chrono::seconds(1)) {
+        quick = true;
+        x.quick_stop("second Ctrl-C");
+      }
+      const control::ExecutorStatus st = x.status();
+      if (s.publisher) {
+        bus::MissionStatusSample ms;
+        ms.mission = "--do";
+        ms.step = static_cast<std::uint32_t>(k + 1);
+        ms.primitive = control::to_string(steps[k].kind);
+        ms.progress = st.progress;
+        ms.state = st.state == control::ExecutorState::kPaused ? bus::MissionState::kPaused
+                   : st.state == control::ExecutorState::kFaulted ? bus::MissionState::kFailed
+                   : aborted ? bus::MissionState::kAborted
+                             : bus::MissionState::kRunning;
+        ms.last_error = st.last_error;
+        if (!(ms == s.last_status)) {
+          s.last_status = ms;
+          s.publisher->publish_mission_status(ms);
+        }
+      }
+      if (!s.options.quiet && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(1)) {
+        last_progress = std::chrono::steady_clock::now();
+        const control::CycleSample c = x.latest();
+        std::fprintf(stderr, "t %7.1f s  step %zu/%zu %-14s %3.0f%%  %-8s estimate (%.2f, %.2f, %.2f)%s\n",
+                     c.t, k + 1, ids.size(), steps[k].label.c_str(), 100.0 * st.progress,
+                     control::to_string(st.state), c.z_estimate[0], c.z_estimate[1], c.z_estimate[2],
+                     c.truth ? fmt::format("  truth ({:.2f}, {:.2f}, {:.2f})", (*c.truth)[0],
+                                           (*c.truth)[1], (*c.truth)[2]).c_str()
+                             : "");
+      }
+      if (r) {
+        const bool ok = r->outcome == control::StepOutcome::kSucceeded;
+        if (ok) ++succeeded;
+        else if (first_failure.empty())
+          first_failure = fmt::format("step {} ({}) {}: {}", k + 1, steps[k].label,
+                                      control::to_string(r->outcome), r->reason);
+        std::fprintf(stderr, "step %zu/%zu %s: %s%s%s  error %.3f m, %.3f rad, %d periods\n", k + 1,
+                     ids.size(), steps[k].label.c_str(), control::to_string(r->outcome),
+                     r->reason.empty() ? "" : ": ", r->reason.c_str(), r->position_error,
+                     r->heading_error, r->periods);
+        break;
+      }
+    }
+  }
+  // Let an abort's straightening finish before the summary.
+  for (int k = 0; k < 100 && x.status().state == control::ExecutorState::kStopping; ++k)
+    x.wait_for(0.05);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const control::ExecutorCounters n = x.counters();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_start).count();
+  const std::string outcome = succeeded == static_cast<int>(ids.size()) ? "succeeded"
+                              : aborted                                 ? "aborted"
+                                                                        : "failed";
+  json summary = {{"t", x.now()},          {"event", "summary"},
+                  {"outcome", outcome},    {"steps", ids.size()},
+                  {"succeeded", succeeded}, {"periods", n.periods},
+                  {"deadline_misses", n.deadline_misses}, {"fallbacks", n.fallbacks},
+                  {"faults", n.faults},    {"wall_s", wall},
+                  {"sim_s", x.now()},      {"max_velocity_jump", n.max_velocity_jump},
+                  {"max_velocity_change", n.max_velocity_change}};
+  if (!n.cycle_cpu_us.empty()) {
+    std::vector<double> v = n.cycle_cpu_us;
+    std::sort(v.begin(), v.end());
+    summary["cycle_cpu_us_median"] = v[v.size() / 2];
+    summary["cycle_cpu_us_p99"] = v[std::min(v.size() - 1, v.size() * 99 / 100)];
+  }
+  s.log_event(summary);
+  std::fprintf(stderr, "%s: %d/%zu steps succeeded, %llu periods, %llu fallbacks, %.1f s simulated in %.1f s\n",
+               outcome.c_str(), succeeded, ids.size(), static_cast<unsigned long long>(n.periods),
+               static_cast<unsigned long long>(n.fallbacks), x.now(), wall);
+  if (s.log) s.log->close();
+  if (!s.options.plot_path.empty()) {
+    run_python_script(find_script("plot_run.py"), {s.options.log_path, s.options.plot_path});
+    std::fprintf(stderr, "wrote %s\n", s.options.plot_path.c_str());
+  }
+  if (!first_failure.empty()) std::fprintf(stderr, "anguilla run: %s\n", first_failure.c_str());
+  return outcome == "succeeded" ? 0 : (aborted ? 130 : 1);
+}
+
+}  // namespace anguilla::app

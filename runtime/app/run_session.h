@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// RunSession: everything `anguilla run` (and later `check`, `test`, teleop) wires together,
+/// built from the robot's configuration and the command line:
+///   joints (simulated in-process, stepped `--fast` or real time; or SocketCAN `--can`),
+///   the state estimator, the gait service (solver worker + cache), the executor, the DDS bus
+///   (state, odometry, mission status out; pose fixes and mission commands in), the run log,
+///   the progress line and Ctrl-C handling.
+/// With `--sim` (real time) the simulated tracker's fixes travel over DDS like a camera's;
+/// with `--sim --fast` they go straight into the estimator (simulated time runs ahead of the
+/// wall clock, so DDS timestamps would be meaningless and the run would not be deterministic).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "runtime/bus/participant.h"
+#include "runtime/config/robot_config.h"
+#include "runtime/control/executor.h"
+#include "runtime/control/step.h"
+
+namespace anguilla::app {
+
+struct RunSessionOptions {
+  bool sim = false;   ///< --sim (the default when --can is not given)
+  bool fast = false;  ///< --fast: stepped simulation, as fast as the CPU allows
+  std::string can_interface;  ///< --can IFACE
+  std::string config_path;    ///< --config FILE ("" = REEL II's built-in file)
+  std::string name;           ///< --name (overrides the config's)
+  bool open_loop = false;
+  bool no_cache = false;
+  std::optional<double> fixes_hz;  ///< --fixes HZ (sim tracker rate; 0 = none)
+  std::string log_path;
+  double log_rate_hz = 10.0;
+  std::string plot_path;
+  std::optional<std::int64_t> seed;
+  bool no_dds = false;
+  bus::ParticipantOptions participant;
+  bool quiet = false;  ///< no progress line
+};
+
+/// Adds the shared options of `anguilla run` (and friends) to `cmd`.
+void add_session_options(CLI::App* cmd, RunSessionOptions& options);
+
+class RunSession {
+ public:
+  /// Loads the configuration, opens the joints and the bus, brings the drives up. Throws with
+  /// a one-line message naming the offending value on bad input.
+  explicit RunSession(const RunSessionOptions& options);
+  ~RunSession();
+
+  /// Runs the steps in order; returns the exit code (0: every step succeeded). Writes the
+  /// summary event and the plot.
+  int run_steps(const std::vector<control::StepRequest>& steps);
+
+  control::Executor& executor();
+  const config::RobotConfig& config() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace anguilla::app

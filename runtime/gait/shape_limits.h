@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// Joint limits as constraints of the basis problem. The joint angle, velocity and
+/// acceleration of a gait are linear in alpha (fourier_basis.h):
+///   r_j(t) = r_j(0) + I(t) . a_j,   u_j(t) = V(t) . a_j,   du_j/dt(t) = D(t) . a_j
+/// with I the basis integrals, V its values and D their time derivatives, a_j joint j's
+/// coefficients. Sampled at `samples` times per period, each limit becomes a set of linear
+/// inequalities on alpha. The basis solver (basis_solver.h) adds them as hinge residuals
+/// sqrt(weight) max(0, violation) to its penalty stages, and as active equality constraints
+/// (the most violated sample per joint and kind) to its SQP finish, aiming `margin` inside the
+/// limits so that the peaks between samples stay within them (gait_limits.h checks densely).
+/// Units: the model's (angles rad, velocities rad per model time unit, ...).
+
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "runtime/gait/fourier_basis.h"
+
+namespace anguilla::gait {
+
+struct ShapeLimits {
+  Eigen::VectorXd min_angle, max_angle;  ///< per joint [rad]
+  double max_velocity = std::numeric_limits<double>::infinity();      ///< [rad/T]
+  double max_acceleration = std::numeric_limits<double>::infinity();  ///< [rad/T^2]
+  int samples_per_harmonic = 8;
+  double margin = 0.01;  ///< [rad] (and 1 % of the rate limits)
+  bool empty() const { return max_angle.size() == 0; }
+};
+
+/// One linear inequality lo <= g . a_j (+ offset) <= hi at one sample time.
+struct LimitRow {
+  int joint = 0;
+  Eigen::VectorXd g;  ///< per-joint gradient (2F)
+  double offset = 0.0;
+  double lo = 0.0, hi = 0.0;
+  double value(const Eigen::VectorXd& alpha, int per_joint) const {
+    return offset + g.dot(alpha.segment(joint * per_joint, per_joint));
+  }
+  /// Distance outside [lo, hi] (signed: > 0 above hi, < 0 below lo, 0 inside).
+  double excess(const Eigen::VectorXd& alpha, int per_joint) const {
+    const double v = value(alpha, per_joint);
+    return v > hi ? v - hi : (v < lo ? v - lo : 0.0);
+  }
+};
+
+/// Every sampled inequality of `limits` for a gait starting at shape r0 (margins applied).
+std::vector<LimitRow> limit_rows(const FourierBasis& basis, const Eigen::VectorXd& r0,
+                                 const ShapeLimits& limits);
+
+}  // namespace anguilla::gait
