@@ -10,6 +10,8 @@ set(ANGUILLA_IDL_FILES
   std_msgs.idl
   geometry_msgs.idl
   sensor_msgs.idl
+  nav_msgs.idl
+  tf2_msgs.idl
   anguilla_msgs.idl
 )
 

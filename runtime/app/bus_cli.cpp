@@ -2,7 +2,10 @@
 
 #include <atomic>
 #include <csignal>
+#include <stdexcept>
 #include <thread>
+
+#include <fmt/format.h>
 
 namespace anguilla::app {
 
@@ -32,6 +35,31 @@ void add_participant_options(CLI::App* command, bus::ParticipantOptions& options
       ->add_option("--dds-profile", options.profile_file,
                    "Fast DDS XML profiles file (default: the embedded profiles)")
       ->check(CLI::ExistingFile);
+}
+
+CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& options) {
+  return command
+      ->add_option("--name", options.robot_name, "robot name: the topic namespace rt/NAME/...")
+      ->capture_default_str()
+      ->check([](const std::string& name) {
+        try {
+          bus::validate_robot_name(name);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
+}
+
+bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
+                                          bus::ParticipantOptions& options, bool name_given) {
+  bus::ResolvedTopic topic = bus::resolve_topic(argument, options.robot_name);
+  if (topic.robot_named && name_given && topic.robot != options.robot_name) {
+    throw std::invalid_argument(fmt::format("topic '{}' names robot '{}' but --name is '{}'",
+                                            argument, topic.robot, options.robot_name));
+  }
+  if (!topic.robot.empty()) options.robot_name = topic.robot;
+  return topic;
 }
 
 bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout) {

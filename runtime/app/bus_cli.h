@@ -1,13 +1,15 @@
 #pragma once
 /// \file
 /// What the bus subcommands (echo, topics, publish) share: the participant options on the
-/// command line and waiting that Ctrl-C interrupts.
+/// command line, the robot name, topic arguments and waiting that Ctrl-C interrupts.
 ///   --domain N       DDS domain id (default $ANGUILLA_DDS_DOMAIN, else $ROS_DOMAIN_ID, else 0)
 ///   --dds-network    open the participant to other hosts (default: this machine only)
 ///   --dds-profile F  Fast DDS XML file defining anguilla_localhost / anguilla_network
+///   --name NAME      the robot, i.e. the topic namespace rt/NAME/... (default eel)
 
 #include <chrono>
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +18,18 @@
 namespace anguilla::app {
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options);
+
+/// Adds --name NAME, setting options.robot_name (checked: [a-z][a-z0-9_]{0,31}). Returns the
+/// option, so a command can tell whether it was given (count() > 0).
+CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& options);
+
+/// Resolves a topic argument (bus::resolve_topic) for options.robot_name and points
+/// options.robot_name at the robot it names, so that the participant's reader or writer is
+/// on that topic: "pose" -> rt/<--name>/pose, "eel2/pose", "/eel2/pose", "rt/eel2/pose" ->
+/// robot eel2, "tf" -> rt/tf. Throws std::invalid_argument if the argument names a robot
+/// other than an explicitly given --name (`name_given`), naming both.
+bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
+                                          bus::ParticipantOptions& options, bool name_given);
 
 /// Waits until `done()` is true, `timeout` has passed (zero: no timeout) or SIGINT/SIGTERM
 /// arrives; polls every 10 ms. Returns true if done() became true.

@@ -3,6 +3,8 @@
 ///   anguilla echo rt/eel/state                 text, "field.path: value" lines, "---" between
 ///   anguilla echo eel/pose --json --count 10   one JSON object per line, exit after 10
 ///   anguilla echo eel/mission/status --timeout 5
+///   anguilla echo --name eel2 odom             robot eel2's rt/eel2/odom (also "/eel2/odom")
+///   anguilla echo tf                           rt/tf, shared by every robot
 /// A status topic is read transient local: the latest status written before echo started
 /// is printed first. Exit status: 0; 1 if --count samples did not arrive within --timeout.
 
@@ -24,6 +26,7 @@ namespace {
 
 struct EchoOptions {
   bus::ParticipantOptions participant;
+  CLI::Option* name = nullptr;  // --name, to know whether it was given
   std::string topic;
   bool json = false;
   int count = 0;
@@ -31,8 +34,11 @@ struct EchoOptions {
 };
 
 void run_echo(const EchoOptions& options) {
-  const bus::TopicSpec& spec = bus::find_topic(options.topic);
-  bus::Participant participant(options.participant);
+  bus::ParticipantOptions participant_options = options.participant;
+  const bus::ResolvedTopic topic =
+      resolve_topic_argument(options.topic, participant_options, options.name->count() > 0);
+  const bus::TopicSpec& spec = *topic.spec;
+  bus::Participant participant(participant_options);
   std::mutex mutex;
   int received = 0;
   bus::JsonTopicReader reader(
@@ -53,7 +59,7 @@ void run_echo(const EchoOptions& options) {
       std::chrono::duration<double>(options.timeout_s));
   if (!done && options.count > 0) {
     std::lock_guard lock(mutex);
-    throw std::runtime_error(fmt::format("{}: received {} of {} samples within {} s", spec.name,
+    throw std::runtime_error(fmt::format("{}: received {} of {} samples within {} s", topic.name,
                                          received, options.count, options.timeout_s));
   }
 }
@@ -64,7 +70,8 @@ void add_echo_command(CLI::App& app) {
   auto options = std::make_shared<EchoOptions>();
   CLI::App* echo =
       app.add_subcommand("echo", "Print the samples of a DDS topic (text or JSON lines)");
-  echo->add_option("topic", options->topic, "topic, e.g. rt/eel/state (the rt/ may be omitted)")
+  echo->add_option("topic", options->topic,
+                   "topic: state, eel2/state, /eel2/state, rt/eel2/state, tf (bare: --name's)")
       ->required();
   echo->add_flag("--json", options->json, "one JSON object per line");
   echo->add_option("--count,-n", options->count, "exit after N samples (0: run until Ctrl-C)")
@@ -72,6 +79,7 @@ void add_echo_command(CLI::App& app) {
   echo->add_option("--timeout", options->timeout_s, "give up after S seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
   add_participant_options(echo, options->participant);
+  options->name = add_robot_name_option(echo, options->participant);
   echo->callback([options] { run_echo(*options); });
 }
 

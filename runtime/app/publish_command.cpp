@@ -4,9 +4,10 @@
 ///   anguilla publish eel/cmd_vel '{"linear":{"x":0.2}}' --count 50 --rate 10
 ///   anguilla publish eel/mission/command '{"command":1}' --stamp-now --wait-readers 1
 ///   anguilla publish eel/mission/status '{"mission":"demo","state":1}' --linger 10
+///   anguilla publish --name eel2 cmd_vel '{"linear":{"x":0.1}}'      rt/eel2/cmd_vel
 /// JSON fields are the IDL member names (runtime/bus/message_json.h); absent ones are zero.
-/// --stamp-now sets header.stamp to the time of each write. --print writes each sample as
-/// sent, canonical JSON, one per line, on stdout.
+/// --stamp-now sets header.stamp (on tf: every transforms[i].header.stamp) to the time of
+/// each write. --print writes each sample as sent, canonical JSON, one per line, on stdout.
 
 #include <cstdio>
 #include <stdexcept>
@@ -26,6 +27,7 @@ namespace {
 
 struct PublishOptions {
   bus::ParticipantOptions participant;
+  CLI::Option* name = nullptr;  // --name, to know whether it was given
   std::string topic;
   std::string json;
   int count = 1;
@@ -38,15 +40,27 @@ struct PublishOptions {
   bool print = false;
 };
 
+// Sets the header stamps of `sample` to `t`: its header, or each transform's for a TFMessage.
+void stamp(nlohmann::ordered_json& sample, const bus::TimeMsg& t) {
+  const nlohmann::ordered_json stamp_json = {{"sec", t.sec()}, {"nanosec", t.nanosec()}};
+  if (sample.contains("transforms") && sample["transforms"].is_array()) {
+    for (auto& transform : sample["transforms"]) transform["header"]["stamp"] = stamp_json;
+  } else {
+    sample["header"]["stamp"] = stamp_json;
+  }
+}
+
 void run_publish(const PublishOptions& options) {
-  const bus::TopicSpec& spec = bus::find_topic(options.topic);
+  bus::ParticipantOptions participant_options = options.participant;
+  const bus::ResolvedTopic topic =
+      resolve_topic_argument(options.topic, participant_options, options.name->count() > 0);
+  const bus::TopicSpec& spec = *topic.spec;
   nlohmann::ordered_json sample;
   try {
     sample = nlohmann::ordered_json::parse(options.json);
   } catch (const nlohmann::json::parse_error& e) {
     throw std::invalid_argument(fmt::format("sample is not JSON: {}", e.what()));
   }
-  bus::ParticipantOptions participant_options = options.participant;
   participant_options.name = "anguilla publish";
   bus::Participant participant(participant_options);
   bus::JsonTopicWriter writer(participant, spec);
@@ -54,7 +68,7 @@ void run_publish(const PublishOptions& options) {
   if (options.wait_readers > 0 &&
       !wait_for([&] { return writer.matched_readers() >= options.wait_readers; },
                 std::chrono::duration<double>(options.timeout_s))) {
-    throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s", spec.name,
+    throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s", topic.name,
                                          writer.matched_readers(), options.wait_readers,
                                          options.timeout_s));
   }
@@ -66,10 +80,7 @@ void run_publish(const PublishOptions& options) {
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < options.count; ++i) {
-    if (options.stamp_now) {
-      const bus::TimeMsg t = bus::to_time_msg(bus::now_ns());
-      sample["header"]["stamp"] = {{"sec", t.sec()}, {"nanosec", t.nanosec()}};
-    }
+    if (options.stamp_now) stamp(sample, bus::to_time_msg(bus::now_ns()));
     writer.write(sample);
     if (options.print) {
       const std::string line = writer.canonical(sample).dump() + "\n";
@@ -82,7 +93,7 @@ void run_publish(const PublishOptions& options) {
   // Reliable samples in flight need the writer alive until the matched readers have them.
   if (!writer.wait_for_acknowledgments(options.timeout_s)) {
     throw std::runtime_error(fmt::format("{}: samples not acknowledged by every reader within {} s",
-                                         spec.name, options.timeout_s));
+                                         topic.name, options.timeout_s));
   }
   // Transient-local late joiners need the writer alive.
   if (options.linger_s > 0) {
@@ -95,7 +106,10 @@ void run_publish(const PublishOptions& options) {
 void add_publish_command(CLI::App& app) {
   auto options = std::make_shared<PublishOptions>();
   CLI::App* publish = app.add_subcommand("publish", "Write JSON-described samples on a DDS topic");
-  publish->add_option("topic", options->topic, "topic, e.g. rt/eel/cmd_vel")->required();
+  publish
+      ->add_option("topic", options->topic,
+                   "topic: cmd_vel, eel2/cmd_vel, /eel2/cmd_vel, rt/eel2/cmd_vel, tf (bare: --name's)")
+      ->required();
   publish->add_option("json", options->json, "the sample as JSON (IDL member names)")->required();
   publish->add_option("--count,-n", options->count, "samples to write")->check(CLI::PositiveNumber);
   publish->add_option("--rate", options->rate_hz, "samples per second")
@@ -113,6 +127,7 @@ void add_publish_command(CLI::App& app) {
   publish->add_flag("--stamp-now", options->stamp_now, "set header.stamp to the write time");
   publish->add_flag("--print", options->print, "print each sample as sent (canonical JSON)");
   add_participant_options(publish, options->participant);
+  options->name = add_robot_name_option(publish, options->participant);
   publish->callback([options] { run_publish(*options); });
 }
 

@@ -5,6 +5,7 @@
 ///   anguilla topics                 table
 ///   anguilla topics --json          one JSON object per topic
 ///   anguilla topics --wait 5 --domain 3
+///   anguilla topics --name eel2     only robot eel2's topics (rt/eel2/...) and rt/tf
 
 #include <cstdio>
 #include <map>
@@ -23,9 +24,19 @@ namespace {
 
 struct TopicsOptions {
   bus::ParticipantOptions participant;
+  CLI::Option* name = nullptr;  // --name: list only that robot's topics and the global ones
   double wait_s = 2.0;
   bool json = false;
 };
+
+// True if `topic` is in robot `robot`'s namespace or one of the global Anguilla topics.
+bool belongs_to(const std::string& topic, const std::string& robot) {
+  if (topic.starts_with(fmt::format("rt/{}/", robot))) return true;
+  for (const bus::TopicSpec& spec : bus::all_topics()) {
+    if (spec.scope == bus::Scope::kGlobal && topic == bus::topic_name(spec, robot)) return true;
+  }
+  return false;
+}
 
 struct TopicRow {
   std::string type;
@@ -41,7 +52,9 @@ void run_topics(const TopicsOptions& options) {
     wait_for([] { return false; }, std::chrono::duration<double>(options.wait_s));
   // Keyed by (topic, type): two types on one topic name are two rows (a type mismatch).
   std::map<std::pair<std::string, std::string>, TopicRow> rows;
+  const bool filter = options.name->count() > 0;
   for (const bus::DiscoveredEndpoint& e : participant.discovered_endpoints()) {
+    if (filter && !belongs_to(e.topic, options.participant.robot_name)) continue;
     TopicRow& row = rows[{e.topic, e.type}];
     row.type = e.type;
     (e.is_writer ? row.writers : row.readers) += 1;
@@ -80,6 +93,7 @@ void add_topics_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   topics->add_flag("--json", options->json, "one JSON object per topic");
   add_participant_options(topics, options->participant);
+  options->name = add_robot_name_option(topics, options->participant);
   topics->callback([options] { run_topics(*options); });
 }
 

@@ -21,7 +21,9 @@ std::uint64_t InboundCounts::rejected_total() const {
 class CommandSubscriber::Inbound : public dds::DataReaderListener {
  public:
   Inbound(const Participant& participant, const TopicSpec& spec)
-      : participant_(participant), topic_(spec.name), type_name_(spec.type_name) {}
+      : participant_(participant),
+        topic_(participant.topic_name(spec)),
+        type_name_(spec.type_name) {}
 
   InboundCounts counts() const {
     InboundCounts out;

@@ -1,11 +1,13 @@
 #pragma once
 /// \file
-/// CommandSubscriber: the eel's inbound topics, validated before they reach the controller.
+/// CommandSubscriber: the robot's inbound topics, validated before they reach the controller.
+/// Topics are in the participant's robot namespace (<name> = ParticipantOptions::robot_name):
 ///
-///   rt/eel/cmd_vel          geometry_msgs Twist_       reliable, keep last 10 -> on_cmd_vel
-///   rt/eel/pose_fix         geometry_msgs PoseStamped_ best effort, keep last 5 -> on_pose_fix
-///   rt/eel/mission/command  anguilla_msgs MissionCommand_ reliable, keep last 10
-///                                                       -> on_mission_command
+///   rt/<name>/cmd_vel          geometry_msgs Twist_       reliable, keep last 10 -> on_cmd_vel
+///   rt/<name>/pose_fix         geometry_msgs PoseStamped_ best effort, keep last 5
+///                                                          -> on_pose_fix
+///   rt/<name>/mission/command  anguilla_msgs MissionCommand_ reliable, keep last 10
+///                                                          -> on_mission_command
 /// Each sample goes through runtime/bus/validation.h; a pose fix older than the last accepted
 /// one is rejected as out_of_order. A rejected sample is counted (per topic
 /// and reason, see stats()), logged with spdlog (warn, with the offending field and value;
@@ -44,7 +46,7 @@ struct CommandHandlers {
 
 /// Counts of one inbound topic since construction.
 struct InboundCounts {
-  std::string topic;
+  std::string topic;  ///< DDS name, e.g. "rt/eel/cmd_vel"
   std::uint64_t accepted = 0;
   std::array<std::uint64_t, kRejectReasonCount> rejected{};  ///< by RejectReason
   std::uint64_t rejected_total() const;

@@ -1,9 +1,12 @@
 #include "runtime/bus/message_json.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace anguilla::bus {
 using json = nlohmann::ordered_json;
@@ -16,7 +19,8 @@ json num(double v) {
   return v;
 }
 
-json nums(const std::vector<double>& v) {
+template <typename Range>
+json nums(const Range& v) {
   json out = json::array();
   for (double x : v) out.push_back(num(x));
   return out;
@@ -89,6 +93,19 @@ class Fields {
       out.push_back(to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]"));
     set(std::move(out));
   }
+  template <std::size_t N>
+  void fixed_reals(const std::string& key, std::array<double, N>& out) {
+    const json* v = get(key);
+    if (!v) return;
+    if (!v->is_array() || v->size() != N) {
+      throw std::invalid_argument(fmt::format("{}: expected an array of {} numbers, got {}",
+                                              path(key), N,
+                                              v->is_array() ? fmt::format("{} entries", v->size())
+                                                            : v->dump()));
+    }
+    for (std::size_t i = 0; i < N; ++i)
+      out[i] = to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]");
+  }
   template <typename Reader>
   void object(const std::string& key, Reader read) {
     if (const json* v = get(key)) read(*v, path(key));
@@ -140,20 +157,71 @@ void read_vec3(const json& j, const std::string& path, Vec3& v) {
   f.real("z", [&](double x) { v.z(x); });
 }
 
+json quaternion_json(const geometry_msgs::msg::dds_::Quaternion_& q) {
+  return {{"x", num(q.x())}, {"y", num(q.y())}, {"z", num(q.z())}, {"w", num(q.w())}};
+}
+
+void read_quaternion(const json& j, const std::string& path,
+                     geometry_msgs::msg::dds_::Quaternion_& q) {
+  Fields f(j, path);
+  f.real("x", [&](double x) { q.x(x); });
+  f.real("y", [&](double x) { q.y(x); });
+  f.real("z", [&](double x) { q.z(x); });
+  f.real("w", [&](double x) { q.w(x); });
+}
+
+json pose_json(const geometry_msgs::msg::dds_::Pose_& p) {
+  return {{"position", vec3_json(p.position())}, {"orientation", quaternion_json(p.orientation())}};
+}
+
+void read_pose(const json& j, const std::string& path, geometry_msgs::msg::dds_::Pose_& p) {
+  Fields f(j, path);
+  f.object("position", [&](const json& v, const std::string& q) { read_vec3(v, q, p.position()); });
+  f.object("orientation",
+           [&](const json& v, const std::string& q) { read_quaternion(v, q, p.orientation()); });
+}
+
+json twist_json(const geometry_msgs::msg::dds_::Twist_& t) {
+  return {{"linear", vec3_json(t.linear())}, {"angular", vec3_json(t.angular())}};
+}
+
+void read_twist(const json& j, const std::string& path, geometry_msgs::msg::dds_::Twist_& t) {
+  Fields f(j, path);
+  f.object("linear", [&](const json& v, const std::string& p) { read_vec3(v, p, t.linear()); });
+  f.object("angular", [&](const json& v, const std::string& p) { read_vec3(v, p, t.angular()); });
+}
+
+json transform_stamped_json(const geometry_msgs::msg::dds_::TransformStamped_& t) {
+  return {{"header", header_json(t.header())},
+          {"child_frame_id", t.child_frame_id()},
+          {"transform",
+           {{"translation", vec3_json(t.transform().translation())},
+            {"rotation", quaternion_json(t.transform().rotation())}}}};
+}
+
+void read_transform_stamped(const json& j, const std::string& path,
+                            geometry_msgs::msg::dds_::TransformStamped_& t) {
+  Fields f(j, path);
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, t.header()); });
+  f.string("child_frame_id", [&](std::string v) { t.child_frame_id(std::move(v)); });
+  f.object("transform", [&](const json& v, const std::string& p) {
+    Fields g(v, p);
+    g.object("translation", [&](const json& w, const std::string& q) {
+      read_vec3(w, q, t.transform().translation());
+    });
+    g.object("rotation", [&](const json& w, const std::string& q) {
+      read_quaternion(w, q, t.transform().rotation());
+    });
+  });
+}
+
 }  // namespace
 
 json to_json(const geometry_msgs::msg::dds_::PoseStamped_& m) {
-  const auto& q = m.pose().orientation();
-  return {{"header", header_json(m.header())},
-          {"pose",
-           {{"position", vec3_json(m.pose().position())},
-            {"orientation",
-             {{"x", num(q.x())}, {"y", num(q.y())}, {"z", num(q.z())}, {"w", num(q.w())}}}}}};
+  return {{"header", header_json(m.header())}, {"pose", pose_json(m.pose())}};
 }
 
-json to_json(const geometry_msgs::msg::dds_::Twist_& m) {
-  return {{"linear", vec3_json(m.linear())}, {"angular", vec3_json(m.angular())}};
-}
+json to_json(const geometry_msgs::msg::dds_::Twist_& m) { return twist_json(m); }
 
 json to_json(const sensor_msgs::msg::dds_::JointState_& m) {
   return {{"header", header_json(m.header())},
@@ -161,6 +229,20 @@ json to_json(const sensor_msgs::msg::dds_::JointState_& m) {
           {"position", nums(m.position())},
           {"velocity", nums(m.velocity())},
           {"effort", nums(m.effort())}};
+}
+
+json to_json(const nav_msgs::msg::dds_::Odometry_& m) {
+  return {{"header", header_json(m.header())},
+          {"child_frame_id", m.child_frame_id()},
+          {"pose", {{"pose", pose_json(m.pose().pose())}, {"covariance", nums(m.pose().covariance())}}},
+          {"twist",
+           {{"twist", twist_json(m.twist().twist())}, {"covariance", nums(m.twist().covariance())}}}};
+}
+
+json to_json(const tf2_msgs::msg::dds_::TFMessage_& m) {
+  json transforms = json::array();
+  for (const auto& t : m.transforms()) transforms.push_back(transform_stamped_json(t));
+  return {{"transforms", transforms}};
 }
 
 json to_json(const anguilla_msgs::msg::dds_::BodyState_& m) {
@@ -191,26 +273,10 @@ json to_json(const anguilla_msgs::msg::dds_::MissionCommand_& m) {
 void from_json(const json& j, geometry_msgs::msg::dds_::PoseStamped_& m) {
   Fields f(j, "");
   f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
-  f.object("pose", [&](const json& pose, const std::string& p) {
-    Fields g(pose, p);
-    g.object("position",
-             [&](const json& v, const std::string& q) { read_vec3(v, q, m.pose().position()); });
-    g.object("orientation", [&](const json& v, const std::string& q) {
-      Fields o(v, q);
-      auto& r = m.pose().orientation();
-      o.real("x", [&](double x) { r.x(x); });
-      o.real("y", [&](double x) { r.y(x); });
-      o.real("z", [&](double x) { r.z(x); });
-      o.real("w", [&](double x) { r.w(x); });
-    });
-  });
+  f.object("pose", [&](const json& v, const std::string& p) { read_pose(v, p, m.pose()); });
 }
 
-void from_json(const json& j, geometry_msgs::msg::dds_::Twist_& m) {
-  Fields f(j, "");
-  f.object("linear", [&](const json& v, const std::string& p) { read_vec3(v, p, m.linear()); });
-  f.object("angular", [&](const json& v, const std::string& p) { read_vec3(v, p, m.angular()); });
-}
+void from_json(const json& j, geometry_msgs::msg::dds_::Twist_& m) { read_twist(j, "", m); }
 
 void from_json(const json& j, sensor_msgs::msg::dds_::JointState_& m) {
   Fields f(j, "");
@@ -227,6 +293,35 @@ void from_json(const json& j, sensor_msgs::msg::dds_::JointState_& m) {
   f.reals("position", [&](std::vector<double> v) { m.position(std::move(v)); });
   f.reals("velocity", [&](std::vector<double> v) { m.velocity(std::move(v)); });
   f.reals("effort", [&](std::vector<double> v) { m.effort(std::move(v)); });
+}
+
+void from_json(const json& j, nav_msgs::msg::dds_::Odometry_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.string("child_frame_id", [&](std::string v) { m.child_frame_id(std::move(v)); });
+  f.object("pose", [&](const json& v, const std::string& p) {
+    Fields g(v, p);
+    g.object("pose", [&](const json& w, const std::string& q) { read_pose(w, q, m.pose().pose()); });
+    g.fixed_reals("covariance", m.pose().covariance());
+  });
+  f.object("twist", [&](const json& v, const std::string& p) {
+    Fields g(v, p);
+    g.object("twist",
+             [&](const json& w, const std::string& q) { read_twist(w, q, m.twist().twist()); });
+    g.fixed_reals("covariance", m.twist().covariance());
+  });
+}
+
+void from_json(const json& j, tf2_msgs::msg::dds_::TFMessage_& m) {
+  Fields f(j, "");
+  f.object("transforms", [&](const json& v, const std::string& p) {
+    if (!v.is_array()) throw std::invalid_argument(p + ": expected an array, got " + v.dump());
+    std::vector<geometry_msgs::msg::dds_::TransformStamped_> transforms(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      read_transform_stamped(v[i], p + "[" + std::to_string(i) + "]", transforms[i]);
+    }
+    m.transforms(std::move(transforms));
+  });
 }
 
 void from_json(const json& j, anguilla_msgs::msg::dds_::BodyState_& m) {
@@ -264,9 +359,16 @@ void from_json(const json& j, anguilla_msgs::msg::dds_::MissionCommand_& m) {
 
 namespace {
 void flatten(const json& j, const std::string& path, std::string& out) {
+  const auto has_objects = [](const json& a) {
+    for (const json& e : a)
+      if (e.is_object()) return true;
+    return false;
+  };
   if (j.is_object()) {
     for (const auto& [key, value] : j.items())
       flatten(value, path.empty() ? key : path + "." + key, out);
+  } else if (j.is_array() && has_objects(j)) {
+    for (std::size_t i = 0; i < j.size(); ++i) flatten(j[i], path + "[" + std::to_string(i) + "]", out);
   } else {
     out += path + ": " + j.dump() + "\n";
   }

@@ -14,7 +14,9 @@
 
 #include "idl/anguilla_msgsPubSubTypes.h"
 #include "idl/geometry_msgsPubSubTypes.h"
+#include "idl/nav_msgsPubSubTypes.h"
 #include "idl/sensor_msgsPubSubTypes.h"
+#include "idl/tf2_msgsPubSubTypes.h"
 #include "runtime/bus/topics.h"
 
 namespace anguilla::bus {
@@ -31,10 +33,14 @@ template <typename F>
 decltype(auto) with_message_types(std::string_view type_name, F&& f) {
   using namespace geometry_msgs::msg::dds_;
   using namespace sensor_msgs::msg::dds_;
+  using namespace nav_msgs::msg::dds_;
+  using namespace tf2_msgs::msg::dds_;
   using namespace anguilla_msgs::msg::dds_;
   if (type_name == kPoseStampedType) return f(MessageTypes<PoseStamped_, PoseStamped_PubSubType>{});
   if (type_name == kTwistType) return f(MessageTypes<Twist_, Twist_PubSubType>{});
   if (type_name == kJointStateType) return f(MessageTypes<JointState_, JointState_PubSubType>{});
+  if (type_name == kOdometryType) return f(MessageTypes<Odometry_, Odometry_PubSubType>{});
+  if (type_name == kTfMessageType) return f(MessageTypes<TFMessage_, TFMessage_PubSubType>{});
   if (type_name == kBodyStateType) return f(MessageTypes<BodyState_, BodyState_PubSubType>{});
   if (type_name == kMissionStatusType) {
     return f(MessageTypes<MissionStatus_, MissionStatus_PubSubType>{});

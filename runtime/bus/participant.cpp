@@ -114,6 +114,7 @@ Participant::Participant(const ParticipantOptions& options)
     throw std::invalid_argument(
         fmt::format("DDS domain id {} out of range 0..232", options.domain_id));
   }
+  validate_robot_name(options.robot_name);
   // Fast DDS turns a participant into a discovery-server client when these are set, sending
   // discovery to the server's address whatever the profile: refuse them unless opened.
   for (const char* variable : {"ROS_DISCOVERY_SERVER", "FASTDDS_ENVIRONMENT_FILE"}) {
@@ -176,8 +177,13 @@ void Participant::register_type(std::string_view type_name, dds::TypeSupport typ
   }
 }
 
+std::string Participant::topic_name(const TopicSpec& spec) const {
+  return bus::topic_name(spec, options_.robot_name);
+}
+
 dds::Topic* Participant::topic(const TopicSpec& spec) {
-  auto it = topics_.find(spec.name);
+  const std::string name = topic_name(spec);
+  auto it = topics_.find(name);
   if (it != topics_.end()) return it->second;
   if (!malformed_.contains(spec.type_name)) {
     auto counter = std::make_shared<std::atomic<std::uint64_t>>(0);
@@ -187,12 +193,12 @@ dds::Topic* Participant::topic(const TopicSpec& spec) {
                   }));
     malformed_.emplace(std::string(spec.type_name), std::move(counter));
   }
-  dds::Topic* topic = participant_->create_topic(
-      std::string(spec.name), std::string(spec.type_name), dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* topic =
+      participant_->create_topic(name, std::string(spec.type_name), dds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {
-    throw std::runtime_error(fmt::format("cannot create DDS topic {}", spec.name));
+    throw std::runtime_error(fmt::format("cannot create DDS topic {}", name));
   }
-  topics_.emplace(std::string(spec.name), topic);
+  topics_.emplace(name, topic);
   return topic;
 }
 
@@ -200,7 +206,7 @@ dds::DataWriter* Participant::create_writer(const TopicSpec& spec) {
   std::lock_guard lock(mutex_);
   dds::DataWriter* writer = publisher_->create_datawriter(topic(spec), writer_qos(spec.qos));
   if (writer == nullptr) {
-    throw std::runtime_error(fmt::format("cannot create a DDS writer on {}", spec.name));
+    throw std::runtime_error(fmt::format("cannot create a DDS writer on {}", topic_name(spec)));
   }
   return writer;
 }
@@ -225,7 +231,7 @@ dds::DataReader* Participant::create_reader(const TopicSpec& spec,
       topic(spec), reader_qos(spec.qos), listener,
       listener != nullptr ? dds::StatusMask::all() : dds::StatusMask::none());
   if (reader == nullptr) {
-    throw std::runtime_error(fmt::format("cannot create a DDS reader on {}", spec.name));
+    throw std::runtime_error(fmt::format("cannot create a DDS reader on {}", topic_name(spec)));
   }
   return reader;
 }

@@ -16,10 +16,16 @@
 /// The participant also records what discovery reports about other participants' writers
 /// and readers (topic, type, endpoint GUID): `anguilla topics` lists it.
 ///
+/// Topic names: the participant belongs to one robot (ParticipantOptions::robot_name), and
+/// its writers and readers of robot topics are in that robot's namespace (runtime/bus/topics.h):
+/// with robot_name "eel2", create_writer(find_topic(kPoseTopic)) writes rt/eel2/pose. Global
+/// topics (rt/tf) are the same for every robot.
+///
 ///   bus::ParticipantOptions options;
 ///   options.domain_id = 7;
+///   options.robot_name = "eel2";
 ///   bus::Participant participant(options);
-///   auto* writer = participant.create_writer(find_topic(kPoseTopic));
+///   auto* writer = participant.create_writer(find_topic(kPoseTopic));  // rt/eel2/pose
 
 #include <atomic>
 #include <cstdint>
@@ -53,6 +59,9 @@ struct ParticipantOptions {
   std::string profile_file;
   /// Participant name seen by discovery tools.
   std::string name = "anguilla";
+  /// The robot whose topics this participant writes and reads: the topic namespace,
+  /// rt/<robot_name>/... Must match [a-z][a-z0-9_]{0,31} (validate_robot_name).
+  std::string robot_name = std::string(kDefaultRobotName);
 };
 
 /// One writer or reader endpoint seen by discovery on another participant.
@@ -77,8 +86,9 @@ std::string_view embedded_profiles_xml();
 
 class Participant {
  public:
-  /// Creates the participant. Throws std::runtime_error if the profiles do not load, the
-  /// domain id is out of range, a Participant already exists in this process, or (localhost
+  /// Creates the participant. Throws std::invalid_argument for a domain id out of range or
+  /// an invalid robot name (naming the value), std::runtime_error if the profiles do not
+  /// load, a Participant already exists in this process, or (localhost
   /// profile) ROS_DISCOVERY_SERVER / FASTDDS_ENVIRONMENT_FILE is set: Fast DDS would then
   /// make it a discovery-server client reaching the server's address.
   explicit Participant(const ParticipantOptions& options);
@@ -114,6 +124,9 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant& dds() { return *participant_; }
   int domain_id() const { return options_.domain_id; }
+  const std::string& robot_name() const { return options_.robot_name; }
+  /// The DDS name of `spec` for this participant's robot, e.g. "rt/eel/pose", "rt/tf".
+  std::string topic_name(const TopicSpec& spec) const;
   const std::string& profile_name() const { return profile_name_; }
 
  private:

@@ -4,22 +4,43 @@
 /// Time stamps are bus time (runtime/bus/bus_time.h: ns since the Unix epoch, system clock).
 /// Frames: the world frame is the bus's `world_frame` ("world"); body quantities are in the
 /// middle link's body frame (x along the link, y to its left). Units: m, rad, s.
+/// Topic names below are for robot <name> (ParticipantOptions::robot_name, default "eel").
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace anguilla::bus {
 
-/// The estimator's reduced state z = (g, p, r) and shape rate, published on rt/eel/pose,
-/// rt/eel/joint_states and rt/eel/state.
+/// The estimator's reduced state z = (g, p, r), shape rate and body velocity, published on
+/// rt/<name>/pose, rt/<name>/joint_states, rt/<name>/state, rt/<name>/odom and rt/tf.
+///
+/// The body velocity xi = (vx, vy, omega) is the velocity of the middle link's frame
+/// relative to the world, expressed in the middle link's own body frame (x along the link,
+/// y to its left): vx, vy in m/s, omega = d(theta)/dt in rad/s. It is what rt/<name>/odom
+/// carries as its twist (in base_link = the middle link).
+///
+///   bus::EelStateSample s;
+///   s.stamp_ns = bus::now_ns();
+///   s.x = 0.4; s.y = -0.1; s.theta = 0.3;          // m, m, rad (world frame)
+///   s.vx = 0.05; s.omega = 0.02;                   // m/s, rad/s (body frame)
+///   s.body_velocity_covariance = {1e-4, 0, 0,  0, 1e-4, 0,  0, 0, 1e-3};
+///   publisher.publish_state(std::move(s));
 struct EelStateSample {
   std::int64_t stamp_ns = 0;
   double x = 0, y = 0, theta = 0;      ///< pose g of the middle link in the world frame
   double px = 0, py = 0, ptheta = 0;   ///< body momentum p, middle link's body frame
   std::vector<double> shape;           ///< r = (phi1, phi2, phi4, phi5), rad
   std::vector<double> shape_velocity;  ///< rdot, rad/s, same order
-  std::vector<double> covariance;      ///< row-major (6+n)^2 of (x,y,theta,p,r), or empty
+  /// Row-major (6+n)^2 of (x, y, theta, px, py, ptheta, r) for n = shape.size(), or empty
+  /// (not estimated). Its (x, y, theta) block is the odometry's pose covariance.
+  std::vector<double> covariance;
+  double vx = 0, vy = 0;  ///< body velocity of the middle link, its body frame, m/s
+  double omega = 0;       ///< yaw rate of the middle link, rad/s
+  /// Row-major 3x3 covariance of (vx, vy, omega), (m/s)^2, m/s rad/s, (rad/s)^2; all zero
+  /// when not estimated (ROS's "unknown").
+  std::array<double, 9> body_velocity_covariance{};
 };
 
 /// Mission states, the values of anguilla_msgs MissionStatus_Constants.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -14,15 +15,43 @@
 namespace anguilla::bus {
 namespace dds = eprosima::fastdds::dds;
 
+namespace {
+
+void check_frame(const std::string& what, const std::string& frame) {
+  if (frame.empty() || frame.front() == '/' ||
+      frame.find_first_of(" \t\n") != std::string::npos) {
+    throw std::invalid_argument(fmt::format(
+        "{} '{}' is not a tf2 frame name: not empty, no leading '/', no whitespace", what, frame));
+  }
+}
+
+}  // namespace
+
+void validate_options(const StatePublisherOptions& o) {
+  if (!(o.rate_hz > 0.0 && o.rate_hz <= 10000.0)) {
+    throw std::invalid_argument(
+        fmt::format("state publish rate {} Hz out of range (0, 10000]", o.rate_hz));
+  }
+  check_frame("odom_frame", o.odom_frame);
+  check_frame("base_frame", o.base_frame);
+  if (o.odom_frame == o.base_frame) {
+    throw std::invalid_argument(
+        fmt::format("odom_frame and base_frame are both '{}'; they must differ", o.odom_frame));
+  }
+  if (!(std::isfinite(o.planar_variance) && o.planar_variance >= 0.0)) {
+    throw std::invalid_argument(
+        fmt::format("planar_variance {} must be finite and >= 0", o.planar_variance));
+  }
+}
+
 StatePublisher::StatePublisher(Participant& participant, StatePublisherOptions options)
     : participant_(participant), options_(std::move(options)) {
-  if (!(options_.rate_hz > 0.0 && options_.rate_hz <= 10000.0)) {
-    throw std::invalid_argument(
-        fmt::format("state publish rate {} Hz out of range (0, 10000]", options_.rate_hz));
-  }
+  validate_options(options_);
   pose_writer_ = participant.create_writer(find_topic(kPoseTopic));
   joint_writer_ = participant.create_writer(find_topic(kJointStatesTopic));
   state_writer_ = participant.create_writer(find_topic(kBodyStateTopic));
+  odom_writer_ = participant.create_writer(find_topic(kOdomTopic));
+  tf_writer_ = participant.create_writer(find_topic(kTfTopic));
   status_writer_ = participant.create_writer(find_topic(kMissionStatusTopic));
   thread_ = std::thread([this] { run(); });
 }
@@ -34,7 +63,8 @@ StatePublisher::~StatePublisher() {
   }
   wake_.notify_all();
   thread_.join();
-  for (dds::DataWriter* writer : {pose_writer_, joint_writer_, state_writer_, status_writer_}) {
+  for (dds::DataWriter* writer :
+       {pose_writer_, joint_writer_, state_writer_, odom_writer_, tf_writer_, status_writer_}) {
     participant_.delete_writer(writer);
   }
 }
@@ -108,8 +138,20 @@ void StatePublisher::write_state(const EelStateSample& s, std::uint64_t sequence
   auto pose = to_pose_msg(s, options_.world_frame);
   auto joints = to_joint_state_msg(s, options_.joint_names);
   auto body = to_body_state_msg(s, sequence_number, options_.world_frame);
-  const bool ok =
-      write(pose_writer_, &pose) & write(joint_writer_, &joints) & write(state_writer_, &body);
+  auto tf = to_tf_msg(s, options_.odom_frame, options_.base_frame);
+  bool ok = write(pose_writer_, &pose) & write(joint_writer_, &joints) &
+            write(state_writer_, &body) & write(tf_writer_, &tf);
+  try {
+    auto odom =
+        to_odometry_msg(s, options_.odom_frame, options_.base_frame, options_.planar_variance);
+    ok = write(odom_writer_, &odom) && ok;
+  } catch (const std::invalid_argument& e) {
+    ok = false;
+    const std::uint64_t n = invalid_states_.fetch_add(1) + 1;
+    if (n == 1 || n % 100 == 0) {
+      spdlog::warn("bus: odometry not written ({} states so far): {}", n, e.what());
+    }
+  }
   if (ok) states_written_.fetch_add(1);
 }
 
@@ -137,7 +179,8 @@ bool StatePublisher::write(dds::DataWriter* writer, void* msg) {
 
 PublisherStats StatePublisher::stats() const {
   std::lock_guard lock(mutex_);
-  return {states_written_.load(), status_written_.load(), write_failures_.load(), sequence_number_};
+  return {states_written_.load(), status_written_.load(), write_failures_.load(), sequence_number_,
+          invalid_states_.load()};
 }
 
 int StatePublisher::matched_state_readers() const {

@@ -84,7 +84,8 @@ json JsonTopicWriter::canonical(const json& j) const { return impl_->canonical_(
 
 void JsonTopicWriter::write(const json& j) {
   if (!impl_->write_(j))
-    throw std::runtime_error(fmt::format("write on {} failed", impl_->spec_.name));
+    throw std::runtime_error(
+        fmt::format("write on {} failed", impl_->participant_.topic_name(impl_->spec_)));
 }
 
 bool JsonTopicWriter::wait_for_acknowledgments(double timeout_s) {

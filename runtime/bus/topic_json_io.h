@@ -3,8 +3,9 @@
 /// Readers and writers on any Anguilla topic that speak JSON (runtime/bus/message_json.h),
 /// for tools: `anguilla echo`, `anguilla publish` and the DDS tests. The topic's message
 /// type is chosen from its TopicSpec; the QoS is the topic's (a status reader is transient
-/// local, so it receives the latest status written before it joined). No validation: tools
-/// show what is on the wire.
+/// local, so it receives the latest status written before it joined), the name is in the
+/// participant's robot namespace (ParticipantOptions::robot_name). No validation: tools show
+/// what is on the wire.
 
 #include <cstdint>
 #include <functional>

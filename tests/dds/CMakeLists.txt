@@ -11,7 +11,7 @@ set(dds_test_env
   EEL_PEER=$<TARGET_FILE:dds_eel_peer>
   MALFORMED=$<TARGET_FILE:dds_malformed_writer>)
 
-foreach(test roundtrip late_joiner rejection no_leak cli)
+foreach(test roundtrip late_joiner rejection no_leak cli two_robots)
   add_test(NAME dds_${test}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh)
   # Each test has its own namespace and /dev/shm, so the tests may run in parallel.

@@ -7,8 +7,10 @@
 ///   - prints one JSON line per command that passed validation and reached the handler:
 ///       {"cmd_vel":{...}} {"pose_fix":{...}} {"mission_command":{...}}
 ///   - prints at exit {"counts":[{"topic":..,"accepted":..,"rejected":{reason:n,...}},...]}.
-/// --print-state prints the pose/joint_states/state messages it publishes (as echo prints
-/// them) before it starts, so a test can compare them with what a subscriber received.
+/// --print-state prints the pose/joint_states/state/odom/tf messages it publishes (as echo
+/// prints them) before it starts, so a test can compare them with what a subscriber received.
+/// --name sets the robot (topic namespace), --x the state's x (to tell robots apart),
+/// --odom-frame / --base-frame the odometry frames.
 
 #include <atomic>
 #include <chrono>
@@ -57,7 +59,12 @@ bus::EelStateSample test_state() {
   s.ptheta = -0.0;
   s.shape = {0.5, -0.25, 1.0 / 3.0, -2.0 / 3.0};
   s.shape_velocity = {1e-9, -1e9, 12345.678901234567, 0.0};
+  // Not symmetric, so that a transposed copy into the odometry covariance shows.
   for (int i = 0; i < 100; ++i) s.covariance.push_back(i == 0 ? 1.0 : 1.0 / (i + 1));
+  s.vx = 1.0 / 3.0;
+  s.vy = -std::numeric_limits<double>::denorm_min();
+  s.omega = 0.1 + 0.7;  // 0.7999999999999999
+  s.body_velocity_covariance = {1e-4, 2.5e-5, -1e-6, 3.5e-5, 4e-4, 0.0, -2e-6, 1e-300, 9e-3};
   return s;
 }
 
@@ -82,7 +89,13 @@ int main(int argc, char** argv) {
   double rate_hz = 100, duration_s = 5;
   std::vector<std::string> statuses;
   bool print_state = false;
+  double x = std::nan("");
+  bus::StatePublisherOptions publisher_options;
   app.add_option("--domain", participant_options.domain_id);
+  app.add_option("--name", participant_options.robot_name);
+  app.add_option("--x", x, "the state's x instead of 0.1 + 0.2");
+  app.add_option("--odom-frame", publisher_options.odom_frame);
+  app.add_option("--base-frame", publisher_options.base_frame);
   app.add_flag("--dds-network", participant_options.network);
   app.add_option("--rate", rate_hz);
   app.add_option("--duration", duration_s);
@@ -93,15 +106,26 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);  // stop early, still printing the counts
   spdlog::set_default_logger(spdlog::stderr_color_mt("dds_eel_peer"));  // stdout is JSON
 
-  const bus::EelStateSample state = test_state();
-  bus::StatePublisherOptions publisher_options;
+  bus::EelStateSample state = test_state();
+  if (!std::isnan(x)) state.x = x;
   publisher_options.rate_hz = rate_hz;
   if (print_state) {
+    const auto& o = publisher_options;
     print_line(
-        {{"pose", bus::to_json(bus::to_pose_msg(state, publisher_options.world_frame))},
-         {"joint_states",
-          bus::to_json(bus::to_joint_state_msg(state, publisher_options.joint_names))},
-         {"state", bus::to_json(bus::to_body_state_msg(state, 0, publisher_options.world_frame))}});
+        {{"pose", bus::to_json(bus::to_pose_msg(state, o.world_frame))},
+         {"joint_states", bus::to_json(bus::to_joint_state_msg(state, o.joint_names))},
+         {"state", bus::to_json(bus::to_body_state_msg(state, 0, o.world_frame))},
+         {"odom", bus::to_json(bus::to_odometry_msg(state, o.odom_frame, o.base_frame,
+                                                    o.planar_variance))},
+         {"tf", bus::to_json(bus::to_tf_msg(state, o.odom_frame, o.base_frame))},
+         // The inputs odometry is made from that BodyState_ does not carry, so that a test
+         // can recompute the odometry on its own.
+         {"sample",
+          {{"vx", state.vx},
+           {"vy", state.vy},
+           {"omega", state.omega},
+           {"body_velocity_covariance", state.body_velocity_covariance},
+           {"planar_variance", o.planar_variance}}}});
   }
 
   bus::Participant participant(participant_options);
