@@ -1,7 +1,9 @@
 #include "runtime/bus/message_json.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +37,104 @@ TEST(MessageJson, BodyStateRoundTripsExactly) {
   EXPECT_EQ(back.shape(), m.shape());
   EXPECT_EQ(back.header().stamp().sec(), -5);
   EXPECT_EQ(to_json(back).dump(), j.dump());
+}
+
+TEST(MessageJson, OdometryRoundTripsExactlyWithBothCovariances) {
+  nav_msgs::msg::dds_::Odometry_ m;
+  m.header().stamp().sec(3);
+  m.header().frame_id("eel2/odom");
+  m.child_frame_id("eel2/base_link");
+  m.pose().pose().position().x(0.1 + 0.2);
+  m.pose().pose().orientation().z(-0.0);
+  m.pose().pose().orientation().w(std::numeric_limits<double>::denorm_min());
+  m.twist().twist().linear().y(-1e-300);
+  m.twist().twist().angular().z(std::numeric_limits<double>::infinity());
+  for (int k = 0; k < 36; ++k) {
+    m.pose().covariance()[k] = 1.0 / (k + 3);
+    m.twist().covariance()[k] = -k * 1e300;
+  }
+  m.pose().covariance()[7] = std::numeric_limits<double>::quiet_NaN();
+  const json j = to_json(m);
+  ASSERT_EQ(j["pose"]["covariance"].size(), 36u);
+  EXPECT_EQ(j["pose"]["covariance"][7], "nan");
+  EXPECT_EQ(j["twist"]["twist"]["angular"]["z"], "inf");
+  EXPECT_EQ(j["child_frame_id"], "eel2/base_link");
+  nav_msgs::msg::dds_::Odometry_ back;
+  from_json(json::parse(j.dump()), back);
+  EXPECT_EQ(to_json(back).dump(), j.dump());
+  EXPECT_EQ(back.pose().pose().position().x(), 0.1 + 0.2);
+  EXPECT_TRUE(std::signbit(back.pose().pose().orientation().z()));
+  EXPECT_EQ(back.pose().pose().orientation().w(), std::numeric_limits<double>::denorm_min());
+  EXPECT_EQ(back.twist().twist().linear().y(), -1e-300);
+  EXPECT_TRUE(std::isnan(back.pose().covariance()[7]));
+  for (int k = 0; k < 36; ++k) {
+    if (k != 7) {
+      EXPECT_EQ(back.pose().covariance()[k], 1.0 / (k + 3)) << k;
+    }
+    EXPECT_EQ(back.twist().covariance()[k], -k * 1e300) << k;
+  }
+  EXPECT_EQ(back.header().frame_id(), "eel2/odom");
+}
+
+TEST(MessageJson, OdometryCovarianceMustHave36EntriesNamingThePath) {
+  nav_msgs::msg::dds_::Odometry_ m;
+  try {
+    from_json(json::parse(R"({"pose":{"covariance":[1,2,3]}})"), m);
+    FAIL() << "3 covariance entries accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pose.covariance: expected an array of 36 numbers, got 3 "
+                                         "entries"),
+              std::string::npos)
+        << e.what();
+  }
+  json j = to_json(m);
+  j["twist"]["covariance"][35] = "big";
+  try {
+    from_json(j, m);
+    FAIL() << "a string accepted as a covariance entry";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("twist.covariance[35]"), std::string::npos) << e.what();
+  }
+  // Absent covariance: zeros, as any absent field.
+  from_json(json::parse(R"({"twist":{"twist":{"linear":{"x":1}}}})"), m);
+  EXPECT_EQ(m.twist().twist().linear().x(), 1.0);
+  EXPECT_EQ(m.twist().covariance(), (std::array<double, 36>{}));
+}
+
+TEST(MessageJson, TfMessageRoundTripsAndNamesTheBadTransform) {
+  tf2_msgs::msg::dds_::TFMessage_ m;
+  m.transforms().resize(2);
+  m.transforms()[0].header().frame_id("odom");
+  m.transforms()[0].child_frame_id("base_link");
+  m.transforms()[0].transform().translation().x(-2.5);
+  m.transforms()[0].transform().rotation().w(1.0);
+  m.transforms()[1].header().stamp().nanosec(999'999'999);
+  m.transforms()[1].child_frame_id("eel2/base_link");
+  m.transforms()[1].transform().rotation().z(1.0 / 3.0);
+  const json j = to_json(m);
+  EXPECT_TRUE(j.dump().starts_with(
+      R"({"transforms":[{"header":{"stamp":{"sec":0,"nanosec":0},"frame_id":"odom"},)"
+      R"("child_frame_id":"base_link","transform":{"translation":{"x":-2.5,"y":0.0,"z":0.0},)"
+      R"("rotation":{"x":0.0,"y":0.0,"z":0.0,"w":1.0}}},{)"))
+      << j.dump();
+  tf2_msgs::msg::dds_::TFMessage_ back;
+  from_json(json::parse(j.dump()), back);
+  EXPECT_EQ(back, m);
+  try {
+    from_json(json::parse(R"({"transforms":[{},{"transform":{"rotation":{"q":1}}}]})"), back);
+    FAIL() << "unknown field accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("transforms[1].transform.rotation: unknown field 'q'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(from_json(json::parse(R"({"transforms":{}})"), back), std::invalid_argument);
+  // The text form expands the array of transforms by index.
+  const std::string text = to_text(j);
+  EXPECT_NE(text.find("\ntransforms[1].child_frame_id: \"eel2/base_link\"\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\ntransforms[0].transform.translation.x: -2.5\n"), std::string::npos)
+      << text;
 }
 
 TEST(MessageJson, KeepsIdlMemberOrder) {

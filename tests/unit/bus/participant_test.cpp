@@ -8,7 +8,7 @@
 namespace anguilla::bus {
 namespace {
 
-// Both checks fail before any DDS entity exists. Should one not throw, the participant it
+// Every check fails before any DDS entity exists. Should one not throw, the participant it
 // creates uses the localhost profile and a loopback discovery server: nothing leaves.
 TEST(Participant, RefusesTheDiscoveryServerEnvironmentWithTheLocalhostProfile) {
   ::setenv("ROS_DISCOVERY_SERVER", "127.0.0.1:11811", 1);
@@ -31,6 +31,18 @@ TEST(Participant, RefusesAnOutOfRangeDomainNamingIt) {
     FAIL() << "domain 233 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("233"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Participant, RefusesAnInvalidRobotNameNamingIt) {
+  ParticipantOptions options;
+  EXPECT_EQ(options.robot_name, kDefaultRobotName);
+  options.robot_name = "Eel/2";
+  try {
+    Participant participant(options);
+    FAIL() << "robot name Eel/2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot name 'Eel/2'"), std::string::npos) << e.what();
   }
 }
 
