@@ -10,7 +10,8 @@
 /// --print-state prints the pose/joint_states/state/odom/tf messages it publishes (as echo
 /// prints them) before it starts, so a test can compare them with what a subscriber received.
 /// --name sets the robot (topic namespace), --x the state's x (to tell robots apart),
-/// --odom-frame / --base-frame the odometry frames.
+/// --odom-frame / --base-frame the odometry frames, --covariance-size N a covariance of N
+/// entries instead of 100 (a wrong size: the odometry is then not written).
 
 #include <atomic>
 #include <chrono>
@@ -90,10 +91,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> statuses;
   bool print_state = false;
   double x = std::nan("");
+  int covariance_size = -1;
   bus::StatePublisherOptions publisher_options;
   app.add_option("--domain", participant_options.domain_id);
   app.add_option("--name", participant_options.robot_name);
   app.add_option("--x", x, "the state's x instead of 0.1 + 0.2");
+  app.add_option("--covariance-size", covariance_size, "entries of the state's covariance");
   app.add_option("--odom-frame", publisher_options.odom_frame);
   app.add_option("--base-frame", publisher_options.base_frame);
   app.add_flag("--dds-network", participant_options.network);
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
 
   bus::EelStateSample state = test_state();
   if (!std::isnan(x)) state.x = x;
+  if (covariance_size >= 0) state.covariance.resize(static_cast<std::size_t>(covariance_size), 0.5);
   publisher_options.rate_hz = rate_hz;
   if (print_state) {
     const auto& o = publisher_options;

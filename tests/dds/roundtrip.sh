@@ -9,6 +9,8 @@
 #     says it publishes; and odom and tf recomputed here, in Python, from the received
 #     rt/eel/state and the peer's raw inputs (frames, quaternion, where each covariance entry
 #     goes in ROS's 6x6 order, the planar variance), bit for bit.
+#  3. A state whose covariance has the wrong size (99 entries for 4 joints): rt/eel/state is
+#     still written, rt/eel/odom is not, and the peer logs why, naming the size.
 source "$(dirname "$0")/lib.sh"
 
 check_topic() {
@@ -114,3 +116,16 @@ if not same(received["tf"], tf):
     sys.exit(f"tf: got {received['tf']}\n recomputed {tf}")
 print("ok: rt/eel/odom and rt/tf equal odometry recomputed from rt/eel/state, bit for bit")
 PYEOF
+
+# 3. A bad covariance size stops the odometry only, with a message naming the size.
+"$EEL_PEER" --covariance-size 99 --duration 8 >/dev/null 2>"$work/bad.err" &
+peer=$!
+"$ANGUILLA" echo rt/eel/state --json --count 5 --timeout 6 >"$work/bad_state.recv" ||
+  fail "rt/eel/state not written for a state with a bad covariance"
+"$ANGUILLA" echo rt/eel/odom --json --timeout 2 >"$work/bad_odom.recv"
+[[ ! -s "$work/bad_odom.recv" ]] || fail "rt/eel/odom written for a covariance of 99 entries"
+"$ANGUILLA" echo rt/tf --json --count 1 --timeout 6 >/dev/null || fail "rt/tf not written"
+stop_job "$peer"
+grep -q "odometry not written (1 states so far): EelStateSample.covariance has 99 entries; expected 0 or (6 + 4)^2 = 100" "$work/bad.err" ||
+  fail "no clear log for the bad covariance: $(head -3 "$work/bad.err")"
+echo "ok: a 99-entry covariance: state and tf written, odom not, logged: $(grep -m1 -o 'EelStateSample.*' "$work/bad.err")"
