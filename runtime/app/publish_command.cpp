@@ -107,8 +107,9 @@ void add_publish_command(CLI::App& app) {
   auto options = std::make_shared<PublishOptions>();
   CLI::App* publish = app.add_subcommand("publish", "Write JSON-described samples on a DDS topic");
   publish
-      ->add_option("topic", options->topic,
-                   "topic: cmd_vel, eel2/cmd_vel, /eel2/cmd_vel, rt/eel2/cmd_vel, tf (bare: --name's)")
+      ->add_option(
+          "topic", options->topic,
+          "topic: cmd_vel, eel2/cmd_vel, /eel2/cmd_vel, rt/eel2/cmd_vel, tf (bare: --name's)")
       ->required();
   publish->add_option("json", options->json, "the sample as JSON (IDL member names)")->required();
   publish->add_option("--count,-n", options->count, "samples to write")->check(CLI::PositiveNumber);

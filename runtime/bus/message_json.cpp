@@ -98,10 +98,9 @@ class Fields {
     const json* v = get(key);
     if (!v) return;
     if (!v->is_array() || v->size() != N) {
-      throw std::invalid_argument(fmt::format("{}: expected an array of {} numbers, got {}",
-                                              path(key), N,
-                                              v->is_array() ? fmt::format("{} entries", v->size())
-                                                            : v->dump()));
+      throw std::invalid_argument(
+          fmt::format("{}: expected an array of {} numbers, got {}", path(key), N,
+                      v->is_array() ? fmt::format("{} entries", v->size()) : v->dump()));
     }
     for (std::size_t i = 0; i < N; ++i)
       out[i] = to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]");
@@ -232,11 +231,12 @@ json to_json(const sensor_msgs::msg::dds_::JointState_& m) {
 }
 
 json to_json(const nav_msgs::msg::dds_::Odometry_& m) {
-  return {{"header", header_json(m.header())},
-          {"child_frame_id", m.child_frame_id()},
-          {"pose", {{"pose", pose_json(m.pose().pose())}, {"covariance", nums(m.pose().covariance())}}},
-          {"twist",
-           {{"twist", twist_json(m.twist().twist())}, {"covariance", nums(m.twist().covariance())}}}};
+  return {
+      {"header", header_json(m.header())},
+      {"child_frame_id", m.child_frame_id()},
+      {"pose", {{"pose", pose_json(m.pose().pose())}, {"covariance", nums(m.pose().covariance())}}},
+      {"twist",
+       {{"twist", twist_json(m.twist().twist())}, {"covariance", nums(m.twist().covariance())}}}};
 }
 
 json to_json(const tf2_msgs::msg::dds_::TFMessage_& m) {
@@ -301,7 +301,8 @@ void from_json(const json& j, nav_msgs::msg::dds_::Odometry_& m) {
   f.string("child_frame_id", [&](std::string v) { m.child_frame_id(std::move(v)); });
   f.object("pose", [&](const json& v, const std::string& p) {
     Fields g(v, p);
-    g.object("pose", [&](const json& w, const std::string& q) { read_pose(w, q, m.pose().pose()); });
+    g.object("pose",
+             [&](const json& w, const std::string& q) { read_pose(w, q, m.pose().pose()); });
     g.fixed_reals("covariance", m.pose().covariance());
   });
   f.object("twist", [&](const json& v, const std::string& p) {
@@ -368,7 +369,8 @@ void flatten(const json& j, const std::string& path, std::string& out) {
     for (const auto& [key, value] : j.items())
       flatten(value, path.empty() ? key : path + "." + key, out);
   } else if (j.is_array() && has_objects(j)) {
-    for (std::size_t i = 0; i < j.size(); ++i) flatten(j[i], path + "[" + std::to_string(i) + "]", out);
+    for (std::size_t i = 0; i < j.size(); ++i)
+      flatten(j[i], path + "[" + std::to_string(i) + "]", out);
   } else {
     out += path + ": " + j.dump() + "\n";
   }

@@ -18,8 +18,7 @@ namespace dds = eprosima::fastdds::dds;
 namespace {
 
 void check_frame(const std::string& what, const std::string& frame) {
-  if (frame.empty() || frame.front() == '/' ||
-      frame.find_first_of(" \t\n") != std::string::npos) {
+  if (frame.empty() || frame.front() == '/' || frame.find_first_of(" \t\n") != std::string::npos) {
     throw std::invalid_argument(fmt::format(
         "{} '{}' is not a tf2 frame name: not empty, no leading '/', no whitespace", what, frame));
   }

@@ -16,8 +16,7 @@ constexpr std::array kTopics{
               "pose of the middle link in the world frame"},
     TopicSpec{kJointStatesTopic, kJointStateType, QosKind::kSensorData, Direction::kOut,
               Scope::kRobot, "joint angles phi1, phi2, phi4, phi5 and their rates"},
-    TopicSpec{kBodyStateTopic, kBodyStateType, QosKind::kSensorData, Direction::kOut,
-              Scope::kRobot,
+    TopicSpec{kBodyStateTopic, kBodyStateType, QosKind::kSensorData, Direction::kOut, Scope::kRobot,
               "reduced state: pose, body momentum, shape, shape velocity, covariance"},
     TopicSpec{kOdomTopic, kOdometryType, QosKind::kSensorData, Direction::kOut, Scope::kRobot,
               "odometry (REP 105): pose of base_link in odom, twist in base_link, covariances"},
@@ -27,8 +26,8 @@ constexpr std::array kTopics{
               Scope::kRobot, "mission executor status, published on change (latched)"},
     TopicSpec{kCmdVelTopic, kTwistType, QosKind::kCommand, Direction::kIn, Scope::kRobot,
               "teleop body velocity command"},
-    TopicSpec{kPoseFixTopic, kPoseStampedType, QosKind::kSensorData, Direction::kIn,
-              Scope::kRobot, "external pose fix (tracker, camera) of the middle link"},
+    TopicSpec{kPoseFixTopic, kPoseStampedType, QosKind::kSensorData, Direction::kIn, Scope::kRobot,
+              "external pose fix (tracker, camera) of the middle link"},
     TopicSpec{kMissionCommandTopic, kMissionCommandType, QosKind::kCommand, Direction::kIn,
               Scope::kRobot, "mission command: pause, resume, abort"},
 };
@@ -125,8 +124,8 @@ const TopicSpec& find_topic(std::string_view suffix) {
   for (const TopicSpec& spec : kTopics) {
     if (spec.suffix == suffix) return spec;
   }
-  throw std::invalid_argument(fmt::format("unknown topic '{}'; known topics:{}", suffix,
-                                          known_topics()));
+  throw std::invalid_argument(
+      fmt::format("unknown topic '{}'; known topics:{}", suffix, known_topics()));
 }
 
 ResolvedTopic resolve_topic(std::string_view argument, std::string_view robot) {
@@ -152,11 +151,12 @@ ResolvedTopic resolve_topic(std::string_view argument, std::string_view robot) {
   }
   // The first component names the robot, the rest is the suffix.
   const std::size_t slash = rest.find('/');
-  const TopicSpec* spec =
-      slash == std::string_view::npos ? nullptr : find_suffix(rest.substr(slash + 1), Scope::kRobot);
+  const TopicSpec* spec = slash == std::string_view::npos
+                              ? nullptr
+                              : find_suffix(rest.substr(slash + 1), Scope::kRobot);
   if (spec == nullptr) {
-    throw std::invalid_argument(fmt::format("unknown topic '{}'; known topics:{}", argument,
-                                            known_topics()));
+    throw std::invalid_argument(
+        fmt::format("unknown topic '{}'; known topics:{}", argument, known_topics()));
   }
   const std::string_view named_robot = rest.substr(0, slash);
   try {

@@ -88,9 +88,9 @@ const TopicSpec& find_topic(std::string_view suffix);
 /// A topic argument of the tools, resolved.
 struct ResolvedTopic {
   const TopicSpec* spec = nullptr;
-  std::string robot;        ///< the robot whose namespace it is in; "" for a global topic
+  std::string robot;         ///< the robot whose namespace it is in; "" for a global topic
   bool robot_named = false;  ///< the argument itself named the robot ("eel2/pose")
-  std::string name;         ///< the DDS topic name, e.g. "rt/eel2/pose"
+  std::string name;          ///< the DDS topic name, e.g. "rt/eel2/pose"
 };
 
 /// Resolves what a user types as a topic, for robot `robot` when it names none:

@@ -115,21 +115,20 @@ int main(int argc, char** argv) {
   publisher_options.rate_hz = rate_hz;
   if (print_state) {
     const auto& o = publisher_options;
-    print_line(
-        {{"pose", bus::to_json(bus::to_pose_msg(state, o.world_frame))},
-         {"joint_states", bus::to_json(bus::to_joint_state_msg(state, o.joint_names))},
-         {"state", bus::to_json(bus::to_body_state_msg(state, 0, o.world_frame))},
-         {"odom", bus::to_json(bus::to_odometry_msg(state, o.odom_frame, o.base_frame,
-                                                    o.planar_variance))},
-         {"tf", bus::to_json(bus::to_tf_msg(state, o.odom_frame, o.base_frame))},
-         // The inputs odometry is made from that BodyState_ does not carry, so that a test
-         // can recompute the odometry on its own.
-         {"sample",
-          {{"vx", state.vx},
-           {"vy", state.vy},
-           {"omega", state.omega},
-           {"body_velocity_covariance", state.body_velocity_covariance},
-           {"planar_variance", o.planar_variance}}}});
+    print_line({{"pose", bus::to_json(bus::to_pose_msg(state, o.world_frame))},
+                {"joint_states", bus::to_json(bus::to_joint_state_msg(state, o.joint_names))},
+                {"state", bus::to_json(bus::to_body_state_msg(state, 0, o.world_frame))},
+                {"odom", bus::to_json(bus::to_odometry_msg(state, o.odom_frame, o.base_frame,
+                                                           o.planar_variance))},
+                {"tf", bus::to_json(bus::to_tf_msg(state, o.odom_frame, o.base_frame))},
+                // The inputs odometry is made from that BodyState_ does not carry, so that a test
+                // can recompute the odometry on its own.
+                {"sample",
+                 {{"vx", state.vx},
+                  {"vy", state.vy},
+                  {"omega", state.omega},
+                  {"body_velocity_covariance", state.body_velocity_covariance},
+                  {"planar_variance", o.planar_variance}}}});
   }
 
   bus::Participant participant(participant_options);

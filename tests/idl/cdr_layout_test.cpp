@@ -127,19 +127,19 @@ TEST(CdrLayout, OdometryFixedCovarianceArrays) {
                       minus_two = 0xc000000000000000, quarter = 0x3fd0000000000000,
                       minus_one = 0xbff0000000000000, two = 0x4000000000000000;
   const Bytes want = concat({kCdrLe,
-                             {0x01, 0, 0, 0},                                  // 0: stamp.sec
-                             {0x02, 0, 0, 0},                                  // 4: nanosec
-                             {0x05, 0, 0, 0, 'o', 'd', 'o', 'm', 0},           // 8: frame_id
-                             zeros(3),                                         // 17: pad to 20
-                             {0x0a, 0, 0, 0},                                  // 20: child length
+                             {0x01, 0, 0, 0},                                   // 0: stamp.sec
+                             {0x02, 0, 0, 0},                                   // 4: nanosec
+                             {0x05, 0, 0, 0, 'o', 'd', 'o', 'm', 0},            // 8: frame_id
+                             zeros(3),                                          // 17: pad to 20
+                             {0x0a, 0, 0, 0},                                   // 20: child length
                              {'b', 'a', 's', 'e', '_', 'l', 'i', 'n', 'k', 0},  // 24..33
-                             zeros(6),                                         // 34: pad to 40
-                             f64(one), zeros(16),                     // 40: position x, y, z
-                             zeros(24), f64(one),                     // 64: orientation x..w
-                             f64(half), zeros(8 * 34), f64(minus_two),  // 96: pose covariance
-                             f64(quarter), zeros(16),                 // 384: twist.linear
-                             zeros(16), f64(minus_one),               // 408: twist.angular
-                             zeros(8 * 7), f64(two), zeros(8 * 28)});  // 432: covariance, to 720
+                             zeros(6),                                          // 34: pad to 40
+                             concat({f64(one), zeros(16)}),                     // 40: position
+                             concat({zeros(24), f64(one)}),                     // 64: orientation
+                             concat({f64(half), zeros(8 * 34), f64(minus_two)}),  // 96: covariance
+                             concat({f64(quarter), zeros(16)}),    // 384: twist.twist.linear
+                             concat({zeros(16), f64(minus_one)}),  // 408: twist.twist.angular
+                             concat({zeros(8 * 7), f64(two), zeros(8 * 28)})});  // 432..720
   ASSERT_EQ(want.size(), 4u + 720u);
   EXPECT_EQ(serialize<nav_msgs::msg::dds_::Odometry_PubSubType>(m), want);
 }
@@ -157,17 +157,17 @@ TEST(CdrLayout, TfMessageSequenceOfTransforms) {
   t.transform().rotation().w(1.0);
   m.transforms({t});
   const Bytes want = concat({kCdrLe,
-                             {0x01, 0, 0, 0},                                  // 0: count 1
-                             {0x03, 0, 0, 0},                                  // 4: stamp.sec
-                             {0x00, 0, 0, 0},                                  // 8: nanosec
-                             {0x05, 0, 0, 0, 'o', 'd', 'o', 'm', 0},           // 12: frame_id
-                             zeros(3),                                         // 21: pad to 24
-                             {0x0a, 0, 0, 0},                                  // 24: child length
+                             {0x01, 0, 0, 0},                                   // 0: count 1
+                             {0x03, 0, 0, 0},                                   // 4: stamp.sec
+                             {0x00, 0, 0, 0},                                   // 8: nanosec
+                             {0x05, 0, 0, 0, 'o', 'd', 'o', 'm', 0},            // 12: frame_id
+                             zeros(3),                                          // 21: pad to 24
+                             {0x0a, 0, 0, 0},                                   // 24: child length
                              {'b', 'a', 's', 'e', '_', 'l', 'i', 'n', 'k', 0},  // 28..37
-                             zeros(2),                                         // 38: pad to 40
-                             zeros(8), f64(0xc000000000000000), zeros(8),      // 40: translation
-                             zeros(16), f64(0x3fe0000000000000),               // 64: rotation x,y,z
-                             f64(0x3ff0000000000000)});                        // 88: w, to 96
+                             zeros(2),                                          // 38: pad to 40
+                             concat({zeros(8), f64(0xc000000000000000), zeros(8)}),  // 40: xyz
+                             concat({zeros(16), f64(0x3fe0000000000000)}),  // 64: rotation x, y, z
+                             f64(0x3ff0000000000000)});                     // 88: w, ends at 96
   ASSERT_EQ(want.size(), 4u + 96u);
   EXPECT_EQ(serialize<tf2_msgs::msg::dds_::TFMessage_PubSubType>(m), want);
 }

@@ -92,7 +92,8 @@ TEST(Conversions, OdometryAndTfCarryTheFramesPoseAndStamp) {
 
 // q v q* for v = (1, 0, 0) must be (cos yaw, sin yaw, 0), and |q| = 1.
 TEST(Conversions, YawQuaternionRotatesTheXAxisByYawAboutZ) {
-  for (double yaw : {0.0, 0.3, std::numbers::pi / 2, -2.0, std::numbers::pi, 3.0 * std::numbers::pi}) {
+  for (double yaw :
+       {0.0, 0.3, std::numbers::pi / 2, -2.0, std::numbers::pi, 3.0 * std::numbers::pi}) {
     const auto q = yaw_quaternion(yaw);
     EXPECT_EQ(q.x(), 0.0);
     EXPECT_EQ(q.y(), 0.0);

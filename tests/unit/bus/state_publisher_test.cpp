@@ -36,8 +36,9 @@ TEST(StatePublisherOptions, BadRateFramesAndPlanarVarianceAreRefusedNamingTheVal
   EXPECT_NE(error([](auto& o) { o.base_frame = "odom"; }).find("both 'odom'"), std::string::npos);
   EXPECT_NE(error([](auto& o) { o.planar_variance = -1; }).find("planar_variance -1"),
             std::string::npos);
-  EXPECT_NE(error([](auto& o) { o.planar_variance = std::numeric_limits<double>::infinity(); })
-                .find("planar_variance inf"),
+  EXPECT_NE(error([](auto& o) {
+              o.planar_variance = std::numeric_limits<double>::infinity();
+            }).find("planar_variance inf"),
             std::string::npos);
   EXPECT_NE(error([](auto& o) { o.planar_variance = std::nan(""); }).find("planar_variance nan"),
             std::string::npos);

@@ -42,10 +42,10 @@ TEST(Topics, NamesFollowRos2ConventionsInTheRobotsNamespace) {
     EXPECT_TRUE(spec.type_name.ends_with("_")) << spec.type_name;
     EXPECT_TRUE(names.insert(name).second) << "duplicate " << name;
   }
-  EXPECT_EQ(names, (std::set<std::string>{"rt/eel/pose", "rt/eel/joint_states", "rt/eel/state",
-                                          "rt/eel/odom", "rt/tf", "rt/eel/mission/status",
-                                          "rt/eel/cmd_vel", "rt/eel/pose_fix",
-                                          "rt/eel/mission/command"}));
+  EXPECT_EQ(names,
+            (std::set<std::string>{"rt/eel/pose", "rt/eel/joint_states", "rt/eel/state",
+                                   "rt/eel/odom", "rt/tf", "rt/eel/mission/status",
+                                   "rt/eel/cmd_vel", "rt/eel/pose_fix", "rt/eel/mission/command"}));
   EXPECT_EQ(find_topic(kTfTopic).scope, Scope::kGlobal);
   EXPECT_EQ(topic_name(find_topic(kMissionStatusTopic), "eel2"), "rt/eel2/mission/status");
 }
@@ -121,8 +121,8 @@ TEST(Topics, ResolvesWhatUsersTypeRelativeToTheGivenRobot) {
 }
 
 TEST(Topics, ResolveRefusesUnknownTopicsAndBadRobotsNamingThem) {
-  for (const char* unknown : {"eel/posse", "/pose", "rt/eel", "", "eel2/tf", "/eel/status",
-                              "eel/eel/pose"}) {
+  for (const char* unknown :
+       {"eel/posse", "/pose", "rt/eel", "", "eel2/tf", "/eel/status", "eel/eel/pose"}) {
     const std::string error = error_of([&] { resolve_topic(unknown, "eel"); });
     EXPECT_NE(error.find("unknown topic '" + std::string(unknown) + "'"), std::string::npos)
         << "'" << unknown << "': " << error;
@@ -180,8 +180,7 @@ TEST(Topics, EveryWriterAndReaderUsesXcdr1Only) {
   const std::vector<dds::DataRepresentationId_t> xcdr1{dds::XCDR_DATA_REPRESENTATION};
   for (const TopicSpec& spec : all_topics()) {
     EXPECT_EQ(writer_qos(spec.qos).representation().m_value, xcdr1) << spec.suffix;
-    EXPECT_EQ(reader_qos(spec.qos).type_consistency().representation.m_value, xcdr1)
-        << spec.suffix;
+    EXPECT_EQ(reader_qos(spec.qos).type_consistency().representation.m_value, xcdr1) << spec.suffix;
   }
 }
 
