@@ -147,9 +147,14 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   if (!options.no_dds) {
     bus::ParticipantOptions po = options.participant;
     po.name = "anguilla run " + c.name;
+    po.robot_name = c.name;
     s.participant = std::make_unique<bus::Participant>(po);
     bus::StatePublisherOptions spo;
     spo.rate_hz = c.dds.state_rate_hz;
+    if (c.name != bus::kDefaultRobotName) {  // several robots share rt/tf: frames of their own
+      spo.odom_frame = c.name + "/odom";
+      spo.base_frame = c.name + "/base_link";
+    }
     s.publisher = std::make_unique<bus::StatePublisher>(*s.participant, spo);
     bus::CommandHandlers handlers;
     handlers.on_pose_fix = [&s, units](const bus::PoseFix& f) {
@@ -213,6 +218,10 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
       st.px = c.z_estimate[si::kP];
       st.py = c.z_estimate[si::kP + 1];
       st.ptheta = c.z_estimate[si::kP + 2];
+      st.vx = c.body_velocity[0];
+      st.vy = c.body_velocity[1];
+      st.omega = c.body_velocity[2];
+      for (int i = 0; i < 9; ++i) st.body_velocity_covariance[i] = c.body_velocity_covariance(i / 3, i % 3);
       st.shape.assign(c.joints.data(), c.joints.data() + c.joints.size());
       st.shape_velocity.assign(c.joint_velocities.data(),
                                c.joint_velocities.data() + c.joint_velocities.size());

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/LU>
 #include <fmt/format.h>
 
 #include "runtime/control/executor_active.h"
@@ -338,6 +339,15 @@ void Executor::cycle() {
       model::body_velocity(p, z.data() + si::kP, z.data() + si::kR, um.data());
   sample.body_velocity = Eigen::Vector3d(units.speed_to_si(xi[0]), units.speed_to_si(xi[1]),
                                          units.rate_to_si(xi[2]));
+  {
+    const auto poses = model::link_poses_in_body_frame(p, z.data() + si::kR);
+    const Eigen::Matrix3d inv = model::locked_inertia(p, poses).matrix().inverse();
+    const Eigen::Matrix3d cov_p = estimator_.covariance().block<3, 3>(si::kP, si::kP);
+    const Eigen::Vector3d scale(units.speed_to_si(1.0), units.speed_to_si(1.0),
+                                units.rate_to_si(1.0));
+    sample.body_velocity_covariance =
+        scale.asDiagonal() * (inv * cov_p * inv.transpose()) * scale.asDiagonal();
+  }
   sample.truth = truth_pose();
   sample.joints = r;
   sample.joint_velocities = u;

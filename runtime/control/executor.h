@@ -106,6 +106,9 @@ struct CycleSample {
   Eigen::VectorXd z_estimate;   ///< SI
   Eigen::MatrixXd covariance;   ///< SI
   Eigen::Vector3d body_velocity;  ///< (vx, vy, omega) of the middle link, its body frame, SI
+  /// Its covariance, SI: I(r)^-1 P_p I(r)^-T from the momentum's (xi = I^-1 (p - I_A u); the
+  /// joints' own velocity noise is left out).
+  Eigen::Matrix3d body_velocity_covariance = Eigen::Matrix3d::Zero();
   std::optional<Pose2> truth;
   Eigen::VectorXd joints, joint_velocities, setpoints, setpoint_velocities;
 };

@@ -16,12 +16,16 @@ namespace si = model::state_index;
 namespace {
 
 std::string cache_context(const model::EelParameters& params, const FourierBasis& basis,
-                          const SolveOptions& options) {
-  return fmt::format("{}|F{}|T{:.12g}|n{}|s{}|tol{:g}", model_to_json(params).dump(),
+                          const SolveOptions& options, const model::JointLimits& limits,
+                          const model::Units& units) {
+  std::string lim = fmt::format("v{:g}a{:g}", limits.max_velocity, limits.max_acceleration);
+  for (int j = 0; j < limits.joints(); ++j)
+    lim += fmt::format(",{:g}:{:g}", limits.min_angle[j], limits.max_angle[j]);
+  return fmt::format("{}|F{}|T{:.12g}|n{}|s{}|tol{:g}|lim{}|u{:g}", model_to_json(params).dump(),
                      basis.harmonics(), basis.period(), options.periods,
                      options.steps_per_period > 0 ? options.steps_per_period
                                                   : default_steps_per_period(basis.period()),
-                     options.tolerance);
+                     options.tolerance, lim, units.seconds_per_unit);
 }
 
 /// The wave runs the other way when the canonical target points against the primitive's
@@ -57,7 +61,7 @@ GaitService::GaitService(const model::EelParameters& params, const FourierBasis&
       limits_(limits),
       units_(units),
       cache_options_(cache),
-      cache_(cache, cache_context(params, basis, options)) {
+      cache_(cache, cache_context(params, basis, options, limits, units)) {
   params_.validate();
   limits_.validate();
   units_.validate();
@@ -155,8 +159,10 @@ GaitPlan GaitService::solve(const Job& job) {
   const bool reverse = reversed_for(q.primitive, q.z_target);
   const TravellingWave wave =
       travelling_wave(params_, q.primitive, basis_.harmonics(), basis_.period(), reverse);
-  Eigen::VectorXd alpha0 = wave.gait.alpha;
-  if (auto near = cache_.nearest(q)) alpha0 = near->file.gait.alpha;
+  // Always from the wave: the problem is not convex, and a warm start from another cached gait
+  // would make the result depend on what the cache holds (a cached gait must be the gait a
+  // fresh solve of its key gives, so that runs are the same with a cold, warm or no cache).
+  const Eigen::VectorXd alpha0 = wave.gait.alpha;
 
   SolveOptions options = options_;
   options.weights = q.weights;
