@@ -75,6 +75,7 @@ set(ANGUILLA_FOLDERS
   runtime/clock
   runtime/model
   runtime/gait
+  runtime/estimate
   idl
   runtime/bus
   drivers/can

@@ -1,5 +1,6 @@
 # drivers/sim: the simulated joint driver (CiA 402 drive emulation, servo dynamics, the eel
-# body from runtime/model, fault injection). Depends on model and can.
+# body from runtime/model, fault injection, the simulated pose tracker). Depends on model
+# and can.
 anguilla_add_library(sim
   SOURCES
     servo_axis.cpp
@@ -8,4 +9,5 @@ anguilla_add_library(sim
     simulated_eel.cpp
     simulated_joint_driver.cpp
     in_process_joints.cpp
+    simulated_tracker.cpp
   DEPS anguilla_model anguilla_can)

@@ -97,14 +97,6 @@ class ProgressCallback final : public ceres::IterationCallback {
 
 }  // namespace
 
-double wrap_angle(double a) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  a = std::fmod(a, kTwoPi);
-  if (a <= -std::numbers::pi) a += kTwoPi;
-  if (a > std::numbers::pi) a -= kTwoPi;
-  return a;
-}
-
 Eigen::VectorXd BasisSolver::state_error(const Eigen::VectorXd& z,
                                          const Eigen::VectorXd& z_target) {
   Eigen::VectorXd e = z - z_target;

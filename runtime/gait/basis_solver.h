@@ -29,6 +29,7 @@
 
 #include "runtime/gait/fourier_basis.h"
 #include "runtime/gait/gait_flow.h"
+#include "runtime/model/angles.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
@@ -130,7 +131,7 @@ class BasisSolver {
   GaitFlow coarse_flow_;
 };
 
-/// Wraps an angle to (-pi, pi].
-double wrap_angle(double a);
+/// Wraps an angle to (-pi, pi] (the one definition is runtime/model/angles.h).
+using model::wrap_angle;
 
 }  // namespace anguilla::gait

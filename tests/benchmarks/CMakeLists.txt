@@ -9,3 +9,7 @@ target_link_libraries(joints_over_can_benchmark PRIVATE anguilla_sim anguilla_ga
 # Run: tests/benchmarks/run_dds_bench.sh <build> (inside a private network namespace).
 add_executable(dds_body_state_bench dds_body_state_bench.cpp)
 target_link_libraries(dds_body_state_bench PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
+
+# The state estimator: propagate() per control period, a late fix's rewind and replay.
+add_executable(estimator_benchmark estimator_benchmark.cpp)
+target_link_libraries(estimator_benchmark PRIVATE anguilla_estimate anguilla_sim anguilla_gait benchmark::benchmark anguilla_warnings)
