@@ -30,6 +30,7 @@
 #include "runtime/gait/fourier_basis.h"
 #include "runtime/gait/gait_flow.h"
 #include "runtime/gait/shape_limits.h"
+#include "runtime/model/angles.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
@@ -141,7 +142,7 @@ class BasisSolver {
   std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape
 };
 
-/// Wraps an angle to (-pi, pi].
-double wrap_angle(double a);
+/// Wraps an angle to (-pi, pi] (the one definition is runtime/model/angles.h).
+using model::wrap_angle;
 
 }  // namespace anguilla::gait
