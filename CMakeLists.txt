@@ -81,6 +81,7 @@ set(ANGUILLA_FOLDERS
   drivers/can
   drivers/sim
   runtime/config
+  runtime/control
   runtime/app
 )
 foreach(folder IN LISTS ANGUILLA_FOLDERS)
