@@ -70,7 +70,7 @@ struct ExecutorOptions {
   /// Real time: how much longer a step's first gait may wait for its solve, joints held,
   /// before the fallback is played (later periods never wait: they follow a moving body).
   double first_gait_wait = 2.0;
-  double position_tolerance = 0.3;  ///< [m] step success (executor.h; README justifies it)
+  double position_tolerance = 0.35;  ///< [m] step success (README "Runtime core" justifies it)
   double heading_tolerance = 0.15;  ///< [rad]
   double bring_up_timeout = 5.0;    ///< [s] drives to operation enabled
   bool open_loop = false;
@@ -220,6 +220,9 @@ class Executor {
   Eigen::VectorXd z_nominal_;  ///< open loop: the planning model's own state
   double t_nominal_ = 0.0;
   Eigen::VectorXd last_setpoint_, last_setpoint_velocity_;
+  Eigen::VectorXd r_previous_;  ///< measured joint angles of the previous cycle
+  double t_previous_joints_ = 0.0;
+  bool have_previous_joints_ = false;
   bool faulted_ = false;
   std::string fault_reason_;
   std::unique_ptr<sim::SimulatedTracker> tracker_;

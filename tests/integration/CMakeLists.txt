@@ -19,3 +19,8 @@ anguilla_add_test(malformed_frames_test
   SOURCES malformed_frames_test.cpp
   DEPS anguilla_sim anguilla_gait
   LABELS integration)
+# The runtime core end to end: `anguilla run --sim --fast` without DDS, read back from its log.
+anguilla_add_test(runtime_core_test
+  SOURCES runtime_core_test.cpp
+  DEPS anguilla_app
+  LABELS integration)
