@@ -241,9 +241,17 @@ double Executor::now() const {
 }
 
 void Executor::handle_master_events() {
-  for (const can::MasterEvent& e : master_.take_events())
+  using K = can::MasterEvent::Kind;
+  for (const can::MasterEvent& e : master_.take_events()) {
+    // A missing answer to one SYNC is judged by its streak below, not by the first miss.
+    if (e.kind == K::kFeedbackMissing || e.kind == K::kFeedbackResumed) continue;
     if (e.requires_safe_stop() && !faulted_)
       fault(fmt::format("{}: {}", can::to_string(e.kind), e.message));
+  }
+  for (std::size_t j = 0; j < master_.joint_count() && !faulted_; ++j)
+    if (master_.joint(j).missed_syncs >= options_.max_missed_syncs)
+      fault(fmt::format("drive of joint {} silent: no feedback for {} SYNCs in a row", j + 1,
+                        master_.joint(j).missed_syncs));
 }
 
 void Executor::fault(const std::string& reason) {

@@ -73,6 +73,10 @@ struct ExecutorOptions {
   double position_tolerance = 0.35;  ///< [m] step success (README "Runtime core" justifies it)
   double heading_tolerance = 0.15;  ///< [rad]
   double bring_up_timeout = 5.0;    ///< [s] drives to operation enabled
+  /// Consecutive SYNCs a drive may leave unanswered before it counts as silent (a safe stop).
+  /// One late answer is not a fault on a loaded host (user-mode Linux delays frames by
+  /// milliseconds); a dead drive is also caught by its heartbeat.
+  int max_missed_syncs = 4;
   bool open_loop = false;
   /// Model-error feedforward gain: after each period, bias += gain * (estimate - intended end)
   /// (body frame), and the next period aims at its intended end minus the bias. 0 = off.
