@@ -278,6 +278,18 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
     s.log_event({{"t", t}, {"event", "fault"}, {"reason", reason}});
   };
   s.executor = std::make_unique<control::Executor>(*s.joints, *s.estimator, *s.gaits, xo, ob);
+  s.log_event({{"t", 0.0},
+               {"event", "start"},
+               {"robot", c.name},
+               {"config", c.source},
+               {"mode", !options.can_interface.empty() ? "can " + options.can_interface
+                        : options.fast                  ? std::string("sim fast")
+                                                        : std::string("sim")},
+               {"n_links", c.model.n_links},
+               {"body_link", c.model.body()},
+               {"half_length_m", units.length_to_si(c.model.half_length)},
+               {"period_s", c.gait.period_s},
+               {"open_loop", options.open_loop}});
   s.executor->bring_up();
   if (!s.joints->stepped()) s.executor->run_realtime();
 }
