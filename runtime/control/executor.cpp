@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "runtime/control/executor_active.h"
+#include "runtime/control/realtime_priority.h"
 #include "runtime/model/reduced_dynamics.h"
 
 namespace anguilla::control {
@@ -117,6 +118,7 @@ void Executor::run_realtime() {
   if (joints_.stepped()) throw std::logic_error("run_realtime() needs a real-time backend");
   loop_stop_ = false;
   loop_ = std::thread([this] {
+    try_realtime_priority(options_.realtime_priority, "control loop");
     const Clock& clock = joints_.clock();
     const Nanoseconds period = master_.config().control_period;
     Nanoseconds next = clock.now() + period;

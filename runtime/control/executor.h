@@ -76,7 +76,9 @@ struct ExecutorOptions {
   /// Consecutive SYNCs a drive may leave unanswered before it counts as silent (a safe stop).
   /// One late answer is not a fault on a loaded host (user-mode Linux delays frames by
   /// milliseconds); a dead drive is also caught by its heartbeat.
-  int max_missed_syncs = 4;
+  int max_missed_syncs = 10;
+  /// SCHED_FIFO priority of the real-time control thread (realtime_priority.h).
+  int realtime_priority = 80;
   bool open_loop = false;
   /// Model-error feedforward gain: after each period, bias += gain * (estimate - intended end)
   /// (body frame), and the next period aims at its intended end minus the bias. 0 = off.

@@ -2,6 +2,7 @@
 
 #include "drivers/can/socket_can_channel.h"
 #include "drivers/can/virtual_can_bus.h"
+#include "runtime/control/realtime_priority.h"
 
 namespace anguilla::control {
 
@@ -37,6 +38,8 @@ RealtimeSimulatedJoints::RealtimeSimulatedJoints(const can::MasterConfig& master
   truth_ = sim_->body_pose();
   sim_->power_on();
   thread_ = std::thread([this] {
+    // Like the robot's drives, the simulated ones must not be starved by the host.
+    try_realtime_priority(85, "simulated joint driver");
     sim_->run_realtime(stop_, [this](Nanoseconds) {
       std::vector<std::function<void(sim::SimulatedJointDriver&)>> todo;
       {
