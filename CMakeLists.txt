@@ -79,6 +79,7 @@ set(ANGUILLA_FOLDERS
   runtime/bus
   drivers/can
   drivers/sim
+  runtime/mission
   runtime/app
 )
 foreach(folder IN LISTS ANGUILLA_FOLDERS)
