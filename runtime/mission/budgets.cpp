@@ -1,5 +1,6 @@
 #include "runtime/mission/budgets.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -37,6 +38,7 @@ void* MemoryBudget::allocate(void* ud, void* ptr, std::size_t old_size, std::siz
     return nullptr;
   }
   if (new_size > old_bytes && new_size - old_bytes > self->cap_ - std::min(self->used_, self->cap_)) {
+    if (!self->refused_ && self->refusal_hook_ != nullptr) self->refusal_hook_(self->refusal_data_);
     self->refused_ = true;
     self->refused_request_ = new_size;
     return nullptr;  // Lua raises "not enough memory"; the engine aborts the mission
@@ -84,6 +86,8 @@ std::string format_bytes(std::size_t bytes) {
   if (bytes >= (std::size_t{1} << 10) && bytes % (std::size_t{1} << 10) == 0) {
     return fmt::format("{} KiB", bytes >> 10);
   }
+  if (bytes >= (std::size_t{1} << 20)) return fmt::format("{:.1f} MiB", bytes / 1048576.0);
+  if (bytes >= (std::size_t{1} << 10)) return fmt::format("{:.1f} KiB", bytes / 1024.0);
   return fmt::format("{} B", bytes);
 }
 

@@ -75,6 +75,12 @@ class MemoryBudget {
   bool refused() const { return refused_; }
   std::size_t refused_request() const { return refused_request_; }
   void clear_refusal() { refused_ = false; }
+  /// Called (once per refusal, on the allocating thread) when an allocation is refused, e.g.
+  /// to note where the mission was. It must not allocate Lua memory.
+  void set_refusal_hook(void (*hook)(void*), void* data) {
+    refusal_hook_ = hook;
+    refusal_data_ = data;
+  }
 
  private:
   std::size_t cap_;
@@ -82,6 +88,8 @@ class MemoryBudget {
   std::size_t peak_ = 0;
   bool refused_ = false;
   std::size_t refused_request_ = 0;
+  void (*refusal_hook_)(void*) = nullptr;
+  void* refusal_data_ = nullptr;
 };
 
 /// Instruction and wall-clock accounting of the current slice.
@@ -109,7 +117,7 @@ class BudgetMeter {
   std::chrono::steady_clock::time_point start_{};
 };
 
-/// "64 MiB", "512 KiB", "300 B": for messages.
+/// "64 MiB", "512 KiB", "953.7 MiB", "300 B": for messages.
 std::string format_bytes(std::size_t bytes);
 
 }  // namespace anguilla::mission

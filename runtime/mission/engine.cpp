@@ -184,13 +184,20 @@ int describe_fn(lua_State* L) {
   return 0;
 }
 
-/// Splits "file.lua:12: message" into ("file.lua:12", "message").
+/// Splits "file.lua:12: message" into ("file.lua:12", "message"). An error re-raised on its
+/// way out (coroutine.wrap prefixes its caller's position) keeps the innermost position:
+/// "a.lua:13: a.lua:9: why" gives ("a.lua:9", "why").
 bool split_where(const std::string& message, std::string& where, std::string& rest) {
   static const std::regex kPrefix(R"(^([^\s:][^:\n]*):(\d+): ([\s\S]*)$)");
   std::smatch m;
   if (!std::regex_match(message, m, kPrefix)) return false;
   where = m[1].str() + ":" + m[2].str();
   rest = m[3].str();
+  std::string inner_where, inner_rest;
+  if (split_where(rest, inner_where, inner_rest)) {
+    where = inner_where;
+    rest = inner_rest;
+  }
   return true;
 }
 
@@ -498,6 +505,7 @@ bool MissionEngine::drive(lua_State* thread) {
     c.meter.begin(options_.budgets.instructions, options_.budgets.wall_s,
                   "since the last motion call");
     int results = 0;
+    c.running = thread;
     const int status = lua_resume(thread, L_, 0, &results);
     if (status == LUA_OK || status == LUA_YIELD) lua_pop(thread, results);
     if (status == LUA_OK) {
@@ -532,6 +540,19 @@ void MissionEngine::reset_thread(lua_State* thread) {
   lua_resetthread(thread);
 }
 
+void MissionEngine::quick_stop_after_abort_budget(MissionOutcome& outcome) {
+  MissionContext& c = *ctx_;
+  if (!c.requests.quick_stop) {
+    const std::string why = "on_abort: " + c.kill.reason;
+    try {
+      backend_.quick_stop(why);
+    } catch (...) {
+    }
+    c.record("control", {{"event", "quick_stop"}, {"reason", why}});
+  }
+  outcome.quick_stopped = true;
+}
+
 void MissionEngine::run_abort_handlers(MissionOutcome& outcome) {
   MissionContext& c = *ctx_;
   c.phase = Phase::kAbort;
@@ -540,8 +561,15 @@ void MissionEngine::run_abort_handlers(MissionOutcome& outcome) {
   c.memory.set_cap(std::max(c.memory.cap(), c.memory.used()) + options_.budgets.abort_memory_bytes);
   c.meter.begin(options_.budgets.abort_instructions, options_.budgets.abort_wall_s,
                 "in the on_abort handlers");
+  c.running = test_body_ != nullptr ? test_body_ : body_;
   reset_thread(test_body_);
   reset_thread(body_);
+  if (c.kill.active) {  // a to-be-closed variable's __close blew the budget
+    outcome.abort_handler_errors.push_back("closing the mission's to-be-closed variables: " +
+                                           c.kill.reason);
+    quick_stop_after_abort_budget(outcome);
+    return;
+  }
   protected_call(collect_garbage_fn, nullptr);
   ThreadArgs count;
   if (protected_call(count_handlers_fn, &count) != LUA_OK) return;
@@ -555,6 +583,7 @@ void MissionEngine::run_abort_handlers(MissionOutcome& outcome) {
       break;
     }
     c.body = args.thread;
+    c.running = args.thread;
     int results = 0;
     const int status = lua_resume(args.thread, L_, 1, &results);
     std::string error;
@@ -588,15 +617,7 @@ void MissionEngine::run_abort_handlers(MissionOutcome& outcome) {
       outcome.abort_handler_errors.push_back(text);
     }
     if (c.kill.active) {
-      if (!c.requests.quick_stop) {
-        const std::string why = "on_abort: " + c.kill.reason;
-        try {
-          backend_.quick_stop(why);
-        } catch (...) {
-        }
-        c.record("control", {{"event", "quick_stop"}, {"reason", why}});
-      }
-      outcome.quick_stopped = true;
+      quick_stop_after_abort_budget(outcome);
       break;
     }
   }

@@ -88,6 +88,7 @@ class MissionEngine {
                 std::string traceback = "");
   void describe_error(lua_State* thread, int status);
   void run_abort_handlers(MissionOutcome& outcome);
+  void quick_stop_after_abort_budget(MissionOutcome& outcome);
   void reset_thread(lua_State* thread);
   int protected_call(int (*fn)(lua_State*), void* data);
   void set_state(EngineStatus::State state, const std::string& primitive, int step);

@@ -31,7 +31,19 @@ MissionContext::MissionContext(const MissionOptions& options_, MissionBackend& b
                        ? std::string("mission.lua")
                        : std::filesystem::path(options_.path).filename().string()),
       memory(options_.budgets.memory_bytes),
-      params(options_.params) {}
+      params(options_.params) {
+  memory.set_refusal_hook(
+      [](void* self) {
+        auto* c = static_cast<MissionContext*>(self);
+        if (c->running == nullptr || !c->memory_where.empty()) return;
+        try {
+          c->memory_where = lua_where(c->running, 0);  // reads the call stack only
+          if (c->memory_where == "?") c->memory_where.clear();
+        } catch (...) {
+        }
+      },
+      this);
+}
 
 MissionContext& MissionContext::from(lua_State* L) {
   return **static_cast<MissionContext**>(lua_getextraspace(L));
@@ -71,13 +83,14 @@ bool MissionContext::must_die(lua_State* L, lua_Debug* ar) noexcept {
     } else if (phase != Phase::kAbort && requests.abort.load()) {
       begin_kill(OutcomeStatus::kAborted, "aborted: " + requests.reason_of_abort(), where());
     } else if (memory.refused()) {
+      const std::string at = memory_where.empty() ? where() : memory_where;
       begin_kill(OutcomeStatus::kFailed,
                  fmt::format("memory budget exceeded{}: the Lua heap reached its cap of {} (an "
                              "allocation of {} was refused; budgets.{})",
                              phase == Phase::kAbort ? " in on_abort" : "",
                              format_bytes(memory.cap()), format_bytes(memory.refused_request()),
                              phase == Phase::kAbort ? "abort_memory_bytes" : "memory_bytes"),
-                 where());
+                 at);
     } else if (auto why = meter.exceeded()) {
       begin_kill(OutcomeStatus::kFailed, *why, where());
     }

@@ -78,6 +78,8 @@ class MissionContext {
   Phase phase = Phase::kSetup;
   lua_State* main = nullptr;
   lua_State* body = nullptr;  ///< the only thread whose code may wait for motions
+  lua_State* running = nullptr;  ///< the thread the engine resumed last
+  std::string memory_where;      ///< where `running` was when the memory cap was first hit
 
   struct Pending {
     bool active = false;    ///< a motion waits for the engine

@@ -38,7 +38,8 @@ class ScriptedBackend : public MissionBackend {
     std::lock_guard<std::mutex> lock(mutex_);
     refusals_.push_back({n, std::move(why)});
   }
-  /// Motions run until release() (wait_motion returns nullopt after waiting its slice).
+  /// Motions run until release() (wait_motion returns nullopt after waiting its slice); each
+  /// release() ends one motion, now or (if none is waited for) the next one.
   void hold(bool on) {
     std::lock_guard<std::mutex> lock(mutex_);
     hold_ = on;
@@ -121,10 +122,10 @@ class ScriptedBackend : public MissionBackend {
     std::unique_lock<std::mutex> lock(mutex_);
     ++waits_;
     if (hold_) {
-      const int released = released_;
-      const bool got = changed_.wait_for(
-          lock, std::chrono::duration<double>(slice_s), [&] { return released_ > released; });
+      const bool got = changed_.wait_for(lock, std::chrono::duration<double>(slice_s),
+                                         [&] { return released_ > 0; });
       if (!got) return std::nullopt;
+      --released_;  // one release ends one motion
     }
     if (id != motions_.size()) throw std::logic_error("wait_motion: not the current motion");
     MotionResult r{true, "", 0.01, 0.002, 2, 1.5};
@@ -206,7 +207,7 @@ class ScriptedBackend : public MissionBackend {
   std::deque<MotionResult> script_;
   std::vector<std::pair<int, std::string>> refusals_;
   bool hold_ = false;
-  int released_ = 0;
+  int released_ = 0;  ///< releases not yet consumed
   bool simulator_ = false;
   int started_ = 0;
   int waits_ = 0;

@@ -189,6 +189,8 @@ TEST(Budgets, FormatBytes) {
   EXPECT_EQ(format_bytes(64u << 20), "64 MiB");
   EXPECT_EQ(format_bytes(512u << 10), "512 KiB");
   EXPECT_EQ(format_bytes(300), "300 B");
+  EXPECT_EQ(format_bytes(1000000000), "953.7 MiB");
+  EXPECT_EQ(format_bytes(1536), "1.5 KiB");
 }
 
 }  // namespace
