@@ -5,6 +5,7 @@ anguilla_add_library(mission
   SOURCES
     mission_backend.cpp budgets.cpp pattern_guard.cpp lua_values.cpp sandbox.cpp
     require_loader.cpp motion_args.cpp params.cpp transcript.cpp mission_context.cpp
-    eel_api.cpp mission_api.cpp test_api.cpp engine.cpp test_runner.cpp test_report.cpp
+    eel_api.cpp wait_until.cpp mission_api.cpp test_api.cpp mission_types.cpp engine_steps.cpp engine.cpp
+    engine_end.cpp test_runner.cpp test_report.cpp
     dry_run_backend.cpp
   DEPS PkgConfig::LUA nlohmann_json::nlohmann_json fmt::fmt)

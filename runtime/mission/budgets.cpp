@@ -37,7 +37,8 @@ void* MemoryBudget::allocate(void* ud, void* ptr, std::size_t old_size, std::siz
     self->used_ -= old_bytes;
     return nullptr;
   }
-  if (new_size > old_bytes && new_size - old_bytes > self->cap_ - std::min(self->used_, self->cap_)) {
+  if (new_size > old_bytes &&
+      new_size - old_bytes > self->cap_ - std::min(self->used_, self->cap_)) {
     if (!self->refused_ && self->refusal_hook_ != nullptr) self->refusal_hook_(self->refusal_data_);
     self->refused_ = true;
     self->refused_request_ = new_size;

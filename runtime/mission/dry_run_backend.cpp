@@ -60,12 +60,12 @@ std::uint64_t DryRunBackend::start_motion(const MotionRequest& r) {
   }
   MotionResult result;
   result.ok = true;
-  const bool gait = r.kind != MotionKind::kHold && r.kind != MotionKind::kWait &&
-                    r.kind != MotionKind::kStop;
+  const bool gait =
+      r.kind != MotionKind::kHold && r.kind != MotionKind::kWait && r.kind != MotionKind::kStop;
   result.periods =
-      r.periods ? *r.periods
-                : (gait ? std::max(1, static_cast<int>(std::ceil((t_ - t0) / options_.period_s)))
-                        : 0);
+      r.periods
+          ? *r.periods
+          : (gait ? std::max(1, static_cast<int>(std::ceil((t_ - t0) / options_.period_s))) : 0);
   last_ = result;
   return next_id_++;
 }

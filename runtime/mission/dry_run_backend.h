@@ -30,8 +30,8 @@ namespace anguilla::mission {
 class DryRunBackend : public MissionBackend {
  public:
   struct Options {
-    double speed_m_s = 0.3;        ///< nominal swimming speed (REEL II: ~1.9 m per 6.3 s)
-    double turn_rate_rad_s = 0.3;  ///< nominal turning rate
+    double speed_m_s = 0.3;               ///< nominal swimming speed (REEL II: ~1.9 m per 6.3 s)
+    double turn_rate_rad_s = 0.3;         ///< nominal turning rate
     double period_s = 6.283185307179586;  ///< gait period, for the nominal `periods`
     int joints = 4;
   };

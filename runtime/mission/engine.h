@@ -26,8 +26,8 @@
 ///
 /// Example (the `anguilla run` command):
 ///   MissionEngine engine(options, backend, &transcript);
-///   on_ctrl_c([&] { engine.request_abort("Ctrl-C"); }, [&] { engine.quick_stop("Ctrl-C twice"); });
-///   MissionOutcome outcome = engine.run();
+///   on_ctrl_c([&] { engine.request_abort("Ctrl-C"); }, [&] { engine.quick_stop("Ctrl-C twice");
+///   }); MissionOutcome outcome = engine.run();
 
 #include <functional>
 #include <memory>

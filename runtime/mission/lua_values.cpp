@@ -175,13 +175,15 @@ nlohmann::json to_json(const EelState& s) {
   for (double v : s.shape) shape.push_back(number_json(v));
   nlohmann::json covariance = nlohmann::json::array();
   for (double v : s.covariance) covariance.push_back(number_json(v));
-  return {{"t", number_json(s.t)},
-          {"x", number_json(s.x)},
-          {"y", number_json(s.y)},
-          {"theta", number_json(s.theta)},
-          {"p", {{"px", number_json(s.px)}, {"py", number_json(s.py)}, {"ptheta", number_json(s.ptheta)}}},
-          {"shape", shape},
-          {"covariance", covariance}};
+  return {
+      {"t", number_json(s.t)},
+      {"x", number_json(s.x)},
+      {"y", number_json(s.y)},
+      {"theta", number_json(s.theta)},
+      {"p",
+       {{"px", number_json(s.px)}, {"py", number_json(s.py)}, {"ptheta", number_json(s.ptheta)}}},
+      {"shape", shape},
+      {"covariance", covariance}};
 }
 
 nlohmann::json to_json(const MotionRequest& r) {

@@ -37,7 +37,8 @@ bool declare_param(lua_State* L) noexcept {
                   describe_value(L, 1) + ")");
     }
     const std::string name = lua_tostring(L, 1);
-    if (lua_gettop(L) > 3) return fail("mission.param('" + name + "') takes (name, default, {min=, max=})");
+    if (lua_gettop(L) > 3)
+      return fail("mission.param('" + name + "') takes (name, default, {min=, max=})");
     ParamValue default_value;
     switch (lua_type(L, 2)) {
       case LUA_TNUMBER:
@@ -58,8 +59,9 @@ bool declare_param(lua_State* L) noexcept {
     ParamRange range;
     if (!lua_isnoneornil(L, 3)) {
       if (lua_type(L, 3) != LUA_TTABLE) {
-        return fail("mission.param('" + name + "'): the options must be a table {min=, max=} (got " +
-                    describe_value(L, 3) + ")");
+        return fail("mission.param('" + name +
+                    "'): the options must be a table {min=, max=} (got " + describe_value(L, 3) +
+                    ")");
       }
       lua_pushnil(L);
       while (lua_next(L, 3) != 0) {
@@ -132,8 +134,8 @@ bool check_on_abort(lua_State* L) noexcept {
       return false;
     }
     if (lua_gettop(L) != 1 || lua_type(L, 1) != LUA_TFUNCTION) {
-      c.error_text = where + ": mission.on_abort(fn) takes one function (got " +
-                     describe_value(L, 1) + ")";
+      c.error_text =
+          where + ": mission.on_abort(fn) takes one function (got " + describe_value(L, 1) + ")";
       return false;
     }
     if (c.phase == Phase::kAbort) {
@@ -144,8 +146,8 @@ bool check_on_abort(lua_State* L) noexcept {
     const auto count = lua_rawlen(L, -1);
     lua_pop(L, 1);
     if (count >= kMaxAbortHandlers) {
-      c.error_text = fmt::format("{}: mission.on_abort: at most {} handlers", where,
-                                 kMaxAbortHandlers);
+      c.error_text =
+          fmt::format("{}: mission.on_abort: at most {} handlers", where, kMaxAbortHandlers);
       return false;
     }
     c.record("call", {{"fn", "mission.on_abort"}, {"where", where}});

@@ -30,7 +30,8 @@ void MissionBackend::inject_fault(const FaultRequest& request) {
 }
 
 void MissionBackend::disturb(const DisturbRequest&) {
-  throw std::logic_error("sim.disturb needs the simulated driver (this runtime drives no simulator)");
+  throw std::logic_error(
+      "sim.disturb needs the simulated driver (this runtime drives no simulator)");
 }
 
 }  // namespace anguilla::mission

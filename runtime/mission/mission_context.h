@@ -77,7 +77,7 @@ class MissionContext {
   ControlRequests requests;
   Phase phase = Phase::kSetup;
   lua_State* main = nullptr;
-  lua_State* body = nullptr;  ///< the only thread whose code may wait for motions
+  lua_State* body = nullptr;     ///< the only thread whose code may wait for motions
   lua_State* running = nullptr;  ///< the thread the engine resumed last
   std::string memory_where;      ///< where `running` was when the memory cap was first hit
 
@@ -85,7 +85,7 @@ class MissionContext {
     bool active = false;    ///< a motion waits for the engine
     bool internal = false;  ///< a wait slice of eel.wait_until (not a step of its own)
     MotionCall call;
-    std::string fn;         ///< "eel.forward"
+    std::string fn;  ///< "eel.forward"
     nlohmann::json args;
   };
   Pending pending;

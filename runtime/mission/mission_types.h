@@ -50,14 +50,14 @@ const char* to_string(OutcomeStatus status);
 
 struct MissionOutcome {
   OutcomeStatus status = OutcomeStatus::kFailed;
-  std::string reason;     ///< "" when completed; the message without its file:line
-  std::string where;      ///< "square.lua:12" ("" if unknown)
-  std::string traceback;  ///< Lua traceback of the error ("" if none)
-  int motions = 0;        ///< motions started on the backend
-  std::vector<std::string> checkpoints;           ///< mission.checkpoint names, in order
+  std::string reason;                    ///< "" when completed; the message without its file:line
+  std::string where;                     ///< "square.lua:12" ("" if unknown)
+  std::string traceback;                 ///< Lua traceback of the error ("" if none)
+  int motions = 0;                       ///< motions started on the backend
+  std::vector<std::string> checkpoints;  ///< mission.checkpoint names, in order
   std::vector<std::string> abort_handler_errors;  ///< "where: message" per failed handler
-  bool stopped = false;        ///< backend.stop was called at the end
-  bool quick_stopped = false;  ///< backend.quick_stop was called
+  bool stopped = false;                           ///< backend.stop was called at the end
+  bool quick_stopped = false;                     ///< backend.quick_stop was called
   std::vector<std::string> tests;                 ///< test names (test files)
   int expectations_passed = 0;                    ///< expect.* checks that held
   std::vector<std::string> expectation_failures;  ///< "where: message" per failed expect

@@ -14,9 +14,12 @@ namespace anguilla::mission {
 
 void MotionLimits::validate() const {
   const std::pair<const char*, double> fields[] = {
-      {"max_forward_m", max_forward_m}, {"max_turn_rad", max_turn_rad},
-      {"max_parallel_m", max_parallel_m}, {"max_hold_s", max_hold_s},
-      {"max_periods", static_cast<double>(max_periods)}, {"max_timeout_s", max_timeout_s},
+      {"max_forward_m", max_forward_m},
+      {"max_turn_rad", max_turn_rad},
+      {"max_parallel_m", max_parallel_m},
+      {"max_hold_s", max_hold_s},
+      {"max_periods", static_cast<double>(max_periods)},
+      {"max_timeout_s", max_timeout_s},
       {"max_go_to_m", max_go_to_m}};
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value) || value <= 0.0) {
@@ -116,8 +119,8 @@ std::string example(MotionKind kind) {
 std::string check_magnitude(const std::string& call, const char* name, double v, double max,
                             const char* unit) {
   if (v == 0.0 || std::fabs(v) > max) {
-    return fmt::format("{}: {}={} is out of range: 0 < |{}| <= {} {}", call, name,
-                       format_number(v), name, format_number(max), unit);
+    return fmt::format("{}: {}={} is out of range: 0 < |{}| <= {} {}", call, name, format_number(v),
+                       name, format_number(max), unit);
   }
   return "";
 }
@@ -152,8 +155,8 @@ std::string parse_motion_call(lua_State* L, MotionKind kind, const MotionLimits&
                        example(kind), top);
   }
   if (lua_type(L, 1) != LUA_TTABLE) {
-    return fmt::format("{} takes a table of named arguments, e.g. {} (got {})", call,
-                       example(kind), describe_value(L, 1));
+    return fmt::format("{} takes a table of named arguments, e.g. {} (got {})", call, example(kind),
+                       describe_value(L, 1));
   }
 
   double values[9] = {};

@@ -32,13 +32,13 @@ namespace anguilla::mission {
 
 /// What one motion call may ask for (per step: longer paths are several calls).
 struct MotionLimits {
-  double max_forward_m = 3.0;              ///< |distance| of eel.forward
-  double max_turn_rad = 3.141592653589793; ///< |angle| of eel.turn
-  double max_parallel_m = 1.0;             ///< |distance| of eel.parallel
-  double max_hold_s = 3600.0;              ///< seconds of eel.hold and eel.wait
-  int max_periods = 50;                    ///< periods of one motion
-  double max_timeout_s = 86400.0;          ///< timeout of one motion
-  double max_go_to_m = 100.0;              ///< |x|, |y| of eel.go_to (the working area)
+  double max_forward_m = 3.0;               ///< |distance| of eel.forward
+  double max_turn_rad = 3.141592653589793;  ///< |angle| of eel.turn
+  double max_parallel_m = 1.0;              ///< |distance| of eel.parallel
+  double max_hold_s = 3600.0;               ///< seconds of eel.hold and eel.wait
+  int max_periods = 50;                     ///< periods of one motion
+  double max_timeout_s = 86400.0;           ///< timeout of one motion
+  double max_go_to_m = 100.0;               ///< |x|, |y| of eel.go_to (the working area)
 
   /// Throws std::invalid_argument naming the field if a limit is not finite and > 0.
   void validate() const;

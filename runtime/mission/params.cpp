@@ -89,8 +89,8 @@ ParamValue parse_as(const std::string& name, const std::string& text, const Para
       char* end = nullptr;
       const long long v = std::strtoll(text.c_str(), &end, 10);
       if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-        throw std::invalid_argument(bad + fmt::format(" is not an integer (the default is {})",
-                                                      like.to_string()));
+        throw std::invalid_argument(
+            bad + fmt::format(" is not an integer (the default is {})", like.to_string()));
       }
       return ParamValue::integer_value(v);
     }
@@ -112,10 +112,10 @@ void check_range(const std::string& name, const ParamValue& v, const ParamRange&
                  const std::string& subject) {
   const double x = v.as_double();
   if ((range.min && x < *range.min) || (range.max && x > *range.max)) {
-    throw std::invalid_argument(fmt::format(
-        "parameter '{}': {} is out of range [{}, {}]", name, subject,
-        range.min ? fmt::format("{}", *range.min) : "-inf",
-        range.max ? fmt::format("{}", *range.max) : "inf"));
+    throw std::invalid_argument(fmt::format("parameter '{}': {} is out of range [{}, {}]", name,
+                                            subject,
+                                            range.min ? fmt::format("{}", *range.min) : "-inf",
+                                            range.max ? fmt::format("{}", *range.max) : "inf"));
   }
 }
 
@@ -145,10 +145,10 @@ ParamValue ParamSet::declare(const std::string& name, const ParamValue& default_
   const bool numeric = default_value.type == ParamValue::Type::kNumber ||
                        default_value.type == ParamValue::Type::kInteger;
   if ((range.min || range.max) && !numeric) {
-    throw std::invalid_argument(fmt::format("parameter '{}': min/max apply to numbers only (the "
-                                            "default {} is a {})",
-                                            name, default_value.to_string(),
-                                            to_string(default_value.type)));
+    throw std::invalid_argument(
+        fmt::format("parameter '{}': min/max apply to numbers only (the "
+                    "default {} is a {})",
+                    name, default_value.to_string(), to_string(default_value.type)));
   }
   for (const auto& bound : {range.min, range.max}) {
     if (bound && !std::isfinite(*bound)) {
@@ -157,8 +157,8 @@ ParamValue ParamSet::declare(const std::string& name, const ParamValue& default_
     }
   }
   if (range.min && range.max && *range.min > *range.max) {
-    throw std::invalid_argument(fmt::format("parameter '{}': min {} is greater than max {}", name,
-                                            *range.min, *range.max));
+    throw std::invalid_argument(
+        fmt::format("parameter '{}': min {} is greater than max {}", name, *range.min, *range.max));
   }
   if (default_value.type == ParamValue::Type::kNumber && !std::isfinite(default_value.number)) {
     throw std::invalid_argument(fmt::format("parameter '{}': the default {} is not finite", name,
@@ -204,8 +204,8 @@ std::string ParamSet::unknown_message() const {
 std::pair<std::string, std::string> parse_param_assignment(std::string_view text) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    throw std::invalid_argument(fmt::format(
-        "-p {}: expected name=value (e.g. -p side=2.5)", std::string(text)));
+    throw std::invalid_argument(
+        fmt::format("-p {}: expected name=value (e.g. -p side=2.5)", std::string(text)));
   }
   return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
 }

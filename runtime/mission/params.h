@@ -37,7 +37,9 @@ struct ParamValue {
   /// "2.5", "3", "true", "\"north\"" (strings quoted), for messages and the transcript.
   std::string to_string() const;
   /// The value as a double (numbers and integers only).
-  double as_double() const { return type == Type::kInteger ? static_cast<double>(integer) : number; }
+  double as_double() const {
+    return type == Type::kInteger ? static_cast<double>(integer) : number;
+  }
 };
 
 const char* to_string(ParamValue::Type type);

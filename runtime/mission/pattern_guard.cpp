@@ -135,8 +135,7 @@ int guarded_pattern_call(lua_State* L) {
   auto call = static_cast<PatternCall>(lua_tointeger(L, lua_upvalueindex(3)));
   const int subject_type = lua_type(L, 1);
   const int pattern_type = lua_type(L, 2);
-  if ((subject_type == LUA_TSTRING || subject_type == LUA_TNUMBER) &&
-      pattern_type == LUA_TSTRING) {
+  if ((subject_type == LUA_TSTRING || subject_type == LUA_TNUMBER) && pattern_type == LUA_TSTRING) {
     const std::size_t n = subject_type == LUA_TSTRING ? lua_rawlen(L, 1) : 64;
     std::size_t m = 0;
     const char* p = lua_tolstring(L, 2, &m);  // a string already: no conversion

@@ -31,13 +31,13 @@ struct lua_State;
 namespace anguilla::mission {
 
 struct PatternShape {
-  bool anchored = false;   ///< starts with '^'
-  bool specials = false;   ///< any of ^$*+?.([%- (else a find is a plain search)
-  int repetitions = 0;     ///< '*', '+', '-' after a single-character class
-  int optionals = 0;       ///< '?' after a single-character class
-  int back_references = 0; ///< %1..%9
-  int balances = 0;        ///< %bxy
-  std::size_t length = 0;  ///< pattern bytes
+  bool anchored = false;    ///< starts with '^'
+  bool specials = false;    ///< any of ^$*+?.([%- (else a find is a plain search)
+  int repetitions = 0;      ///< '*', '+', '-' after a single-character class
+  int optionals = 0;        ///< '?' after a single-character class
+  int back_references = 0;  ///< %1..%9
+  int balances = 0;         ///< %bxy
+  std::size_t length = 0;   ///< pattern bytes
 };
 
 enum class PatternCall { kFind, kFindPlain, kMatch, kGmatch, kGsub };

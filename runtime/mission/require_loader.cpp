@@ -63,8 +63,8 @@ fs::path resolve_module(const std::string& lib_dir, const std::string& name) {
   std::error_code ec;
   const fs::path root = fs::canonical(lib_dir, ec);
   if (ec) {
-    throw std::invalid_argument("require(\"" + name + "\"): the mission library folder " +
-                                lib_dir + " cannot be opened: " + ec.message());
+    throw std::invalid_argument("require(\"" + name + "\"): the mission library folder " + lib_dir +
+                                " cannot be opened: " + ec.message());
   }
   std::string relative = name;
   for (char& c : relative) {

@@ -12,8 +12,8 @@ namespace anguilla::mission {
 namespace {
 
 // Registry keys.
-constexpr const char* kEnvKey = "anguilla.env";        // the mission environment E
-constexpr const char* kBaseKey = "anguilla.base";      // reserved globals B (E's __index)
+constexpr const char* kEnvKey = "anguilla.env";            // the mission environment E
+constexpr const char* kBaseKey = "anguilla.base";          // reserved globals B (E's __index)
 constexpr const char* kReadOnlyKey = "anguilla.readonly";  // proxy -> name
 
 constexpr const char* kProtected = "read-only";  // what getmetatable returns
@@ -97,13 +97,15 @@ int sandbox_load(lua_State* L) {  // upvalue 1: original load
   if (top >= 3 && !lua_isnil(L, 3)) {
     const char* mode = lua_type(L, 3) == LUA_TSTRING ? lua_tostring(L, 3) : nullptr;
     if (mode == nullptr || std::strcmp(mode, "t") != 0) {
-      return luaL_error(L, "load: mode must be \"t\": missions may load text chunks only, "
-                           "never bytecode");
+      return luaL_error(L,
+                        "load: mode must be \"t\": missions may load text chunks only, "
+                        "never bytecode");
     }
   }
   if (top >= 4) {
-    return luaL_error(L, "load: the env argument is not available in missions (loaded chunks "
-                         "run in the mission's environment)");
+    return luaL_error(L,
+                      "load: the env argument is not available in missions (loaded chunks "
+                      "run in the mission's environment)");
   }
   lua_settop(L, 2);
   lua_pushliteral(L, "t");
@@ -116,8 +118,9 @@ int sandbox_collectgarbage(lua_State* L) {  // upvalue 1: original collectgarbag
   for (const char* allowed : {"collect", "count", "step", "isrunning"}) {
     if (std::strcmp(option, allowed) == 0) return lua_tocfunction(L, lua_upvalueindex(1))(L);
   }
-  return luaL_error(L, "collectgarbage(\"%s\") is not available in missions (only \"collect\", "
-                       "\"count\", \"step\", \"isrunning\")",
+  return luaL_error(L,
+                    "collectgarbage(\"%s\") is not available in missions (only \"collect\", "
+                    "\"count\", \"step\", \"isrunning\")",
                     option);
 }
 
@@ -208,15 +211,15 @@ void open_sandbox(lua_State* L, const SandboxConfig& config) {
   luaL_requiref(L, "_G", luaopen_base, 1);
   const int real_globals = lua_gettop(L);
   for (const char* name : {"assert", "error", "ipairs", "next", "pairs", "pcall", "xpcall",
-                           "select", "type", "tostring", "tonumber", "getmetatable",
-                           "setmetatable", "rawequal", "rawget", "rawlen", "_VERSION"}) {
+                           "select", "type", "tostring", "tonumber", "getmetatable", "setmetatable",
+                           "rawequal", "rawget", "rawlen", "_VERSION"}) {
     copy_field(L, real_globals, base, name);
   }
   wrap_field(L, real_globals, base, "rawset", sandbox_rawset);
   wrap_field(L, real_globals, base, "load", sandbox_load);
   wrap_field(L, real_globals, base, "collectgarbage", sandbox_collectgarbage);
-  for (const char* name : {"dofile", "loadfile", "load", "rawset", "collectgarbage", "warn",
-                           "print", "require"}) {
+  for (const char* name :
+       {"dofile", "loadfile", "load", "rawset", "collectgarbage", "warn", "print", "require"}) {
     lua_pushnil(L);
     lua_setfield(L, real_globals, name);
   }

@@ -86,8 +86,8 @@ bool expectation(lua_State* L, bool near) noexcept {
       }
       const double a = lua_tonumber(L, 1), b = lua_tonumber(L, 2), tol = lua_tonumber(L, 3);
       if (!(tol >= 0.0) || !std::isfinite(tol)) {
-        c.error_text = where + ": expect.near: tol=" + format_number(tol) +
-                       " must be a finite number >= 0";
+        c.error_text =
+            where + ": expect.near: tol=" + format_number(tol) + " must be a finite number >= 0";
         return false;
       }
       const double diff = std::fabs(a - b);
@@ -138,8 +138,9 @@ bool fetch_truth(lua_State* L) noexcept {
     }
     auto truth = c.backend.truth();
     if (!truth) {
-      c.error_text = where + ": expect.truth() needs the simulated driver (this runtime has no "
-                             "ground truth)";
+      c.error_text = where +
+                     ": expect.truth() needs the simulated driver (this runtime has no "
+                     "ground truth)";
       return false;
     }
     c.state_scratch = *truth;
@@ -224,8 +225,8 @@ bool inject_fault(lua_State* L) noexcept {
     double joint = 1.0;
     double at = c.now();
     std::vector<std::string> seen;
-    std::string error = read_numbers(L, "sim.fault", {{"joint", &joint}, {"at", &at}}, {"kind"},
-                                     &f.kind, &seen);
+    std::string error =
+        read_numbers(L, "sim.fault", {{"joint", &joint}, {"at", &at}}, {"kind"}, &f.kind, &seen);
     static const char* kinds[] = {"drop-heartbeat", "stuck", "refuse-sdo", "bus-off",
                                   "corrupt",        "emcy",  "fault"};
     if (error.empty() && !has(seen, "kind")) error = "sim.fault: missing argument 'kind'";
@@ -287,8 +288,10 @@ bool disturb(lua_State* L) noexcept {
     if (error.empty() && seen.empty()) {
       error = "sim.disturb needs at least one of current_x, current_y, push_x, push_y, push_yaw";
     }
-    const std::pair<const char*, double> bounds[] = {{"current_x", 5.0}, {"current_y", 5.0},
-                                                     {"push_x", 100.0},  {"push_y", 100.0},
+    const std::pair<const char*, double> bounds[] = {{"current_x", 5.0},
+                                                     {"current_y", 5.0},
+                                                     {"push_x", 100.0},
+                                                     {"push_y", 100.0},
                                                      {"push_yaw", 100.0}};
     const double values[] = {d.current_x, d.current_y, d.push_x, d.push_y, d.push_yaw};
     for (int i = 0; i < 5 && error.empty(); ++i) {

@@ -24,9 +24,8 @@ const char* to_string(TestVerdict verdict) {
 }
 
 int TestFileResult::count(TestVerdict verdict) const {
-  return static_cast<int>(std::count_if(cases.begin(), cases.end(), [&](const TestCaseResult& c) {
-    return c.verdict == verdict;
-  }));
+  return static_cast<int>(std::count_if(
+      cases.begin(), cases.end(), [&](const TestCaseResult& c) { return c.verdict == verdict; }));
 }
 
 std::string xml_escape(std::string_view text) {
@@ -68,15 +67,17 @@ void write_junit(std::ostream& out, const std::vector<TestFileResult>& files) {
     seconds += f.seconds;
   }
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out << fmt::format("<testsuites name=\"anguilla test\" tests=\"{}\" failures=\"{}\" "
-                     "errors=\"{}\" time=\"{:.3f}\">\n",
-                     tests, failures, errors, seconds);
+  out << fmt::format(
+      "<testsuites name=\"anguilla test\" tests=\"{}\" failures=\"{}\" "
+      "errors=\"{}\" time=\"{:.3f}\">\n",
+      tests, failures, errors, seconds);
   for (const auto& f : files) {
     const std::string suite = std::filesystem::path(f.path).stem().string();
-    out << fmt::format("  <testsuite name=\"{}\" file=\"{}\" tests=\"{}\" failures=\"{}\" "
-                       "errors=\"{}\" skipped=\"0\" time=\"{:.3f}\">\n",
-                       xml_escape(suite), xml_escape(f.path), f.cases.size(),
-                       f.count(TestVerdict::kFailed), f.count(TestVerdict::kError), f.seconds);
+    out << fmt::format(
+        "  <testsuite name=\"{}\" file=\"{}\" tests=\"{}\" failures=\"{}\" "
+        "errors=\"{}\" skipped=\"0\" time=\"{:.3f}\">\n",
+        xml_escape(suite), xml_escape(f.path), f.cases.size(), f.count(TestVerdict::kFailed),
+        f.count(TestVerdict::kError), f.seconds);
     for (const auto& c : f.cases) {
       out << fmt::format("    <testcase name=\"{}\" classname=\"{}\" time=\"{:.3f}\"",
                          xml_escape(c.name), xml_escape(suite), c.seconds);

@@ -37,8 +37,9 @@ TestFileResult run_test_file(const MissionOptions& options, const BackendFactory
     load.verdict = TestVerdict::kError;
     load.message = listed.status != OutcomeStatus::kCompleted
                        ? located(listed)
-                       : options.path + ": no tests (define them with test(\"name\", function() "
-                                        "... end))";
+                       : options.path +
+                             ": no tests (define them with test(\"name\", function() "
+                             "... end))";
     load.traceback = listed.traceback;
     load.seconds = seconds_since(file_start);
     file.cases.push_back(load);
@@ -68,8 +69,8 @@ TestFileResult run_test_file(const MissionOptions& options, const BackendFactory
       result.verdict = TestVerdict::kFailed;
       result.message = outcome.expectation_failures.front();
       if (outcome.expectation_failures.size() > 1) {
-        result.message += " (and " + std::to_string(outcome.expectation_failures.size() - 1) +
-                          " more)";
+        result.message +=
+            " (and " + std::to_string(outcome.expectation_failures.size() - 1) + " more)";
       }
       result.traceback = outcome.traceback;
     } else if (outcome.status == OutcomeStatus::kCompleted) {

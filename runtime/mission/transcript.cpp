@@ -27,8 +27,7 @@ void Transcript::write(std::string_view kind, const nlohmann::json& fields) {
   nlohmann::json line = nlohmann::json::object();
   line["seq"] = ++seq_;
   line["kind"] = kind;
-  line["wall_s"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  line["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (fields.is_object()) {
     for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
   } else if (!fields.is_null()) {

@@ -156,7 +156,8 @@ class ScriptedBackend : public MissionBackend {
     std::lock_guard<std::mutex> lock(mutex_);
     return t_;
   }
-  void log(const std::string& level, const std::string& message, const std::string& where) override {
+  void log(const std::string& level, const std::string& message,
+           const std::string& where) override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       logs_.push_back(level + "|" + message + "|" + where);

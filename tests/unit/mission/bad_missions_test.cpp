@@ -64,9 +64,8 @@ TEST_P(BadMission, FailsClearlyAndEndsStopped) {
   ASSERT_TRUE(d.count("expect-status") && d.count("expect-reason") && d.count("expect-line") &&
               d.count("expect-stop"))
       << file << " lacks its expect- header";
-  const fs::path dir =
-      fs::temp_directory_path() / ("anguilla_bad_" + std::to_string(::getpid()) + "_" +
-                                   file.stem().string());
+  const fs::path dir = fs::temp_directory_path() /
+                       ("anguilla_bad_" + std::to_string(::getpid()) + "_" + file.stem().string());
   fs::create_directories(dir);
   for (auto [it, end] = d.equal_range("expect-kept"); it != end; ++it) {
     std::ofstream(dir / it->second) << "keep";
@@ -123,7 +122,8 @@ TEST_P(BadMission, FailsClearlyAndEndsStopped) {
   }
   for (auto [it, end] = d.equal_range("expect-handler-error"); it != end; ++it) {
     bool found = false;
-    for (const auto& e : out.abort_handler_errors) found = found || e.find(it->second) != std::string::npos;
+    for (const auto& e : out.abort_handler_errors)
+      found = found || e.find(it->second) != std::string::npos;
     EXPECT_TRUE(found) << "no on_abort error containing: " << it->second;
   }
   for (auto [it, end] = d.equal_range("expect-absent"); it != end; ++it) {

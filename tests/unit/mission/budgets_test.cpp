@@ -120,8 +120,8 @@ eel.forward{distance = 1}
 )",
                                       budgets, b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
-  EXPECT_TRUE(contains(run.outcome.reason,
-                       "memory budget exceeded: the Lua heap reached its cap of 4 MiB"))
+  EXPECT_TRUE(
+      contains(run.outcome.reason, "memory budget exceeded: the Lua heap reached its cap of 4 MiB"))
       << run.outcome.reason;
   EXPECT_TRUE(b.motions().empty());
 }
@@ -141,12 +141,13 @@ TEST(AbortBudget, AHandlerThatLoopsEndsInAQuickStop) {
   ScriptedBackend b;
   Budgets budgets;
   budgets.abort_instructions = 100'000;
-  const MissionRun run = run_budgeted(R"(mission.on_abort(function() log.warn("handler starts") while true do end end)
+  const MissionRun run =
+      run_budgeted(R"(mission.on_abort(function() log.warn("handler starts") while true do end end)
 mission.on_abort(function() log.warn("second handler") end)
 eel.forward{distance = 1}
 error("give up")
 )",
-                                      budgets, b);
+                   budgets, b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.reason, "give up");
   ASSERT_EQ(run.outcome.abort_handler_errors.size(), 1u);

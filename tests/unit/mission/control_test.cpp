@@ -55,8 +55,9 @@ TEST(MissionControl, PauseHoldsTheMotionAndResumeContinuesIt) {
   const MissionOutcome out = run.join();
   ASSERT_EQ(out.status, OutcomeStatus::kCompleted) << out.reason;
   const auto events = b.events();
-  const std::vector<std::string> expected = {"start forward", "pause",  "resume", "end ok",
-                                             "start forward", "end ok", "stop: mission completed"};
+  const std::vector<std::string> expected = {
+      "start forward",          "pause", "resume", "end ok", "start forward", "end ok",
+      "stop: mission completed"};
   EXPECT_EQ(events, expected);
   const auto control = t.of("control");
   ASSERT_GE(control.size(), 2u);
@@ -102,7 +103,8 @@ TEST(MissionControl, AbortWhilePausedEndsTheMission) {
 
 TEST(MissionControl, AbortReachesLuaCodeThatNeverCallsTheApi) {
   ScriptedBackend b;
-  MissionOptions o = testing::source_options(R"(mission.on_abort(function(r) log.warn("cleanup: " .. r) end)
+  MissionOptions o =
+      testing::source_options(R"(mission.on_abort(function(r) log.warn("cleanup: " .. r) end)
 log.info("looping")
 while true do pcall(function() while true do end end) end
 )");

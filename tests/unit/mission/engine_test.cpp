@@ -11,8 +11,8 @@ namespace anguilla::mission {
 namespace {
 
 using testing::MissionRun;
-using testing::ScriptedBackend;
 using testing::run_source;
+using testing::ScriptedBackend;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -41,8 +41,8 @@ eel.stop()
 eel.wait{seconds = 3}
 )",
                                     b);
-  ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.where << ": "
-                                                           << run.outcome.reason;
+  ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted)
+      << run.outcome.where << ": " << run.outcome.reason;
   const auto m = b.motions();
   ASSERT_EQ(m.size(), 7u);
   EXPECT_EQ(m[0].kind, MotionKind::kForward);
@@ -148,8 +148,8 @@ eel.forward{distance = 1}
 )",
                                     b);
   ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.reason;
-  EXPECT_TRUE(any_contains(b.logs(),
-                           "mission.lua:1: eel.go_to refused by the runtime: x=40 is outside"));
+  EXPECT_TRUE(
+      any_contains(b.logs(), "mission.lua:1: eel.go_to refused by the runtime: x=40 is outside"));
   EXPECT_EQ(b.motions().size(), 1u);
 }
 
@@ -164,14 +164,15 @@ TEST(MissionEngine, AYieldOfTheBodyItselfIsAnError) {
 
 TEST(MissionEngine, OnAbortHandlersRunInOrderBeforeTheStop) {
   ScriptedBackend b;
-  const MissionRun run = run_source(R"(mission.on_abort(function(reason) log.warn("one: " .. reason) end)
+  const MissionRun run =
+      run_source(R"(mission.on_abort(function(reason) log.warn("one: " .. reason) end)
 mission.on_abort(function() error("two broke") end)
 mission.on_abort(function() eel.forward{distance = 1} end)
 mission.on_abort(function() log.warn("four"); eel.stop() end)
 eel.forward{distance = 1}
 error("boom")
 )",
-                                    b);
+                 b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.where, "mission.lua:6");
   EXPECT_EQ(run.outcome.reason, "boom");
@@ -204,8 +205,7 @@ eel.wait_until(function() return false end, {timeout = 0.2})
                                     b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.where, "mission.lua:9");
-  EXPECT_TRUE(contains(run.outcome.reason, "eel.wait_until failed: timeout"))
-      << run.outcome.reason;
+  EXPECT_TRUE(contains(run.outcome.reason, "eel.wait_until failed: timeout")) << run.outcome.reason;
   const auto m = b.motions();
   ASSERT_GE(m.size(), 5u);
   for (int i = 0; i < 5; ++i) {
@@ -251,7 +251,8 @@ TEST(MissionEngine, SyntaxErrorsFailBeforeAnythingMovesAndStillStop) {
   const MissionRun run = run_source("eel.forward{distance = 1}\nlocal x = = 2\n", b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.where, "mission.lua:2");
-  EXPECT_TRUE(contains(run.outcome.reason, "syntax error: unexpected symbol")) << run.outcome.reason;
+  EXPECT_TRUE(contains(run.outcome.reason, "syntax error: unexpected symbol"))
+      << run.outcome.reason;
   EXPECT_TRUE(b.motions().empty());
   EXPECT_EQ(b.count("stop:"), 1);
 }

@@ -78,7 +78,9 @@ double wrapped(double a) { return std::remainder(a, 2 * M_PI); }
 
 TEST(ExampleMissions, SquareClosesForEveryParameterSet) {
   for (const auto& params : std::vector<std::map<std::string, std::string>>{
-           {}, {{"side", "4.5"}, {"laps", "2"}}, {{"counterclockwise", "false"}, {"side", "0.2"}}}) {
+           {},
+           {{"side", "4.5"}, {"laps", "2"}},
+           {{"counterclockwise", "false"}, {"side", "0.2"}}}) {
     const ExampleRun run = run_example("square.lua", params);
     ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted)
         << run.outcome.where << ": " << run.outcome.reason;
@@ -118,8 +120,8 @@ TEST(ExampleMissions, FigureEightClosesWithALoopOnEachSide) {
 }
 
 TEST(ExampleMissions, SlalomPassesGatesOnAlternateSidesAndEndsOnTheCentreLine) {
-  const ExampleRun run = run_example("slalom.lua", {{"gates", "5"}, {"spacing", "2.5"},
-                                                     {"offset", "0.8"}});
+  const ExampleRun run =
+      run_example("slalom.lua", {{"gates", "5"}, {"spacing", "2.5"}, {"offset", "0.8"}});
   ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.reason;
   int gate = 0;
   for (const auto& r : run.requests) {
@@ -136,8 +138,8 @@ TEST(ExampleMissions, SlalomPassesGatesOnAlternateSidesAndEndsOnTheCentreLine) {
 }
 
 TEST(ExampleMissions, LawnmowerLanesCoverTheRectangleAndItReturnsHome) {
-  const ExampleRun run = run_example("lawnmower.lua", {{"width", "7"}, {"height", "2"},
-                                                        {"lane", "0.5"}, {"settle", "1"}});
+  const ExampleRun run = run_example(
+      "lawnmower.lua", {{"width", "7"}, {"height", "2"}, {"lane", "0.5"}, {"settle", "1"}});
   ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.reason;
   ASSERT_EQ(run.outcome.checkpoints.size(), 5u);  // lanes at y = 0, 0.5, ..., 2
   // The pose at every hold (a lane's end) alternates between x = width and x = 0.

@@ -10,8 +10,8 @@ namespace anguilla::mission {
 namespace {
 
 using testing::MissionRun;
-using testing::ScriptedBackend;
 using testing::run_source;
+using testing::ScriptedBackend;
 
 struct BadCall {
   const char* call;
@@ -43,8 +43,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"eel.forward{distance = {}}", "distance=a table must be a number"},
         BadCall{"eel.forward{distance = 1, speed = 2}",
                 "unknown argument 'speed' (expected distance, periods, timeout, on_fail)"},
-        BadCall{"eel.forward{distance = 5}",
-                "distance=5 is out of range: 0 < |distance| <= 3 m"},
+        BadCall{"eel.forward{distance = 5}", "distance=5 is out of range: 0 < |distance| <= 3 m"},
         BadCall{"eel.forward{distance = 1e9}", "distance=1000000000 is out of range"},
         BadCall{"eel.forward{distance = 0}", "distance=0 is out of range"},
         BadCall{"eel.forward{distance = 1, periods = 2.5}", "periods=2.5 is not a whole number"},
@@ -76,7 +75,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"eel.go_to{x = 0, y = 0/0}", "y=nan is not a finite number"},
         BadCall{"eel.wait{seconds = 0/0}", "eel.wait: seconds=nan is not a finite number"},
         BadCall{"eel.wait{seconds = 1, timeout = 2}", "unknown argument 'timeout'"},
-        BadCall{"eel.stop{distance = 1}", "unknown argument 'distance' (expected timeout, on_fail)"},
+        BadCall{"eel.stop{distance = 1}",
+                "unknown argument 'distance' (expected timeout, on_fail)"},
         BadCall{"eel.stop(5)", "eel.stop takes a table of named arguments"},
         BadCall{"eel.wait_until(5)", "the condition must be a function (got 5)"},
         BadCall{"eel.wait_until(function() end, {timeout = 0/0})",

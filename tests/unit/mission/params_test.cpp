@@ -66,13 +66,12 @@ TEST(ParamSet, NamesUndeclaredCommandLineParameters) {
   p.declare("laps", ParamValue::integer_value(1), {});
   p.declare("side", ParamValue::number_value(1), {});
   EXPECT_EQ(p.undeclared(), std::vector<std::string>{"sidee"});
-  EXPECT_EQ(p.unknown_message(),
-            "unknown parameter -p sidee=2 (the mission declares: laps, side)");
+  EXPECT_EQ(p.unknown_message(), "unknown parameter -p sidee=2 (the mission declares: laps, side)");
 }
 
 TEST(ParamSet, ParsesAssignments) {
-  EXPECT_EQ(parse_param_assignment("side=2.5"), std::make_pair(std::string("side"),
-                                                               std::string("2.5")));
+  EXPECT_EQ(parse_param_assignment("side=2.5"),
+            std::make_pair(std::string("side"), std::string("2.5")));
   EXPECT_EQ(parse_param_assignment("label=a=b").second, "a=b");
   EXPECT_THROW(parse_param_assignment("side"), std::invalid_argument);
   EXPECT_THROW(parse_param_assignment("=2"), std::invalid_argument);
@@ -80,7 +79,8 @@ TEST(ParamSet, ParsesAssignments) {
 
 TEST(MissionParam, ValuesReachTheMissionWithTheirTypes) {
   ScriptedBackend b;
-  const MissionRun run = run_with(R"(
+  const MissionRun run =
+      run_with(R"(
 local side = mission.param("side", 1.0, {min = 0.2, max = 3.0})
 local laps = mission.param("laps", 2, {min = 1, max = 10})
 local loud = mission.param("loud", false)
@@ -92,9 +92,7 @@ assert(label == "north", "label")
 assert(mission.param("side", 1.0, {min = 0.2, max = 3.0}) == 2.5, "second declaration")
 eel.forward{distance = side}
 )",
-                                  {{"side", "2.5"}, {"laps", "4"}, {"loud", "true"},
-                                   {"label", "north"}},
-                                  b);
+               {{"side", "2.5"}, {"laps", "4"}, {"loud", "true"}, {"label", "north"}}, b);
   ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.reason;
   ASSERT_EQ(b.motions().size(), 1u);
   EXPECT_EQ(b.motions()[0].distance, 2.5);
@@ -106,10 +104,10 @@ eel.forward{distance = side}
 
 TEST(MissionParam, OutOfRangeCommandLineValueFailsAtTheDeclaration) {
   ScriptedBackend b;
-  const MissionRun run =
-      run_with("local side = mission.param('side', 1.0, {min = 0.2, max = 3.0})\n"
-               "eel.forward{distance = side}\n",
-               {{"side", "7"}}, b);
+  const MissionRun run = run_with(
+      "local side = mission.param('side', 1.0, {min = 0.2, max = 3.0})\n"
+      "eel.forward{distance = side}\n",
+      {{"side", "7"}}, b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.where, "mission.lua:1");
   EXPECT_EQ(run.outcome.reason, "parameter 'side': -p side=7 is out of range [0.2, 3]");
@@ -118,9 +116,10 @@ TEST(MissionParam, OutOfRangeCommandLineValueFailsAtTheDeclaration) {
 
 TEST(MissionParam, UnknownCommandLineNameFailsBeforeTheFirstMotion) {
   ScriptedBackend b;
-  const MissionRun run = run_with("local side = mission.param('side', 1.0)\n"
-                                  "eel.forward{distance = side}\n",
-                                  {{"sidee", "2"}}, b);
+  const MissionRun run = run_with(
+      "local side = mission.param('side', 1.0)\n"
+      "eel.forward{distance = side}\n",
+      {{"sidee", "2"}}, b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.where, "mission.lua:2");
   EXPECT_NE(run.outcome.reason.find("unknown parameter -p sidee=2 (the mission declares: side)"),

@@ -157,8 +157,7 @@ string.rep("a", 3000):match("(.-)(.-)(.-)b")
                                                       b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(run.outcome.where, "mission.lua:14");
-  EXPECT_NE(run.outcome.reason.find("string.match: the pattern may take up to"),
-            std::string::npos)
+  EXPECT_NE(run.outcome.reason.find("string.match: the pattern may take up to"), std::string::npos)
       << run.outcome.reason;
   EXPECT_NE(run.outcome.reason.find("budgets.pattern_steps"), std::string::npos);
 }

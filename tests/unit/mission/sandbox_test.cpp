@@ -17,8 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::MissionRun;
-using testing::ScriptedBackend;
 using testing::run_source;
+using testing::ScriptedBackend;
 
 // Lua helper: refuses(f, text) passes if f() raises an error containing text.
 const char* kRefuses = R"(

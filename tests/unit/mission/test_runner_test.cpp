@@ -112,10 +112,10 @@ TEST_F(TestRunner, EachTestGetsItsOwnBackendThatEndsStopped) {
   EXPECT_TRUE(r.passed());
   ASSERT_EQ(events.size(), 3u);
   EXPECT_TRUE(events[0].empty());  // listing the tests moves nothing, stops nothing
-  EXPECT_EQ(events[1], (std::vector<std::string>{"start forward", "end ok",
-                                                 "stop: mission completed"}));
-  EXPECT_EQ(events[2], (std::vector<std::string>{"start turn", "end ok",
-                                                 "stop: mission completed"}));
+  EXPECT_EQ(events[1],
+            (std::vector<std::string>{"start forward", "end ok", "stop: mission completed"}));
+  EXPECT_EQ(events[2],
+            (std::vector<std::string>{"start turn", "end ok", "stop: mission completed"}));
 }
 
 TEST_F(TestRunner, AFileThatDoesNotLoadIsOneErrorCase) {
@@ -124,8 +124,9 @@ TEST_F(TestRunner, AFileThatDoesNotLoadIsOneErrorCase) {
     const char* message;
   } cases[] = {
       {"test('x', function() end)\nlocal = 1\n", "bad_test.lua:2: syntax error"},
-      {"eel.forward{distance = 1}\n", "bad_test.lua:1: eel.forward: in a test file, motions belong "
-                                      "inside test(\"name\", function() ... end)"},
+      {"eel.forward{distance = 1}\n",
+       "bad_test.lua:1: eel.forward: in a test file, motions belong "
+       "inside test(\"name\", function() ... end)"},
       {"log.info('nothing here')\n", "no tests (define them with test("},
       {"test('x', function() end)\ntest('x', function() end)\n",
        "bad_test.lua:2: test(\"x\") is defined twice"},
@@ -141,21 +142,22 @@ TEST_F(TestRunner, AFileThatDoesNotLoadIsOneErrorCase) {
 }
 
 TEST_F(TestRunner, TestCallsInsideATestAreErrors) {
-  const TestFileResult r = run("nested_test.lua",
-                               "test('outer', function() test('inner', function() end) end)\n");
+  const TestFileResult r =
+      run("nested_test.lua", "test('outer', function() test('inner', function() end) end)\n");
   ASSERT_EQ(r.cases.size(), 1u);
   EXPECT_EQ(r.cases[0].verdict, TestVerdict::kError);
   EXPECT_NE(r.cases[0].message.find("test() belongs at the top level"), std::string::npos);
 }
 
 TEST_F(TestRunner, TheSimulatorApiNeedsASimulator) {
-  const TestFileResult r = run("nosim_test.lua",
-                               "test('truth', function() expect.truth() end)\n"
-                               "test('fault', function() sim.fault{kind = 'stuck'} end)\n"
-                               "test('bad kind', function() sim.fault{kind = 'melt'} end)\n"
-                               "test('bad joint', function() sim.fault{kind = 'stuck', joint = 9} end)\n"
-                               "test('disturb', function() sim.disturb{push_x = 1e9} end)\n",
-                               false);
+  const TestFileResult r =
+      run("nosim_test.lua",
+          "test('truth', function() expect.truth() end)\n"
+          "test('fault', function() sim.fault{kind = 'stuck'} end)\n"
+          "test('bad kind', function() sim.fault{kind = 'melt'} end)\n"
+          "test('bad joint', function() sim.fault{kind = 'stuck', joint = 9} end)\n"
+          "test('disturb', function() sim.disturb{push_x = 1e9} end)\n",
+          false);
   ASSERT_EQ(r.cases.size(), 5u);
   for (const auto& c : r.cases) EXPECT_EQ(c.verdict, TestVerdict::kError) << c.name;
   EXPECT_NE(r.cases[0].message.find("expect.truth() needs the simulated driver"),
@@ -182,9 +184,15 @@ TEST(JUnit, WritesSuitesCasesFailuresAndErrorsEscaped) {
   f.path = "tests/missions/square_test.lua";
   f.seconds = 1.5;
   f.cases.push_back({"closes <&> \"the\" square", TestVerdict::kPassed, "", "", 0.5, 2, {}});
-  f.cases.push_back({"drifts", TestVerdict::kFailed, "square_test.lua:9: expect.near failed",
-                     "stack traceback:\n\t[C]: in ?", 0.25, 0, {"[info] hello"}});
-  f.cases.push_back({"breaks", TestVerdict::kError, "square_test.lua:12: boom\x01", "", 0.1, 0, {}});
+  f.cases.push_back({"drifts",
+                     TestVerdict::kFailed,
+                     "square_test.lua:9: expect.near failed",
+                     "stack traceback:\n\t[C]: in ?",
+                     0.25,
+                     0,
+                     {"[info] hello"}});
+  f.cases.push_back(
+      {"breaks", TestVerdict::kError, "square_test.lua:12: boom\x01", "", 0.1, 0, {}});
   std::ostringstream out;
   write_junit(out, {f});
   const std::string xml = out.str();

@@ -74,9 +74,13 @@ TEST(Transcript, LinesAreOnDiskWhileTheMissionStillRuns) {
         b, &t);
   }
   ASSERT_EQ(outcome.status, OutcomeStatus::kCompleted) << outcome.reason;
-  const std::vector<std::string> expected = {
-      "mission",         "log",           "call eel.forward", "step_start eel.forward",
-      "step_end eel.forward", "call eel.turn", "step_start eel.turn"};
+  const std::vector<std::string> expected = {"mission",
+                                             "log",
+                                             "call eel.forward",
+                                             "step_start eel.forward",
+                                             "step_end eel.forward",
+                                             "call eel.turn",
+                                             "step_start eel.turn"};
   EXPECT_EQ(seen_during_turn, expected);
   const auto all = read_lines(path);
   fs::remove(path);
@@ -105,7 +109,8 @@ TEST(Transcript, ThreadsWriteWholeLines) {
     std::vector<std::thread> threads;
     for (int k = 0; k < 4; ++k) {
       threads.emplace_back([&t, k] {
-        for (int i = 0; i < 500; ++i) t.write("gait", {{"thread", k}, {"i", i}, {"pad", std::string(200, 'x')}});
+        for (int i = 0; i < 500; ++i)
+          t.write("gait", {{"thread", k}, {"i", i}, {"pad", std::string(200, 'x')}});
       });
     }
     for (auto& th : threads) th.join();
