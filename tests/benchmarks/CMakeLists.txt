@@ -9,3 +9,7 @@ target_link_libraries(joints_over_can_benchmark PRIVATE anguilla_sim anguilla_ga
 # Run: tests/benchmarks/run_dds_bench.sh <build> (inside a private network namespace).
 add_executable(dds_body_state_bench dds_body_state_bench.cpp)
 target_link_libraries(dds_body_state_bench PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
+
+# The mission engine's Lua overhead per motion call and per 1000 VM instructions.
+add_executable(mission_benchmark mission_benchmark.cpp)
+target_link_libraries(mission_benchmark PRIVATE anguilla_mission benchmark::benchmark anguilla_warnings)
