@@ -5,4 +5,6 @@ set(MISSION_TEST_DEFS
 foreach(unit engine motion_args params sandbox budgets pattern_guard transcript control test_runner examples bad_missions)
   anguilla_add_test(mission_${unit}_test SOURCES ${unit}_test.cpp DEPS anguilla_mission Threads::Threads)
   target_compile_definitions(mission_${unit}_test PRIVATE ${MISSION_TEST_DEFS})
+  # A broken budget shows as a hang; the timeout turns it into a failure.
+  set_tests_properties(mission_${unit}_test PROPERTIES TIMEOUT 300)
 endforeach()

@@ -111,8 +111,10 @@ TEST_P(BadMission, FailsClearlyAndEndsStopped) {
     EXPECT_EQ(b.count("stop:"), 0);
     EXPECT_TRUE(out.quick_stopped);
   }
-  EXPECT_EQ(b.events().back().find("stop"), b.events().back().rfind("stop", 0) == 0 ? 0u : 6u)
-      << "the last thing the backend saw was not a stop: " << b.events().back();
+  const auto events = b.events();
+  ASSERT_FALSE(events.empty()) << "the backend was never stopped";
+  EXPECT_TRUE(events.back().rfind("stop: ", 0) == 0 || events.back().rfind("quick_stop: ", 0) == 0)
+      << "the last thing the backend saw was not a stop: " << events.back();
   if (d.count("expect-motions")) {
     EXPECT_EQ(b.motions().size(), std::stoul(d.find("expect-motions")->second));
   }

@@ -14,12 +14,21 @@ namespace {
 using testing::CollectedTranscript;
 using testing::ScriptedBackend;
 
+/// engine.run() on a thread of its own. If a test ends early (a failed ASSERT), the destructor
+/// quick-stops the engine and joins, so a failure is reported instead of a crash.
 struct Background {
-  Background(MissionEngine& engine) : thread([&] { outcome = engine.run(); }) {}
+  explicit Background(MissionEngine& e) : engine(e), thread([this] { outcome = engine.run(); }) {}
+  ~Background() {
+    if (thread.joinable()) {
+      engine.quick_stop("the test ended early");
+      thread.join();
+    }
+  }
   MissionOutcome join() {
     thread.join();
     return outcome;
   }
+  MissionEngine& engine;
   MissionOutcome outcome;
   std::thread thread;
 };
@@ -79,6 +88,7 @@ TEST(MissionControl, AbortDuringAMotionRunsHandlersThenStops) {
   EXPECT_TRUE(has_log(b, "cleanup: mission.lua:2: aborted: operator pressed abort"));
   EXPECT_FALSE(has_log(b, "first done"));
   EXPECT_EQ(b.motions().size(), 1u);
+  ASSERT_FALSE(b.events().empty());
   EXPECT_EQ(b.events().back(),
             "stop: mission aborted: mission.lua:2: aborted: operator pressed abort");
   EXPECT_EQ(b.count("quick_stop"), 0);

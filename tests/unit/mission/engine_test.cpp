@@ -78,6 +78,7 @@ eel.wait{seconds = 3}
   EXPECT_EQ(order[2], "log");
   EXPECT_EQ(order[3], "step_start1");
   // Completed missions end with a controlled stop too.
+  ASSERT_FALSE(b.events().empty());
   EXPECT_EQ(b.events().back(), "stop: mission completed");
   EXPECT_TRUE(run.outcome.stopped);
 }

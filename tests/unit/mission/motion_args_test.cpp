@@ -83,7 +83,17 @@ INSTANTIATE_TEST_SUITE_P(
                 "timeout=nan must be a finite number"},
         BadCall{"eel.wait_until(function() end, {poll = 0})", "poll=0 is out of range"},
         BadCall{"eel.wait_until(function() end, {foo = 1})", "unknown option 'foo'"},
-        BadCall{"eel.state(1)", "eel.state() takes no arguments"}));
+        BadCall{"eel.state(1)", "eel.state() takes no arguments"}),
+    [](const ::testing::TestParamInfo<BadCall>& info) {
+      std::string name = std::to_string(info.index) + "_";
+      for (const char* c = info.param.call; *c != '\0' && name.size() < 60; ++c) {
+        if (std::isalnum(static_cast<unsigned char>(*c)))
+          name += *c;
+        else if (name.back() != '_')
+          name += '_';
+      }
+      return name;
+    });
 
 TEST(MotionArguments, LimitsAreInclusiveAndSignsAllowed) {
   ScriptedBackend b;
