@@ -82,6 +82,7 @@ set(ANGUILLA_FOLDERS
   drivers/sim
   runtime/config
   runtime/control
+  runtime/mission
   runtime/app
 )
 foreach(folder IN LISTS ANGUILLA_FOLDERS)

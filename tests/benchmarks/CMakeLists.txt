@@ -13,3 +13,6 @@ target_link_libraries(dds_body_state_bench PRIVATE anguilla_bus CLI11::CLI11 ang
 # The state estimator: propagate() per control period, a late fix's rewind and replay.
 add_executable(estimator_benchmark estimator_benchmark.cpp)
 target_link_libraries(estimator_benchmark PRIVATE anguilla_estimate anguilla_sim anguilla_gait benchmark::benchmark anguilla_warnings)
+# The mission engine's Lua overhead per motion call and per 1000 VM instructions.
+add_executable(mission_benchmark mission_benchmark.cpp)
+target_link_libraries(mission_benchmark PRIVATE anguilla_mission benchmark::benchmark anguilla_warnings)
