@@ -10,4 +10,5 @@ anguilla_add_library(sim
     simulated_joint_driver.cpp
     in_process_joints.cpp
     simulated_tracker.cpp
+    fault_injection.cpp
   DEPS anguilla_model anguilla_can)

@@ -11,6 +11,8 @@ namespace anguilla::app {
 
 void add_gait_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+void add_test_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_topics_command(CLI::App& app);

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "anguilla 0.1.0");
   anguilla::app::add_gait_command(app);
   anguilla::app::add_run_command(app);
+  anguilla::app::add_check_command(app);
+  anguilla::app::add_test_command(app);
   anguilla::app::add_sim_command(app);
   anguilla::app::add_echo_command(app);
   anguilla::app::add_topics_command(app);

@@ -376,17 +376,34 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
     x.wait_for(0.05);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  const control::ExecutorCounters n = x.counters();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_start).count();
   const std::string outcome = succeeded == static_cast<int>(ids.size()) ? "succeeded"
                               : aborted                                 ? "aborted"
                                                                         : "failed";
-  json summary = {{"t", x.now()},          {"event", "summary"},
-                  {"outcome", outcome},    {"steps", ids.size()},
-                  {"succeeded", succeeded}, {"periods", n.periods},
-                  {"deadline_misses", n.deadline_misses}, {"fallbacks", n.fallbacks},
-                  {"faults", n.faults},    {"wall_s", wall},
-                  {"sim_s", x.now()},      {"max_velocity_jump", n.max_velocity_jump},
+  finish(outcome, ids.size(), succeeded);
+  if (!first_failure.empty()) std::fprintf(stderr, "anguilla run: %s\n", first_failure.c_str());
+  return outcome == "succeeded" ? 0 : (aborted ? 130 : 1);
+}
+
+void RunSession::log_event(const nlohmann::json& event) { impl_->log_event(event); }
+
+void RunSession::finish(const std::string& outcome, std::size_t steps, int succeeded) {
+  Impl& s = *impl_;
+  control::Executor& x = *s.executor;
+  const control::ExecutorCounters n = x.counters();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_start).count();
+  json summary = {{"t", x.now()},
+                  {"event", "summary"},
+                  {"outcome", outcome},
+                  {"steps", steps},
+                  {"succeeded", succeeded},
+                  {"periods", n.periods},
+                  {"deadline_misses", n.deadline_misses},
+                  {"fallbacks", n.fallbacks},
+                  {"faults", n.faults},
+                  {"wall_s", wall},
+                  {"sim_s", x.now()},
+                  {"max_velocity_jump", n.max_velocity_jump},
                   {"max_velocity_change", n.max_velocity_change}};
   if (!n.cycle_cpu_us.empty()) {
     std::vector<double> v = n.cycle_cpu_us;
@@ -395,16 +412,17 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
     summary["cycle_cpu_us_p99"] = v[std::min(v.size() - 1, v.size() * 99 / 100)];
   }
   s.log_event(summary);
-  std::fprintf(stderr, "%s: %d/%zu steps succeeded, %llu periods, %llu fallbacks, %.1f s simulated in %.1f s\n",
-               outcome.c_str(), succeeded, ids.size(), static_cast<unsigned long long>(n.periods),
-               static_cast<unsigned long long>(n.fallbacks), x.now(), wall);
+  if (!s.options.quiet || outcome != "succeeded")
+    std::fprintf(stderr,
+                 "%s: %d/%zu steps succeeded, %llu periods, %llu fallbacks, %.1f s simulated in "
+                 "%.1f s\n",
+                 outcome.c_str(), succeeded, steps, static_cast<unsigned long long>(n.periods),
+                 static_cast<unsigned long long>(n.fallbacks), x.now(), wall);
   if (s.log) s.log->close();
   if (!s.options.plot_path.empty()) {
     run_python_script(find_script("plot_run.py"), {s.options.log_path, s.options.plot_path});
     std::fprintf(stderr, "wrote %s\n", s.options.plot_path.c_str());
   }
-  if (!first_failure.empty()) std::fprintf(stderr, "anguilla run: %s\n", first_failure.c_str());
-  return outcome == "succeeded" ? 0 : (aborted ? 130 : 1);
 }
 
 }  // namespace anguilla::app

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "runtime/bus/participant.h"
 #include "runtime/config/robot_config.h"
@@ -56,6 +57,12 @@ class RunSession {
   /// Runs the steps in order; returns the exit code (0: every step succeeded). Writes the
   /// summary event and the plot.
   int run_steps(const std::vector<control::StepRequest>& steps);
+
+  /// Writes the summary event ("outcome": succeeded | failed | aborted), closes the log and
+  /// draws the plot. run_steps() calls it; a mission run calls it at its end.
+  void finish(const std::string& outcome, std::size_t steps, int succeeded);
+  /// Appends an event to the run log (if any); any thread.
+  void log_event(const nlohmann::json& event);
 
   control::Executor& executor();
   const config::RobotConfig& config() const;

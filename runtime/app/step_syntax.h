@@ -3,7 +3,7 @@
 /// The `--do` step syntax of `anguilla run`:
 ///   forward:D[:N]     D metres towards the head (negative: tail first), N periods
 ///   turn:A[:N]        A radians counter-clockwise, or "90deg" for degrees (|A| <= pi)
-///   parallel:D[:N]    D metres to the body's left (negative: right)
+///   parallel:D[:N]    D metres to +y of the middle link's frame (the eel's right)
 ///   hold:S            joints held S seconds ("2s" or "2")
 ///   stop              straighten and hold
 /// N may be written "4" or "4periods". Parsing is strict: trailing characters, NaN, infinity

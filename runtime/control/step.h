@@ -4,8 +4,9 @@
 ///
 /// Units SI (m, rad, s), world frame (ROS REP 103). Swimming steps are relative to the pose
 /// where the step begins: forward towards the head (negative = tail first), turn
-/// counter-clockwise positive (|angle| <= pi), parallel towards the body's left (+y of the
-/// body frame). Each swims one or more gait periods (eel parameters: the period of the
+/// counter-clockwise positive (|angle| <= pi), parallel towards +y of the middle link's frame
+/// (the eel's right: the frame's x axis points to the tail, so the eel faces theta + pi; see
+/// eel_parameters.h). Each swims one or more gait periods (eel parameters: the period of the
 /// robot's configuration); `periods` unset lets the runtime choose (executor.h).
 ///
 ///   StepRequest{StepKind::kForward, 3.0}             // 3 m ahead, periods chosen

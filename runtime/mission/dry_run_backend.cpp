@@ -16,8 +16,9 @@ double wrap(double a) {
 DryRunBackend::DryRunBackend(Options options) : options_(options) {}
 
 void DryRunBackend::forward(double d) {
-  x_ += d * std::cos(theta_);
-  y_ += d * std::sin(theta_);
+  // The middle link's frame has x towards the tail: the eel faces theta + pi.
+  x_ -= d * std::cos(theta_);
+  y_ -= d * std::sin(theta_);
   t_ += std::fabs(d) / options_.speed_m_s;
 }
 
@@ -45,7 +46,7 @@ std::uint64_t DryRunBackend::start_motion(const MotionRequest& r) {
       const double dx = r.x - x_, dy = r.y - y_;
       const double distance = std::hypot(dx, dy);
       if (distance > 1e-12) {
-        turn(wrap(std::atan2(dy, dx) - theta_));
+        turn(wrap(std::atan2(dy, dx) - (theta_ + M_PI)));  // face the goal (head first)
         forward(distance);
       }
       if (r.heading) turn(wrap(*r.heading - theta_));

@@ -7,8 +7,9 @@
 /// gaits (periods and energy are nominal), no errors.
 ///
 /// Kinematics (world frame, REP 103; pose (x, y, theta) of the middle link):
-///   forward d    x += d cos(theta), y += d sin(theta)
-///   parallel d   x -= d sin(theta), y += d cos(theta)   (to the left for d > 0)
+///   forward d    x -= d cos(theta), y -= d sin(theta)   (the eel faces theta + pi: the
+///                middle link's frame has x towards the tail, eel_parameters.h)
+///   parallel d   x -= d sin(theta), y += d cos(theta)   (+y of the frame: the eel's right)
 ///   turn a       theta += a (wrapped to (-pi, pi])
 ///   go_to        turn to the bearing, forward, turn to `heading` (if given)
 ///   hold/wait s  time only

@@ -1,0 +1,351 @@
+// Lua missions on the runtime: `anguilla run mission.lua`, `anguilla check`, `anguilla test`.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "runtime/app/commands.h"
+#include "runtime/app/mission_commands.h"
+#include "runtime/app/python_script.h"
+#include "runtime/app/run_session.h"
+#include "runtime/mission/engine.h"
+#include "runtime/mission/executor_backend.h"
+#include "runtime/mission/test_report.h"
+#include "runtime/mission/test_runner.h"
+#include "runtime/mission/transcript.h"
+
+namespace anguilla::app {
+
+using json = nlohmann::json;
+
+namespace {
+
+std::atomic<int> g_mission_interrupts{0};
+extern "C" void on_mission_sigint(int) { g_mission_interrupts.fetch_add(1); }
+
+std::map<std::string, std::string> parse_params(const std::vector<std::string>& items) {
+  std::map<std::string, std::string> out;
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument(fmt::format("-p '{}': expected name=value", item));
+    const std::string name = item.substr(0, eq);
+    if (out.count(name)) throw std::invalid_argument(fmt::format("-p {}: given twice", name));
+    out[name] = item.substr(eq + 1);
+  }
+  return out;
+}
+
+mission::MissionOptions mission_options(const std::string& path,
+                                        const std::vector<std::string>& params, bool test_api) {
+  if (!std::filesystem::is_regular_file(path))
+    throw std::invalid_argument(fmt::format("{}: no such mission file", path));
+  mission::MissionOptions o;
+  o.path = path;
+  o.params = parse_params(params);
+  o.test_api = test_api;
+  try {
+    o.lib_dir = find_script("missions/lib").string();
+  } catch (const std::exception&) {
+    o.lib_dir = "";  // require() then refuses every module, saying so
+  }
+  return o;
+}
+
+std::string describe(const mission::MissionOutcome& o) {
+  return fmt::format("{}{}{}", o.where, o.where.empty() ? "" : ": ", o.reason);
+}
+
+/// A session and its backend, for one mission or one test.
+struct SessionBackend {
+  explicit SessionBackend(const RunSessionOptions& options)
+      : session(options),
+        backend(session.executor(), [this](const std::string& level, const std::string& text) {
+          session.log_event({{"t", session.executor().now()},
+                             {"event", "log"},
+                             {"level", level},
+                             {"text", text}});
+          if (!quiet) std::fprintf(stderr, "[mission %s] %s\n", level.c_str(), text.c_str());
+        }) {}
+  RunSession session;
+  mission::ExecutorBackend backend;
+  bool quiet = false;
+};
+
+/// Records every motion (start, end, result) around another backend, for `anguilla check`.
+class RecordingBackend final : public mission::MissionBackend {
+ public:
+  struct Record {
+    mission::MotionRequest request;
+    mission::EelState start, end;
+    mission::MotionResult result;
+  };
+  explicit RecordingBackend(mission::MissionBackend& inner) : inner_(inner) {}
+  std::uint64_t start_motion(const mission::MotionRequest& r) override {
+    const std::uint64_t id = inner_.start_motion(r);
+    open_[id] = Record{r, inner_.truth().value_or(inner_.state()), {}, {}};
+    return id;
+  }
+  std::optional<mission::MotionResult> wait_motion(std::uint64_t id, double slice) override {
+    auto r = inner_.wait_motion(id, slice);
+    if (r) {
+      Record rec = open_[id];
+      rec.end = inner_.truth().value_or(inner_.state());
+      rec.result = *r;
+      records.push_back(rec);
+      open_.erase(id);
+    }
+    return r;
+  }
+  void stop(const std::string& reason) override { inner_.stop(reason); }
+  void quick_stop(const std::string& reason) override { inner_.quick_stop(reason); }
+  void pause() override { inner_.pause(); }
+  void resume() override { inner_.resume(); }
+  mission::EelState state() override { return inner_.state(); }
+  double now() override { return inner_.now(); }
+  void log(const std::string& l, const std::string& m, const std::string& w) override {
+    inner_.log(l, m, w);
+  }
+  void checkpoint(const std::string& n, const std::string& w) override { inner_.checkpoint(n, w); }
+  std::optional<mission::EelState> truth() override { return inner_.truth(); }
+  void inject_fault(const mission::FaultRequest& f) override { inner_.inject_fault(f); }
+  void disturb(const mission::DisturbRequest& d) override { inner_.disturb(d); }
+  std::vector<Record> records;
+
+ private:
+  mission::MissionBackend& inner_;
+  std::map<std::uint64_t, Record> open_;
+};
+
+}  // namespace
+
+int run_mission_file(const std::string& path, const std::vector<std::string>& params,
+                     const std::string& transcript_path, const RunSessionOptions& options) {
+  mission::MissionOptions mo = mission_options(path, params, false);
+  std::unique_ptr<mission::Transcript> transcript;
+  if (!transcript_path.empty()) transcript = std::make_unique<mission::Transcript>(transcript_path);
+  SessionBackend sb(options);
+  sb.quiet = options.quiet;
+  mission::MissionEngine engine(mo, sb.backend, transcript.get());
+  // Ctrl-C: abort with a controlled stop; a second one within a second: quick stop. The
+  // handler only counts; a watcher thread acts (the engine's calls are not signal-safe).
+  g_mission_interrupts = 0;
+  std::signal(SIGINT, on_mission_sigint);
+  std::signal(SIGTERM, on_mission_sigint);
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    int seen = 0;
+    auto first = std::chrono::steady_clock::now();
+    while (!done) {
+      const int n = g_mission_interrupts.load();
+      if (n >= 1 && seen == 0) {
+        seen = 1;
+        first = std::chrono::steady_clock::now();
+        std::fprintf(stderr, "\nanguilla run: Ctrl-C: aborting the mission (Ctrl-C again to quick-stop)\n");
+        engine.request_abort("Ctrl-C");
+      }
+      if (n >= 2 && seen == 1) {
+        seen = 2;
+        if (std::chrono::steady_clock::now() - first < std::chrono::seconds(1))
+          engine.quick_stop("second Ctrl-C");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  const mission::MissionOutcome outcome = engine.run();
+  done = true;
+  watcher.join();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const bool ok = outcome.status == mission::OutcomeStatus::kCompleted;
+  const std::string label = ok ? "succeeded"
+                            : outcome.status == mission::OutcomeStatus::kAborted ? "aborted"
+                                                                                  : "failed";
+  sb.session.finish(label, static_cast<std::size_t>(outcome.motions), ok ? outcome.motions : 0);
+  if (!ok) {
+    std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(), describe(outcome).c_str());
+    return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
+  }
+  std::fprintf(stderr, "anguilla run: mission %s completed (%d motions)\n", path.c_str(),
+               outcome.motions);
+  return 0;
+}
+
+namespace {
+
+struct CheckArgs {
+  std::string path;
+  std::vector<std::string> params;
+  bool json = false;
+  RunSessionOptions session;
+};
+
+int run_check(const CheckArgs& a) {
+  mission::MissionOptions mo = mission_options(a.path, a.params, false);
+  RunSessionOptions o = a.session;
+  o.sim = true;
+  o.fast = true;
+  o.no_dds = true;
+  o.quiet = true;
+  SessionBackend sb(o);
+  sb.quiet = true;
+  RecordingBackend rec(sb.backend);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const mission::MissionOutcome outcome = mission::run_mission(mo, rec);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  bool ok = outcome.status == mission::OutcomeStatus::kCompleted;
+  json steps = json::array();
+  for (const auto& r : rec.records) {
+    ok = ok && r.result.ok;
+    steps.push_back({{"motion", mission::to_string(r.request.kind)},
+                     {"where", r.request.where},
+                     {"t", r.start.t},
+                     {"seconds", r.end.t - r.start.t},
+                     {"distance", std::hypot(r.end.x - r.start.x, r.end.y - r.start.y)},
+                     {"energy", r.result.energy},
+                     {"ok", r.result.ok},
+                     {"reason", r.result.reason},
+                     {"position_error", r.result.position_error},
+                     {"heading_error", r.result.heading_error},
+                     {"pose", json::array({r.end.x, r.end.y, r.end.theta})}});
+  }
+  const mission::EelState end = sb.backend.truth().value_or(sb.backend.state());
+  json out = {{"mission", a.path},
+              {"ok", ok},
+              {"outcome", ok ? "completed" : describe(outcome)},
+              {"steps", steps},
+              {"final_pose", json::array({end.x, end.y, end.theta})},
+              {"mission_s", end.t},
+              {"check_wall_s", wall}};
+  if (a.json) {
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("%-10s %-22s %8s %8s %9s %8s  %s\n", "motion", "where", "t [s]", "dt [s]",
+                "dist [m]", "energy", "result");
+    for (const json& s : steps)
+      std::printf("%-10s %-22s %8.1f %8.1f %9.3f %8.3f  %s\n",
+                  s["motion"].get<std::string>().c_str(), s["where"].get<std::string>().c_str(),
+                  s["t"].get<double>(), s["seconds"].get<double>(), s["distance"].get<double>(),
+                  s["energy"].get<double>(),
+                  s["ok"].get<bool>() ? "ok" : s["reason"].get<std::string>().c_str());
+    std::printf("final pose (%.3f, %.3f, %.3f) after %.1f s of mission time (checked in %.1f s)\n",
+                end.x, end.y, end.theta, end.t, wall);
+  }
+  if (std::fflush(stdout) != 0 || std::ferror(stdout))
+    throw std::runtime_error("cannot write the check's output");
+  if (!ok) {
+    std::fprintf(stderr, "anguilla check: %s: %s\n", a.path.c_str(),
+                 outcome.status == mission::OutcomeStatus::kCompleted
+                     ? "a motion failed"
+                     : describe(outcome).c_str());
+    return 1;
+  }
+  return 0;
+}
+
+struct TestArgs {
+  std::vector<std::string> files;
+  std::string junit;
+  RunSessionOptions session;
+};
+
+int run_tests(const TestArgs& a) {
+  std::vector<mission::TestFileResult> results;
+  int passed = 0, failed = 0;
+  for (const std::string& file : a.files) {
+    mission::MissionOptions mo = mission_options(file, {}, true);
+    RunSessionOptions o = a.session;
+    o.sim = true;
+    o.fast = true;
+    o.no_dds = true;
+    o.quiet = true;
+    // Each test gets a fresh simulated eel (its own session and backend).
+    std::unique_ptr<SessionBackend> current;
+    mission::BackendFactory factory = [&]() -> std::unique_ptr<mission::MissionBackend> {
+      struct Owned final : mission::MissionBackend {
+        explicit Owned(const RunSessionOptions& o) : sb(std::make_unique<SessionBackend>(o)) {
+          sb->quiet = true;
+        }
+        std::unique_ptr<SessionBackend> sb;
+        mission::MissionBackend& b() { return sb->backend; }
+        std::uint64_t start_motion(const mission::MotionRequest& r) override { return b().start_motion(r); }
+        std::optional<mission::MotionResult> wait_motion(std::uint64_t id, double s) override {
+          return b().wait_motion(id, s);
+        }
+        void stop(const std::string& r) override { b().stop(r); }
+        void quick_stop(const std::string& r) override { b().quick_stop(r); }
+        void pause() override { b().pause(); }
+        void resume() override { b().resume(); }
+        mission::EelState state() override { return b().state(); }
+        double now() override { return b().now(); }
+        void log(const std::string& l, const std::string& m, const std::string& w) override { b().log(l, m, w); }
+        void checkpoint(const std::string& n, const std::string& w) override { b().checkpoint(n, w); }
+        std::optional<mission::EelState> truth() override { return b().truth(); }
+        void inject_fault(const mission::FaultRequest& f) override { b().inject_fault(f); }
+        void disturb(const mission::DisturbRequest& d) override { b().disturb(d); }
+      };
+      return std::make_unique<Owned>(o);
+    };
+    mission::TestFileResult r = mission::run_test_file(mo, factory);
+    for (const auto& c : r.cases) {
+      const bool ok = c.verdict == mission::TestVerdict::kPassed;
+      (ok ? passed : failed) += 1;
+      std::printf("%-6s %s: %s (%.1f s)%s%s\n", ok ? "PASS" : (c.verdict == mission::TestVerdict::kFailed ? "FAIL" : "ERROR"),
+                  file.c_str(), c.name.c_str(), c.seconds, c.message.empty() ? "" : "\n       ",
+                  c.message.c_str());
+    }
+    results.push_back(std::move(r));
+  }
+  std::printf("%d passed, %d failed\n", passed, failed);
+  if (!a.junit.empty()) mission::write_junit_file(a.junit, results);
+  if (std::fflush(stdout) != 0 || std::ferror(stdout))
+    throw std::runtime_error("cannot write the test report");
+  return failed == 0 && passed > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app) {
+  auto a = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "check", "Check a Lua mission: syntax, parameters and a dry run on the simulated eel at full speed");
+  cmd->add_option("mission", a->path, "The mission file (.lua)")->required();
+  cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
+  cmd->add_flag("--json", a->json, "Machine-readable output");
+  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->add_option("--seed", a->session.seed, "Seed of the simulated noise");
+  cmd->callback([a] {
+    const int code = run_check(*a);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+void add_test_command(CLI::App& app) {
+  auto a = std::make_shared<TestArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "test", "Run mission tests (Lua files with test(\"name\", fn)) against the simulated driver");
+  cmd->add_option("files", a->files, "Test files (.lua)")->required();
+  cmd->add_option("--junit", a->junit, "Write a JUnit XML report here");
+  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->footer(
+      "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
+      "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated eel.\n"
+      "Exit code 0 only when every test passed.");
+  cmd->callback([a] {
+    const int code = run_tests(*a);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace anguilla::app
