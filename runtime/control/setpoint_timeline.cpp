@@ -38,9 +38,10 @@ JointSetpoint SetpointTimeline::sample_segment(const Segment& s, double t, bool 
       const double x = std::min(1.0, tau / d);
       const Eigen::VectorXd dr = s.r1 - s.r0;
       out.position = s.r0 + dr * (0.5 * (1.0 - std::cos(std::numbers::pi * x)));
-      out.velocity = x >= 1.0 ? Eigen::VectorXd::Zero(dr.size())
-                              : Eigen::VectorXd(dr * (0.5 * std::numbers::pi / d *
-                                                      std::sin(std::numbers::pi * x)));
+      out.velocity =
+          x >= 1.0
+              ? Eigen::VectorXd::Zero(dr.size())
+              : Eigen::VectorXd(dr * (0.5 * std::numbers::pi / d * std::sin(std::numbers::pi * x)));
       break;
     }
     case Kind::kGait: {
@@ -62,7 +63,8 @@ void SetpointTimeline::push(Segment s, std::optional<double> start) {
   // The previous segment ends where this one starts (an open-ended hold is cut there; a gap
   // after a finite segment is filled with a hold of its end shape).
   if (!std::isfinite(segments_.back().t1) && !start)
-    throw std::logic_error("SetpointTimeline: a segment after an open-ended hold needs a start time");
+    throw std::logic_error(
+        "SetpointTimeline: a segment after an open-ended hold needs a start time");
   const double t0 = start.value_or(segments_.back().t1);
   if (std::isfinite(segments_.back().t1) && t0 > segments_.back().t1 + 1e-9) {
     Segment gap;
@@ -121,6 +123,15 @@ double SetpointTimeline::append_hold(double duration, std::optional<double> star
 
 void SetpointTimeline::hold_at(double t) {
   while (segments_.size() > 1 && segments_.back().t0 >= t) segments_.pop_back();
+  if (std::isfinite(segments_.back().t1) && t > segments_.back().t1) {
+    // Past the end, sample() blends the end velocity out like a hold appended at the end;
+    // append that hold first, so that the hold below starts from what sample(t) gave (cutting
+    // the last segment at t instead would replay its end velocity: a jump).
+    Segment end_hold;
+    end_hold.kind = Kind::kHold;
+    end_hold.t1 = kInf;
+    push(std::move(end_hold), segments_.back().t1);
+  }
   Segment s;
   s.kind = Kind::kHold;
   s.t1 = kInf;
@@ -177,8 +188,8 @@ double SetpointTimeline::move_duration(const Eigen::VectorXd& from, const Eigen:
                                        double velocity_fraction, double min_duration) {
   const double d = (to - from).cwiseAbs().maxCoeff();
   const double by_velocity = std::numbers::pi * d / (2.0 * velocity_fraction * max_velocity);
-  const double by_acceleration =
-      std::sqrt(std::numbers::pi * std::numbers::pi * d / (2.0 * velocity_fraction * max_acceleration));
+  const double by_acceleration = std::sqrt(std::numbers::pi * std::numbers::pi * d /
+                                           (2.0 * velocity_fraction * max_acceleration));
   return std::max({min_duration, by_velocity, by_acceleration});
 }
 
