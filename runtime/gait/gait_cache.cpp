@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,12 +78,22 @@ GaitCache::GaitCache(const GaitCacheOptions& options, std::string context)
 }
 
 std::string GaitCache::key(const CanonicalQuery& q) const {
+  // Weights in full (round-trip) precision: "1" and "0" stay as they are, but weights that
+  // differ in the 7th digit are different problems.
   std::string k = fmt::format("{}|{}|w", context_, to_string(q.primitive));
-  for (int i = 0; i < q.weights.size(); ++i) k += fmt::format(",{:g}", q.weights[i]);
+  for (int i = 0; i < q.weights.size(); ++i) k += fmt::format(",{:.17g}", q.weights[i]);
   k += "|q";
   const Eigen::VectorXd f = q.features();
   for (int i = 0; i < f.size(); ++i)
     k += fmt::format(",{}", static_cast<long long>(std::llround(f[i] / options_.quantum)));
+  // Weighted target components beyond the pose (momentum, shape) are part of the query too;
+  // pose-only targets (the runtime's) add nothing, so their keys are unchanged.
+  std::string target;
+  for (int i = si::kP; i < q.z_target.size() && i < q.weights.size(); ++i)
+    if (q.weights[i] != 0.0)
+      target += fmt::format(",{}:{}", i,
+                            static_cast<long long>(std::llround(q.z_target[i] / options_.quantum)));
+  if (!target.empty()) k += "|t" + target;
   return k;
 }
 
@@ -124,7 +135,11 @@ void GaitCache::store(const CachedGait& gait) {
   if (options_.directory.empty()) return;
   const fs::path dir(options_.directory);
   const fs::path final_path = dir / fmt::format("{:016x}.json", fnv1a(k));
-  const fs::path tmp = dir / fmt::format(".{:016x}.{}.tmp", fnv1a(k), ::getpid());
+  // A temporary name of this write's own (process and sequence number): two caches of one
+  // process storing the same key must not write into the same file.
+  static std::atomic<std::uint64_t> writes{0};
+  const fs::path tmp =
+      dir / fmt::format(".{:016x}.{}.{}.tmp", fnv1a(k), ::getpid(), writes.fetch_add(1));
   nlohmann::json j = to_json(gait.file);
   j["primitive"] = to_string(gait.query.primitive);
   j["cache_key"] = k;
@@ -171,6 +186,12 @@ void GaitCache::load_directory() {
       g.query.z0 = g.file.z0;
       g.query.z_target = g.file.z_target;
       g.query.weights = g.file.weights;
+      // features() and key() index these: a file without them is not an entry.
+      const auto n = g.file.params.state_dim();
+      if (g.query.z0.size() != n || g.query.z_target.size() != n || g.query.weights.size() != n)
+        throw std::invalid_argument(fmt::format(
+            "z0, z_target and weights have {}, {} and {} entries, expected {}", g.query.z0.size(),
+            g.query.z_target.size(), g.query.weights.size(), n));
       if (key(g.query) != k) throw std::invalid_argument("its cache_key does not match its query");
       entries_[k] = std::move(g);
     } catch (const std::exception& e) {
