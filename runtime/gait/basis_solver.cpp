@@ -265,7 +265,7 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     for (int j = 0; j < joints; ++j) {
       const LimitRow* worst = nullptr;
       double worst_excess = 1e-9;
-      for (const LimitRow& row : limit_rows_) {
+      for (const LimitRow& row : dense_rows_) {
         if (row.joint != j) continue;
         const double e = std::abs(row.excess(alpha, per));
         bool already = false;
@@ -357,7 +357,7 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     evaluate(report->alpha, z0, z_target, report);
   }
   const bool reached = converged && report->terminal_error <= options_.tolerance &&
-                       report->limit_excess <= options_.limits.margin;
+                       report->limit_excess <= 0.0;
   if (!reached) {
     const int iterations = report->iterations;
     *report = before;
@@ -378,8 +378,8 @@ void BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& 
 
 double BasisSolver::limit_excess(const Eigen::VectorXd& alpha) const {
   double worst = 0.0;
-  for (const LimitRow& row : limit_rows_)
-    worst = std::max(worst, std::abs(row.excess(alpha, basis_.per_joint())));
+  for (const LimitRow& row : dense_rows_)
+    worst = std::max(worst, row.limit_excess(alpha, basis_.per_joint()));
   return worst;
 }
 
@@ -413,11 +413,18 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   }
 
   limit_rows_.clear();
+  dense_rows_.clear();
   if (!options_.limits.empty()) {
     if (options_.limits.max_angle.size() != s || options_.limits.min_angle.size() != s)
       throw std::invalid_argument(fmt::format("limits list {} joints, the model has {}",
                                               options_.limits.max_angle.size(), s));
     limit_rows_ = limit_rows(basis_, z0.tail(s), options_.limits);
+    // The peaks between the penalty's samples can leave the limits by more than the margin
+    // (by up to 1 - cos(pi / 8) = 8 % of the top harmonic's amplitude at 8 samples per
+    // harmonic): the SQP's active rows and the success test use 64 (0.1 %).
+    ShapeLimits dense = options_.limits;
+    dense.samples_per_harmonic = std::max(64, options_.limits.samples_per_harmonic);
+    dense_rows_ = limit_rows(basis_, z0.tail(s), dense);
   }
   SolveReport report;
   report.alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
@@ -430,12 +437,22 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   // into a basin, so they run on the coarse model.
   const bool sqp = options_.sqp_finish_gamma > 0.0;
   bool tried_sqp = false;
+  // Cutting planes: before each later stage, the dense samples the gait leaves join the
+  // penalty's hinge rows (the peaks between the coarse samples get rows of their own).
+  std::vector<bool> in_penalty(dense_rows_.size(), false);
+  auto add_violated_rows = [&] {
+    for (std::size_t i = 0; i < dense_rows_.size(); ++i)
+      if (!in_penalty[i] && dense_rows_[i].limit_excess(report.alpha, basis_.per_joint()) > 0.0) {
+        limit_rows_.push_back(dense_rows_[i]);
+        in_penalty[i] = true;
+      }
+  };
   for (double gamma = options_.gamma_initial; gamma <= options_.gamma_max;
        gamma *= options_.gamma_factor) {
+    if (gamma > options_.gamma_initial) add_violated_rows();
     const bool coarse = sqp && !tried_sqp;
     run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report);
-    if ((report.terminal_error <= options_.tolerance &&
-         report.limit_excess <= options_.limits.margin) ||
+    if ((report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0) ||
         out_of_time())
       break;
     if (sqp && !tried_sqp && gamma >= options_.sqp_finish_gamma) {
@@ -444,17 +461,16 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     }
   }
   report.time_s = seconds_since(start);
-  report.success = report.terminal_error <= options_.tolerance &&
-                   report.limit_excess <= options_.limits.margin;
+  report.success = report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0;
   if (report.success) {
     report.message = fmt::format("reached the target: terminal error {:.3g} <= {:.3g}, J = {:.6g}",
                                  report.terminal_error, options_.tolerance, report.j);
   } else {
     if (report.terminal_error <= options_.tolerance) {
       report.message = fmt::format(
-          "the joint limits are not kept: {:.3g} rad beyond them after {:.2f} s and {} "
-          "iterations (returning the best gait found, J = {:.6g})",
-          report.limit_excess - options_.limits.margin, report.time_s, report.iterations,
+          "the joint limits are not kept: {:.3g} (rad, rad/T or rad/T^2) beyond them after "
+          "{:.2f} s and {} iterations (returning the best gait found, J = {:.6g})",
+          report.limit_excess, report.time_s, report.iterations,
           report.j);
     } else {
       report.message = fmt::format(

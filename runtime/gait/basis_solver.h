@@ -63,8 +63,10 @@ struct SolveOptions {
   /// component of the end state free.
   Eigen::VectorXd weights;
   /// Joint limits the gait must keep (shape_limits.h; empty = none): hinge residuals of weight
-  /// `limit_weight` in the penalty stages, active constraints in the SQP finish. A gait that
-  /// leaves them by more than their margin is not a success.
+  /// `limit_weight` in the penalty stages (at limits.samples_per_harmonic samples), active
+  /// constraints in the SQP finish (chosen among 64 samples per harmonic, the density of
+  /// gait_limits.h's check). A gait that leaves the limits themselves at any of those 64
+  /// samples per harmonic is not a success.
   ShapeLimits limits;
   double limit_weight = 1e4;
 };
@@ -97,7 +99,8 @@ struct SolveReport {
   int iterations = 0;
   double gamma = 0.0;  ///< last penalty weight used
   double time_s = 0.0;
-  /// Largest sampled excess over the joint limits (0: within; only with SolveOptions::limits).
+  /// Largest excess over the joint limits at 64 samples per harmonic (0: within; rad, rad/T or
+  /// rad/T^2; only with SolveOptions::limits).
   double limit_excess = 0.0;
   std::vector<SolveStage> stages;
 };
@@ -139,7 +142,8 @@ class BasisSolver {
 
   GaitFlow flow_;
   GaitFlow coarse_flow_;
-  std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape
+  std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape (penalty stages)
+  std::vector<LimitRow> dense_rows_;  ///< the same at 64 samples per harmonic (SQP, success)
 };
 
 /// Wraps an angle to (-pi, pi] (the one definition is runtime/model/angles.h).

@@ -27,9 +27,11 @@ std::vector<LimitRow> limit_rows(const FourierBasis& basis, const Eigen::VectorX
     }
     for (int j = 0; j < joints; ++j) {
       rows.push_back({j, integral, r0[j], limits.min_angle[j] + limits.margin,
-                      limits.max_angle[j] - limits.margin});
-      if (std::isfinite(v_max)) rows.push_back({j, value, 0.0, -v_max, v_max});
-      if (std::isfinite(a_max)) rows.push_back({j, derivative, 0.0, -a_max, a_max});
+                      limits.max_angle[j] - limits.margin, limits.margin});
+      if (std::isfinite(v_max))
+        rows.push_back({j, value, 0.0, -v_max, v_max, limits.max_velocity - v_max});
+      if (std::isfinite(a_max))
+        rows.push_back({j, derivative, 0.0, -a_max, a_max, limits.max_acceleration - a_max});
     }
   }
   return rows;

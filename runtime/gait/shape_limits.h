@@ -7,10 +7,15 @@
 /// coefficients. Sampled at `samples` times per period, each limit becomes a set of linear
 /// inequalities on alpha. The basis solver (basis_solver.h) adds them as hinge residuals
 /// sqrt(weight) max(0, violation) to its penalty stages, and as active equality constraints
-/// (the most violated sample per joint and kind) to its SQP finish, aiming `margin` inside the
-/// limits so that the peaks between samples stay within them (gait_limits.h checks densely).
+/// (the most violated sample per joint) to its SQP finish, aiming `margin` inside the limits
+/// (1 % inside the rate limits). Between samples a peak can still go further (by up to
+/// 1 - cos(pi / samples_per_harmonic) of the top harmonic's amplitude), so the solver also
+/// checks at 64 samples per harmonic, as gait_limits.h does, and adds the samples found
+/// outside the limits to its later penalty stages.
 /// Units: the model's (angles rad, velocities rad per model time unit, ...).
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -29,12 +34,14 @@ struct ShapeLimits {
   bool empty() const { return max_angle.size() == 0; }
 };
 
-/// One linear inequality lo <= g . a_j (+ offset) <= hi at one sample time.
+/// One linear inequality lo <= g . a_j (+ offset) <= hi at one sample time. [lo, hi] is the
+/// aimed range, `slack` inside the true limits (the margin, or 1 % of a rate limit).
 struct LimitRow {
   int joint = 0;
   Eigen::VectorXd g;  ///< per-joint gradient (2F)
   double offset = 0.0;
   double lo = 0.0, hi = 0.0;
+  double slack = 0.0;
   double value(const Eigen::VectorXd& alpha, int per_joint) const {
     return offset + g.dot(alpha.segment(joint * per_joint, per_joint));
   }
@@ -42,6 +49,10 @@ struct LimitRow {
   double excess(const Eigen::VectorXd& alpha, int per_joint) const {
     const double v = value(alpha, per_joint);
     return v > hi ? v - hi : (v < lo ? v - lo : 0.0);
+  }
+  /// Distance outside the true limits [lo - slack, hi + slack] (>= 0).
+  double limit_excess(const Eigen::VectorXd& alpha, int per_joint) const {
+    return std::max(0.0, std::abs(excess(alpha, per_joint)) - slack);
   }
 };
 
