@@ -18,6 +18,14 @@ namespace {
 std::string cache_context(const model::EelParameters& params, const FourierBasis& basis,
                           const SolveOptions& options, const model::JointLimits& limits,
                           const model::Units& units) {
+  // Validated first: the context reads every joint's limits (and the cache is built from it
+  // before the constructor's body runs).
+  params.validate();
+  limits.validate();
+  units.validate();
+  if (limits.joints() != params.shape_dim())
+    throw std::invalid_argument(fmt::format("joint limits list {} joints, the model has {}",
+                                            limits.joints(), params.shape_dim()));
   std::string lim = fmt::format("v{:g}a{:g}", limits.max_velocity, limits.max_acceleration);
   for (int j = 0; j < limits.joints(); ++j)
     lim += fmt::format(",{:g}:{:g}", limits.min_angle[j], limits.max_angle[j]);
@@ -62,12 +70,12 @@ GaitService::GaitService(const model::EelParameters& params, const FourierBasis&
       units_(units),
       cache_options_(cache),
       cache_(cache, cache_context(params, basis, options, limits, units)) {
-  params_.validate();
-  limits_.validate();
-  units_.validate();
-  if (limits_.joints() != params_.shape_dim())
-    throw std::invalid_argument(fmt::format("joint limits list {} joints, the model has {}",
-                                            limits_.joints(), params_.shape_dim()));
+  // The solver options are checked now (naming the field), not on the first solve. The
+  // weights and limits are the service's own per query.
+  SolveOptions probe = options_;
+  probe.weights.resize(0);
+  probe.limits = ShapeLimits{};
+  [[maybe_unused]] const BasisSolver check_options(params_, basis_, probe);
   worker_ = std::thread([this] { run(); });
 }
 
@@ -77,6 +85,7 @@ GaitService::~GaitService() {
     stop_ = true;
   }
   wake_.notify_all();
+  done_.notify_all();
   worker_.join();
 }
 
@@ -93,6 +102,10 @@ void GaitService::check_query(const GaitQuery& q) const {
   check(q.z0, "z0");
   check(q.z_target, "z_target");
   check(q.weights, "weights");
+  for (int i = 0; i < n; ++i)
+    if (q.weights[i] < 0.0)
+      throw std::invalid_argument(
+          fmt::format("gait query: weights[{}] = {} must be >= 0", i, q.weights[i]));
 }
 
 GaitService::Ticket GaitService::submit(const GaitQuery& query) {
@@ -109,6 +122,7 @@ GaitService::Ticket GaitService::submit(const GaitQuery& query) {
     return t;
   }
   queue_.emplace_back(t, std::move(job));
+  pending_.insert(t);
   wake_.notify_one();
   return t;
 }
@@ -124,7 +138,12 @@ std::optional<GaitPlan> GaitService::poll(Ticket ticket) {
 
 GaitPlan GaitService::take(Ticket ticket) {
   std::unique_lock lock(mutex_);
-  done_.wait(lock, [&] { return results_.count(ticket) > 0; });
+  done_.wait(lock, [&] { return results_.count(ticket) > 0 || !pending_.count(ticket) || stop_; });
+  if (results_.count(ticket) == 0)
+    throw std::logic_error(fmt::format(
+        "gait service: ticket {} has no plan coming (unknown, cancelled, already handed out or "
+        "shutting down)",
+        ticket));
   GaitPlan plan = std::move(results_[ticket]);
   results_.erase(ticket);
   return plan;
@@ -132,7 +151,7 @@ GaitPlan GaitService::take(Ticket ticket) {
 
 void GaitService::cancel(Ticket ticket) {
   std::lock_guard lock(mutex_);
-  if (results_.erase(ticket) == 0) cancelled_[ticket] = true;
+  if (results_.erase(ticket) == 0 && pending_.count(ticket)) cancelled_[ticket] = true;
 }
 
 void GaitService::run() {
@@ -148,6 +167,7 @@ void GaitService::run() {
     GaitPlan plan = solve(item.second);
     {
       std::lock_guard lock(mutex_);
+      pending_.erase(item.first);
       if (cancelled_.erase(item.first) == 0) results_[item.first] = std::move(plan);
     }
     done_.notify_all();
@@ -174,11 +194,13 @@ GaitPlan GaitService::solve(const Job& job) {
   options.limits.max_velocity = limits_.max_velocity * units_.seconds_per_unit;
   options.limits.max_acceleration =
       limits_.max_acceleration * units_.seconds_per_unit * units_.seconds_per_unit;
-  BasisSolver solver(params_, basis_, options);
   const auto start = std::chrono::steady_clock::now();
   SolveReport report;
   std::string failure;
   try {
+    // Inside the try: anything the solver throws becomes a fallback, never an exception on
+    // the worker thread (which would terminate the process).
+    BasisSolver solver(params_, basis_, options);
     report = solver.solve(q.z0, q.z_target, alpha0);
     if (!report.success) failure = report.message;
   } catch (const std::exception& e) {

@@ -27,6 +27,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -85,9 +86,11 @@ class GaitService {
   /// The plan if the solve has finished (success or not: a failed solve comes back as a
   /// fallback plan). Each ticket's plan is handed out once.
   std::optional<GaitPlan> poll(Ticket ticket);
-  /// Blocks until the solve has finished (stepped runs only).
+  /// Blocks until the solve has finished (stepped runs only). Throws std::logic_error naming
+  /// the ticket if it has no plan coming (unknown, cancelled, already handed out, or the
+  /// service is shutting down) instead of waiting forever.
   GaitPlan take(Ticket ticket);
-  /// Drops the ticket (a late solve still fills the cache).
+  /// Drops the ticket (a late solve still fills the cache). Unknown tickets are ignored.
   void cancel(Ticket ticket);
   /// A plan at once without solving: the cached gait for the nearest start state of the same
   /// primitive, else the primitive's wave; `why` goes into its note.
@@ -121,6 +124,7 @@ class GaitService {
   std::deque<std::pair<Ticket, Job>> queue_;
   std::map<Ticket, GaitPlan> results_;
   std::map<Ticket, bool> cancelled_;
+  std::set<Ticket> pending_;  ///< queued or being solved
   Ticket next_ticket_ = 1;
   GaitServiceStats stats_;
   bool stop_ = false;

@@ -7,3 +7,4 @@ anguilla_add_test(gait_file_test SOURCES gait_file_test.cpp DEPS anguilla_gait)
 anguilla_add_test(gait_cache_test SOURCES gait_cache_test.cpp DEPS anguilla_gait Threads::Threads)
 anguilla_add_test(gait_basis_solver_limits_test SOURCES basis_solver_limits_test.cpp
   DEPS anguilla_gait)
+anguilla_add_test(gait_service_test SOURCES gait_service_test.cpp DEPS anguilla_gait Threads::Threads)
