@@ -1,5 +1,6 @@
 #include "runtime/app/step_syntax.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -40,7 +41,10 @@ double number(const std::string& step, const std::string& text,
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(begin, &end);
-  if (digits.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+  // Decimal only: strtod alone would also take leading blanks, hex ("0x10") and "inf".
+  const bool decimal = digits.find_first_not_of("0123456789+-.eE") == std::string::npos;
+  if (digits.empty() || !decimal || end == begin || *end != '\0' || errno == ERANGE ||
+      !std::isfinite(v))
     throw std::invalid_argument(
         fmt::format("--do {}: {} '{}' is not a finite number", step, what, text));
   return v * factor;
@@ -105,7 +109,9 @@ control::StepRequest parse_step(const std::string& text) {
     char* end = nullptr;
     errno = 0;
     const long v = std::strtol(n.c_str(), &end, 10);
-    if (n.empty() || *end != '\0' || errno == ERANGE || v < 1 || v > 1000)
+    // Digits only: strtol alone would also take leading blanks and a sign.
+    if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || *end != '\0' ||
+        errno == ERANGE || v < 1 || v > 1000)
       throw std::invalid_argument(
           fmt::format("--do {}: periods '{}' must be a whole number in 1..1000", text, parts[2]));
     r.periods = static_cast<int>(v);

@@ -6,8 +6,9 @@
 ///   parallel:D[:N]    D metres to the body's left (negative: right)
 ///   hold:S            joints held S seconds ("2s" or "2")
 ///   stop              straighten and hold
-/// N may be written "4" or "4periods". Parsing is strict: trailing characters, NaN, infinity
-/// and values out of range are errors naming the step text.
+/// N may be written "4" or "4periods". Parsing is strict: numbers are plain decimal
+/// ("1.5", "-2e-1"); blanks, hex, trailing characters, NaN, infinity and values out of range
+/// are errors naming the step text.
 
 #include <string>
 

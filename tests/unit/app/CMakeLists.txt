@@ -1,0 +1,5 @@
+# Targets are <folder>_<unit>_test (as in the other folders), sources <unit>_test.cpp.
+foreach(unit step_syntax run_log)
+  anguilla_add_test(app_${unit}_test SOURCES ${unit}_test.cpp DEPS anguilla_app Threads::Threads
+    LABELS unit)
+endforeach()
