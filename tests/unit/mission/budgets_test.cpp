@@ -101,7 +101,7 @@ end
 TEST(WallClockBudget, StopsLuaThatRunsTooLongBetweenMotions) {
   ScriptedBackend b;
   Budgets budgets;
-  budgets.instructions = 1'000'000'000'000;
+  budgets.instructions = 2'000'000'000;  // ~10 s: reached only if the wall clock were not checked
   budgets.wall_s = 0.2;
   const MissionRun run = run_budgeted("eel.hold{seconds = 1}\nwhile true do end\n", budgets, b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);

@@ -119,7 +119,7 @@ log.info("looping")
 while true do pcall(function() while true do end end) end
 )");
   o.budgets.instructions = 1'000'000'000'000;
-  o.budgets.wall_s = 1e6;
+  o.budgets.wall_s = 60;  // only if the abort were lost: then a failure, not a hang
   MissionEngine engine(o, b);
   Background run(engine);
   ASSERT_TRUE(b.wait_for_log("looping"));
