@@ -55,10 +55,12 @@ void* MemoryBudget::allocate(void* ud, void* ptr, std::size_t old_size, std::siz
   return block;
 }
 
-void BudgetMeter::begin(std::uint64_t instructions, double wall_s, std::string what) {
+void BudgetMeter::begin(std::uint64_t instructions, double wall_s, std::string what,
+                        std::string prefix) {
   instruction_limit_ = instructions;
   wall_limit_s_ = wall_s;
   what_ = std::move(what);
+  prefix_ = std::move(prefix);
   used_instructions_ = 0;
   start_ = std::chrono::steady_clock::now();
 }
@@ -69,13 +71,17 @@ double BudgetMeter::elapsed_s() const {
 
 std::optional<std::string> BudgetMeter::exceeded() const {
   if (used_instructions_ > instruction_limit_) {
-    return fmt::format("instruction budget exceeded: more than {} Lua instructions {}",
-                       instruction_limit_, what_);
+    return fmt::format(
+        "instruction budget exceeded: more than {} Lua instructions {} "
+        "(budgets.{}instructions)",
+        instruction_limit_, what_, prefix_);
   }
   const double elapsed = elapsed_s();
   if (elapsed > wall_limit_s_) {
-    return fmt::format("wall-clock budget exceeded: {:.2f} s of Lua time {} (limit {} s)", elapsed,
-                       what_, wall_limit_s_);
+    return fmt::format(
+        "wall-clock budget exceeded: {:.2f} s of Lua time {} (limit {} s, "
+        "budgets.{}wall_s)",
+        elapsed, what_, wall_limit_s_, prefix_);
   }
   return std::nullopt;
 }

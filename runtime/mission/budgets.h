@@ -100,9 +100,10 @@ class MemoryBudget {
 ///   meter.add_instructions(kHookInterval);                 // from the count hook
 ///   if (auto why = meter.exceeded()) abort_mission(*why);
 class BudgetMeter {
- public:
-  /// Starts a slice; `what` completes the messages ("since the last motion call").
-  void begin(std::uint64_t instructions, double wall_s, std::string what);
+ public:  /// Starts a slice; `what` completes the messages ("since the last motion call") and
+  /// `prefix` names the budgets' fields ("" for budgets.instructions / wall_s, "abort_" for
+  /// budgets.abort_instructions / abort_wall_s).
+  void begin(std::uint64_t instructions, double wall_s, std::string what, std::string prefix = "");
   void add_instructions(std::uint64_t n) { used_instructions_ += n; }
   std::uint64_t instructions() const { return used_instructions_; }
   double elapsed_s() const;
@@ -113,6 +114,7 @@ class BudgetMeter {
   std::uint64_t instruction_limit_ = 0;
   double wall_limit_s_ = 0.0;
   std::string what_;
+  std::string prefix_;
   std::uint64_t used_instructions_ = 0;
   std::chrono::steady_clock::time_point start_{};
 };

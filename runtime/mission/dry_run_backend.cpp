@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "runtime/mission/engine.h"
 namespace anguilla::mission {
 
 namespace {
@@ -77,6 +78,15 @@ std::optional<MotionResult> DryRunBackend::wait_motion(std::uint64_t id, double)
 
 void DryRunBackend::stop(const std::string&) { ++stops_; }
 void DryRunBackend::quick_stop(const std::string&) { ++quick_stops_; }
+
+MissionCheck check_mission(const MissionOptions& options) {
+  DryRunBackend dry;
+  MissionCheck check;
+  check.outcome = run_mission(options, dry);
+  check.plan = dry.requests();
+  check.end = dry.state();
+  return check;
+}
 
 EelState DryRunBackend::state() {
   EelState s;

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "runtime/mission/mission_backend.h"
-
+#include "runtime/mission/mission_types.h"
 namespace anguilla::mission {
 
 class DryRunBackend : public MissionBackend {
@@ -65,5 +65,19 @@ class DryRunBackend : public MissionBackend {
   std::vector<MotionRequest> requests_;
   int stops_ = 0, quick_stops_ = 0;
 };
+
+/// `anguilla check`: runs the mission against a DryRunBackend. The outcome says whether it
+/// loads, its parameters and every motion's arguments are valid and it runs to its end within
+/// its budgets; `plan` lists the motions it would ask for, `end` where it would end.
+///
+/// Example:
+///   MissionCheck c = check_mission(options);
+///   if (c.outcome.status != OutcomeStatus::kCompleted) report(c.outcome);
+struct MissionCheck {
+  MissionOutcome outcome;
+  std::vector<MotionRequest> plan;
+  EelState end;
+};
+MissionCheck check_mission(const MissionOptions& options);
 
 }  // namespace anguilla::mission

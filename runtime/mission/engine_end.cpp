@@ -77,7 +77,7 @@ void MissionEngine::run_abort_handlers(MissionOutcome& outcome) {
   c.memory.clear_refusal();
   c.memory.set_cap(std::max(c.memory.cap(), c.memory.used()) + options_.budgets.abort_memory_bytes);
   c.meter.begin(options_.budgets.abort_instructions, options_.budgets.abort_wall_s,
-                "in the on_abort handlers");
+                "in the on_abort handlers", "abort_");
   c.running = test_body_ != nullptr ? test_body_ : body_;
   reset_thread(test_body_);
   reset_thread(body_);

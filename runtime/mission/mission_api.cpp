@@ -17,7 +17,7 @@ namespace anguilla::mission {
 namespace {
 
 constexpr const char* kAbortHandlersKey = "anguilla.on_abort";
-constexpr int kMaxAbortHandlers = 32;
+constexpr lua_Unsigned kMaxAbortHandlers = 32;
 
 bool declare_param(lua_State* L) noexcept {
   MissionContext& c = MissionContext::from(L);
@@ -142,14 +142,6 @@ bool check_on_abort(lua_State* L) noexcept {
       c.error_text = where + ": mission.on_abort cannot be called inside an on_abort handler";
       return false;
     }
-    lua_getfield(L, LUA_REGISTRYINDEX, kAbortHandlersKey);
-    const auto count = lua_rawlen(L, -1);
-    lua_pop(L, 1);
-    if (count >= kMaxAbortHandlers) {
-      c.error_text =
-          fmt::format("{}: mission.on_abort: at most {} handlers", where, kMaxAbortHandlers);
-      return false;
-    }
     c.record("call", {{"fn", "mission.on_abort"}, {"where", where}});
     return true;
   } catch (const std::exception& e) {
@@ -161,6 +153,10 @@ bool check_on_abort(lua_State* L) noexcept {
 int l_on_abort(lua_State* L) {
   if (!check_on_abort(L)) return raise_context_error(L);
   lua_getfield(L, LUA_REGISTRYINDEX, kAbortHandlersKey);
+  if (lua_rawlen(L, -1) >= kMaxAbortHandlers) {
+    return luaL_error(L, "mission.on_abort: at most %d handlers",
+                      static_cast<int>(kMaxAbortHandlers));
+  }
   lua_pushvalue(L, 1);
   lua_rawseti(L, -2, static_cast<lua_Integer>(lua_rawlen(L, -2) + 1));
   return 0;

@@ -74,7 +74,7 @@ eel.forward{distance = 1}
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_TRUE(contains(run.outcome.reason,
                        "instruction budget exceeded: more than 1000000 Lua instructions since "
-                       "the last motion call"))
+                       "the last motion call (budgets.instructions)"))
       << run.outcome.reason;
   EXPECT_EQ(run.outcome.where, "mission.lua:3");
   EXPECT_TRUE(b.logs().empty() || !contains(b.logs()[0], "escaped"));
@@ -106,7 +106,8 @@ TEST(WallClockBudget, StopsLuaThatRunsTooLongBetweenMotions) {
   const MissionRun run = run_budgeted("eel.hold{seconds = 1}\nwhile true do end\n", budgets, b);
   EXPECT_EQ(run.outcome.status, OutcomeStatus::kFailed);
   EXPECT_TRUE(contains(run.outcome.reason, "wall-clock budget exceeded")) << run.outcome.reason;
-  EXPECT_TRUE(contains(run.outcome.reason, "since the last motion call (limit 0.2 s)"));
+  EXPECT_TRUE(
+      contains(run.outcome.reason, "since the last motion call (limit 0.2 s, budgets.wall_s)"));
   EXPECT_EQ(run.outcome.where, "mission.lua:2");
 }
 
@@ -153,7 +154,7 @@ error("give up")
   ASSERT_EQ(run.outcome.abort_handler_errors.size(), 1u);
   EXPECT_TRUE(contains(run.outcome.abort_handler_errors[0],
                        "instruction budget exceeded: more than 100000 Lua instructions in the "
-                       "on_abort handlers"))
+                       "on_abort handlers (budgets.abort_instructions)"))
       << run.outcome.abort_handler_errors[0];
   EXPECT_TRUE(run.outcome.quick_stopped);
   EXPECT_FALSE(run.outcome.stopped);

@@ -158,6 +158,21 @@ TEST(ExampleMissions, LawnmowerLanesCoverTheRectangleAndItReturnsHome) {
   expect_steps_within_limits(run);
 }
 
+TEST(ExampleMissions, CheckMissionReportsThePlanAndTheEnd) {
+  MissionOptions o;
+  o.path = std::string(ANGUILLA_SOURCE_DIR) + "/scripts/missions/square.lua";
+  o.lib_dir = std::string(ANGUILLA_SOURCE_DIR) + "/scripts/missions/lib";
+  o.params = {{"laps", "2"}};
+  const MissionCheck c = check_mission(o);
+  ASSERT_EQ(c.outcome.status, OutcomeStatus::kCompleted) << c.outcome.reason;
+  ASSERT_EQ(c.plan.size(), 16u);  // 2 laps x 4 x (forward, turn)
+  EXPECT_EQ(c.plan[0].kind, MotionKind::kForward);
+  EXPECT_EQ(c.plan[1].kind, MotionKind::kTurn);
+  EXPECT_NEAR(c.end.x, 0.0, 1e-9);
+  o.params = {{"laps", "two"}};
+  EXPECT_EQ(check_mission(o).outcome.status, OutcomeStatus::kFailed);
+}
+
 TEST(ExampleMissions, BadParametersStopThemBeforeAnythingMoves) {
   const ExampleRun too_big = run_example("square.lua", {{"side", "100"}});
   EXPECT_EQ(too_big.outcome.status, OutcomeStatus::kFailed);
