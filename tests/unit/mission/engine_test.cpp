@@ -217,6 +217,25 @@ eel.wait_until(function() return false end, {timeout = 0.2})
   EXPECT_EQ(run.outcome.motions, 0);
 }
 
+TEST(MissionEngine, AWaitUntilConditionMayItselfMove) {
+  ScriptedBackend b;
+  const MissionRun run = run_source(R"(local n = 0
+local r = eel.wait_until(function()
+  eel.hold{seconds = 1}
+  n = n + 1
+  return n >= 3
+end, {poll = 0.5})
+assert(r.ok and n == 3, "n " .. n)
+)",
+                                    b);
+  ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.reason;
+  std::vector<std::string> kinds;
+  for (const auto& m : b.motions()) kinds.push_back(to_string(m.kind));
+  const std::vector<std::string> expected = {"hold", "wait", "hold", "wait", "hold"};
+  EXPECT_EQ(kinds, expected);
+  EXPECT_EQ(run.outcome.motions, 3);  // the polls' waits are not steps
+}
+
 TEST(MissionEngine, StateTableCarriesEveryField) {
   ScriptedBackend b;
   const MissionRun run = run_source(R"(
