@@ -25,25 +25,25 @@ const char* to_string(MotionKind kind);
 
 struct MotionRequest {
   MotionKind kind = MotionKind::kHold;
-  double distance = 0.0;          ///< forward, parallel [m]
-  double angle = 0.0;             ///< turn [rad], counter-clockwise positive
-  double seconds = 0.0;           ///< hold, wait [s]
-  double x = 0.0, y = 0.0;        ///< go_to [m], world frame
-  std::optional<double> heading;  ///< go_to [rad], world frame; nullopt = keep the approach
-  std::optional<int> periods;     ///< gait periods; nullopt = the runtime chooses
-  std::optional<double> timeout;  ///< [s] of mission time; nullopt = none
-  std::string where;              ///< "mission.lua:12", for the records
+  double distance = 0.0;  ///< forward, parallel [m]
+  double angle = 0.0;     ///< turn [rad], counter-clockwise positive
+  double seconds = 0.0;   ///< hold, wait [s]
+  double x = 0.0, y = 0.0;         ///< go_to [m], world frame
+  std::optional<double> heading;   ///< go_to [rad], world frame; nullopt = keep the approach
+  std::optional<int> periods;      ///< gait periods; nullopt = the runtime chooses
+  std::optional<double> timeout;   ///< [s] of mission time; nullopt = none
+  std::string where;               ///< "mission.lua:12", for the records
 };
 
 /// The outcome of one motion; the Lua result table {ok, reason, position_error,
 /// heading_error, periods, energy}.
 struct MotionResult {
   bool ok = false;
-  std::string reason;           ///< "" when ok; else why (timeout, fault: ..., aborted: ...)
-  double position_error = 0.0;  ///< [m], truth-to-target when known, else estimate-to-target
-  double heading_error = 0.0;   ///< [rad], wrapped to (-pi, pi]
-  int periods = 0;              ///< gait periods played
-  double energy = 0.0;          ///< sum of the played gaits' costs |alpha|^2 (model units)
+  std::string reason;            ///< "" when ok; else why (timeout, fault: ..., aborted: ...)
+  double position_error = 0.0;   ///< [m], truth-to-target when known, else estimate-to-target
+  double heading_error = 0.0;    ///< [rad], wrapped to (-pi, pi]
+  int periods = 0;               ///< gait periods played
+  double energy = 0.0;           ///< sum of the played gaits' costs |alpha|^2 (model units)
 };
 
 /// eel.state(): {t, x, y, theta, p = {px, py, ptheta}, shape = {...}, covariance = {...}}.
