@@ -18,6 +18,7 @@
 #include "runtime/bus/conversions.h"
 #include "runtime/bus/state_publisher.h"
 #include "runtime/bus/topics.h"
+#include "drivers/sim/fault_injection.h"
 #include "runtime/control/joints.h"
 #include "runtime/estimate/state_estimator.h"
 #include "runtime/gait/gait_service.h"
@@ -61,6 +62,9 @@ void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
       ->check(CLI::Range(static_cast<std::int64_t>(0), static_cast<std::int64_t>(1) << 53));
   cmd->add_flag("--no-dds", o.no_dds, "Run without the DDS bus");
   cmd->add_flag("--quiet", o.quiet, "No progress line");
+  cmd->add_option("--fault", o.faults,
+                  "Simulated driver only: inject KIND on JOINT (1-based) at SECONDS of run time, "
+                  "e.g. fault:2@4 (kinds: " + sim::fault_kind_list() + ")");
   add_participant_options(cmd, o.participant);
 }
 
@@ -82,6 +86,13 @@ struct RunSession::Impl {
   std::chrono::steady_clock::time_point wall_start;
   bus::MissionStatusSample last_status;
 
+  struct Fault {
+    std::string kind;
+    std::size_t joint = 0;
+    double at = 0.0;
+    bool done = false;
+  };
+  std::vector<Fault> faults;
   std::int64_t stamp(double t) const { return t0_ns + static_cast<std::int64_t>(t * 1e9); }
   void log_event(json e) {
     if (log) log->write(std::move(e));
@@ -102,6 +113,33 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   if (options.seed) s.config.sim.seed = static_cast<std::uint64_t>(*options.seed);
   const config::RobotConfig& c = s.config;
   const model::Units& units = c.units;
+  for (const std::string& spec : options.faults) {
+    // KIND:JOINT@SECONDS, strictly: a known kind, a joint 1..joints, a finite time >= 0.
+    const auto colon = spec.find(':'), at = spec.find('@');
+    Impl::Fault f;
+    char* end = nullptr;
+    if (colon == std::string::npos || at == std::string::npos || at < colon)
+      throw std::invalid_argument(fmt::format("--fault '{}': expected KIND:JOINT@SECONDS", spec));
+    f.kind = spec.substr(0, colon);
+    bool known = false;
+    for (std::string_view k : sim::fault_kinds()) known = known || k == f.kind;
+    if (!known)
+      throw std::invalid_argument(fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec,
+                                              f.kind, sim::fault_kind_list()));
+    const std::string joint = spec.substr(colon + 1, at - colon - 1), time = spec.substr(at + 1);
+    const long j = std::strtol(joint.c_str(), &end, 10);
+    if (joint.empty() || *end != '\0' || j < 1 || j > c.model.shape_dim())
+      throw std::invalid_argument(fmt::format("--fault '{}': joint '{}' is not one of 1..{}", spec,
+                                              joint, c.model.shape_dim()));
+    f.joint = static_cast<std::size_t>(j - 1);
+    f.at = std::strtod(time.c_str(), &end);
+    if (time.empty() || *end != '\0' || !std::isfinite(f.at) || f.at < 0.0 || f.at > 1e6)
+      throw std::invalid_argument(
+          fmt::format("--fault '{}': time '{}' must be a number of seconds in [0, 1e6]", spec, time));
+    if (!options.can_interface.empty())
+      throw std::invalid_argument("--fault needs the simulated driver (--sim)");
+    s.faults.push_back(f);
+  }
 
   // Joints.
   can::MasterConfig master = config::master_config(c);
@@ -209,6 +247,13 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   control::ExecutorObserver ob;
   const double log_period = 1.0 / options.log_rate_hz;
   ob.on_cycle = [&s, log_period, sim_truth](const control::CycleSample& c) {
+    for (Impl::Fault& f : s.faults) {
+      if (f.done || c.t < f.at) continue;
+      f.done = true;
+      s.joints->with_simulator(
+          [f](sim::SimulatedJointDriver& d) { sim::apply_fault(d, f.joint, f.kind); });
+      s.log_event({{"t", c.t}, {"event", "injected"}, {"kind", f.kind}, {"joint", f.joint + 1}});
+    }
     if (s.publisher) {
       bus::EelStateSample st;
       st.stamp_ns = s.stamp(c.t);

@@ -42,6 +42,8 @@ struct RunSessionOptions {
   bool no_dds = false;
   bus::ParticipantOptions participant;
   bool quiet = false;  ///< no progress line
+  /// --fault KIND:JOINT@SECONDS (simulated driver only; kinds: drivers/sim/fault_injection.h)
+  std::vector<std::string> faults;
 };
 
 /// Adds the shared options of `anguilla run` (and friends) to `cmd`.

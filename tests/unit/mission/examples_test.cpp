@@ -91,10 +91,11 @@ TEST(ExampleMissions, SquareClosesForEveryParameterSet) {
     const int laps = params.count("laps") ? std::stoi(params.at("laps")) : 1;
     EXPECT_EQ(run.outcome.checkpoints.size(), static_cast<std::size_t>(4 * laps));
   }
-  // A 4.5 m side is two 2.25 m steps: the corner after the first side is at (4.5, 0).
+  // A 4.5 m side is two 2.25 m steps: the corner after the first side is at (-4.5, 0) (the
+  // eel starts facing theta + pi = -x: the middle link's frame has x towards the tail).
   const ExampleRun run = run_example("square.lua", {{"side", "4.5"}});
   ASSERT_GE(run.poses.size(), 2u);
-  EXPECT_NEAR(run.poses[1].x, 4.5, 1e-12);
+  EXPECT_NEAR(run.poses[1].x, -4.5, 1e-12);
   EXPECT_NEAR(run.requests[0].distance, 2.25, 1e-12);
 }
 
@@ -127,7 +128,7 @@ TEST(ExampleMissions, SlalomPassesGatesOnAlternateSidesAndEndsOnTheCentreLine) {
   for (const auto& r : run.requests) {
     if (r.kind != MotionKind::kGoTo || r.heading) continue;
     ++gate;
-    EXPECT_DOUBLE_EQ(r.x, gate * 2.5);
+    EXPECT_DOUBLE_EQ(r.x, gate * 2.5);  // go_to: absolute world positions
     EXPECT_DOUBLE_EQ(r.y, gate % 2 == 1 ? 0.8 : -0.8);
   }
   EXPECT_EQ(gate, 5);
@@ -142,15 +143,16 @@ TEST(ExampleMissions, LawnmowerLanesCoverTheRectangleAndItReturnsHome) {
       "lawnmower.lua", {{"width", "7"}, {"height", "2"}, {"lane", "0.5"}, {"settle", "1"}});
   ASSERT_EQ(run.outcome.status, OutcomeStatus::kCompleted) << run.outcome.reason;
   ASSERT_EQ(run.outcome.checkpoints.size(), 5u);  // lanes at y = 0, 0.5, ..., 2
-  // The pose at every hold (a lane's end) alternates between x = width and x = 0.
+  // The pose at every hold (a lane's end) alternates between x = -width and x = 0.
   std::vector<Pose> lane_ends;
   for (std::size_t i = 0; i < run.requests.size(); ++i) {
     if (run.requests[i].kind == MotionKind::kHold) lane_ends.push_back(run.poses[i]);
   }
   ASSERT_EQ(lane_ends.size(), 5u);
   for (std::size_t i = 0; i < lane_ends.size(); ++i) {
-    EXPECT_NEAR(lane_ends[i].x, i % 2 == 0 ? 7.0 : 0.0, 1e-9) << i;
-    EXPECT_NEAR(lane_ends[i].y, 0.5 * static_cast<double>(i), 1e-9) << i;
+    // Facing -x at the start (theta + pi), so the lanes run to x = -width and step to -y.
+    EXPECT_NEAR(lane_ends[i].x, i % 2 == 0 ? -7.0 : 0.0, 1e-9) << i;
+    EXPECT_NEAR(lane_ends[i].y, -0.5 * static_cast<double>(i), 1e-9) << i;
   }
   EXPECT_NEAR(run.end.x, 0.0, 1e-9);
   EXPECT_NEAR(run.end.y, 0.0, 1e-9);

@@ -1,0 +1,9 @@
+# Mission tests against the simulated driver: Lua test files run by `anguilla test`, and a
+# mission that meets a drive fault run by `anguilla run`. (tests/missions/bad/ is driven by
+# tests/unit/mission/bad_missions_test.cpp.)
+add_test(NAME missions_examples_test
+         COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.lua
+                 --junit ${CMAKE_CURRENT_BINARY_DIR}/examples_test.xml)
+add_test(NAME missions_fault_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_mission_test.sh $<TARGET_FILE:anguilla>)
+set_tests_properties(missions_examples_test missions_fault_test PROPERTIES LABELS "integration")
