@@ -2,30 +2,39 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
+#include <string>
 #include <thread>
+
+#include "runtime/app/cli_common.h"
 
 namespace anguilla::app {
 
 namespace {
+constexpr int kMaxDomainId = 232;  // bus::Participant's range (legal DDS domain ids)
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_signal(int) { g_interrupted = true; }
 }  // namespace
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {
   // Domain id: --domain, else ANGUILLA_DDS_DOMAIN, else ROS_DOMAIN_ID (so that the tools see
-  // the ROS 2 nodes of this shell), else 0. CLI11 reads one variable per option, so
-  // ROS_DOMAIN_ID goes through a hidden option declared first: CLI11 runs option callbacks in
-  // declaration order, and --domain, when given or set from ANGUILLA_DDS_DOMAIN, overwrites
-  // it (tests/dds/cli.sh checks the order).
-  command->add_option("--ros-domain-id", options.domain_id)
-      ->envname("ROS_DOMAIN_ID")
-      ->check(CLI::Range(0, 232))
-      ->group("");
-  command
-      ->add_option("--domain", options.domain_id,
-                   "DDS domain id (default: $ANGUILLA_DDS_DOMAIN, else $ROS_DOMAIN_ID, else 0)")
-      ->envname("ANGUILLA_DDS_DOMAIN")
-      ->check(CLI::Range(0, 232));
+  // the ROS 2 nodes of this shell), else 0; each parsed strictly and named in its error
+  // ("ROS_DOMAIN_ID=999 is out of range [0, 232]"). An empty variable counts as unset, as in
+  // ROS 2. tests/dds/cli.sh checks the order.
+  CLI::Option* domain =
+      add_integer_option(command, "--domain", &options.domain_id, 0, kMaxDomainId,
+                         "DDS domain id (default: $ANGUILLA_DDS_DOMAIN, else $ROS_DOMAIN_ID, "
+                         "else 0)");
+  command->parse_complete_callback([domain, &options] {
+    if (domain->count() > 0) return;
+    for (const char* variable : {"ANGUILLA_DDS_DOMAIN", "ROS_DOMAIN_ID"}) {
+      const char* value = std::getenv(variable);
+      if (value == nullptr || *value == '\0') continue;
+      options.domain_id =
+          static_cast<int>(parse_integer(variable + std::string("="), value, 0, kMaxDomainId));
+      return;
+    }
+  });
   command->add_flag("--dds-network", options.network,
                     "open DDS to other hosts (default: loopback and shared memory only)");
   command

@@ -15,6 +15,10 @@
 
 namespace anguilla::app {
 
+/// Longest wait a bus tool accepts (--timeout, --linger) [s]: 1e6 s, 11.6 days; the
+/// deadlines (steady_clock ns, Fast DDS's int32 seconds) hold it without overflow.
+inline constexpr double kMaxWaitSeconds = 1e6;
+
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options);
 
 /// Waits until `done()` is true, `timeout` has passed (zero: no timeout) or SIGINT/SIGTERM

@@ -1,8 +1,16 @@
 #include "runtime/app/cli_common.h"
 
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
-#include <iostream>
+#include <cstring>
+#include <filesystem>
+#include <limits>
 #include <stdexcept>
+#include <system_error>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -10,18 +18,158 @@
 
 namespace anguilla::app {
 
+namespace {
+
+// The text as typed, quoted when it is not a plain token, at most 60 characters.
+std::string as_typed(std::string_view text) {
+  const std::string shown = model::abbreviate(text);
+  const bool plain = !text.empty() && text.find_first_of(" \t\n'\"") == std::string_view::npos &&
+                     text.size() <= 60;
+  return plain ? shown : "'" + shown + "'";
+}
+
+// "--steps -1", or "ROS_DOMAIN_ID=999" for a variable (an option name ending in '=').
+std::string named(std::string_view option, std::string_view text) {
+  return fmt::format("{}{}{}", option, option.ends_with('=') ? "" : " ", as_typed(text));
+}
+
+[[noreturn]] void out_of_range(std::string_view option, std::string_view text, double lo,
+                               double hi) {
+  throw std::invalid_argument(fmt::format("{} is out of range [{}, {}]", named(option, text),
+                                          model::compact(lo), model::compact(hi)));
+}
+
+// from_chars on all of `text`, with one leading '+' allowed (from_chars takes only '-').
+template <typename T, typename... Format>
+std::from_chars_result parse_all(std::string_view text, T& value, Format... format) {
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-') text.remove_prefix(1);
+  auto r = std::from_chars(text.data(), text.data() + text.size(), value, format...);
+  if (r.ec == std::errc() && r.ptr != text.data() + text.size()) r.ec = std::errc::invalid_argument;
+  return r;
+}
+
+std::string range_help(const std::string& help, double lo, double hi) {
+  return fmt::format("{} [{}, {}]", help, model::compact(lo), model::compact(hi));
+}
+
+}  // namespace
+
+double parse_real(std::string_view option, std::string_view text, double lo, double hi) {
+  double value = 0.0;
+  const auto r = parse_all(text, value, std::chars_format::general);
+  if (r.ec == std::errc::result_out_of_range) out_of_range(option, text, lo, hi);
+  if (r.ec != std::errc())
+    throw std::invalid_argument(fmt::format("{} is not a number", named(option, text)));
+  if (!std::isfinite(value))
+    throw std::invalid_argument(fmt::format("{} is not a finite number", named(option, text)));
+  if (value < lo || value > hi) out_of_range(option, text, lo, hi);
+  return value;
+}
+
+std::int64_t parse_integer(std::string_view option, std::string_view text, std::int64_t lo,
+                           std::int64_t hi) {
+  std::int64_t value = 0;
+  const auto r = parse_all(text, value);
+  if (r.ec == std::errc::result_out_of_range)
+    out_of_range(option, text, static_cast<double>(lo), static_cast<double>(hi));
+  if (r.ec != std::errc())
+    throw std::invalid_argument(fmt::format("{} is not an integer", named(option, text)));
+  if (value < lo || value > hi)
+    out_of_range(option, text, static_cast<double>(lo), static_cast<double>(hi));
+  return value;
+}
+
+std::uint64_t parse_unsigned(std::string_view option, std::string_view text) {
+  std::uint64_t value = 0;
+  const auto r = text.starts_with('-')
+                     ? std::from_chars_result{text.data(), std::errc::invalid_argument}
+                     : parse_all(text, value);
+  if (r.ec == std::errc::result_out_of_range)
+    out_of_range(option, text, 0.0, static_cast<double>(std::numeric_limits<std::uint64_t>::max()));
+  if (r.ec != std::errc())
+    throw std::invalid_argument(
+        fmt::format("{} is not a non-negative integer", named(option, text)));
+  return value;
+}
+
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double* target, double lo,
+                             double hi, const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name, target, lo, hi](const std::string& text) {
+            *target = parse_real(name, text, lo, hi);
+          },
+          range_help(help, lo, hi))
+      ->default_str(model::compact(*target));
+}
+
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, std::optional<double>* target,
+                             double lo, double hi, const std::string& help) {
+  return cmd->add_option_function<std::string>(
+      name,
+      [name, target, lo, hi](const std::string& text) { *target = parse_real(name, text, lo, hi); },
+      range_help(help, lo, hi));
+}
+
+CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* target, int lo, int hi,
+                                const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name, target, lo, hi](const std::string& text) {
+            *target = static_cast<int>(parse_integer(name, text, lo, hi));
+          },
+          range_help(help, lo, hi))
+      ->default_str(std::to_string(*target));
+}
+
+CLI::Option* add_unsigned_option(CLI::App* cmd, const std::string& name, std::uint64_t* target,
+                                 const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          name, [name, target](const std::string& text) { *target = parse_unsigned(name, text); },
+          help)
+      ->default_str(std::to_string(*target));
+}
+
+CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::string* target,
+                               std::vector<std::string> choices, const std::string& help) {
+  const std::string list = fmt::format("{}", fmt::join(choices, ", "));
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name, target, choices, list](const std::string& text) {
+            if (std::find(choices.begin(), choices.end(), text) == choices.end())
+              throw std::invalid_argument(
+                  fmt::format("{} {} is not one of: {}", name, as_typed(text), list));
+            *target = text;
+          },
+          fmt::format("{} ({})", help, fmt::join(choices, " | ")))
+      ->default_str(*target);
+}
+
+const OptionNames& model_option_names() {
+  static const OptionNames names = {
+      {"n_links", "--links"}, {"drag", "--drag"}, {"mu_perp", "--mu-perp"}, {"mu_par", "--mu-par"}};
+  return names;
+}
+
 void add_model_options(CLI::App* cmd, model::EelParameters* params, std::string* drag) {
-  cmd->add_option("--links", params->n_links, "Number of links (>= 3)")->capture_default_str();
-  cmd->add_option("--drag", *drag, "Drag law: linear (planning model) or quadratic (paper eq. 1)")
-      ->capture_default_str();
-  cmd->add_option("--mu-perp", params->mu_perp, "Perpendicular drag coefficient")
-      ->capture_default_str();
-  cmd->add_option("--mu-par", params->mu_par, "Parallel drag coefficient")->capture_default_str();
+  add_integer_option(cmd, "--links", &params->n_links, 3, model::kMaxLinks, "Number of links");
+  add_choice_option(cmd, "--drag", drag, {"linear", "quadratic"},
+                    "Drag law: linear (planning model) or quadratic (paper eq. 1)");
+  add_real_option(cmd, "--mu-perp", &params->mu_perp, 0.0, model::kMaxDrag,
+                  "Perpendicular drag coefficient");
+  add_real_option(cmd, "--mu-par", &params->mu_par, 0.0, model::kMaxDrag,
+                  "Parallel drag coefficient");
 }
 
 void finish_model_options(model::EelParameters* params, const std::string& drag) {
-  params->drag = model::drag_law_from_string(drag);
-  params->validate();
+  with_option_names(model_option_names(), [&] {
+    params->drag = model::drag_law_from_string(drag);
+    params->validate();
+  });
 }
 
 Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& option) {
@@ -29,13 +177,45 @@ Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& 
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(
-        fmt::format("{} '{}' is not a JSON array of numbers: {}", option, text, e.what()));
+    throw std::invalid_argument(fmt::format("{} {} is not a JSON array of numbers: {}", option,
+                                            as_typed(text), gait::json_error_text(e)));
   }
-  return gait::vector_from_json(j, option);
+  Eigen::VectorXd v;
+  with_option_names({{"value", option}}, [&] { v = gait::vector_from_json(j, "value"); });
+  return v;
 }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+void check_output_path(std::string_view option, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty())
+    throw std::invalid_argument(fmt::format("{} '' is empty: name the file to write", option));
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw std::invalid_argument(
+        fmt::format("{} {} is a folder: name the file to write", option, as_typed(path)));
+  const fs::path parent = fs::path(path).parent_path();
+  const fs::path folder = parent.empty() ? fs::path(".") : parent;
+  if (!fs::is_directory(folder, ec))
+    throw std::invalid_argument(fmt::format("{} {}: there is no folder {}", option, as_typed(path),
+                                            as_typed(folder.string())));
+  const bool exists = fs::exists(path, ec);
+  if (::access(exists ? path.c_str() : folder.c_str(), W_OK) != 0)
+    throw std::invalid_argument(fmt::format("{} {}: cannot write {}: {}", option, as_typed(path),
+                                            exists ? "the file" : "in " + as_typed(folder.string()),
+                                            std::strerror(errno)));
+}
+
+void write_stdout(std::string_view text) {
+  const std::size_t written = std::fwrite(text.data(), 1, text.size(), stdout);
+  if (written != text.size() || std::fflush(stdout) != 0) {
+    const int error = errno;
+    std::clearerr(stdout);
+    throw std::runtime_error(
+        fmt::format("cannot write the results to stdout: {}", std::strerror(error)));
+  }
+}
+
+void print_json(const nlohmann::json& j) { write_stdout(j.dump(2) + "\n"); }
 
 std::string format_vector(const Eigen::VectorXd& v, int precision) {
   std::string out = "[";

@@ -1,28 +1,96 @@
 #pragma once
 /// \file
-/// Pieces every `anguilla` subcommand shares: model options, state parsing, JSON/text output
-/// and progress lines for work that takes more than a second.
+/// Pieces every `anguilla` subcommand shares: strictly parsed, range-checked numeric options,
+/// model options, state parsing, checked output to stdout, the mapping of library field
+/// names to options, and progress lines for work that takes more than a second.
+///
+/// Every numeric option is read by parse_real / parse_integer: the whole text must be the
+/// number (no trailing characters, no hex, no inf/nan), finite and inside its range, else the
+/// error names the option and the value as typed, and the range compactly:
+///   add_real_option(cmd, "--period", &period, 0.1, 1000.0, "T");
+///   $ anguilla gait wave --period 1e300
+///   anguilla gait wave: error: --period 1e300 is out of range [0.1, 1000]
 
 #include <chrono>
+#include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "runtime/gait/gait_file.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/field_error.h"
 
 namespace anguilla::app {
 
-/// Adds --links, --drag, --mu-perp, --mu-par to `cmd`, bound to `params`.
+/// A finite number in [lo, hi] parsed from all of `text` for option `option`. Throws
+/// std::invalid_argument: "--period 'abc' is not a number", "--period nan is not a finite
+/// number", "--period 1e300 is out of range [0.1, 1000]".
+double parse_real(std::string_view option, std::string_view text, double lo, double hi);
+/// An integer in [lo, hi] parsed from all of `text` (decimal, optional sign): "--steps '1.5'
+/// is not an integer", "--steps -1 is out of range [8, 1e+06]".
+std::int64_t parse_integer(std::string_view option, std::string_view text, std::int64_t lo,
+                           std::int64_t hi);
+/// The same for unsigned 64-bit values (seeds): "-1" is refused, not wrapped around.
+std::uint64_t parse_unsigned(std::string_view option, std::string_view text);
+
+/// Options read with parse_real / parse_integer into `target` (left as it is when absent).
+/// The help text gets the range and the default.
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double* target, double lo,
+                             double hi, const std::string& help);
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, std::optional<double>* target,
+                             double lo, double hi, const std::string& help);
+CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* target, int lo, int hi,
+                                const std::string& help);
+CLI::Option* add_unsigned_option(CLI::App* cmd, const std::string& name, std::uint64_t* target,
+                                 const std::string& help);
+/// A string option that must be one of `choices`: "--drag 'cubic' is not one of: linear,
+/// quadratic".
+CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::string* target,
+                               std::vector<std::string> choices, const std::string& help);
+
+/// Library field name -> the option that sets it ("steps_per_period" -> "--steps").
+using OptionNames = std::map<std::string, std::string, std::less<>>;
+/// The model's fields as add_model_options names them.
+const OptionNames& model_option_names();
+/// Runs `work`; a model::FieldError from the libraries comes out as std::invalid_argument
+/// with the options' names in place of the fields' ("--steps = 3 ..." for steps_per_period).
+template <typename Work>
+void with_option_names(const OptionNames& names, Work&& work) {
+  try {
+    work();
+  } catch (const model::FieldError& e) {
+    throw std::invalid_argument(e.render(names));
+  }
+}
+
+/// Adds --links, --drag, --mu-perp, --mu-par to `cmd`, bound to `params`, with the model's
+/// ranges (eel_parameters.h).
 void add_model_options(CLI::App* cmd, model::EelParameters* params, std::string* drag);
-/// Applies the drag string and validates.
+/// Applies the drag string and validates (errors name the options).
 void finish_model_options(model::EelParameters* params, const std::string& drag);
 
-/// Parses a JSON array of numbers given on the command line ("--z0 '[0,0,...]'").
+/// A JSON library error as one line (gait_file.h): for JSON given on the command line too.
+using gait::json_error_text;
+
+/// Parses a JSON array of numbers given on the command line ("--z0 '[0,0,...]'"); errors
+/// name `option` and quote at most 60 characters of the text.
 Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& option);
 
-/// Prints one JSON document (pretty) to stdout.
+/// Checks up front that `path` (given with `option`) names a file that can be written: not
+/// empty, not a folder, in a folder that exists and is writable. Throws std::invalid_argument
+/// ("-o /tmp is a folder: name the file to write"). The write itself is checked again.
+void check_output_path(std::string_view option, const std::string& path);
+
+/// Writes `text` to stdout and flushes; throws std::runtime_error if that fails (a full disk,
+/// /dev/full, a closed pipe): results that were not written are an error, not a success.
+void write_stdout(std::string_view text);
+/// Prints one JSON document (pretty) to stdout with write_stdout.
 void print_json(const nlohmann::json& j);
 /// "[a, b, c]" with `precision` significant digits.
 std::string format_vector(const Eigen::VectorXd& v, int precision = 6);

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "runtime/app/bus_cli.h"
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 #include "runtime/bus/message_json.h"
 #include "runtime/bus/topic_json_io.h"
@@ -35,22 +36,29 @@ void run_echo(const EchoOptions& options) {
   bus::Participant participant(options.participant);
   std::mutex mutex;
   int received = 0;
+  std::string output_error;  // a sample that could not be written ends the command
   bus::JsonTopicReader reader(
       participant, spec, [&](const nlohmann::ordered_json& sample, const bus::SampleMeta&) {
         std::lock_guard lock(mutex);
-        if (options.count > 0 && received >= options.count) return;
-        const std::string out =
-            options.json ? sample.dump() + "\n" : bus::to_text(sample) + "---\n";
-        std::fwrite(out.data(), 1, out.size(), stdout);
-        std::fflush(stdout);
+        if ((options.count > 0 && received >= options.count) || !output_error.empty()) return;
+        try {
+          write_stdout(options.json ? sample.dump() + "\n" : bus::to_text(sample) + "---\n");
+        } catch (const std::exception& e) {
+          output_error = e.what();
+          return;
+        }
         ++received;
       });
   const bool done = wait_for(
       [&] {
         std::lock_guard lock(mutex);
-        return options.count > 0 && received >= options.count;
+        return (options.count > 0 && received >= options.count) || !output_error.empty();
       },
       std::chrono::duration<double>(options.timeout_s));
+  {
+    std::lock_guard lock(mutex);
+    if (!output_error.empty()) throw std::runtime_error(output_error);
+  }
   if (!done && options.count > 0) {
     std::lock_guard lock(mutex);
     throw std::runtime_error(fmt::format("{}: received {} of {} samples within {} s", spec.name,
@@ -67,10 +75,10 @@ void add_echo_command(CLI::App& app) {
   echo->add_option("topic", options->topic, "topic, e.g. rt/eel/state (the rt/ may be omitted)")
       ->required();
   echo->add_flag("--json", options->json, "one JSON object per line");
-  echo->add_option("--count,-n", options->count, "exit after N samples (0: run until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
-  echo->add_option("--timeout", options->timeout_s, "give up after S seconds (0: never)")
-      ->check(CLI::NonNegativeNumber);
+  add_integer_option(echo, "--count,-n", &options->count, 0, 1'000'000'000,
+                     "exit after N samples (0: run until Ctrl-C)");
+  add_real_option(echo, "--timeout", &options->timeout_s, 0.0, kMaxWaitSeconds,
+                  "give up after S seconds (0: never)");
   add_participant_options(echo, options->participant);
   echo->callback([options] { run_echo(*options); });
 }

@@ -12,6 +12,7 @@
 #include "runtime/gait/basis_solver.h"
 #include "runtime/gait/gait.h"
 #include "runtime/gait/gait_file.h"
+#include "runtime/gait/gait_limits.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::app {
@@ -20,14 +21,61 @@ namespace {
 
 using nlohmann::json;
 
-struct WaveArgs {
+// Library fields -> the options of `gait wave` and `gait solve`.
+const OptionNames& gait_option_names() {
+  static const OptionNames names = [] {
+    OptionNames n = model_option_names();
+    n.insert({{"harmonics", "--harmonics"},
+              {"period", "--period"},
+              {"periods", "--periods"},
+              {"steps_per_period", "--steps"},
+              {"distance", "--distance"},
+              {"angle", "--angle"},
+              {"target_from_wave", "--target-from-wave"},
+              {"z0", "--z0"},
+              {"weights", "--weights"},
+              {"tolerance", "--tolerance"},
+              {"time_limit_s", "--time-limit"}});
+    return n;
+  }();
+  return names;
+}
+
+// The RK4 steps a command will use (--steps, else the default for the period), checked with
+// the ranges every gait command shares.
+int checked_steps(double period, int periods, int steps) {
+  const int resolved = steps > 0 ? steps : gait::default_steps_per_period(period);
+  gait::check_integration(period, periods, resolved);
+  return resolved;
+}
+
+// The options every gait-producing command shares.
+struct GaitShapeArgs {
   model::EelParameters params;
   std::string drag = "linear";
   std::string primitive = "forward";
   int harmonics = 5;
   double period = gait::kPaperPeriod;
   int periods = 1;
-  int steps = 0;
+  int steps = 0;  ///< 0: not given (the default for the period)
+};
+
+void add_gait_shape_options(CLI::App* cmd, GaitShapeArgs* a) {
+  add_choice_option(cmd, "--primitive", &a->primitive, {"forward", "turn", "parallel"},
+                    "Primitive");
+  add_integer_option(cmd, "--harmonics", &a->harmonics, gait::kMinHarmonics, gait::kMaxHarmonics,
+                     "F: harmonics per joint");
+  add_real_option(cmd, "--period", &a->period, gait::kMinPeriod, gait::kMaxPeriod, "T");
+  add_integer_option(cmd, "--periods", &a->periods, gait::kMinPeriods, gait::kMaxPeriods,
+                     "Periods of the gait");
+  add_integer_option(cmd, "--steps", &a->steps, gait::kMinStepsPerPeriod, gait::kMaxStepsPerPeriod,
+                     "RK4 steps per period (step T / steps at most 2 pi / 64; periods x steps "
+                     "at most 250000)")
+      ->default_str("T / (2 pi / 128)");
+  add_model_options(cmd, &a->params, &a->drag);
+}
+
+struct WaveArgs : GaitShapeArgs {
   bool reverse = false;
   bool json = false;
 };
@@ -35,12 +83,12 @@ struct WaveArgs {
 void run_wave(const WaveArgs& a) {
   model::EelParameters params = a.params;
   finish_model_options(&params, a.drag);
+  gait::SimulationOptions options;
+  options.periods = a.periods;
+  options.steps_per_period = checked_steps(a.period, a.periods, a.steps);
   const auto wave = gait::travelling_wave(params, gait::primitive_from_string(a.primitive),
                                           a.harmonics, a.period, a.reverse);
   const Eigen::VectorXd z0 = gait::rest_state(params, wave.shape0);
-  gait::SimulationOptions options;
-  options.periods = a.periods;
-  options.steps_per_period = a.steps;
   const Eigen::VectorXd zT = gait::simulate_gait(params, wave.gait, z0, options);
   if (a.json) {
     print_json({{"alpha", gait::to_json(wave.gait.alpha)},
@@ -53,34 +101,29 @@ void run_wave(const WaveArgs& a) {
                 {"zT", gait::to_json(zT)}});
     return;
   }
-  std::printf("%s wave, amplitude %.4f rad, F = %d, T = %.4f, J = %.4f\n", a.primitive.c_str(),
-              wave.amplitude, a.harmonics, a.period, wave.gait.cost());
-  std::printf("z0    = %s\n", format_vector(z0).c_str());
-  std::printf("z(%dT) = %s\n", a.periods, format_vector(zT).c_str());
-  std::printf("alpha = %s\n", format_vector(wave.gait.alpha, 5).c_str());
+  write_stdout(fmt::format("{} wave, amplitude {:.4f} rad, F = {}, T = {:.4f}, J = {:.4f}\n",
+                           a.primitive, wave.amplitude, a.harmonics, a.period, wave.gait.cost()));
+  write_stdout(fmt::format("z0    = {}\nz({}T) = {}\nalpha = {}\n", format_vector(z0), a.periods,
+                           format_vector(zT), format_vector(wave.gait.alpha, 5)));
 }
 
-struct SolveArgs {
-  model::EelParameters params;
-  std::string drag = "linear";
-  std::string primitive = "forward";
+struct SolveArgs : GaitShapeArgs {
   std::optional<double> distance, angle;
   bool target_from_wave = false;
-  int periods = 1;
-  int harmonics = 5;
-  double period = gait::kPaperPeriod;
-  int steps = 0;
   double tolerance = 1e-6;
   double time_limit = 30.0;
-  std::string z0;
-  std::string weights;
-  std::string output;
+  std::optional<std::string> z0;
+  std::optional<std::string> weights;
+  std::optional<std::string> output;
   bool json = false;
 };
 
 int run_solve(const SolveArgs& a) {
+  const auto started = std::chrono::steady_clock::now();  // --time-limit counts from here
   model::EelParameters params = a.params;
   finish_model_options(&params, a.drag);
+  const int steps = checked_steps(a.period, a.periods, a.steps);
+  if (a.output) check_output_path("--output", *a.output);
   gait::PrimitiveRequest request;
   request.primitive = gait::primitive_from_string(a.primitive);
   request.distance = a.distance;
@@ -89,17 +132,23 @@ int run_solve(const SolveArgs& a) {
   request.periods = a.periods;
   request.harmonics = a.harmonics;
   request.period = a.period;
-  request.steps_per_period = a.steps;
-  if (!a.z0.empty()) request.z0 = parse_vector_option(a.z0, "--z0");
+  request.steps_per_period = steps;
+  if (a.z0) request.z0 = parse_vector_option(*a.z0, "--z0");
   const gait::PrimitiveProblem problem = gait::make_primitive_problem(params, request);
 
   gait::SolveOptions options;
   options.periods = a.periods;
-  options.steps_per_period = a.steps;
+  options.steps_per_period = steps;
   options.tolerance = a.tolerance;
   options.time_limit_s = a.time_limit;
-  options.weights =
-      a.weights.empty() ? problem.weights : parse_vector_option(a.weights, "--weights");
+  options.clock_start = started;
+  options.weights = problem.weights;
+  if (a.weights) {
+    options.weights = parse_vector_option(*a.weights, "--weights");
+    if (options.weights.size() != params.state_dim())  // the library's "empty = all ones"
+      throw model::FieldError("weights", fmt::format("`weights` has {} entries, expected {}",
+                                                     options.weights.size(), params.state_dim()));
+  }
   gait::BasisSolver solver(params, problem.wave.gait.basis, options);
   Progress progress("gait solve");
   const gait::SolveReport report = solver.solve(
@@ -129,16 +178,18 @@ int run_solve(const SolveArgs& a) {
   file.message = report.message;
   file.wave_alpha = problem.wave.gait.alpha;
   file.wave_z0 = problem.z0;
-  if (!a.output.empty()) gait::write_gait_file(a.output, file);
+  if (a.output) gait::write_gait_file(*a.output, file);
   if (a.json) {
     print_json(gait::to_json(file));
   } else {
-    std::printf("%s: %s\n", a.primitive.c_str(), report.message.c_str());
-    std::printf("J wave %.5f -> J %.5f, terminal error %.3g, %d iterations, %.1f ms\n", file.j_wave,
-                report.j, report.terminal_error, report.iterations, 1e3 * report.time_s);
-    std::printf("z0       = %s\nz_target = %s\nzT       = %s\n", format_vector(problem.z0).c_str(),
-                format_vector(problem.z_target).c_str(), format_vector(report.end_state).c_str());
-    if (!a.output.empty()) std::printf("wrote %s\n", a.output.c_str());
+    std::string out = fmt::format("{}: {}\n", a.primitive, report.message);
+    out += fmt::format(
+        "J wave {:.5f} -> J {:.5f}, terminal error {:.3g}, {} iterations, {:.1f} ms\n", file.j_wave,
+        report.j, report.terminal_error, report.iterations, 1e3 * report.time_s);
+    out += fmt::format("z0       = {}\nz_target = {}\nzT       = {}\n", format_vector(problem.z0),
+                       format_vector(problem.z_target), format_vector(report.end_state));
+    if (a.output) out += fmt::format("wrote {}\n", *a.output);
+    write_stdout(out);
   }
   if (!report.success) {
     std::fprintf(stderr, "anguilla gait solve: error: %s\n", report.message.c_str());
@@ -154,8 +205,18 @@ struct SimulateArgs {
   bool json = false;
 };
 
+void simulate_file(const SimulateArgs& a, const gait::GaitFile& file);
+
 void run_simulate(const SimulateArgs& a) {
   const gait::GaitFile file = gait::read_gait_file(a.path);
+  try {
+    simulate_file(a, file);
+  } catch (const model::FieldError& e) {  // the file's fields: name the file too
+    throw e.prefixed(a.path + ": ");
+  }
+}
+
+void simulate_file(const SimulateArgs& a, const gait::GaitFile& file) {
   gait::SimulationOptions options;
   options.periods = file.periods;
   options.steps_per_period = file.steps_per_period;
@@ -181,11 +242,12 @@ void run_simulate(const SimulateArgs& a) {
     print_json(out);
     return;
   }
-  std::printf("%s: J = %.5f over %d period(s) of T = %.4f\n", a.path.c_str(), file.gait.cost(),
-              file.periods, file.gait.basis.period());
-  std::printf("z0 = %s\nzT = %s\n", format_vector(file.z0).c_str(), format_vector(zT).c_str());
+  std::string out = fmt::format("{}: J = {:.5f} over {} period(s) of T = {:.4f}\n", a.path,
+                                file.gait.cost(), file.periods, file.gait.basis.period());
+  out += fmt::format("z0 = {}\nzT = {}\n", format_vector(file.z0), format_vector(zT));
   if (a.trajectory)
-    for (const json& row : samples) std::printf("%s\n", row.dump().c_str());
+    for (const json& row : samples) out += row.dump() + "\n";
+  write_stdout(out);
 }
 
 }  // namespace
@@ -198,52 +260,39 @@ void add_gait_command(CLI::App& app) {
   auto wave_args = std::make_shared<WaveArgs>();
   CLI::App* wave =
       gait->add_subcommand("wave", "A primitive's travelling wave: alpha, z0 and z(T)");
-  wave->add_option("--primitive", wave_args->primitive, "forward | turn | parallel")
-      ->check(CLI::IsMember({"forward", "turn", "parallel"}))
-      ->capture_default_str();
-  wave->add_option("--harmonics", wave_args->harmonics, "F: harmonics per joint")
-      ->capture_default_str();
-  wave->add_option("--period", wave_args->period, "T")->capture_default_str();
-  wave->add_option("--periods", wave_args->periods, "Periods to simulate")->capture_default_str();
-  wave->add_option("--steps", wave_args->steps, "RK4 steps per period (0: h = 2 pi / 128)")
-      ->capture_default_str();
+  add_gait_shape_options(wave, wave_args.get());
   wave->add_flag("--reverse", wave_args->reverse,
                  "Run the other way (forward: tail first; turn: counter-clockwise; parallel: +y)");
   wave->add_flag("--json", wave_args->json, "Machine-readable output");
-  add_model_options(wave, &wave_args->params, &wave_args->drag);
-  wave->callback([wave_args] { run_wave(*wave_args); });
+  wave->callback(
+      [wave_args] { with_option_names(gait_option_names(), [&] { run_wave(*wave_args); }); });
 
   auto solve_args = std::make_shared<SolveArgs>();
   CLI::App* solve = gait->add_subcommand("solve", "Optimal gait for a primitive's target (Ceres)");
-  solve->add_option("--primitive", solve_args->primitive, "forward | turn | parallel")
-      ->check(CLI::IsMember({"forward", "turn", "parallel"}))
-      ->capture_default_str();
-  solve->add_option("--distance", solve_args->distance,
-                    "forward: towards the head; parallel: towards +y of the body frame");
-  solve->add_option("--angle", solve_args->angle,
-                    "turn: heading change [rad], counter-clockwise +");
+  add_gait_shape_options(solve, solve_args.get());
+  add_real_option(solve, "--distance", &solve_args->distance, -gait::kMaxDistance,
+                  gait::kMaxDistance,
+                  "forward: towards the head; parallel: towards +y of the body frame");
+  add_real_option(solve, "--angle", &solve_args->angle, -gait::kMaxTurnAngle, gait::kMaxTurnAngle,
+                  "turn: heading change [rad], counter-clockwise + (beyond +-pi: split it)");
   solve->add_flag("--target-from-wave", solve_args->target_from_wave,
                   "The paper's setting: z_f = the wave's own state after the periods");
-  solve->add_option("--periods", solve_args->periods, "Periods of the gait")->capture_default_str();
-  solve->add_option("--harmonics", solve_args->harmonics, "F")->capture_default_str();
-  solve->add_option("--period", solve_args->period, "T")->capture_default_str();
-  solve->add_option("--steps", solve_args->steps, "RK4 steps per period (0: h = 2 pi / 128)")
-      ->capture_default_str();
-  solve->add_option("--tolerance", solve_args->tolerance, "Terminal error to reach")
-      ->capture_default_str();
-  solve->add_option("--time-limit", solve_args->time_limit, "Seconds before giving up")
-      ->capture_default_str();
+  add_real_option(solve, "--tolerance", &solve_args->tolerance, gait::kMinTolerance,
+                  gait::kMaxTolerance, "Terminal error to reach");
+  add_real_option(solve, "--time-limit", &solve_args->time_limit, gait::kMinTimeLimit,
+                  gait::kMaxTimeLimit, "Seconds before giving up");
   solve->add_option("--z0", solve_args->z0,
                     "Start state as a JSON array [x,y,theta,px,py,ptheta,phi1,phi2,phi4,phi5] "
                     "(default: at rest in the wave's initial shape)");
   solve->add_option("--weights", solve_args->weights,
-                    "Per-component weights W as a JSON array over z (0 leaves a component free; "
-                    "default: pose only, or everything with --target-from-wave)");
+                    "Per-component weights W as a JSON array over z, each in [0, 1e+06] (0 leaves "
+                    "a component free; default: pose only, or everything with "
+                    "--target-from-wave)");
   solve->add_option("-o,--output", solve_args->output, "Write the gait file here");
   solve->add_flag("--json", solve_args->json, "Machine-readable output (the gait file)");
-  add_model_options(solve, &solve_args->params, &solve_args->drag);
   solve->callback([solve_args] {
-    const int rc = run_solve(*solve_args);
+    int rc = 0;
+    with_option_names(gait_option_names(), [&] { rc = run_solve(*solve_args); });
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 

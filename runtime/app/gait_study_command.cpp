@@ -1,7 +1,11 @@
 // `anguilla gait paper | plot | bench`.
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 
 #include <cstdio>
@@ -70,32 +74,34 @@ void run_paper(const PaperArgs& a) {
     print_json(out);
     return;
   }
-  std::printf(
-      "Paper reproduction (Cortés et al. sec. 5: z0 at rest, z_f = the wave's z(T), F = 5)\n");
-  std::printf("%-9s %9s %9s %12s %12s %12s %8s\n", "primitive", "J wave", "J opt", "term. error",
-              "paper J wave", "paper J opt", "ms");
+  std::string out =
+      "Paper reproduction (Cortés et al. sec. 5: z0 at rest, z_f = the wave's z(T), F = 5)\n";
+  out += fmt::format("{:<9} {:>9} {:>9} {:>12} {:>12} {:>12} {:>8}\n", "primitive", "J wave",
+                     "J opt", "term. error", "paper J wave", "paper J opt", "ms");
   auto opt = [](const std::optional<double>& v) {
     return v ? fmt::format("{:.4f}", *v) : std::string("-");
   };
   for (const auto& r : rows)
-    std::printf("%-9s %9.4f %9.4f %12.2e %12s %12s %8.1f\n", gait::to_string(r.primitive), r.j_wave,
-                r.j_opt, r.terminal_error, opt(r.paper_j_wave).c_str(), opt(r.paper_j_opt).c_str(),
-                1e3 * r.solve_time_s);
-  if (conv.empty()) return;
-  std::printf("\nConvergence (Theorem 4.1), forward problem: J / terminal error of P(N, gamma)\n");
-  std::printf("%3s", "F");
-  std::vector<double> gammas;
-  for (const auto& c : conv)
-    if (c.harmonics == conv.front().harmonics) gammas.push_back(c.gamma);
-  for (double g : gammas) std::printf(" %18s", fmt::format("gamma={:.0e}", g).c_str());
-  std::printf("\n");
-  for (size_t i = 0; i < conv.size(); i += gammas.size()) {
-    std::printf("%3d", conv[i].harmonics);
-    for (size_t k = 0; k < gammas.size(); ++k)
-      std::printf(" %18s",
-                  fmt::format("{:.4f}/{:.1e}", conv[i + k].j, conv[i + k].terminal_error).c_str());
-    std::printf("\n");
+    out += fmt::format("{:<9} {:>9.4f} {:>9.4f} {:>12.2e} {:>12} {:>12} {:>8.1f}\n",
+                       gait::to_string(r.primitive), r.j_wave, r.j_opt, r.terminal_error,
+                       opt(r.paper_j_wave), opt(r.paper_j_opt), 1e3 * r.solve_time_s);
+  if (!conv.empty()) {
+    out += "\nConvergence (Theorem 4.1), forward problem: J / terminal error of P(N, gamma)\n";
+    out += fmt::format("{:>3}", "F");
+    std::vector<double> gammas;
+    for (const auto& c : conv)
+      if (c.harmonics == conv.front().harmonics) gammas.push_back(c.gamma);
+    for (double g : gammas) out += fmt::format(" {:>18}", fmt::format("gamma={:.0e}", g));
+    out += "\n";
+    for (size_t i = 0; i < conv.size(); i += gammas.size()) {
+      out += fmt::format("{:>3}", conv[i].harmonics);
+      for (size_t k = 0; k < gammas.size(); ++k)
+        out += fmt::format(" {:>18}",
+                           fmt::format("{:.4f}/{:.1e}", conv[i + k].j, conv[i + k].terminal_error));
+      out += "\n";
+    }
   }
+  write_stdout(out);
 }
 
 // Samples of a gait for plotting: t, z, u and the world pose of every link.
@@ -142,42 +148,115 @@ struct PlotArgs {
   bool json = false;
 };
 
+// A private folder under $TMPDIR (mkdtemp, mode 0700), removed with its contents when the
+// object goes: the plot's data and the image are made there, never next to the user's files.
+class TemporaryFolder {
+ public:
+  TemporaryFolder() {
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "anguilla-plot-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr)
+      throw std::runtime_error(
+          fmt::format("cannot make a temporary folder {}: {}", pattern, std::strerror(errno)));
+    path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The last non-empty line of a file (a Python error's own line, not its traceback).
+std::string last_line(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return model::abbreviate(last, 200);
+}
+
+// Runs `args` (args[0] is the program) with stdout and stderr going to `log`; the exit status.
+int run_program(std::vector<std::string> args, const std::filesystem::path& log,
+                const std::vector<std::string>& extra_env) {
+  std::vector<char*> argv;
+  for (auto& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_strings(extra_env);
+  for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  const int spawn_error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawn_error != 0)
+    throw std::runtime_error(fmt::format("cannot run {}: {}", args[0], std::strerror(spawn_error)));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
 void run_plot(const PlotArgs& a) {
+  check_output_path("--output", a.output);
   const gait::GaitFile file = gait::read_gait_file(a.path);
   json data = {
       {"title", fmt::format("{} gait, J = {:.3f}", file.primitive.empty() ? "a" : file.primitive,
                             file.gait.cost())},
       {"half_length", file.params.half_length},
       {"series", json::array()}};
-  data["series"].push_back(trajectory_json(file, file.gait.alpha, file.z0, "optimal"));
-  if (file.wave_alpha.size() > 0)
-    data["series"].push_back(
-        trajectory_json(file, file.wave_alpha, file.wave_z0, "travelling wave"));
-  const std::string data_path = a.output + ".json";
-  std::ofstream(data_path) << data.dump();
+  try {
+    data["series"].push_back(trajectory_json(file, file.gait.alpha, file.z0, "optimal"));
+    if (file.wave_alpha.size() > 0)
+      data["series"].push_back(
+          trajectory_json(file, file.wave_alpha, file.wave_z0, "travelling wave"));
+  } catch (const model::FieldError& e) {
+    throw e.prefixed(a.path + ": ");
+  }
   const std::filesystem::path script = find_script("plot_gait.py");
-  // Debian's python3 (with matplotlib), not whatever python3 is first on PATH.
+  const TemporaryFolder folder;
+  const std::filesystem::path data_path = folder.path() / "plot.json";
+  const std::filesystem::path image_path = folder.path() / "plot.png";
+  const std::filesystem::path log_path = folder.path() / "python.log";
+  {
+    std::ofstream out(data_path);
+    out << data.dump();
+    if (!out.flush())
+      throw std::runtime_error(fmt::format("cannot write the plot data in {}: {}",
+                                           folder.path().string(), std::strerror(errno)));
+  }
+  // Debian's python3 (with matplotlib), not whatever python3 is first on PATH. Matplotlib's
+  // cache and Python's bytecode stay in the private folder too.
   const std::string python = "/usr/bin/python3";
-  std::vector<std::string> args = {python, script.string(), data_path, a.output};
-  std::vector<char*> argv;
-  for (auto& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawn_error = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
-  int status = 0;
-  if (spawn_error == 0) waitpid(pid, &status, 0);
-  std::filesystem::remove(data_path);
-  if (spawn_error != 0)
-    throw std::runtime_error(fmt::format("cannot run {}: {}", python, std::strerror(spawn_error)));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  const int status =
+      run_program({python, script.string(), data_path.string(), image_path.string()}, log_path,
+                  {"MPLCONFIGDIR=" + folder.path().string(), "PYTHONDONTWRITEBYTECODE=1"});
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string why = last_line(log_path);
     throw std::runtime_error(
-        fmt::format("plotting failed: {} {} exited with {}", python, script.string(),
-                    WIFEXITED(status) ? fmt::format("code {}", WEXITSTATUS(status))
-                                      : fmt::format("signal {}", WTERMSIG(status))));
+        fmt::format("plotting failed: {} {} {}{}", python, script.string(),
+                    WIFEXITED(status) ? fmt::format("exited with code {}", WEXITSTATUS(status))
+                                      : fmt::format("died of signal {}", WTERMSIG(status)),
+                    why.empty() ? "" : ": " + why));
+  }
+  std::error_code ec;
+  std::filesystem::copy_file(image_path, a.output,
+                             std::filesystem::copy_options::overwrite_existing, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot write {}: {}", a.output, ec.message()));
   if (a.json) {
     print_json({{"gait", a.path}, {"output", a.output}, {"series", data["series"].size()}});
   } else {
-    std::printf("wrote %s\n", a.output.c_str());
+    write_stdout(fmt::format("wrote {}\n", a.output));
   }
 }
 
@@ -223,11 +302,12 @@ void run_bench(bool as_json, int repeats) {
                 {"repeats", repeats}});
     return;
   }
-  std::printf("medians on this machine (one thread):\n");
-  std::printf("  one-period simulation (RK4, %d steps)   %10.1f us\n", steps, sim);
-  std::printf("  one Jacobian dz(T)/dalpha (sensitivities) %8.1f us\n", jacobian);
-  std::printf("  paper forward solve to 1e-6             %10.2f ms (terminal error %.2g)\n",
-              solve / 1e3, error);
+  write_stdout(
+      fmt::format("medians on this machine (one thread):\n"
+                  "  one-period simulation (RK4, {} steps)   {:10.1f} us\n"
+                  "  one Jacobian dz(T)/dalpha (sensitivities) {:8.1f} us\n"
+                  "  paper forward solve to 1e-6             {:10.2f} ms (terminal error {:.2g})\n",
+                  steps, sim, jacobian, solve / 1e3, error));
 }
 
 }  // namespace
@@ -246,7 +326,9 @@ void add_gait_study_commands(CLI::App* gait) {
   plot->add_option("gait", plot_args->path, "Gait file (JSON)")
       ->required()
       ->check(CLI::ExistingFile);
-  plot->add_option("-o,--output", plot_args->output, "PNG to write")->capture_default_str();
+  plot->add_option("-o,--output", plot_args->output,
+                   "PNG to write (exactly this file; nothing else is written)")
+      ->capture_default_str();
   plot->add_flag("--json", plot_args->json, "Machine-readable output");
   plot->callback([plot_args] { run_plot(*plot_args); });
 
@@ -255,9 +337,8 @@ void add_gait_study_commands(CLI::App* gait) {
   CLI::App* bench =
       gait->add_subcommand("bench", "Median times: simulation, Jacobian, paper forward solve");
   bench->add_flag("--json", *bench_json, "Machine-readable output");
-  bench->add_option("--repeats", *bench_repeats, "Solves to time (simulations x10, Jacobians x4)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  add_integer_option(bench, "--repeats", bench_repeats.get(), 1, 1000,
+                     "Solves to time (simulations x10, Jacobians x4)");
   bench->callback([bench_json, bench_repeats] { run_bench(*bench_json, *bench_repeats); });
 }
 

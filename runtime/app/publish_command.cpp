@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "runtime/app/bus_cli.h"
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 #include "runtime/bus/bus_time.h"
 #include "runtime/bus/topic_json_io.h"
@@ -44,7 +45,8 @@ void run_publish(const PublishOptions& options) {
   try {
     sample = nlohmann::ordered_json::parse(options.json);
   } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(fmt::format("sample is not JSON: {}", e.what()));
+    throw std::invalid_argument(fmt::format("the sample (JSON argument) '{}' is not JSON: {}",
+                                            model::abbreviate(options.json), json_error_text(e)));
   }
   bus::ParticipantOptions participant_options = options.participant;
   participant_options.name = "anguilla publish";
@@ -72,9 +74,7 @@ void run_publish(const PublishOptions& options) {
     }
     writer.write(sample);
     if (options.print) {
-      const std::string line = writer.canonical(sample).dump() + "\n";
-      std::fwrite(line.data(), 1, line.size(), stdout);
-      std::fflush(stdout);
+      write_stdout(writer.canonical(sample).dump() + "\n");
     }
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     if (i + 1 < options.count) std::this_thread::sleep_until(next);
@@ -97,19 +97,16 @@ void add_publish_command(CLI::App& app) {
   CLI::App* publish = app.add_subcommand("publish", "Write JSON-described samples on a DDS topic");
   publish->add_option("topic", options->topic, "topic, e.g. rt/eel/cmd_vel")->required();
   publish->add_option("json", options->json, "the sample as JSON (IDL member names)")->required();
-  publish->add_option("--count,-n", options->count, "samples to write")->check(CLI::PositiveNumber);
-  publish->add_option("--rate", options->rate_hz, "samples per second")
-      ->check(CLI::Range(0.001, 10000.0));
-  publish->add_option("--wait-readers", options->wait_readers, "wait for N matched readers first")
-      ->check(CLI::NonNegativeNumber);
-  publish
-      ->add_option("--settle", options->settle_s,
-                   "seconds to wait after --wait-readers matched, before the first write")
-      ->check(CLI::NonNegativeNumber);
-  publish->add_option("--timeout", options->timeout_s,
-                      "seconds to wait for readers, and for reliable samples to be acknowledged");
-  publish->add_option("--linger", options->linger_s,
-                      "stay on the bus S seconds after the last write");
+  add_integer_option(publish, "--count,-n", &options->count, 1, 1'000'000'000, "samples to write");
+  add_real_option(publish, "--rate", &options->rate_hz, 0.001, 10000.0, "samples per second");
+  add_integer_option(publish, "--wait-readers", &options->wait_readers, 0, 1000,
+                     "wait for N matched readers first");
+  add_real_option(publish, "--settle", &options->settle_s, 0.0, 3600.0,
+                  "seconds to wait after --wait-readers matched, before the first write");
+  add_real_option(publish, "--timeout", &options->timeout_s, 0.01, kMaxWaitSeconds,
+                  "seconds to wait for readers, and for reliable samples to be acknowledged");
+  add_real_option(publish, "--linger", &options->linger_s, 0.0, kMaxWaitSeconds,
+                  "stay on the bus S seconds after the last write");
   publish->add_flag("--stamp-now", options->stamp_now, "set header.stamp to the write time");
   publish->add_flag("--print", options->print, "print each sample as sent (canonical JSON)");
   add_participant_options(publish, options->participant);

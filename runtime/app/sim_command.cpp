@@ -1,8 +1,11 @@
 // `anguilla sim`: the simulated joint driver as its own process on a SocketCAN interface.
+#include <net/if.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <stdexcept>
@@ -11,13 +14,14 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
-#include "runtime/clock/clock.h"
 #include "drivers/can/socket_can_channel.h"
 #include "drivers/sim/simulated_joint_driver.h"
 #include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
+#include "runtime/clock/clock.h"
 
 namespace anguilla::app {
 
@@ -58,26 +62,38 @@ constexpr std::array<std::string_view, 7> kFaultKinds{
 
 std::string fault_kinds() { return fmt::format("{}", fmt::join(kFaultKinds, ", ")); }
 
+// Longest run and latest fault time [s] (11.6 days): beyond, the nanosecond clock arithmetic
+// of the report schedule would lose its resolution long before any use.
+constexpr double kMaxSeconds = 1e6;
+
+// "<kind>:<node>@<seconds>", every part parsed strictly (no trailing characters).
 ScheduledFault parse_fault(const std::string& spec) {
+  const std::string shown = "--fault '" + model::abbreviate(spec) + "'";
   const auto colon = spec.find(':');
   const auto at = spec.find('@');
   if (colon == std::string::npos || at == std::string::npos || at < colon)
-    throw std::invalid_argument(
-        fmt::format("--fault '{}': expected <kind>:<node>@<seconds>", spec));
+    throw std::invalid_argument(fmt::format("{}: expected <kind>:<node>@<seconds>", shown));
   ScheduledFault f;
   f.kind = spec.substr(0, colon);
   if (std::find(kFaultKinds.begin(), kFaultKinds.end(), f.kind) == kFaultKinds.end())
-    throw std::invalid_argument(
-        fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec, f.kind, fault_kinds()));
-  try {
-    f.node = std::stoi(spec.substr(colon + 1, at - colon - 1));
-    f.at = std::stod(spec.substr(at + 1));
-  } catch (const std::exception&) {
-    throw std::invalid_argument(fmt::format("--fault '{}': node and time must be numbers", spec));
-  }
-  if (!(f.at >= 0.0))
-    throw std::invalid_argument(fmt::format("--fault '{}': time {} s must be >= 0", spec, f.at));
+    throw std::invalid_argument(fmt::format("{}: unknown kind '{}' (one of: {})", shown,
+                                            model::abbreviate(f.kind), fault_kinds()));
+  f.node = static_cast<int>(parse_integer(shown + ": node", spec.substr(colon + 1, at - colon - 1),
+                                          can::canopen::kMinNodeId, can::canopen::kMaxNodeId));
+  f.at = parse_real(shown + ": time", spec.substr(at + 1), 0.0, kMaxSeconds);
   return f;
+}
+
+// A name Linux accepts for a network interface (dev_valid_name): 1..15 characters, not "."
+// or "..", no '/', ':' or white space.
+void check_interface_name(const std::string& name) {
+  const bool ok = !name.empty() && name.size() < IFNAMSIZ && name != "." && name != ".." &&
+                  name.find_first_of("/: \t\n") == std::string::npos;
+  if (!ok)
+    throw std::invalid_argument(fmt::format(
+        "--can '{}' is not a network interface name (1 to {} characters, no '/', ':' or "
+        "spaces)",
+        model::abbreviate(name), IFNAMSIZ - 1));
 }
 
 void apply_fault(sim::SimulatedJointDriver& driver, const ScheduledFault& f) {
@@ -101,6 +117,22 @@ void apply_fault(sim::SimulatedJointDriver& driver, const ScheduledFault& f) {
 }
 
 void run_sim(const SimOptions& o) {
+  // Everything is checked before the CAN socket is opened.
+  check_interface_name(o.interface);
+  if (o.counts_per_radian == 0.0)
+    throw std::invalid_argument("--counts-per-radian 0: a drive needs a non-zero scale");
+  // The servo's PD loop is integrated explicitly at the servo period: it is stable only while
+  // 2 pi bandwidth x period stays below 2; 1 keeps the discrete loop close to the continuous.
+  const double loop_gain = 2.0 * M_PI * o.bandwidth_hz * o.servo_period_us * 1e-6;
+  if (loop_gain > 1.0)
+    throw std::invalid_argument(fmt::format(
+        "--bandwidth-hz {:g} with --servo-period-us {:g}: 2 pi x bandwidth x period = {:.3g} "
+        "> 1 makes the discrete servo loop unstable; lower the bandwidth or the period",
+        o.bandwidth_hz, o.servo_period_us, loop_gain));
+  if (static_cast<int>(o.nodes.size()) != o.body.shape_dim())
+    throw std::invalid_argument(fmt::format("--nodes {} names {} drives, --links {} has {} joints",
+                                            fmt::join(o.nodes, ","), o.nodes.size(), o.body.n_links,
+                                            o.body.shape_dim()));
   sim::SimulatedJointDriverConfig config;
   config.node_ids = o.nodes;
   config.scaling.counts_per_radian = o.counts_per_radian;
@@ -113,9 +145,6 @@ void run_sim(const SimOptions& o) {
   finish_model_options(&body, o.drag);
   config.body = body;
   config.seed = o.seed;
-  if (!(o.servo_period_us >= 10.0 && o.servo_period_us <= 100000.0))
-    throw std::invalid_argument(
-        fmt::format("--servo-period-us {} not in [10, 100000]", o.servo_period_us));
   config.servo_period = can::Nanoseconds{static_cast<std::int64_t>(o.servo_period_us * 1000.0)};
   config.validate();
   std::vector<ScheduledFault> faults;
@@ -123,8 +152,12 @@ void run_sim(const SimOptions& o) {
     ScheduledFault& f = faults.emplace_back(parse_fault(spec));
     const auto node = std::find(o.nodes.begin(), o.nodes.end(), f.node);
     if (node == o.nodes.end())
+      throw std::invalid_argument(fmt::format("--fault '{}': node {} is not one of --nodes {}",
+                                              spec, f.node, fmt::join(o.nodes, ",")));
+    if (o.duration > 0.0 && f.at >= o.duration)
       throw std::invalid_argument(
-          fmt::format("--fault '{}': node {} is not one of --nodes", spec, f.node));
+          fmt::format("--fault '{}': at {:g} s it would never fire within --duration {:g}", spec,
+                      f.at, o.duration));
     f.joint = static_cast<std::size_t>(node - o.nodes.begin());
   }
 
@@ -141,6 +174,7 @@ void run_sim(const SimOptions& o) {
   // Faults, reports and the duration are handled between servo steps, in the driver's thread.
   const auto start = clock.now();
   auto next_report = start;
+  std::string output_error;
   driver.run_realtime(g_stop, [&](can::Nanoseconds now) {
     const double t = std::chrono::duration<double>(now - start).count();
     if (o.duration > 0.0 && t >= o.duration) g_stop.store(true);
@@ -152,14 +186,20 @@ void run_sim(const SimOptions& o) {
     if (o.report_period > 0.0 && now >= next_report) {
       next_report += can::Nanoseconds{static_cast<std::int64_t>(o.report_period * 1e9)};
       const sim::BodyPose pose = driver.body_pose();
-      std::printf("t=%.2f sim_t=%.2f pose x=%.4f y=%.4f theta=%.4f joints", t,
-                  static_cast<double>(driver.steps()) * o.servo_period_us * 1e-6, pose.x, pose.y,
-                  pose.theta);
-      for (double q : driver.joint_positions()) std::printf(" %.4f", q);
-      std::printf("\n");
-      std::fflush(stdout);
+      std::string line =
+          fmt::format("t={:.2f} sim_t={:.2f} pose x={:.4f} y={:.4f} theta={:.4f} joints", t,
+                      static_cast<double>(driver.steps()) * o.servo_period_us * 1e-6, pose.x,
+                      pose.y, pose.theta);
+      for (double q : driver.joint_positions()) line += fmt::format(" {:.4f}", q);
+      try {
+        write_stdout(line + "\n");
+      } catch (const std::exception& e) {  // reports nobody receives: stop, and say so
+        output_error = e.what();
+        g_stop.store(true);
+      }
     }
   });
+  if (!output_error.empty()) throw std::runtime_error(output_error);
   std::fprintf(stderr,
                "anguilla sim: stopped after %llu servo steps (send failures %llu, resyncs %llu)\n",
                static_cast<unsigned long long>(driver.steps()),
@@ -183,30 +223,29 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--nodes", o->nodes, "node ids of the joints' drives, in joint order")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--counts-per-radian", o->counts_per_radian, "drive position units per radian")
-      ->capture_default_str();
-  cmd->add_option("--servo-period-us", o->servo_period_us, "servo and physics step [us]")
-      ->capture_default_str();
-  cmd->add_option("--bandwidth-hz", o->bandwidth_hz, "position loop natural frequency [Hz]")
-      ->capture_default_str();
-  cmd->add_option("--max-velocity", o->max_velocity, "joint velocity limit [rad/s]")
-      ->capture_default_str();
-  cmd->add_option("--max-torque", o->max_torque, "joint torque limit [N m]")->capture_default_str();
-  cmd->add_option("--encoder-noise", o->encoder_noise, "std. dev. of encoder noise [rad]")
-      ->capture_default_str();
-  cmd->add_option("--encoder-resolution", o->encoder_resolution,
-                  "encoder quantisation [rad], 0 = counts")
-      ->capture_default_str();
+  add_real_option(cmd, "--counts-per-radian", &o->counts_per_radian, -1e9, 1e9,
+                  "drive position units per radian (not 0)");
+  add_real_option(cmd, "--servo-period-us", &o->servo_period_us, 10.0, 100000.0,
+                  "servo and physics step [us]");
+  add_real_option(cmd, "--bandwidth-hz", &o->bandwidth_hz, 0.01, 10000.0,
+                  "position loop natural frequency [Hz] (2 pi x bandwidth x servo period <= 1)");
+  add_real_option(cmd, "--max-velocity", &o->max_velocity, 1e-3, 1e3,
+                  "joint velocity limit [rad/s]");
+  add_real_option(cmd, "--max-torque", &o->max_torque, 1e-3, 1e6, "joint torque limit [N m]");
+  add_real_option(cmd, "--encoder-noise", &o->encoder_noise, 0.0, 1.0,
+                  "std. dev. of encoder noise [rad]");
+  add_real_option(cmd, "--encoder-resolution", &o->encoder_resolution, 0.0, 1.0,
+                  "encoder quantisation [rad], 0 = counts");
   add_model_options(cmd, &o->body, &o->drag);  // the simulated body (--links = number of nodes)
-  cmd->add_option("--duration", o->duration,
-                  "stop after this many seconds (0 = until SIGINT/SIGTERM)")
-      ->capture_default_str();
-  cmd->add_option("--report-period", o->report_period,
-                  "seconds between pose reports on stdout (0 = off)")
-      ->capture_default_str();
+  add_real_option(cmd, "--duration", &o->duration, 0.0, kMaxSeconds,
+                  "stop after this many seconds (0 = until SIGINT/SIGTERM)");
+  add_real_option(cmd, "--report-period", &o->report_period, 0.0, 3600.0,
+                  "seconds between pose reports on stdout (0 = off)");
   cmd->add_option("--fault", o->faults,
-                  fmt::format("schedule a fault <kind>:<node>@<seconds>; kinds: {}", fault_kinds()));
-  cmd->add_option("--seed", o->seed, "seed of the encoder noise")->capture_default_str();
+                  fmt::format("schedule a fault <kind>:<node>@<seconds> (seconds in [0, 1e+06]); "
+                              "kinds: {}",
+                              fault_kinds()));
+  add_unsigned_option(cmd, "--seed", &o->seed, "seed of the encoder noise");
   cmd->callback([o] { run_sim(*o); });
 }
 

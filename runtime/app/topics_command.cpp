@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/app/bus_cli.h"
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 
 namespace anguilla::app {
@@ -67,7 +68,7 @@ void run_topics(const TopicsOptions& options) {
     out += fmt::format("({} other participant(s) on domain {})\n",
                        participant.discovered_participants(), participant.domain_id());
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  write_stdout(out);
 }
 
 }  // namespace
@@ -76,8 +77,8 @@ void add_topics_command(CLI::App& app) {
   auto options = std::make_shared<TopicsOptions>();
   CLI::App* topics = app.add_subcommand(
       "topics", "List the DDS topics on the bus, with types and writer/reader counts");
-  topics->add_option("--wait", options->wait_s, "seconds of discovery before listing")
-      ->check(CLI::NonNegativeNumber);
+  add_real_option(topics, "--wait", &options->wait_s, 0.0, 3600.0,
+                  "seconds of discovery before listing");
   topics->add_flag("--json", options->json, "one JSON object per topic");
   add_participant_options(topics, options->participant);
   topics->callback([options] { run_topics(*options); });

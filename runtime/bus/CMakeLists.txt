@@ -11,6 +11,7 @@ anguilla_add_library(bus
   SOURCES
     topics.cpp
     participant.cpp
+    fastdds_log.cpp
     validation.cpp
     conversions.cpp
     state_publisher.cpp

@@ -16,6 +16,26 @@ json num(double v) {
   return v;
 }
 
+// A value quoted in an error: at most 40 characters of its JSON, so a 60 KB argument is not
+// echoed back whole.
+std::string brief(const json& v) {
+  std::string text = v.dump();
+  if (text.size() <= 40) return text;
+  return text.substr(0, 40) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+// DDS strings end at the first NUL (the CDR string is NUL-terminated): a string holding one
+// would arrive truncated, so it is refused.
+std::string checked_string(const json& v, const std::string& path) {
+  std::string text = v.get<std::string>();
+  const auto nul = text.find('\0');
+  if (nul != std::string::npos)
+    throw std::invalid_argument(path + ": the string has a NUL character at byte " +
+                                std::to_string(nul) +
+                                " (a DDS string ends there, so it would arrive truncated)");
+  return text;
+}
+
 json nums(const std::vector<double>& v) {
   json out = json::array();
   for (double x : v) out.push_back(num(x));
@@ -27,7 +47,7 @@ class Fields {
  public:
   Fields(const json& j, std::string path) : j_(j), path_(std::move(path)) {
     if (!j.is_object())
-      throw std::invalid_argument(path_ + ": expected a JSON object, got " + j.dump());
+      throw std::invalid_argument(path_ + ": expected a JSON object, got " + brief(j));
   }
   ~Fields() noexcept(false) {
     for (const auto& [key, value] : j_.items()) {
@@ -53,11 +73,11 @@ class Fields {
     const json* v = get(key);
     if (!v) return;
     if (!v->is_number_integer())
-      throw std::invalid_argument(path(key) + ": expected an integer, got " + v->dump());
+      throw std::invalid_argument(path(key) + ": expected an integer, got " + brief(*v));
     if (v->is_number_unsigned()) {
       const auto u = v->get<std::uint64_t>();
       if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
-        throw std::invalid_argument(path(key) + ": " + v->dump() + " out of range");
+        throw std::invalid_argument(path(key) + ": " + brief(*v) + " out of range");
       }
       set(static_cast<Int>(u));
     } else {
@@ -65,7 +85,7 @@ class Fields {
       if (i < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
           (i > 0 && static_cast<std::uint64_t>(i) >
                         static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
-        throw std::invalid_argument(path(key) + ": " + v->dump() + " out of range");
+        throw std::invalid_argument(path(key) + ": " + brief(*v) + " out of range");
       }
       set(static_cast<Int>(i));
     }
@@ -75,15 +95,15 @@ class Fields {
     const json* v = get(key);
     if (!v) return;
     if (!v->is_string())
-      throw std::invalid_argument(path(key) + ": expected a string, got " + v->dump());
-    set(v->get<std::string>());
+      throw std::invalid_argument(path(key) + ": expected a string, got " + brief(*v));
+    set(checked_string(*v, path(key)));
   }
   template <typename Setter>
   void reals(const std::string& key, Setter set) {
     const json* v = get(key);
     if (!v) return;
     if (!v->is_array())
-      throw std::invalid_argument(path(key) + ": expected an array, got " + v->dump());
+      throw std::invalid_argument(path(key) + ": expected an array, got " + brief(*v));
     std::vector<double> out;
     for (std::size_t i = 0; i < v->size(); ++i)
       out.push_back(to_double((*v)[i], path(key) + "[" + std::to_string(i) + "]"));
@@ -103,7 +123,7 @@ class Fields {
       if (s == "-inf") return -std::numeric_limits<double>::infinity();
     }
     throw std::invalid_argument(path + ": expected a number (or \"nan\", \"inf\", \"-inf\"), got " +
-                                v.dump());
+                                brief(v));
   }
 
  private:
@@ -219,8 +239,8 @@ void from_json(const json& j, sensor_msgs::msg::dds_::JointState_& m) {
     if (!v.is_array()) throw std::invalid_argument(p + ": expected an array of strings");
     std::vector<std::string> names;
     for (const json& n : v) {
-      if (!n.is_string()) throw std::invalid_argument(p + ": expected strings, got " + n.dump());
-      names.push_back(n.get<std::string>());
+      if (!n.is_string()) throw std::invalid_argument(p + ": expected strings, got " + brief(n));
+      names.push_back(checked_string(n, p + "[" + std::to_string(names.size()) + "]"));
     }
     m.name(std::move(names));
   });

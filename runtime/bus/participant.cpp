@@ -9,6 +9,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include "runtime/bus/counting_type_support.h"
+#include "runtime/bus/fastdds_log.h"
 #include "runtime/bus/message_types.h"
 
 namespace anguilla::bus {
@@ -42,7 +43,8 @@ void load_profiles(const std::string& profile_file) {
   const std::string_view xml = embedded_profiles_xml();
   if (!dds_ok(profile_file.empty() ? factory->load_XML_profiles_string(xml.data(), xml.size())
                                    : factory->load_XML_profiles_file(profile_file))) {
-    throw std::runtime_error("cannot load DDS XML profiles from " + source);
+    throw std::runtime_error("cannot load DDS XML profiles from " + source +
+                             fastdds_error_suffix());
   }
   loaded = source;
 }
@@ -110,6 +112,7 @@ Participant::Participant(const ParticipantOptions& options)
     : options_(options),
       profile_name_(options.network ? "anguilla_network" : "anguilla_localhost"),
       listener_(std::make_unique<Listener>()) {
+  route_fastdds_log();  // Fast DDS would print its errors on stdout
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw std::invalid_argument(
         fmt::format("DDS domain id {} out of range 0..232", options.domain_id));
@@ -141,8 +144,8 @@ Participant::Participant(const ParticipantOptions& options)
                                                listener_.get(), dds::StatusMask::none());
     if (participant_ == nullptr) {
       throw std::runtime_error(
-          fmt::format("cannot create the DDS participant (domain {}, profile {})",
-                      options.domain_id, profile_name_));
+          fmt::format("cannot create the DDS participant (domain {}, profile {}){}",
+                      options.domain_id, profile_name_, fastdds_error_suffix()));
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

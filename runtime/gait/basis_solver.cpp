@@ -2,15 +2,18 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
-#include <Eigen/SVD>
 
 #include "runtime/gait/gait.h"
+#include "runtime/gait/gait_limits.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/field_error.h"
 
 namespace anguilla::gait {
 
@@ -39,10 +42,14 @@ class PenaltyCost final : public ceres::CostFunction {
     const Eigen::Map<const Eigen::VectorXd> alpha(parameters[0], na);
     Eigen::VectorXd end;
     const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
-    if (want_jacobian) {
-      flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
-    } else {
-      end = flow_->end_state(alpha, z0_);
+    try {
+      if (want_jacobian) {
+        flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
+      } else {
+        end = flow_->end_state(alpha, z0_);
+      }
+    } catch (const TimeLimitReached&) {
+      return false;  // the iteration callback ends the stage
     }
     if (!end.allFinite()) return false;  // Ceres shrinks the step
     const Eigen::VectorXd error = BasisSolver::state_error(end, target_);
@@ -67,13 +74,14 @@ class PenaltyCost final : public ceres::CostFunction {
 class ProgressCallback final : public ceres::IterationCallback {
  public:
   ProgressCallback(const double* alpha, int na, double gamma, int* iterations,
-                   Clock::time_point start,
+                   Clock::time_point start, double time_limit_s,
                    const std::function<void(const SolveProgress&)>& progress)
       : alpha_(alpha),
         na_(na),
         gamma_(gamma),
         iterations_(iterations),
         start_(start),
+        time_limit_s_(time_limit_s),
         progress_(progress) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
@@ -83,6 +91,8 @@ class ProgressCallback final : public ceres::IterationCallback {
       const double e = std::sqrt(std::max(0.0, 2.0 * summary.cost - j) / gamma_);
       progress_({"penalty", gamma_, *iterations_, j, e, seconds_since(start_)});
     }
+    // Keeps the last accepted iterate (update_state_every_iteration) and stops.
+    if (seconds_since(start_) >= time_limit_s_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -92,8 +102,28 @@ class ProgressCallback final : public ceres::IterationCallback {
   double gamma_;
   int* iterations_;
   Clock::time_point start_;
+  double time_limit_s_;
   const std::function<void(const SolveProgress&)>& progress_;
 };
+
+// Sets a flow's deadline for the scope (solver stages), clears it after.
+class DeadlineScope {
+ public:
+  DeadlineScope(GaitFlow& flow, Clock::time_point deadline) : flow_(flow) {
+    flow_.set_deadline(deadline);
+  }
+  ~DeadlineScope() { flow_.set_deadline(std::nullopt); }
+  DeadlineScope(const DeadlineScope&) = delete;
+  DeadlineScope& operator=(const DeadlineScope&) = delete;
+
+ private:
+  GaitFlow& flow_;
+};
+
+Clock::time_point deadline_of(Clock::time_point start, double time_limit_s) {
+  return start +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_limit_s));
+}
 
 }  // namespace
 
@@ -124,28 +154,28 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
                    options.coarse_steps_per_period > 0
                        ? options.coarse_steps_per_period
                        : default_steps_per_period(basis.period(), 0.5)) {
+  using model::check_range;
+  using model::FieldError;
   const int n = params_.state_dim();
   if (options_.weights.size() == 0) options_.weights = Eigen::VectorXd::Ones(n);
   if (options_.weights.size() != n)
-    throw std::invalid_argument(
-        fmt::format("weights have {} entries, expected {}", options_.weights.size(), n));
+    throw FieldError("weights", fmt::format("`weights` has {} entries, expected {}",
+                                            options_.weights.size(), n));
   for (int i = 0; i < n; ++i)
-    if (!std::isfinite(options_.weights[i]) || options_.weights[i] < 0.0)
-      throw std::invalid_argument(
-          fmt::format("weight[{}] = {} must be finite and >= 0", i, options_.weights[i]));
-  auto positive = [](const char* name, double v) {
-    if (!std::isfinite(v) || v <= 0.0)
-      throw std::invalid_argument(fmt::format("{} = {} must be finite and > 0", name, v));
-  };
-  positive("tolerance", options_.tolerance);
-  positive("gamma_initial", options_.gamma_initial);
-  positive("time_limit_s", options_.time_limit_s);
+    check_range("weights", options_.weights[i], 0.0, kMaxWeight, fmt::format("`weights`[{}]", i));
+  if (options_.weights.head(model::state_index::kR).maxCoeff() <= 0.0)
+    throw FieldError("weights",
+                     "every pose and momentum weight (`weights`[0..5]) is 0: any gait would meet "
+                     "the target");
+  check_range("tolerance", options_.tolerance, kMinTolerance, kMaxTolerance);
+  check_range("time_limit_s", options_.time_limit_s, kMinTimeLimit, kMaxTimeLimit);
+  check_range("gamma_initial", options_.gamma_initial, 1e-12, 1e12);
+  check_range("gamma_max", options_.gamma_max, options_.gamma_initial, 1e20);
+  check_range("gamma_factor", options_.gamma_factor, 1.0 + 1e-9, 1e6);
   if (options_.sqp_finish_gamma > options_.gamma_max)
-    throw std::invalid_argument(fmt::format("sqp_finish_gamma = {} is above gamma_max = {}",
-                                            options_.sqp_finish_gamma, options_.gamma_max));
-  if (!(options_.gamma_factor > 1.0))
-    throw std::invalid_argument(
-        fmt::format("gamma_factor = {} must be > 1", options_.gamma_factor));
+    throw FieldError("sqp_finish_gamma",
+                     fmt::format("`sqp_finish_gamma` = {} is above `gamma_max` = {}",
+                                 options_.sqp_finish_gamma, options_.gamma_max));
 }
 
 void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
@@ -168,174 +198,125 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::V
   so.logging_type = ceres::SILENT;
   so.update_state_every_iteration = true;
   int stage_iterations = 0;
-  ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start, progress);
+  ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start,
+                            options_.time_limit_s, progress);
   so.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  {
+    const DeadlineScope deadline(flow, deadline_of(start, options_.time_limit_s));
+    ceres::Solve(so, &problem, &summary);
+  }
   report->iterations += stage_iterations;
   report->gamma = gamma;
-  if (alpha.allFinite()) {
-    report->alpha = alpha;
-    evaluate(report->alpha, z0, z_target, report);
-  }
+  if (alpha.allFinite()) evaluate(alpha, z0, z_target, report);  // kept only if finite
   report->stages.push_back({gamma, report->j, report->terminal_error, stage_iterations});
 }
 
 bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                              Clock::time_point start, const ProgressFn& progress,
                              SolveReport* report) {
-  // SQP on min |alpha|^2 s.t. c(alpha) = W (z(nT) - z_f) = 0 over the weighted pose and
-  // momentum rows (the shape rows vanish: the shape returns by itself). Each iteration solves
-  // the KKT system [H A^T; A 0] [d; lambda] = [-2 alpha; -c] with A = dc/dalpha and H a damped
-  // BFGS model (Powell) of the Lagrangian's Hessian 2I + sum lambda_i d2c_i, started at 2I:
-  // the curvature term Gauss-Newton leaves out, so convergence is superlinear instead of
-  // linear. A step is accepted when it is finite and lowers the constraint error, or lowers
-  // the cost while at most doubling the constraint error (halved up to eight times otherwise).
-  // Stricter merit-function tests (|alpha|^2 + rho |c|_1) cut steps short near the solution
-  // (the Maratos effect) and took 2-3x more iterations on the paper problems. Done when |c| <=
-  // tolerance / 10 and the KKT residual |2 alpha + A^T lambda| <= 1e-4 |alpha|. On failure the
-  // starting point is restored and the caller goes on with penalty stages.
-  const int n = params_.state_dim();
-  const int na = flow_.alpha_dim();
-  const Eigen::VectorXd& w = options_.weights;
-  std::vector<int> rows;
-  for (int i = 0; i < model::state_index::kR && i < n; ++i)
-    if (w[i] > 0.0) rows.push_back(i);
-  const int k = static_cast<int>(rows.size());
-  Eigen::VectorXd end;
-  Eigen::MatrixXd jac;
-  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
-    if (a) {
-      flow_.end_state_and_jacobian(alpha, z0, &end, &jac);
-    } else {
-      end = flow_.end_state(alpha, z0);
-    }
-    const Eigen::VectorXd e = state_error(end, z_target);
-    c->resize(k);
-    if (a) a->resize(k, na);
-    for (int r = 0; r < k; ++r) {
-      (*c)[r] = w[rows[r]] * e[rows[r]];
-      if (a) a->row(r) = w[rows[r]] * jac.row(rows[r]);
-    }
-    return c->allFinite() && (!a || a->allFinite());
-  };
-
+  // On failure the starting point is restored and the caller goes on with penalty stages.
   const SolveReport before = *report;
-  Eigen::VectorXd alpha = report->alpha, c, c_next, d, lambda;
-  Eigen::MatrixXd a, a_next;
-  Eigen::MatrixXd h = 2.0 * Eigen::MatrixXd::Identity(na, na);
-  Eigen::MatrixXd kkt(na + k, na + k);
-  Eigen::VectorXd rhs(na + k);
-  bool converged = false;
-  int steps = 0;
-  if (constraints(alpha, &c, &a)) {
-    for (int it = 0; it < 60; ++it) {
-      if (seconds_since(start) >= options_.time_limit_s) break;
-      kkt.setZero();
-      kkt.topLeftCorner(na, na) = h;
-      kkt.topRightCorner(na, k) = a.transpose();
-      kkt.bottomLeftCorner(k, na) = a;
-      rhs << -2.0 * alpha, -c;
-      const Eigen::VectorXd sol = kkt.partialPivLu().solve(rhs);
-      if (!sol.allFinite()) break;
-      d = sol.head(na);
-      lambda = sol.tail(k);
-      const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
-      if (c.norm() <= 0.1 * options_.tolerance && kkt_residual <= 1e-4 * alpha.norm()) {
-        converged = true;
-        break;
-      }
-      // Never jump further than the gait's own size (keeps the integration in range).
-      const double cap = std::max(1.0, alpha.norm());
-      if (d.norm() > cap) d *= cap / d.norm();
-      Eigen::VectorXd next;
-      bool accepted = false;
-      for (double scale = 1.0; scale > 0.003; scale *= 0.5) {
-        next = alpha + scale * d;
-        if (constraints(next, &c_next, nullptr) &&
-            (c_next.norm() <= c.norm() ||
-             (next.squaredNorm() < alpha.squaredNorm() && c_next.norm() <= 2.0 * c.norm()))) {
-          accepted = true;
-          break;
-        }
-      }
-      if (!accepted || !constraints(next, &c_next, &a_next)) break;
-      // Damped BFGS update of H with the Lagrangian's gradient change at the new multipliers.
-      const Eigen::VectorXd step = next - alpha;
-      Eigen::VectorXd y = 2.0 * step + (a_next - a).transpose() * lambda;
-      const Eigen::VectorXd hs = h * step;
-      const double shs = step.dot(hs);
-      double sy = step.dot(y);
-      if (sy < 0.2 * shs) {
-        const double theta = 0.8 * shs / (shs - sy);
-        y = theta * y + (1.0 - theta) * hs;
-        sy = step.dot(y);
-      }
-      if (shs > 1e-300 && sy > 1e-300) h += y * y.transpose() / sy - hs * hs.transpose() / shs;
-      alpha = next;
-      c = c_next;
-      a = a_next;
-      ++steps;
-      ++report->iterations;
-      if (progress)
-        progress(
-            {"sqp", 0.0, report->iterations, alpha.squaredNorm(), c.norm(), seconds_since(start)});
-    }
+  SqpResult result;
+  {
+    const DeadlineScope deadline(flow_, deadline_of(start, options_.time_limit_s));
+    result = gait::sqp_finish(
+        flow_, {z0, z_target, options_.weights, options_.tolerance}, report->alpha, options_.sqp,
+        [&] { return seconds_since(start) >= options_.time_limit_s; },
+        [&](const Eigen::VectorXd& alpha, double constraint_error) {
+          ++report->iterations;
+          if (progress)
+            progress({"sqp", 0.0, report->iterations, alpha.squaredNorm(), constraint_error,
+                      seconds_since(start)});
+        });
   }
-  if (converged || (steps > 0 && c.allFinite())) {
-    report->alpha = alpha;
-    evaluate(report->alpha, z0, z_target, report);
-  }
-  const bool reached = converged && report->terminal_error <= options_.tolerance;
+  if (result.converged || result.steps > 0) evaluate(result.alpha, z0, z_target, report);
+  const bool reached = result.converged && report->terminal_error <= options_.tolerance;
   if (!reached) {
     const int iterations = report->iterations;
     *report = before;
     report->iterations = iterations;
   }
-  report->stages.push_back({0.0, report->j, report->terminal_error, steps});
+  report->stages.push_back({0.0, report->j, report->terminal_error, result.steps});
   return reached;
 }
 
-void BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+bool BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
                            const Eigen::VectorXd& z_target, SolveReport* report) {
-  report->end_state = flow_.end_state(alpha, z0);
+  const Eigen::VectorXd end = flow_.end_state(alpha, z0);
+  if (!end.allFinite()) return false;
+  report->alpha = alpha;
+  report->end_state = end;
   report->component_error = state_error(report->end_state, z_target);
   report->terminal_error = options_.weights.cwiseProduct(report->component_error).norm();
   report->j = alpha.squaredNorm();
+  return true;
+}
+
+void BasisSolver::check_resolution(const Eigen::VectorXd& z0,
+                                   const Eigen::VectorXd& z_target) const {
+  // The terminal error of component i cannot be resolved below the spacing of the doubles
+  // near z0[i] and z_target[i]: there z - z_f rounds, and a target 1 away from x = 1e308 is
+  // x itself (a "success" with J = 0). Demand 16 representable steps inside the tolerance.
+  const Eigen::VectorXd& w = options_.weights;
+  for (int i = 0; i < z0.size(); ++i) {
+    if (w[i] <= 0.0) continue;
+    auto spacing = [](double x) {
+      return std::nextafter(std::abs(x), std::numeric_limits<double>::infinity()) - std::abs(x);
+    };
+    const double step = std::max(spacing(z0[i]), spacing(z_target[i]));
+    if (16.0 * w[i] * step > options_.tolerance) {
+      const bool start = spacing(z0[i]) >= spacing(z_target[i]);
+      throw model::FieldError(
+          start ? "z0" : "z_target",
+          fmt::format("`{}`[{}] = {}: doubles there are {:.3g} apart, too coarse for `tolerance` "
+                      "= {:g} (weight {:g}), so the terminal error would round away; move the "
+                      "origin closer",
+                      start ? "z0" : "z_target", i, start ? z0[i] : z_target[i], step,
+                      options_.tolerance, w[i]));
+    }
+  }
 }
 
 SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                                const Eigen::VectorXd& alpha0,
                                const std::function<void(const SolveProgress&)>& progress) {
-  const auto start = Clock::now();
+  const auto start = options_.clock_start.value_or(Clock::now());
   const int n = params_.state_dim();
   const int na = flow_.alpha_dim();
   const int s = params_.shape_dim();
-  auto check = [&](const char* name, const Eigen::VectorXd& v, int size) {
-    if (v.size() != size)
-      throw std::invalid_argument(
-          fmt::format("{} has {} entries, expected {}", name, v.size(), size));
-    for (int i = 0; i < size; ++i)
-      if (!std::isfinite(v[i]))
-        throw std::invalid_argument(fmt::format("{}[{}] = {} is not finite", name, i, v[i]));
-  };
-  check("z0", z0, n);
-  check("z_target", z_target, n);
-  if (alpha0.size() != 0) check("alpha0", alpha0, na);
+  check_state("z0", z0, params_);
+  if (z_target.size() != n)
+    throw model::FieldError(
+        "z_target", fmt::format("`z_target` has {} entries, expected {}", z_target.size(), n));
+  for (int i = 0; i < n; ++i)
+    model::check_range("z_target", z_target[i], -2.0 * kMaxPosition, 2.0 * kMaxPosition,
+                       fmt::format("`z_target`[{}]", i));
+  if (alpha0.size() != 0) {
+    if (alpha0.size() != na)
+      throw model::FieldError(
+          "alpha0", fmt::format("`alpha0` has {} entries, expected {}", alpha0.size(), na));
+    check_alpha(alpha0, "alpha0");
+  }
   const Eigen::VectorXd& w = options_.weights;
   for (int j = 0; j < s; ++j) {
     const int i = model::state_index::kR + j;
     const double gap = z_target[i] - z0[i];
     if (w[i] > 0.0 && std::abs(gap) > 1e-9)
-      throw std::invalid_argument(fmt::format(
-          "target joint angle r[{}] = {} differs from the start {} by {}: periodic basis inputs "
-          "return the shape after every period, so no gait reaches it",
-          j, z_target[i], z0[i], gap));
+      throw model::FieldError(
+          "z_target",
+          fmt::format("target joint angle `z_target`[{}] = {} differs from the start {} by {}: "
+                      "periodic basis inputs return the shape after every period, so no gait "
+                      "reaches it",
+                      i, z_target[i], z0[i], gap));
   }
+  check_resolution(z0, z_target);
 
   SolveReport report;
-  report.alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
-  evaluate(report.alpha, z0, z_target, &report);
+  const Eigen::VectorXd start_alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
+  if (!evaluate(start_alpha, z0, z_target, &report))
+    throw divergence_error(params_, Gait{basis_, s, start_alpha}, options_.periods,
+                           flow_.steps_per_period());
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
 
   // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP

@@ -9,11 +9,12 @@
 ///   [alpha; sqrt(gamma) W (z(nT) - z_f)]   (heading error wrapped to (-pi, pi]).
 /// gamma rises by `gamma_factor` from `gamma_initial`, each stage warm-started from the last,
 /// until the terminal error |W (z(nT) - z_f)| is at most `tolerance`. The finish replaces
-/// the later penalty stages by the exact terminal constraint: SQP on
+/// the later penalty stages by the exact terminal constraint (sqp_finish.h): SQP on
 /// min |alpha|^2 s.t. W (z(nT) - z_f) = 0 with a damped BFGS Lagrangian Hessian, which
 /// converges superlinearly where the penalty's Gauss-Newton steps converge only linearly
 /// (they ignore the end state's curvature times the multipliers). If the SQP stalls, the
-/// penalty stages continue from where they were.
+/// penalty stages continue from where they were. The time limit holds inside evaluations too
+/// (GaitFlow::set_deadline): a solve returns within a fraction of a second of it.
 ///
 /// Example:
 ///   BasisSolver solver(params, FourierBasis(5, 2 * pi), {});
@@ -22,6 +23,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,7 @@
 
 #include "runtime/gait/fourier_basis.h"
 #include "runtime/gait/gait_flow.h"
+#include "runtime/gait/sqp_finish.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
@@ -49,6 +52,8 @@ struct SolveOptions {
   double tolerance = 1e-6;
   /// Try the SQP finish after the stage at this gamma (0: penalty only).
   double sqp_finish_gamma = 1e3;
+  /// The SQP finish's constants (sqp_finish.h).
+  SqpOptions sqp;
   int max_iterations_per_stage = 100;
   /// Ceres' relative cost-change stop per stage. Gauss-Newton converges only linearly here
   /// (it ignores the end state's curvature times the multipliers), so a tight value costs many
@@ -57,8 +62,12 @@ struct SolveOptions {
   /// Wall-clock cap for the whole solve [s]; past it the best gait so far is returned with
   /// success = false.
   double time_limit_s = 30.0;
-  /// Per-component weights W (state_dim entries, >= 0; empty = all ones). A zero leaves that
-  /// component of the end state free.
+  /// Where time_limit_s counts from (default: the call to solve()). A command sets its own
+  /// start, so that setting up the problem counts against the limit too.
+  std::optional<std::chrono::steady_clock::time_point> clock_start;
+  /// Per-component weights W (state_dim entries in [0, kMaxWeight]; empty = all ones). A
+  /// zero leaves that component of the end state free; at least one pose or momentum weight
+  /// must be > 0.
   Eigen::VectorXd weights;
 };
 
@@ -95,13 +104,17 @@ struct SolveReport {
 
 class BasisSolver {
  public:
+  /// Throws model::FieldError naming the option field (`weights`, `tolerance`,
+  /// `time_limit_s`, `periods`, `steps_per_period`, ...) outside its range (gait_limits.h).
   BasisSolver(const model::EelParameters& params, const FourierBasis& basis,
               const SolveOptions& options);
 
   /// Solves P(N, gamma) from z0 towards z_target, starting from alpha0 (empty: zeros).
-  /// Throws std::invalid_argument for malformed input (sizes, NaN, a target shape different
-  /// from z0's: basis inputs always return the shape). Unreachable targets are not thrown:
-  /// they come back with success = false and the best gait found.
+  /// Throws model::FieldError for malformed input: sizes, values out of range, a target shape
+  /// different from z0's (basis inputs always return the shape), a start or target so large
+  /// that doubles there are too coarse for the tolerance (the error would round to zero), a
+  /// start gait that diverges on the model. Unreachable targets are not thrown: they come back
+  /// with success = false and the best gait found.
   SolveReport solve(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                     const Eigen::VectorXd& alpha0,
                     const std::function<void(const SolveProgress&)>& progress = {});
@@ -119,9 +132,13 @@ class BasisSolver {
                          const ProgressFn& progress, SolveReport* report);
   bool sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                   Clock::time_point start, const ProgressFn& progress, SolveReport* report);
-  /// Sets report's alpha-dependent fields (end state, errors, J) for alpha on the fine model.
-  void evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+  /// Sets report's alpha-dependent fields (end state, errors, J) for alpha on the fine model
+  /// (to the end, whatever the deadline). False (and report unchanged) if not finite.
+  bool evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
                 const Eigen::VectorXd& z_target, SolveReport* report);
+  /// Throws model::FieldError if a weighted component of z0 or z_target is so large that
+  /// neighbouring doubles are too far apart for the tolerance.
+  void check_resolution(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target) const;
 
   model::EelParameters params_;
   FourierBasis basis_;

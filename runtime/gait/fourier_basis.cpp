@@ -7,21 +7,28 @@
 
 #include <fmt/format.h>
 
+#include "runtime/gait/gait_limits.h"
+
 namespace anguilla::gait {
 
 FourierBasis::FourierBasis(int harmonics, double period) : harmonics_(harmonics), period_(period) {
-  if (harmonics < 1 || harmonics > 64)
-    throw std::invalid_argument(fmt::format("harmonics = {}: must be in 1..64", harmonics));
-  if (!std::isfinite(period) || period <= 0.0)
-    throw std::invalid_argument(fmt::format("period = {}: must be finite and > 0", period));
+  check_basis(harmonics, period);
   omega_ = 2.0 * std::numbers::pi / period;
   scale_ = std::sqrt(2.0 / period);
 }
 
 void FourierBasis::values(double t, double* out) const {
+  // sin(f x), cos(f x) by rotating (sin x, cos x) f - 1 times: one sin and one cos per call
+  // (the flow tabulates 2 x 2F values per RK4 step); the rounding grows like f eps, 1e-14 at
+  // F = 64.
+  const double s1 = std::sin(omega_ * t), c1 = std::cos(omega_ * t);
+  double s = s1, c = c1;
   for (int f = 1; f <= harmonics_; ++f) {
-    out[f - 1] = scale_ * std::sin(f * omega_ * t);
-    out[harmonics_ + f - 1] = scale_ * std::cos(f * omega_ * t);
+    out[f - 1] = scale_ * s;
+    out[harmonics_ + f - 1] = scale_ * c;
+    const double next_s = s * c1 + c * s1;
+    c = c * c1 - s * s1;
+    s = next_s;
   }
 }
 

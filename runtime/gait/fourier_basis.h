@@ -23,7 +23,8 @@ inline constexpr double kPaperPeriod = 6.283185307179586;
 
 class FourierBasis {
  public:
-  /// harmonics F >= 1, period T > 0 [time units of the model]. Throws std::invalid_argument.
+  /// harmonics F and period T [time units of the model] in the ranges of gait_limits.h.
+  /// Throws model::FieldError naming `harmonics` or `period`.
   FourierBasis(int harmonics, double period);
 
   int harmonics() const { return harmonics_; }

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "runtime/gait/gait_limits.h"
+#include "runtime/model/field_error.h"
 #include "runtime/model/integrators.h"
 #include "runtime/model/reduced_dynamics.h"
 
@@ -13,12 +15,16 @@ namespace anguilla::gait {
 
 void Gait::validate() const {
   if (alpha.size() != joints * basis.per_joint())
-    throw std::invalid_argument(fmt::format("gait alpha has {} entries, expected {} joints x {}",
-                                            alpha.size(), joints, basis.per_joint()));
-  for (int k = 0; k < alpha.size(); ++k)
-    if (!std::isfinite(alpha[k]))
-      throw std::invalid_argument(fmt::format("gait alpha[{}] = {} is not finite", k, alpha[k]));
+    throw model::FieldError("alpha", fmt::format("`alpha` has {} entries, expected {} joints x {}",
+                                                 alpha.size(), joints, basis.per_joint()));
+  check_alpha(alpha);
 }
+
+namespace {
+// The adaptive reference takes ~2000 accepted steps per period of a wave at 1e-12; a gait
+// that needs 1000x more is not one the model can follow.
+constexpr long kMaxAdaptiveSteps = 2'000'000;
+}  // namespace
 
 Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& gait,
                               const Eigen::VectorXd& z0, const SimulationOptions& options,
@@ -26,43 +32,56 @@ Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& ga
   params.validate();
   gait.validate();
   if (gait.joints != params.shape_dim())
-    throw std::invalid_argument(
-        fmt::format("gait has {} joints, the eel has {}", gait.joints, params.shape_dim()));
-  if (z0.size() != params.state_dim())
-    throw std::invalid_argument(
-        fmt::format("z0 has {} entries, expected {}", z0.size(), params.state_dim()));
-  if (options.periods < 1)
-    throw std::invalid_argument(fmt::format("periods = {} must be >= 1", options.periods));
+    throw model::FieldError("alpha", fmt::format("the gait has {} joints, the eel has {}",
+                                                 gait.joints, params.shape_dim()));
+  check_state("z0", z0, params);
+  const int steps = options.steps_per_period > 0 ? options.steps_per_period
+                                                 : default_steps_per_period(gait.basis.period());
+  check_integration(gait.basis.period(), options.periods, steps);
 
   using Vec = model::StateVector<double>;
+  const int per_joint = gait.basis.per_joint();
   const auto rhs = [&](double t, const Vec& z, Vec& zdot) {
-    const Eigen::VectorXd u = gait.velocity(t);
-    model::state_derivative(params, z.data(), u.data(), zdot.data());
+    double phi[2 * kMaxHarmonics];
+    double u[model::kMaxLinks];
+    gait.basis.values(t, phi);
+    FourierBasis::combine(gait.alpha.data(), gait.joints, per_joint, phi, u);
+    model::state_derivative(params, z.data(), u, zdot.data());
   };
   std::function<void(double, const Vec&)> obs;
   if (observer) obs = [&](double t, const Vec& z) { observer(t, Eigen::VectorXd(z)); };
   const double t1 = options.periods * gait.basis.period();
-  const int steps = options.steps_per_period > 0 ? options.steps_per_period
-                                                 : default_steps_per_period(gait.basis.period());
   const Vec start = z0;
   Vec end;
   if (options.adaptive) {
-    end = model::integrate_adaptive(rhs, start, 0.0, t1, model::AdaptiveOptions{}, nullptr, obs);
+    model::AdaptiveOptions adaptive;
+    adaptive.max_steps = kMaxAdaptiveSteps;
+    try {
+      end = model::integrate_adaptive(rhs, start, 0.0, t1, adaptive, nullptr, obs);
+    } catch (const std::runtime_error& e) {
+      throw model::FieldError(
+          "alpha", fmt::format("the reference integrator cannot follow the gait ({}): the joint "
+                               "velocities (`alpha`, largest |alpha_k| = {:.3g}) are too fast "
+                               "for the model",
+                               e.what(), gait.alpha.lpNorm<Eigen::Infinity>()));
+    }
   } else {
     end = model::integrate_rk4(rhs, start, 0.0, t1, options.periods * steps, obs);
   }
-  if (!end.allFinite()) {
-    if (options.adaptive)
-      throw std::runtime_error(fmt::format(
-          "the simulation diverged (non-finite state within {} periods): the gait's inputs are "
-          "too large for the model",
-          options.periods));
-    throw std::runtime_error(fmt::format(
-        "the simulation diverged (non-finite state after {} periods): the drag makes the "
-        "momentum equation stiff, raise the RK4 steps per period above {}",
-        options.periods, steps));
-  }
+  if (!end.allFinite()) throw divergence_error(params, gait, options.periods, steps);
   return Eigen::VectorXd(end);
+}
+
+model::FieldError divergence_error(const model::EelParameters& params, const Gait& gait,
+                                   int periods, int steps_per_period) {
+  return model::FieldError(
+      "steps_per_period",
+      fmt::format("the simulation diverged (a non-finite state within `periods` = {}): with "
+                  "`steps_per_period` = {} RK4 steps (h = {:.3g}) the drag (`mu_perp` = {:g}, "
+                  "`mu_par` = {:g}) is too stiff or the joint velocities (`alpha`, largest "
+                  "|alpha_k| = {:.3g}) too fast; raise `steps_per_period` or lower `alpha`",
+                  periods, steps_per_period, gait.basis.period() / steps_per_period, params.mu_perp,
+                  params.mu_par, gait.alpha.lpNorm<Eigen::Infinity>()));
 }
 
 int default_steps_per_period(double period, double scale) {
@@ -72,8 +91,8 @@ int default_steps_per_period(double period, double scale) {
 
 Eigen::VectorXd rest_state(const model::EelParameters& params, const Eigen::VectorXd& r0) {
   if (r0.size() != params.shape_dim())
-    throw std::invalid_argument(
-        fmt::format("shape has {} entries, expected {}", r0.size(), params.shape_dim()));
+    throw model::FieldError(
+        "shape", fmt::format("`shape` has {} entries, expected {}", r0.size(), params.shape_dim()));
   Eigen::VectorXd z = Eigen::VectorXd::Zero(params.state_dim());
   z.tail(params.shape_dim()) = r0;
   return z;

@@ -8,6 +8,7 @@
 
 #include "runtime/gait/fourier_basis.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/field_error.h"
 
 namespace anguilla::gait {
 
@@ -24,7 +25,8 @@ struct Gait {
   Eigen::VectorXd shape(const Eigen::VectorXd& r0, double t) const {
     return r0 + basis.displacement(alpha, joints, t);
   }
-  /// Throws std::invalid_argument if alpha's size does not match or holds NaN/inf.
+  /// Throws model::FieldError (`alpha`) if alpha's size does not match or an entry is not
+  /// finite or beyond kMaxAlpha (gait_limits.h).
   void validate() const;
 };
 
@@ -47,9 +49,16 @@ int default_steps_per_period(double period, double scale = 1.0);
 using StateObserver = std::function<void(double t, const Eigen::VectorXd& z)>;
 
 /// z(periods * T) from z0 under the gait. `observer` sees every step (RK4) or accepted step.
+/// Throws model::FieldError for input outside gait_limits.h and for a simulation that
+/// diverges (divergence_error).
 Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& gait,
                               const Eigen::VectorXd& z0, const SimulationOptions& options = {},
                               const StateObserver& observer = {});
+
+/// The error of a simulation that left the finite numbers: names the step count, the drag
+/// and the largest coefficient, and says what to change (field `steps_per_period`).
+model::FieldError divergence_error(const model::EelParameters& params, const Gait& gait,
+                                   int periods, int steps_per_period);
 
 /// The rest state at the origin with shape r0: z = (0, 0, 0, 0, 0, 0, r0).
 Eigen::VectorXd rest_state(const model::EelParameters& params, const Eigen::VectorXd& r0);

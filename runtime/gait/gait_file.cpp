@@ -1,10 +1,15 @@
 #include "runtime/gait/gait_file.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "runtime/gait/gait_limits.h"
+#include "runtime/model/field_error.h"
 
 namespace anguilla::gait {
 
@@ -16,80 +21,100 @@ json to_json(const Eigen::VectorXd& v) {
   return a;
 }
 
+std::string json_error_text(const json::exception& e) {
+  // "[json.exception.parse_error.101] parse error at line 1, column 5: ...": the bracketed id
+  // says nothing to a user; the message itself may quote a long token, so it is capped.
+  std::string_view what = e.what();
+  if (what.starts_with("[json.exception.")) {
+    const auto close = what.find("] ");
+    if (close != std::string_view::npos) what.remove_prefix(close + 2);
+  }
+  return model::abbreviate(what, 200);
+}
+
+std::string brief(const json& value) { return model::abbreviate(value.dump(), 40); }
+
 Eigen::VectorXd vector_from_json(const json& j, const std::string& what) {
   if (!j.is_array())
-    throw std::invalid_argument(fmt::format("{} must be an array of numbers", what));
+    throw model::FieldError(what,
+                            fmt::format("`{}` = {} is not an array of numbers", what, brief(j)));
   Eigen::VectorXd v(j.size());
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_number())
-      throw std::invalid_argument(fmt::format("{}[{}] = {} is not a number", what, i, j[i].dump()));
+      throw model::FieldError(what,
+                              fmt::format("`{}`[{}] = {} is not a number", what, i, brief(j[i])));
     v[i] = j[i].get<double>();
     if (!std::isfinite(v[i]))
-      throw std::invalid_argument(fmt::format("{}[{}] = {} is not finite", what, i, v[i]));
+      throw model::FieldError(what, fmt::format("`{}`[{}] = {} is not finite", what, i, v[i]));
   }
   return v;
 }
 
 namespace {
 
-// Typed, range-checked field readers: every error names the field and the value.
+using model::FieldError;
+
+// Typed, range-checked field readers: every error names the field (`key`, or `model.key` in
+// the model object) and the value.
 class Fields {
  public:
   /// `owner` names the object in "has no" errors ("gait file", "model"); `key_prefix` is put
-  /// before every key in value errors ("" or "model.").
+  /// before every key ("" or "model.").
   Fields(const json& j, std::string owner, std::string key_prefix = "")
       : j_(j), owner_(std::move(owner)), prefix_(std::move(key_prefix)) {}
 
   bool has(const char* key) const { return j_.contains(key); }
   const json& need(const char* key) const {
     if (!j_.contains(key))
-      throw std::invalid_argument(fmt::format("{} has no \"{}\"", owner_, key));
+      throw FieldError(name(key), fmt::format("{} has no `{}`", owner_, name(key)));
     return j_[key];
   }
   int integer(const char* key, int fallback, long min, long max) const {
     if (!j_.contains(key)) return fallback;
     const json& v = j_[key];
     if (!v.is_number_integer())
-      throw std::invalid_argument(
-          fmt::format("{}{} = {} is not an integer", prefix_, key, v.dump()));
+      throw FieldError(name(key), fmt::format("`{}` = {} is not an integer", name(key), brief(v)));
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long>(max))
+      model::check_range(name(key), static_cast<double>(v.get<unsigned long long>()),
+                         static_cast<double>(min), static_cast<double>(max));
     const long long x = v.get<long long>();
-    if (x < min || x > max)
-      throw std::invalid_argument(
-          fmt::format("{}{} = {} is outside {}..{}", prefix_, key, x, min, max));
+    model::check_range<long long>(name(key), x, min, max);
     return static_cast<int>(x);
   }
   double number(const char* key, double fallback) const {
     if (!j_.contains(key)) return fallback;
     const json& v = j_[key];
     if (!v.is_number())
-      throw std::invalid_argument(fmt::format("{}{} = {} is not a number", prefix_, key, v.dump()));
+      throw FieldError(name(key), fmt::format("`{}` = {} is not a number", name(key), brief(v)));
     return v.get<double>();
   }
   bool boolean(const char* key, bool fallback) const {
     if (!j_.contains(key)) return fallback;
     if (!j_[key].is_boolean())
-      throw std::invalid_argument(
-          fmt::format("{}{} = {} is not true/false", prefix_, key, j_[key].dump()));
+      throw FieldError(name(key),
+                       fmt::format("`{}` = {} is not true/false", name(key), brief(j_[key])));
     return j_[key].get<bool>();
   }
   std::string text(const char* key) const {
     if (!j_.contains(key)) return {};
     if (!j_[key].is_string())
-      throw std::invalid_argument(
-          fmt::format("{}{} = {} is not a string", prefix_, key, j_[key].dump()));
+      throw FieldError(name(key),
+                       fmt::format("`{}` = {} is not a string", name(key), brief(j_[key])));
     return j_[key].get<std::string>();
   }
   /// An optional state-sized vector.
   Eigen::VectorXd state(const char* key, int size) const {
     if (!j_.contains(key)) return {};
-    Eigen::VectorXd v = vector_from_json(j_[key], key);
+    Eigen::VectorXd v = vector_from_json(j_[key], name(key));
     if (v.size() != size)
-      throw std::invalid_argument(
-          fmt::format("{}{} has {} entries, expected {}", prefix_, key, v.size(), size));
+      throw FieldError(name(key),
+                       fmt::format("`{}` has {} entries, expected {}", name(key), v.size(), size));
     return v;
   }
 
  private:
+  std::string name(const char* key) const { return prefix_ + key; }
+
   const json& j_;
   std::string owner_, prefix_;
 };
@@ -104,7 +129,8 @@ json model_to_json(const model::EelParameters& p) {
 }
 
 model::EelParameters model_from_json(const json& j) {
-  if (!j.is_object()) throw std::invalid_argument("model must be an object");
+  if (!j.is_object())
+    throw FieldError("model", fmt::format("`model` = {} is not an object", brief(j)));
   const Fields fields(j, "model", "model.");
   model::EelParameters p;
   p.n_links = fields.integer("n_links", p.n_links, 3, model::kMaxLinks);
@@ -114,8 +140,12 @@ model::EelParameters model_from_json(const json& j) {
   p.inertia = fields.number("inertia", p.inertia);
   p.mu_perp = fields.number("mu_perp", p.mu_perp);
   p.mu_par = fields.number("mu_par", p.mu_par);
-  if (fields.has("drag")) p.drag = model::drag_law_from_string(fields.text("drag"));
-  p.validate();
+  try {
+    if (fields.has("drag")) p.drag = model::drag_law_from_string(fields.text("drag"));
+    p.validate();
+  } catch (const FieldError& e) {  // the model's own field names, as the file spells them
+    throw FieldError("model." + e.field(), e.render({{e.field(), "model." + e.field()}}));
+  }
   return p;
 }
 
@@ -131,7 +161,9 @@ json to_json(const GaitFile& f) {
             {"success", f.success},
             {"message", f.message},
             {"periods", f.periods},
-            {"steps_per_period", f.steps_per_period},
+            {"steps_per_period", f.steps_per_period > 0
+                                     ? f.steps_per_period
+                                     : default_steps_per_period(f.gait.basis.period())},
             {"weights", to_json(f.weights)},
             {"component_error", to_json(f.component_error)},
             {"iterations", f.iterations},
@@ -146,25 +178,33 @@ json to_json(const GaitFile& f) {
 }
 
 GaitFile gait_file_from_json(const json& j) {
-  if (!j.is_object()) throw std::invalid_argument("a gait file is a JSON object");
-  const Fields fields(j, "gait file");
+  if (!j.is_object())
+    throw FieldError("gait file", fmt::format("a gait file is a JSON object, not {}", brief(j)));
+  const Fields fields(j, "the gait file");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
   const int n = f.params.state_dim();
   fields.need("harmonics");
   fields.need("period");
-  f.gait.basis = FourierBasis(fields.integer("harmonics", 0, 1, 64), fields.number("period", 0.0));
+  f.gait.basis = FourierBasis(fields.integer("harmonics", 0, kMinHarmonics, kMaxHarmonics),
+                              fields.number("period", 0.0));
   f.gait.joints = f.params.shape_dim();
   f.gait.alpha = vector_from_json(fields.need("alpha"), "alpha");
   f.gait.validate();
   fields.need("z0");
   f.z0 = fields.state("z0", n);
+  check_state("z0", f.z0, f.params);
   f.z_target = fields.state("z_target", n);
   f.zT = fields.state("zT", n);
   f.weights = fields.state("weights", n);
+  for (int i = 0; i < f.weights.size(); ++i)
+    model::check_range("weights", f.weights[i], 0.0, kMaxWeight, fmt::format("`weights`[{}]", i));
   f.component_error = fields.state("component_error", n);
-  f.periods = fields.integer("periods", 1, 1, 10000);
-  f.steps_per_period = fields.integer("steps_per_period", 0, 0, 1'000'000);
+  f.periods = fields.integer("periods", 1, kMinPeriods, kMaxPeriods);
+  f.steps_per_period =
+      fields.integer("steps_per_period", default_steps_per_period(f.gait.basis.period()),
+                     kMinStepsPerPeriod, kMaxStepsPerPeriod);
+  check_integration(f.gait.basis.period(), f.periods, f.steps_per_period);
   f.primitive = fields.text("primitive");
   f.j = fields.number("j", f.gait.cost());
   f.terminal_error = fields.number("terminal_error", 0.0);
@@ -177,36 +217,55 @@ GaitFile gait_file_from_json(const json& j) {
   if (j.contains("wave")) {
     const json& w = j["wave"];
     if (!w.is_object() || !w.contains("alpha") || !w.contains("z0"))
-      throw std::invalid_argument("wave must be an object with alpha and z0");
+      throw FieldError("wave",
+                       fmt::format("`wave` = {} is not an object with alpha and z0", brief(w)));
     f.wave_alpha = vector_from_json(w["alpha"], "wave.alpha");
     f.wave_z0 = vector_from_json(w["z0"], "wave.z0");
-    if (f.wave_alpha.size() != f.gait.alpha.size() || f.wave_z0.size() != f.z0.size())
-      throw std::invalid_argument("wave.alpha / wave.z0 sizes do not match alpha / z0");
+    if (f.wave_alpha.size() != f.gait.alpha.size())
+      throw FieldError("wave.alpha", fmt::format("`wave.alpha` has {} entries, `alpha` {}",
+                                                 f.wave_alpha.size(), f.gait.alpha.size()));
+    check_alpha(f.wave_alpha, "wave.alpha");
+    check_state("wave.z0", f.wave_z0, f.params);
   }
   return f;
 }
 
 GaitFile read_gait_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("{}: cannot open the gait file", path));
+  if (!in)
+    throw std::invalid_argument(
+        fmt::format("{}: cannot open the gait file: {}", path, std::strerror(errno)));
   json j;
   try {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
-    throw std::invalid_argument(fmt::format("{}: not valid JSON: {}", path, e.what()));
+    throw std::invalid_argument(fmt::format("{}: not valid JSON: {}", path, json_error_text(e)));
   }
   try {
     return gait_file_from_json(j);
+  } catch (const FieldError& e) {
+    throw e.prefixed(path + ": ");
   } catch (const std::exception& e) {
     throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
   }
 }
 
 void write_gait_file(const std::string& path, const GaitFile& file) {
+  const json j = to_json(file);
+  try {
+    gait_file_from_json(j);  // what is written must read back: the same checks as simulate's
+  } catch (const std::exception& e) {
+    throw std::runtime_error(
+        fmt::format("{}: not written, the gait would not read back: {}", path, e.what()));
+  }
   std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot write the gait file", path));
-  out << to_json(file).dump(2) << "\n";
-  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+  if (!out)
+    throw std::runtime_error(
+        fmt::format("{}: cannot write the gait file: {}", path, std::strerror(errno)));
+  out << j.dump(2) << "\n";
+  out.flush();
+  if (!out)
+    throw std::runtime_error(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
 }
 
 }  // namespace anguilla::gait

@@ -39,17 +39,25 @@ struct GaitFile {
 };
 
 nlohmann::json to_json(const Eigen::VectorXd& v);
-/// Reads a numeric array; throws std::invalid_argument naming `what` and the bad entry.
+/// Reads a numeric array; throws model::FieldError naming the field `what` and the bad entry
+/// (quoted at most 40 characters long).
 Eigen::VectorXd vector_from_json(const nlohmann::json& j, const std::string& what);
+/// A JSON library error as one line for a user: without nlohmann's "[json.exception...]"
+/// tag, capped at 200 characters (a parse error quotes the token it stopped at).
+std::string json_error_text(const nlohmann::json::exception& e);
 
 nlohmann::json model_to_json(const model::EelParameters& params);
 model::EelParameters model_from_json(const nlohmann::json& j);
 
+/// steps_per_period 0 is written as the count it stands for.
 nlohmann::json to_json(const GaitFile& file);
-/// Throws std::invalid_argument naming the field that is missing or malformed.
+/// Throws model::FieldError naming the field that is missing, malformed or out of the ranges
+/// every gait command shares (gait_limits.h: harmonics, period, periods, steps_per_period,
+/// alpha, z0, the model).
 GaitFile gait_file_from_json(const nlohmann::json& j);
 
-/// File I/O; errors name the path (and the JSON parser's line and column).
+/// File I/O; errors name the path (and the JSON parser's line and column). A file that would
+/// not read back (gait_file_from_json) is not written.
 GaitFile read_gait_file(const std::string& path);
 void write_gait_file(const std::string& path, const GaitFile& file);
 

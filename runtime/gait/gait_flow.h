@@ -10,6 +10,9 @@
 /// integrator with Jets over alpha gives the same numbers (gait_flow_autodiff.h, used as
 /// the test of this one); tests/benchmarks/gait_benchmark.cpp compares their speed.
 
+#include <chrono>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,10 +22,24 @@
 
 namespace anguilla::gait {
 
+/// Thrown by an evaluation still running when the deadline (set_deadline) passed.
+class TimeLimitReached : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class GaitFlow {
  public:
+  /// Throws model::FieldError for periods or steps outside gait_limits.h.
   GaitFlow(const model::EelParameters& params, const FourierBasis& basis, int periods,
            int steps_per_period);
+
+  /// While set, an evaluation that is still running at `deadline` throws TimeLimitReached
+  /// (the clock is read every 32 RK4 steps): a solver's time limit holds inside one long
+  /// evaluation too. std::nullopt (the default) evaluates to the end.
+  void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
+    deadline_ = deadline;
+  }
 
   int state_dim() const { return params_.state_dim(); }
   int alpha_dim() const { return joints_ * basis_.per_joint(); }
@@ -44,6 +61,7 @@ class GaitFlow {
     return basis_table_.data() + half_step * basis_.per_joint();
   }
   void joint_velocity(const Eigen::VectorXd& alpha, int half_step, double* u) const;
+  void check_deadline(int step) const;
 
   model::EelParameters params_;
   FourierBasis basis_;
@@ -52,6 +70,7 @@ class GaitFlow {
   int steps_;
   double h_;
   std::vector<double> basis_table_;
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
   // Work buffers for end_state_and_jacobian.
   using PoseMomentumRows = Eigen::Matrix<double, 6, Eigen::Dynamic>;  // rows of g and p
   Eigen::MatrixXd jz_, ju_, sens_r_, stage_r_;

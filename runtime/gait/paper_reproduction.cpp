@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "runtime/gait/gait_limits.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::gait {
@@ -66,7 +67,7 @@ std::vector<ConvergenceRow> convergence_study(const model::EelParameters& params
       o.gamma_initial = gamma;
       o.sqp_finish_gamma = 0.0;
       o.gamma_max = gamma;
-      o.tolerance = 1e-300;  // never "done" early: this is P(N, gamma) itself
+      o.tolerance = kMinTolerance;  // one stage at exactly gamma whatever the error
       BasisSolver solver(params, problem.wave.gait.basis, o);
       const SolveReport report = solver.solve(problem.z0, problem.z_target, alpha);
       alpha = report.alpha;

@@ -7,43 +7,43 @@
 #include <fmt/format.h>
 
 #include "runtime/gait/gait_flow.h"
+#include "runtime/gait/gait_limits.h"
+#include "runtime/model/field_error.h"
 
 namespace anguilla::gait {
 
 PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
                                         const PrimitiveRequest& request) {
   namespace si = model::state_index;
+  using model::FieldError;
   const char* name = to_string(request.primitive);
   const bool wants_distance = request.primitive != Primitive::kTurn;
   if (request.target_from_wave) {
     if (request.distance || request.angle)
-      throw std::invalid_argument(
-          fmt::format("{}: --target-from-wave takes no --distance or --angle", name));
+      throw FieldError(request.distance ? "distance" : "angle",
+                       fmt::format("{}: `target_from_wave` takes no `distance` or `angle`", name));
   } else if (wants_distance) {
     if (!request.distance)
-      throw std::invalid_argument(
-          fmt::format("{}: needs --distance D (or --target-from-wave)", name));
+      throw FieldError("distance",
+                       fmt::format("{}: needs a `distance` (or `target_from_wave`)", name));
     if (request.angle)
-      throw std::invalid_argument(fmt::format("{}: takes --distance, not --angle", name));
-    if (!std::isfinite(*request.distance))
-      throw std::invalid_argument(
-          fmt::format("{}: distance = {} is not finite", name, *request.distance));
+      throw FieldError("angle", fmt::format("{}: takes a `distance`, not an `angle`", name));
+    model::check_range("distance", *request.distance, -kMaxDistance, kMaxDistance);
   } else {
-    if (!request.angle)
-      throw std::invalid_argument("turn: needs --angle A (or --target-from-wave)");
-    if (request.distance) throw std::invalid_argument("turn: takes --angle, not --distance");
-    if (!std::isfinite(*request.angle))
-      throw std::invalid_argument(fmt::format("turn: angle = {} is not finite", *request.angle));
+    if (!request.angle) throw FieldError("angle", "turn: needs an `angle` (or `target_from_wave`)");
+    if (request.distance) throw FieldError("distance", "turn: takes an `angle`, not a `distance`");
+    model::check_range("angle", *request.angle, -kMaxTurnAngle, kMaxTurnAngle);
     // The heading error is wrapped to (-pi, pi], so a larger turn would be met by a smaller one.
-    if (std::abs(*request.angle) > std::numbers::pi)
-      throw std::invalid_argument(fmt::format(
-          "turn: angle = {} rad is beyond +-pi: headings are compared modulo 2 pi, so split "
-          "the turn into several (e.g. {} turns of {:.4f})",
-          *request.angle, static_cast<int>(std::ceil(std::abs(*request.angle) / std::numbers::pi)),
-          *request.angle / std::ceil(std::abs(*request.angle) / std::numbers::pi)));
+    if (std::abs(*request.angle) > std::numbers::pi) {
+      const double turns = std::ceil(std::abs(*request.angle) / std::numbers::pi);
+      throw FieldError("angle",
+                       fmt::format("turn: `angle` = {} rad is beyond +-pi: headings are compared "
+                                   "modulo 2 pi, so split the turn into several (e.g. {:.0f} "
+                                   "turns of {:.4f})",
+                                   *request.angle, turns, *request.angle / turns));
+    }
   }
-  if (request.periods < 1)
-    throw std::invalid_argument(fmt::format("periods = {} must be >= 1", request.periods));
+  model::check_range("periods", request.periods, kMinPeriods, kMaxPeriods);
 
   const double amount = request.distance.value_or(request.angle.value_or(0.0));
   const bool reverse = request.target_from_wave                   ? false
@@ -56,13 +56,8 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
       {},
       {}};
   const int n = params.state_dim();
-  problem.z0 = request.z0.size() == 0 ? rest_state(params, problem.wave.shape0) : request.z0;
-  if (problem.z0.size() != n)
-    throw std::invalid_argument(
-        fmt::format("z0 has {} entries, expected {}", problem.z0.size(), n));
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite(problem.z0[i]))
-      throw std::invalid_argument(fmt::format("z0[{}] = {} is not finite", i, problem.z0[i]));
+  problem.z0 = request.z0 ? *request.z0 : rest_state(params, problem.wave.shape0);
+  check_state("z0", problem.z0, params);
 
   problem.weights = Eigen::VectorXd::Zero(n);
   if (request.target_from_wave) {  // the only case that needs the wave played
@@ -70,6 +65,8 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
                                                    : default_steps_per_period(request.period);
     const GaitFlow flow(params, problem.wave.gait.basis, request.periods, steps);
     problem.z_target = flow.end_state(problem.wave.gait.alpha, problem.z0);
+    if (!problem.z_target.allFinite())
+      throw divergence_error(params, problem.wave.gait, request.periods, steps);
     problem.weights.setOnes();
     return problem;
   }

@@ -31,8 +31,8 @@ struct PrimitiveRequest {
   int harmonics = 5;
   double period = kPaperPeriod;
   int steps_per_period = 0;  ///< 0 = default_steps_per_period(period)
-  /// Start state; empty = at rest at the origin in the wave's initial shape.
-  Eigen::VectorXd z0;
+  /// Start state; none = at rest at the origin in the wave's initial shape.
+  std::optional<Eigen::VectorXd> z0;
 };
 
 struct PrimitiveProblem {
@@ -42,7 +42,8 @@ struct PrimitiveProblem {
   Eigen::VectorXd weights;
 };
 
-/// Builds the problem; throws std::invalid_argument naming a missing, extra or bad value.
+/// Builds the problem; throws model::FieldError naming a missing, extra or bad value
+/// (`distance`, `angle`, `target_from_wave`, `periods`, `z0`; ranges in gait_limits.h).
 PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
                                         const PrimitiveRequest& request);
 

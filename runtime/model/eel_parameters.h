@@ -50,9 +50,21 @@ struct EelParameters {
   int shape_dim() const { return n_links - 1; }
   /// Dimension of z = (x, y, theta, p_x, p_y, p_theta, r_1..r_s).
   int state_dim() const { return 6 + shape_dim(); }
-  /// Throws std::invalid_argument naming the offending field and value.
+  /// Throws model::FieldError (field_error.h) naming the offending field and value: n_links
+  /// in 3..kMaxLinks, body_link -1 or a link index, half_length, mass, inertia in
+  /// [kMinBodyScale, kMaxBodyScale], mu_perp, mu_par in [0, kMaxDrag].
   void validate() const;
 };
+
+/// Ranges of the nondimensional body parameters (REEL II: d = m = 1, J = 0.37). Beyond them
+/// the arithmetic of the model degrades (the locked inertia's Schur complement, overflow of
+/// the drag terms) long before a physical eel would.
+inline constexpr double kMinBodyScale = 1e-3;
+inline constexpr double kMaxBodyScale = 1e3;
+/// Largest drag coefficient. The drag makes the momentum equation stiff: its fastest
+/// eigenvalue grows about like mu / m (REEL II, mu_perp = 18: RK4 is stable up to a step of
+/// ~0.16), so mu_perp = 1000 needs ~60x more RK4 steps than the default.
+inline constexpr double kMaxDrag = 1e3;
 
 /// Layout of the state z = (g, p, r): g = (x, y, theta) pose of the body link in the world,
 /// p = dl/dxi the whole chain's momentum in the body frame about the body link's centre,

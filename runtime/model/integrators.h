@@ -4,7 +4,9 @@
 ///
 /// - rk4_step / integrate_rk4: classical fixed-step fourth-order Runge-Kutta, templated on the
 ///   state vector so that ceres::Jet states pass through (the basis solver differentiates the
-///   discrete map). Global error O(h^4).
+///   discrete map). Global error O(h^4). rk4_step_staged is the same step with the right-hand
+///   side given per stage: the one RK4 of the project, used by the generic simulation, the
+///   solver's flow (inputs tabulated at the stage times) and its forward sensitivities.
 /// - integrate_adaptive: step-doubling RK4 with local Richardson extrapolation (fifth order)
 ///   and error control on every component, for reference runs at tolerances near 1e-12.
 ///
@@ -20,17 +22,31 @@
 
 namespace anguilla::model {
 
+/// The classical RK4 tableau: stage s is evaluated at t + kRk4Nodes[s] h on
+/// z + kRk4Nodes[s] h K_{s-1} (K_{-1} = 0), and the step is z += h sum_s kRk4Weights[s] K_s.
+inline constexpr double kRk4Nodes[4] = {0.0, 0.5, 0.5, 1.0};
+inline constexpr double kRk4Weights[4] = {1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0};
+
+/// One RK4 step of size h with the right-hand side given per stage: rhs(s, z_s, K_s) for
+/// s = 0..3, stage s at time t + kRk4Nodes[s] h. Stages run in order, so a caller may carry
+/// its own stage quantities along (the flow's sensitivities do).
+template <typename Vector, typename StageRhs>
+void rk4_step_staged(const StageRhs& rhs, double h, Vector& z) {
+  Vector k[4] = {z, z, z, z};
+  Vector stage = z;
+  for (int s = 0; s < 4; ++s) {
+    if (s > 0) stage = z + (kRk4Nodes[s] * h) * k[s - 1];
+    rhs(s, stage, k[s]);
+  }
+  z += h * (kRk4Weights[0] * k[0] + kRk4Weights[1] * k[1] + kRk4Weights[2] * k[2] +
+            kRk4Weights[3] * k[3]);
+}
+
+/// One RK4 step of size h from (t, z) for rhs(t, z, zdot).
 template <typename Vector, typename Rhs>
 void rk4_step(const Rhs& rhs, double t, double h, Vector& z) {
-  Vector k1 = z, k2 = z, k3 = z, k4 = z;
-  rhs(t, z, k1);
-  Vector tmp = z + (0.5 * h) * k1;
-  rhs(t + 0.5 * h, tmp, k2);
-  tmp = z + (0.5 * h) * k2;
-  rhs(t + 0.5 * h, tmp, k3);
-  tmp = z + h * k3;
-  rhs(t + h, tmp, k4);
-  z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  rk4_step_staged([&](int s, const Vector& zs, Vector& k) { rhs(t + kRk4Nodes[s] * h, zs, k); }, h,
+                  z);
 }
 
 /// Integrates from t0 to t1 in `steps` equal RK4 steps; `observer(t, z)` (optional) sees the

@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 
 #include "runtime/gait/gait.h"
+#include "runtime/gait/gait_limits.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::gait {
@@ -72,7 +73,7 @@ TEST(BasisSolver, PenaltyErrorFallsAsOneOverGamma) {
     o.gamma_initial = gamma;
     o.gamma_max = gamma;
     o.sqp_finish_gamma = 0.0;
-    o.tolerance = 1e-300;
+    o.tolerance = kMinTolerance;  // one stage at exactly gamma
     o.function_tolerance = 1e-12;
     BasisSolver solver(kReel, problem.wave.gait.basis, o);
     const SolveReport r = solver.solve(problem.z0, problem.z_target, alpha);

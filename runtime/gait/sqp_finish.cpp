@@ -1,0 +1,106 @@
+#include "runtime/gait/sqp_finish.h"
+
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "runtime/gait/basis_solver.h"
+
+namespace anguilla::gait {
+
+SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::VectorXd& alpha0,
+                     const SqpOptions& options, const std::function<bool()>& out_of_time,
+                     const std::function<void(const Eigen::VectorXd&, double)>& on_step) {
+  const int n = flow.state_dim();
+  const int na = flow.alpha_dim();
+  const Eigen::VectorXd& w = problem.weights;
+  std::vector<int> rows;  // the weighted pose and momentum rows
+  for (int i = 0; i < model::state_index::kR && i < n; ++i)
+    if (w[i] > 0.0) rows.push_back(i);
+  const int k = static_cast<int>(rows.size());
+  Eigen::VectorXd end;
+  Eigen::MatrixXd jac;
+  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
+    if (a) {
+      flow.end_state_and_jacobian(alpha, problem.z0, &end, &jac);
+    } else {
+      end = flow.end_state(alpha, problem.z0);
+    }
+    const Eigen::VectorXd e = BasisSolver::state_error(end, problem.z_target);
+    c->resize(k);
+    if (a) a->resize(k, na);
+    for (int r = 0; r < k; ++r) {
+      (*c)[r] = w[rows[r]] * e[rows[r]];
+      if (a) a->row(r) = w[rows[r]] * jac.row(rows[r]);
+    }
+    return c->allFinite() && (!a || a->allFinite());
+  };
+
+  SqpResult result;
+  result.alpha = alpha0;
+  Eigen::VectorXd alpha = alpha0, c, c_next, d, lambda;
+  Eigen::MatrixXd a, a_next;
+  Eigen::MatrixXd h = 2.0 * Eigen::MatrixXd::Identity(na, na);
+  Eigen::MatrixXd kkt(na + k, na + k);
+  Eigen::VectorXd rhs(na + k);
+  try {
+    if (!constraints(alpha, &c, &a)) return result;
+    for (int it = 0; it < options.max_iterations; ++it) {
+      if (out_of_time()) break;
+      kkt.setZero();
+      kkt.topLeftCorner(na, na) = h;
+      kkt.topRightCorner(na, k) = a.transpose();
+      kkt.bottomLeftCorner(k, na) = a;
+      rhs << -2.0 * alpha, -c;
+      const Eigen::VectorXd sol = kkt.partialPivLu().solve(rhs);
+      if (!sol.allFinite()) break;
+      d = sol.head(na);
+      lambda = sol.tail(k);
+      const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
+      if (c.norm() <= options.constraint_fraction * problem.tolerance &&
+          kkt_residual <= options.kkt_tolerance * alpha.norm()) {
+        result.converged = true;
+        break;
+      }
+      // Never jump further than the gait's own size (keeps the integration in range).
+      const double cap = std::max(1.0, alpha.norm());
+      if (d.norm() > cap) d *= cap / d.norm();
+      Eigen::VectorXd next;
+      bool accepted = false;
+      for (double scale = 1.0; scale > options.min_step_scale; scale *= 0.5) {
+        next = alpha + scale * d;
+        if (constraints(next, &c_next, nullptr) &&
+            (c_next.norm() <= c.norm() ||
+             (next.squaredNorm() < alpha.squaredNorm() &&
+              c_next.norm() <= options.max_constraint_growth * c.norm()))) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted || !constraints(next, &c_next, &a_next)) break;
+      // Damped BFGS update of H with the Lagrangian's gradient change at the new multipliers.
+      const Eigen::VectorXd step = next - alpha;
+      Eigen::VectorXd y = 2.0 * step + (a_next - a).transpose() * lambda;
+      const Eigen::VectorXd hs = h * step;
+      const double shs = step.dot(hs);
+      double sy = step.dot(y);
+      if (sy < options.bfgs_damping * shs) {
+        const double theta = (1.0 - options.bfgs_damping) * shs / (shs - sy);
+        y = theta * y + (1.0 - theta) * hs;
+        sy = step.dot(y);
+      }
+      if (shs > 1e-300 && sy > 1e-300) h += y * y.transpose() / sy - hs * hs.transpose() / shs;
+      alpha = next;
+      c = c_next;
+      a = a_next;
+      ++result.steps;
+      result.alpha = alpha;
+      if (on_step) on_step(alpha, c.norm());
+    }
+  } catch (const TimeLimitReached&) {
+    // The flow's deadline passed inside an evaluation: stop with the last accepted iterate.
+  }
+  return result;
+}
+
+}  // namespace anguilla::gait

@@ -1,0 +1,67 @@
+#pragma once
+/// \file
+/// The basis solver's exact finish: SQP on min |alpha|^2 s.t. c(alpha) = W (z(nT) - z_f) = 0
+/// over the weighted pose and momentum rows (the shape rows vanish: the shape returns by
+/// itself).
+///
+/// Each iteration solves the KKT system [H A^T; A 0] [d; lambda] = [-2 alpha; -c] with
+/// A = dc/dalpha and H a damped BFGS model (Powell) of the Lagrangian's Hessian
+/// 2I + sum lambda_i d2c_i, started at 2I: the curvature term the penalty's Gauss-Newton
+/// steps leave out, so convergence is superlinear instead of linear. A step is accepted when
+/// it is finite and lowers the constraint error, or lowers the cost while at most
+/// `max_constraint_growth`-folding the constraint error (halved down to `min_step_scale`
+/// otherwise). Stricter merit-function tests (|alpha|^2 + rho |c|_1) cut steps short near the
+/// solution (the Maratos effect) and took 2-3x more iterations on the paper problems. Done
+/// when |c| <= `constraint_fraction` x tolerance and the KKT residual
+/// |2 alpha + A^T lambda| <= `kkt_tolerance` |alpha|.
+///
+/// Example (inside BasisSolver::solve):
+///   SqpResult r = sqp_finish(flow, {z0, z_target, weights, tolerance}, alpha, options.sqp,
+///                            out_of_time, on_step);
+///   if (r.converged) alpha = r.alpha;
+
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "runtime/gait/gait_flow.h"
+
+namespace anguilla::gait {
+
+/// The SQP finish's constants (SolveOptions::sqp).
+struct SqpOptions {
+  int max_iterations = 60;
+  /// Converged when |c| <= constraint_fraction x the solve's tolerance...
+  double constraint_fraction = 0.1;
+  /// ... and |2 alpha + A^T lambda| <= kkt_tolerance |alpha|.
+  double kkt_tolerance = 1e-4;
+  /// A step is halved until its scale falls below this (then the finish stops).
+  double min_step_scale = 0.003;
+  /// A step that lowers the cost may raise |c| by at most this factor.
+  double max_constraint_growth = 2.0;
+  /// Powell's damping of the BFGS update: s.y is kept >= bfgs_damping s.H.s.
+  double bfgs_damping = 0.2;
+};
+
+/// The constrained problem: reach z_target from z0 with weights W to `tolerance`.
+struct SqpProblem {
+  const Eigen::VectorXd& z0;
+  const Eigen::VectorXd& z_target;
+  const Eigen::VectorXd& weights;
+  double tolerance;
+};
+
+struct SqpResult {
+  bool converged = false;
+  int steps = 0;          ///< accepted steps
+  Eigen::VectorXd alpha;  ///< the last accepted iterate (the start if none)
+};
+
+/// Runs the finish from `alpha` on `flow` until converged, stalled, max_iterations, or
+/// out_of_time() (also when the flow's deadline interrupts an evaluation). `on_step(alpha,
+/// |c|)` sees every accepted step.
+SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::VectorXd& alpha,
+                     const SqpOptions& options, const std::function<bool()>& out_of_time,
+                     const std::function<void(const Eigen::VectorXd&, double)>& on_step);
+
+}  // namespace anguilla::gait
