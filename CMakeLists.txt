@@ -58,15 +58,39 @@ function(anguilla_add_library name)
   endif()
 endfunction()
 
-# anguilla_add_test(<name> SOURCES ... DEPS ... [LABELS ...]): a GoogleTest binary
-# registered with CTest.
+# The one way a test is registered with CTest:
+#   anguilla_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+#     a GoogleTest binary <name> built from SOURCES;
+#   anguilla_add_test(<name> SCRIPT <file> [ARGS ...] [NETNS] [ENVIRONMENT VAR=value ...]
+#                     [LABELS ...] [TIMEOUT s])
+#     a script (bash, or /usr/bin/python3 for .py) run with ARGS; NETNS runs it inside
+#     tests/dds/in_netns.sh, a private network namespace with only loopback (every test that
+#     makes a DDS participant).
 function(anguilla_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main anguilla_warnings)
-  add_test(NAME ${name} COMMAND ${name})
+  cmake_parse_arguments(ARG "NETNS" "SCRIPT;TIMEOUT" "SOURCES;DEPS;LABELS;ARGS;ENVIRONMENT" ${ARGN})
+  if(ARG_SCRIPT)
+    if(ARG_SCRIPT MATCHES "[.]py$")
+      set(command /usr/bin/python3 ${ARG_SCRIPT} ${ARG_ARGS})
+    else()
+      set(command bash ${ARG_SCRIPT} ${ARG_ARGS})
+    endif()
+    if(ARG_NETNS)
+      set(command ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh ${command})
+    endif()
+    add_test(NAME ${name} COMMAND ${command})
+  else()
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main anguilla_warnings)
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
   if(ARG_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_ENVIRONMENT)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
+  endif()
+  if(ARG_TIMEOUT)
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
   endif()
 endfunction()
 

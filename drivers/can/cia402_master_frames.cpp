@@ -7,10 +7,12 @@
 #include "drivers/can/canopen_frames.h"
 #include "drivers/can/cia402_master.h"
 #include "drivers/can/cia402_master_node.h"
+#include "drivers/can/object_dictionary.h"
 
 namespace anguilla::can {
 
 namespace co = canopen;
+namespace od = canopen::od;
 using cia402::PowerState;
 using K = MasterEvent::Kind;
 
@@ -98,7 +100,7 @@ void Cia402Master::handle_heartbeat(Node& n, const CanFrame& f) {
       j.phase = NodePhase::kConfiguring;
       for (const StartupWrite& w : startup_writes(config_, static_cast<int>(n.joint)))
         n.sdo.enqueue(SdoTransfer::download(w.address, w.value, w.size));
-      n.sdo.enqueue(SdoTransfer::upload({0x6061, 0x00}));  // modes of operation display
+      n.sdo.enqueue(SdoTransfer::upload({od::kModesOfOperationDisplay, 0}));
     } else if (j.phase != NodePhase::kIdle) {
       // Rebooted behind our back: it lost its configuration.
       n.heartbeat_monitored = false;
@@ -212,7 +214,8 @@ void Cia402Master::handle_sdo(Node& n, const CanFrame& f) {
     emit(std::move(e));
     return;
   }
-  if (!r->transfer.is_download && r->transfer.address.index == 0x6061 && r->value != 8) {
+  if (!r->transfer.is_download && r->transfer.address.index == od::kModesOfOperationDisplay &&
+      r->value != static_cast<std::uint8_t>(od::kModeCyclicSynchronousPosition)) {
     n.sdo.clear();
     j.phase = NodePhase::kFailed;
     emit(event(K::kStartupFailed, n,

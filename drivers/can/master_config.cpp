@@ -6,9 +6,12 @@
 #include <fmt/format.h>
 
 #include "drivers/can/canopen_frames.h"
+#include "drivers/can/object_dictionary.h"
 #include "drivers/can/pdo_mapping.h"
 
 namespace anguilla::can {
+
+namespace od = canopen::od;
 
 MasterConfig MasterConfig::with_nodes(const std::vector<int>& node_ids) {
   MasterConfig c;
@@ -111,26 +114,35 @@ std::vector<StartupWrite> startup_writes(const MasterConfig& config, int drive) 
   const auto node = static_cast<std::uint32_t>(d.node_id);
   for (const canopen::PdoLayout& pdo : canopen::csp_pdo_layout()) {
     const std::uint32_t cob_id = pdo.cob_base + node;
-    w.push_back({{pdo.communication_index, 1}, cob_id | canopen::kPdoDisabledBit, 4});
-    w.push_back({{pdo.communication_index, 2}, canopen::kSynchronousEverySync, 1});
-    w.push_back({{pdo.mapping_index, 0}, 0, 1});
+    w.push_back({{pdo.communication_index, od::kPdoCobId}, cob_id | canopen::kPdoDisabledBit, 4});
+    w.push_back(
+        {{pdo.communication_index, od::kPdoTransmissionType}, canopen::kSynchronousEverySync, 1});
+    w.push_back({{pdo.mapping_index, od::kCount}, 0, 1});
     for (std::size_t i = 0; i < pdo.entries.size(); ++i)
       w.push_back({{pdo.mapping_index, static_cast<std::uint8_t>(i + 1)}, pdo.entries[i], 4});
-    w.push_back({{pdo.mapping_index, 0}, static_cast<std::uint32_t>(pdo.entries.size()), 1});
-    w.push_back({{pdo.communication_index, 1}, cob_id, 4});
+    w.push_back(
+        {{pdo.mapping_index, od::kCount}, static_cast<std::uint32_t>(pdo.entries.size()), 1});
+    w.push_back({{pdo.communication_index, od::kPdoCobId}, cob_id, 4});
   }
-  w.push_back({{0x6060, 0x00}, 8, 1});
-  w.push_back({{0x60C2, 0x01}, mantissa, 1});
-  w.push_back({{0x60C2, 0x02}, static_cast<std::uint8_t>(exponent), 1});
-  w.push_back({{0x607D, 0x01}, static_cast<std::uint32_t>(lo), 4});
-  w.push_back({{0x607D, 0x02}, static_cast<std::uint32_t>(hi), 4});
-  w.push_back({{0x1017, 0x00}, hb_ms, 2});
+  w.push_back({{od::kModesOfOperation, 0},
+               static_cast<std::uint8_t>(od::kModeCyclicSynchronousPosition),
+               1});
+  w.push_back({{od::kInterpolationTimePeriod, od::kInterpolationMantissa}, mantissa, 1});
+  w.push_back({{od::kInterpolationTimePeriod, od::kInterpolationExponent},
+               static_cast<std::uint8_t>(exponent),
+               1});
+  w.push_back(
+      {{od::kSoftwarePositionLimit, od::kPositionLimitMin}, static_cast<std::uint32_t>(lo), 4});
+  w.push_back(
+      {{od::kSoftwarePositionLimit, od::kPositionLimitMax}, static_cast<std::uint32_t>(hi), 4});
+  w.push_back({{od::kHeartbeatProducer, 0}, hb_ms, 2});
   // The drive watches the master: quick stop (0x6007 = 3) if its heartbeat stops.
-  w.push_back({{0x6007, 0x00}, canopen::kAbortConnectionQuickStop, 2});
+  w.push_back({{od::kAbortConnectionOption, 0}, canopen::kAbortConnectionQuickStop, 2});
   const auto consumer_ms =
       static_cast<std::uint32_t>(config.drive_heartbeat_consumer_time.count() / 1'000'000);
-  w.push_back(
-      {{0x1016, 0x01}, canopen::heartbeat_consumer_entry(config.master_node_id, consumer_ms), 4});
+  w.push_back({{od::kHeartbeatConsumer, od::kFirstConsumer},
+               canopen::heartbeat_consumer_entry(config.master_node_id, consumer_ms),
+               4});
   return w;
 }
 

@@ -14,6 +14,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "drivers/can/canopen_frames.h"
+#include "drivers/can/object_dictionary.h"
+
 namespace anguilla::can::canopen {
 
 inline constexpr std::uint32_t kPdoDisabledBit = 0x80000000;
@@ -35,9 +38,21 @@ struct PdoLayout {
 /// (velocity actual), in that order.
 inline const std::array<PdoLayout, 3>& csp_pdo_layout() {
   static const std::array<PdoLayout, 3> layout{{
-      {"RPDO1", 0x1400, 0x1600, 0x200, {map_entry(0x6040, 0, 16), map_entry(0x607A, 0, 32)}},
-      {"TPDO1", 0x1800, 0x1A00, 0x180, {map_entry(0x6041, 0, 16), map_entry(0x6064, 0, 32)}},
-      {"TPDO2", 0x1801, 0x1A01, 0x280, {map_entry(0x606C, 0, 32)}},
+      {"RPDO1",
+       od::kRpdo1Communication,
+       od::kRpdo1Mapping,
+       cob::kRpdo1,
+       {map_entry(od::kControlword, 0, 16), map_entry(od::kTargetPosition, 0, 32)}},
+      {"TPDO1",
+       od::kTpdo1Communication,
+       od::kTpdo1Mapping,
+       cob::kTpdo1,
+       {map_entry(od::kStatusword, 0, 16), map_entry(od::kPositionActual, 0, 32)}},
+      {"TPDO2",
+       od::kTpdo2Communication,
+       od::kTpdo2Mapping,
+       cob::kTpdo2,
+       {map_entry(od::kVelocityActual, 0, 32)}},
   }};
   return layout;
 }

@@ -6,11 +6,13 @@
 #include <fmt/format.h>
 
 #include "drivers/can/canopen_frames.h"
+#include "drivers/can/object_dictionary.h"
 #include "drivers/can/pdo_mapping.h"
 
 namespace anguilla::sim {
 
 namespace co = can::canopen;
+namespace od = can::canopen::od;
 namespace abort = can::canopen::sdo_abort;
 
 namespace {
@@ -26,39 +28,45 @@ std::int64_t as_number(std::uint32_t raw, int size, bool is_signed) {
 }  // namespace
 
 DriveObjectDictionary::DriveObjectDictionary(int node) : node_(node) {
-  add(0x1000, 0, 4, false, false, 0x00020192, 0, 0);
-  add(0x1001, 0, 1, false, false, 0, 0, 0);
-  add(0x1016, 0, 1, false, false, 1, 0, 0);
-  add(0x1016, 1, 4, true, false, 0, 0, 0x007FFFFF);  // reserved bits 24..31 must be 0
-  add(0x1017, 0, 2, true, false, 0, 0, 65535);
-  add(0x1018, 0, 1, false, false, 1, 0, 0);
-  add(0x1018, 1, 4, false, false, 0x00A6A6A6, 0, 0);  // simulated vendor
-  add(0x603F, 0, 2, false, false, 0, 0, 0);
-  add(0x6007, 0, 2, true, true, co::kAbortConnectionFault, 0, 3);  // CiA 402 default: fault
-  add(0x6040, 0, 2, true, false, 0, 0, 0xFFFF);
-  add(0x6041, 0, 2, false, false, 0, 0, 0);
-  add(0x6060, 0, 1, true, true, 0, 8, 8);
-  add(0x6061, 0, 1, false, true, 0, 0, 0);
-  add(0x6064, 0, 4, false, true, 0, 0, 0);
-  add(0x6065, 0, 4, true, false, 0x7FFFFFFF, 0, 0xFFFFFFFF);
-  add(0x606C, 0, 4, false, true, 0, 0, 0);
-  add(0x607A, 0, 4, true, true, 0, kI32Min, kI32Max);
-  add(0x607D, 0, 1, false, false, 2, 0, 0);
-  add(0x607D, 1, 4, true, true, static_cast<std::uint32_t>(kI32Min), kI32Min, kI32Max);
-  add(0x607D, 2, 4, true, true, static_cast<std::uint32_t>(kI32Max), kI32Min, kI32Max);
-  add(0x60C2, 0, 1, false, false, 2, 0, 0);
-  add(0x60C2, 1, 1, true, false, 1, 1, 255);
-  add(0x60C2, 2, 1, true, true, static_cast<std::uint8_t>(-3), -6, -3);
+  add(od::kDeviceType, 0, 4, false, false, od::kDeviceTypeServoDrive, 0, 0);
+  add(od::kErrorRegister, 0, 1, false, false, 0, 0, 0);
+  add(od::kHeartbeatConsumer, 0, 1, false, false, 1, 0, 0);
+  add(od::kHeartbeatConsumer, od::kFirstConsumer, 4, true, false, 0, 0,
+      0x007FFFFF);  // reserved bits 24..31 must be 0
+  add(od::kHeartbeatProducer, 0, 2, true, false, 0, 0, 65535);
+  add(od::kIdentity, 0, 1, false, false, 1, 0, 0);
+  add(od::kIdentity, 1, 4, false, false, 0x00A6A6A6, 0, 0);  // simulated vendor
+  add(od::kErrorCode, 0, 2, false, false, 0, 0, 0);
+  add(od::kAbortConnectionOption, 0, 2, true, true, co::kAbortConnectionFault, 0,
+      3);  // CiA 402 default: fault
+  add(od::kControlword, 0, 2, true, false, 0, 0, 0xFFFF);
+  add(od::kStatusword, 0, 2, false, false, 0, 0, 0);
+  add(od::kModesOfOperation, 0, 1, true, true, 0, od::kModeCyclicSynchronousPosition,
+      od::kModeCyclicSynchronousPosition);
+  add(od::kModesOfOperationDisplay, 0, 1, false, true, 0, 0, 0);
+  add(od::kPositionActual, 0, 4, false, true, 0, 0, 0);
+  add(od::kFollowingErrorWindow, 0, 4, true, false, 0x7FFFFFFF, 0, 0xFFFFFFFF);
+  add(od::kVelocityActual, 0, 4, false, true, 0, 0, 0);
+  add(od::kTargetPosition, 0, 4, true, true, 0, kI32Min, kI32Max);
+  add(od::kSoftwarePositionLimit, 0, 1, false, false, 2, 0, 0);
+  add(od::kSoftwarePositionLimit, od::kPositionLimitMin, 4, true, true,
+      static_cast<std::uint32_t>(kI32Min), kI32Min, kI32Max);
+  add(od::kSoftwarePositionLimit, od::kPositionLimitMax, 4, true, true,
+      static_cast<std::uint32_t>(kI32Max), kI32Min, kI32Max);
+  add(od::kInterpolationTimePeriod, 0, 1, false, false, 2, 0, 0);
+  add(od::kInterpolationTimePeriod, od::kInterpolationMantissa, 1, true, false, 1, 1, 255);
+  add(od::kInterpolationTimePeriod, od::kInterpolationExponent, 1, true, true,
+      static_cast<std::uint8_t>(-3), -6, -3);
   for (const co::PdoLayout& pdo : co::csp_pdo_layout()) {
-    const bool tpdo = pdo.communication_index >= 0x1800;
+    const bool tpdo = pdo.communication_index >= od::kTpdo1Communication;
     add(pdo.communication_index, 0, 1, false, false, 2, 0, 0);
-    add(pdo.communication_index, 1, 4, true, false, pdo.cob_base + static_cast<std::uint32_t>(node),
-        0, 0xFFFFFFFF);
+    add(pdo.communication_index, od::kPdoCobId, 4, true, false,
+        pdo.cob_base + static_cast<std::uint32_t>(node), 0, 0xFFFFFFFF);
     // TPDOs: only synchronous every SYNC is emulated; RPDOs take any type (CSP applies at SYNC).
-    add(pdo.communication_index, 2, 1, true, false, co::kSynchronousEverySync, tpdo ? 1 : 0,
-        tpdo ? 1 : 255);
+    add(pdo.communication_index, od::kPdoTransmissionType, 1, true, false,
+        co::kSynchronousEverySync, tpdo ? 1 : 0, tpdo ? 1 : 255);
     const auto count = static_cast<std::uint32_t>(pdo.entries.size());
-    add(pdo.mapping_index, 0, 1, true, false, count, 0, 8);
+    add(pdo.mapping_index, od::kCount, 1, true, false, count, 0, 8);
     for (std::size_t i = 0; i < pdo.entries.size(); ++i)
       add(pdo.mapping_index, static_cast<std::uint8_t>(i + 1), 4, true, false, pdo.entries[i], 0,
           0xFFFFFFFF);
@@ -70,18 +78,18 @@ std::uint32_t DriveObjectDictionary::pdo_write_abort_code(co::OdAddress a,
                                                           std::uint32_t value) const {
   for (const co::PdoLayout& pdo : co::csp_pdo_layout()) {
     const bool enabled = pdo_enabled(pdo.communication_index);
-    if (a.index == pdo.communication_index && a.subindex == 1) {
+    if (a.index == pdo.communication_index && a.subindex == od::kPdoCobId) {
       if ((value & 0x7FF) != pdo.cob_base + static_cast<std::uint32_t>(node_) ||
           (value & 0x7FFFF800) != 0)
         return abort::kValueRange;
       const bool enabling = !(value & co::kPdoDisabledBit);
-      if (enabling && get(pdo.mapping_index, 0) != pdo.entries.size())
+      if (enabling && get(pdo.mapping_index, od::kCount) != pdo.entries.size())
         return abort::kCannotStoreDeviceState;
       return 0;
     }
     if (a.index != pdo.mapping_index) continue;
     if (enabled) return abort::kCannotStoreDeviceState;
-    if (a.subindex == 0) {
+    if (a.subindex == od::kCount) {
       if (value == 0) return 0;
       if (value != pdo.entries.size()) return abort::kCannotMap;
       for (std::size_t i = 0; i < pdo.entries.size(); ++i)
@@ -89,7 +97,7 @@ std::uint32_t DriveObjectDictionary::pdo_write_abort_code(co::OdAddress a,
           return abort::kCannotMap;
       return 0;
     }
-    if (get(pdo.mapping_index, 0) != 0) return abort::kCannotStoreDeviceState;
+    if (get(pdo.mapping_index, od::kCount) != 0) return abort::kCannotStoreDeviceState;
     if (a.subindex > pdo.entries.size() || value != pdo.entries[a.subindex - 1u])
       return abort::kCannotMap;
     return 0;
@@ -98,7 +106,7 @@ std::uint32_t DriveObjectDictionary::pdo_write_abort_code(co::OdAddress a,
 }
 
 bool DriveObjectDictionary::pdo_enabled(std::uint16_t communication_index) const {
-  return !(get(communication_index, 1) & co::kPdoDisabledBit);
+  return !(get(communication_index, od::kPdoCobId) & co::kPdoDisabledBit);
 }
 
 void DriveObjectDictionary::add(std::uint16_t index, std::uint8_t sub, int size, bool writable,
@@ -155,7 +163,8 @@ void DriveObjectDictionary::set(std::uint16_t index, std::uint8_t sub, std::uint
 
 void DriveObjectDictionary::reset_communication() {
   for (const auto& [k, e] : defaults_)
-    if ((k >> 8) >= 0x1000 && (k >> 8) <= 0x1FFF) entries_[k] = e;
+    if ((k >> 8) >= od::kFirstCommunicationObject && (k >> 8) <= od::kLastCommunicationObject)
+      entries_[k] = e;
 }
 
 }  // namespace anguilla::sim

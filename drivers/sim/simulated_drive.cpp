@@ -5,11 +5,13 @@
 
 #include <fmt/format.h>
 
+#include "drivers/can/object_dictionary.h"
 #include "drivers/can/sdo_frames.h"
 
 namespace anguilla::sim {
 
 namespace co = can::canopen;
+namespace od = can::canopen::od;
 using can::CanFrame;
 using can::Nanoseconds;
 using can::cia402::PowerState;
@@ -33,7 +35,7 @@ SimulatedDrive::SimulatedDrive(int node, const ServoParameters& servo,
   co::check_node_id(node);
   scaling_.validate();
   pending_target_ = initial_position;
-  od_.set(0x6065, 0,
+  od_.set(od::kFollowingErrorWindow, 0,
           static_cast<std::uint32_t>(
               std::abs(scaling_.to_counts_per_second(kDefaultFollowingErrorWindow))));
   update_objects();
@@ -76,7 +78,7 @@ void SimulatedDrive::on_frame(const CanFrame& f, Nanoseconds now, std::vector<Ca
     if (nmt_ != co::NmtState::kStopped) handle_sdo(f, out);
     return;
   }
-  const std::uint32_t consumer = od_.get(0x1016, 1);
+  const std::uint32_t consumer = od_.get(od::kHeartbeatConsumer, od::kFirstConsumer);
   const auto producer = static_cast<std::uint32_t>((consumer >> 16) & 0x7F);
   if ((consumer & 0xFFFF) != 0 && producer != 0 && f.id == co::cob::kHeartbeat + producer) {
     if (f.dlc == 1) {  // a heartbeat of the producer we watch (its state does not matter)
@@ -88,7 +90,7 @@ void SimulatedDrive::on_frame(const CanFrame& f, Nanoseconds now, std::vector<Ca
     return;
   }
   if (f.id == co::cob::kRpdo1 + own) {
-    if (nmt_ == co::NmtState::kOperational && od_.pdo_enabled(0x1400)) {
+    if (nmt_ == co::NmtState::kOperational && od_.pdo_enabled(od::kRpdo1Communication)) {
       handle_rpdo(f);
     } else {
       ++counters_.frames_rejected;
@@ -158,10 +160,13 @@ void SimulatedDrive::handle_sdo(const CanFrame& f, std::vector<CanFrame>& out) {
   }
   std::uint32_t code = od_.pdo_write_abort_code(a, req->value);
   if (code == 0) code = od_.write(a, req->value, req->size);
-  if (code == 0 && a.index == 0x6040) apply_controlword(static_cast<std::uint16_t>(req->value));
-  if (code == 0 && a.index == 0x6060) od_.set(0x6061, 0, req->value);
-  if (code == 0 && a.index == 0x1017) next_heartbeat_ = Nanoseconds{0};
-  if (code == 0 && a.index == 0x1016) heartbeat_consumer_active_ = false;  // wait for the first
+  if (code == 0 && a.index == od::kControlword)
+    apply_controlword(static_cast<std::uint16_t>(req->value));
+  if (code == 0 && a.index == od::kModesOfOperation)
+    od_.set(od::kModesOfOperationDisplay, 0, req->value);
+  if (code == 0 && a.index == od::kHeartbeatProducer) next_heartbeat_ = Nanoseconds{0};
+  if (code == 0 && a.index == od::kHeartbeatConsumer)
+    heartbeat_consumer_active_ = false;  // wait for the first
   transmit(
       code ? co::encode_sdo_server_abort(node_, a, code) : co::encode_sdo_download_done(node_, a),
       out);
@@ -175,19 +180,21 @@ void SimulatedDrive::handle_rpdo(const CanFrame& f) {
   }
   apply_controlword(pdo->controlword);
   if (power_ == PowerState::kOperationEnabled) {
-    const auto lo = static_cast<std::int32_t>(od_.get(0x607D, 1));
-    const auto hi = static_cast<std::int32_t>(od_.get(0x607D, 2));
+    const auto lo =
+        static_cast<std::int32_t>(od_.get(od::kSoftwarePositionLimit, od::kPositionLimitMin));
+    const auto hi =
+        static_cast<std::int32_t>(od_.get(od::kSoftwarePositionLimit, od::kPositionLimitMax));
     const std::int32_t counts =
         std::clamp(pdo->target_position, std::min(lo, hi), std::max(lo, hi));
     pending_target_ = scaling_.to_radians(counts);
-    od_.set(0x607A, 0, static_cast<std::uint32_t>(counts));
+    od_.set(od::kTargetPosition, 0, static_cast<std::uint32_t>(counts));
   }
 }
 
 void SimulatedDrive::apply_controlword(std::uint16_t cw) {
   const auto cmd = can::cia402::decode_controlword(cw, last_controlword_);
   last_controlword_ = cw;
-  od_.set(0x6040, 0, cw);
+  od_.set(od::kControlword, 0, cw);
   if (cmd) apply(*cmd);
 }
 
@@ -204,8 +211,8 @@ void SimulatedDrive::apply(can::cia402::Command command) {
     target_velocity_ = 0.0;
   }
   if (before == PowerState::kFault && power_ != PowerState::kFault) {
-    od_.set(0x1001, 0, 0);
-    od_.set(0x603F, 0, 0);
+    od_.set(od::kErrorRegister, 0, 0);
+    od_.set(od::kErrorCode, 0, 0);
   }
 }
 
@@ -219,9 +226,10 @@ void SimulatedDrive::handle_sync(Nanoseconds now, std::vector<CanFrame>& out) {
     target_ = pending_target_;
   }
   update_objects();
-  co::StatusPdo status{static_cast<std::uint16_t>(od_.get(0x6041)), reported_position_counts()};
-  if (od_.pdo_enabled(0x1800)) transmit(co::encode_status_pdo(node_, status), out);
-  if (od_.pdo_enabled(0x1801))
+  co::StatusPdo status{static_cast<std::uint16_t>(od_.get(od::kStatusword)),
+                       reported_position_counts()};
+  if (od_.pdo_enabled(od::kTpdo1Communication)) transmit(co::encode_status_pdo(node_, status), out);
+  if (od_.pdo_enabled(od::kTpdo2Communication))
     transmit(co::encode_velocity_pdo(node_, {scaling_.to_counts_per_second(servo_.velocity())}),
              out);
 }
@@ -235,8 +243,10 @@ std::int32_t SimulatedDrive::reported_position_counts() {
 }
 
 double SimulatedDrive::interpolation_period() const {
-  const double mantissa = static_cast<std::uint8_t>(od_.get(0x60C2, 1));
-  const double exponent = static_cast<std::int8_t>(od_.get(0x60C2, 2));
+  const double mantissa =
+      static_cast<std::uint8_t>(od_.get(od::kInterpolationTimePeriod, od::kInterpolationMantissa));
+  const double exponent =
+      static_cast<std::int8_t>(od_.get(od::kInterpolationTimePeriod, od::kInterpolationExponent));
   return mantissa * std::pow(10.0, exponent);
 }
 
@@ -245,17 +255,19 @@ void SimulatedDrive::update_objects() {
   if (power_ == PowerState::kOperationEnabled) sw |= can::cia402::statusword::kFollowsCommand;
   if (std::abs(target_ - servo_.position()) < 1e-3) sw |= can::cia402::statusword::kTargetReached;
   if (following_error_since_.count() >= 0) sw |= can::cia402::statusword::kFollowingError;
-  od_.set(0x6041, 0, sw);
-  od_.set(0x6064, 0, static_cast<std::uint32_t>(scaling_.to_counts(servo_.position())));
-  od_.set(0x606C, 0, static_cast<std::uint32_t>(scaling_.to_counts_per_second(servo_.velocity())));
+  od_.set(od::kStatusword, 0, sw);
+  od_.set(od::kPositionActual, 0,
+          static_cast<std::uint32_t>(scaling_.to_counts(servo_.position())));
+  od_.set(od::kVelocityActual, 0,
+          static_cast<std::uint32_t>(scaling_.to_counts_per_second(servo_.velocity())));
 }
 
 void SimulatedDrive::enter_fault(std::uint16_t code, std::vector<CanFrame>& out) {
   power_ = PowerState::kFault;
   target_ = pending_target_ = segment_start_ = servo_.position();
   target_velocity_ = 0.0;
-  od_.set(0x603F, 0, code);
-  od_.set(0x1001, 0, 0x01);  // generic error
+  od_.set(od::kErrorCode, 0, code);
+  od_.set(od::kErrorRegister, 0, od::kGenericErrorBit);
   co::Emergency e;
   e.node = node_;
   e.error_code = code;
@@ -268,28 +280,29 @@ void SimulatedDrive::inject_emergency(std::uint16_t code, bool fault, std::vecto
   co::Emergency e;
   e.node = node_;
   e.error_code = code;
-  e.error_register = static_cast<std::uint8_t>(od_.get(0x1001));
+  e.error_register = static_cast<std::uint8_t>(od_.get(od::kErrorRegister));
   transmit(co::encode_emcy(e), out);
 }
 
 void SimulatedDrive::on_master_heartbeat_lost(std::vector<CanFrame>& out) {
   heartbeat_consumer_active_ = false;  // one reaction per loss
   constexpr std::uint8_t kCommunicationError = 0x10;
-  const auto option = static_cast<std::int16_t>(od_.get(0x6007));
+  const auto option = static_cast<std::int16_t>(od_.get(od::kAbortConnectionOption));
   if (option == co::kAbortConnectionFault) return enter_fault(co::emcy_code::kHeartbeatError, out);
   if (option == co::kAbortConnectionDisableVoltage) apply(can::cia402::Command::kDisableVoltage);
   if (option == co::kAbortConnectionQuickStop) apply(can::cia402::Command::kQuickStop);
-  od_.set(0x1001, 0, od_.get(0x1001) | 0x01 | kCommunicationError);
+  od_.set(od::kErrorRegister, 0,
+          od_.get(od::kErrorRegister) | od::kGenericErrorBit | kCommunicationError);
   co::Emergency e;
   e.node = node_;
   e.error_code = co::emcy_code::kHeartbeatError;
-  e.error_register = static_cast<std::uint8_t>(od_.get(0x1001));
+  e.error_register = static_cast<std::uint8_t>(od_.get(od::kErrorRegister));
   transmit(co::encode_emcy(e), out);
 }
 
 void SimulatedDrive::step(Nanoseconds now, double dt, std::vector<CanFrame>& out) {
   if (!powered_) return;
-  const std::uint32_t consumer_ms = od_.get(0x1016, 1) & 0xFFFF;
+  const std::uint32_t consumer_ms = od_.get(od::kHeartbeatConsumer, od::kFirstConsumer) & 0xFFFF;
   if (heartbeat_consumer_active_ && consumer_ms > 0 &&
       now - last_consumed_heartbeat_ > Nanoseconds{std::int64_t{consumer_ms} * 1'000'000})
     on_master_heartbeat_lost(out);
@@ -303,8 +316,8 @@ void SimulatedDrive::step(Nanoseconds now, double dt, std::vector<CanFrame>& out
     servo_.step(dt, target_, 0.0);
   }
   // Following error monitoring (0x6065 window, fixed 20 ms timeout).
-  const double window =
-      std::abs(scaling_.to_radians_per_second(static_cast<std::int32_t>(od_.get(0x6065))));
+  const double window = std::abs(scaling_.to_radians_per_second(
+      static_cast<std::int32_t>(od_.get(od::kFollowingErrorWindow))));
   if (following && std::abs(target_ - servo_.position()) > window) {
     if (following_error_since_.count() < 0) following_error_since_ = now;
     if (now - following_error_since_ >= kFollowingErrorTimeout) {
@@ -314,7 +327,7 @@ void SimulatedDrive::step(Nanoseconds now, double dt, std::vector<CanFrame>& out
   } else {
     following_error_since_ = Nanoseconds{-1};
   }
-  const auto hb_ms = od_.get(0x1017);
+  const auto hb_ms = od_.get(od::kHeartbeatProducer);
   if (hb_ms > 0 && now >= next_heartbeat_) {
     next_heartbeat_ = now + Nanoseconds{std::int64_t{hb_ms} * 1'000'000};
     if (!drop_heartbeat_) transmit(co::encode_heartbeat(node_, nmt_), out);

@@ -48,6 +48,19 @@ std::from_chars_result parse_all(std::string_view text, T& value, Format... form
   return r;
 }
 
+// "--count" for "--count,-n": how an option is named in messages.
+std::string display_name(const std::string& names) {
+  std::string best;
+  std::size_t start = 0;
+  while (start <= names.size()) {
+    const std::size_t end = std::min(names.find(',', start), names.size());
+    const std::string name = names.substr(start, end - start);
+    if (name.size() > best.size()) best = name;
+    start = end + 1;
+  }
+  return best;
+}
+
 std::string range_help(const std::string& help, double lo, double hi) {
   return fmt::format("{} [{}, {}]", help, model::compact(lo), model::compact(hi));
 }
@@ -97,19 +110,24 @@ CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double* tar
   return cmd
       ->add_option_function<std::string>(
           name,
-          [name, target, lo, hi](const std::string& text) {
+          [name = display_name(name), target, lo, hi](const std::string& text) {
             *target = parse_real(name, text, lo, hi);
           },
           range_help(help, lo, hi))
+      ->type_name("FLOAT")
       ->default_str(model::compact(*target));
 }
 
 CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, std::optional<double>* target,
                              double lo, double hi, const std::string& help) {
-  return cmd->add_option_function<std::string>(
-      name,
-      [name, target, lo, hi](const std::string& text) { *target = parse_real(name, text, lo, hi); },
-      range_help(help, lo, hi));
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name = display_name(name), target, lo, hi](const std::string& text) {
+            *target = parse_real(name, text, lo, hi);
+          },
+          range_help(help, lo, hi))
+      ->type_name("FLOAT");
 }
 
 CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* target, int lo, int hi,
@@ -117,10 +135,11 @@ CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* tar
   return cmd
       ->add_option_function<std::string>(
           name,
-          [name, target, lo, hi](const std::string& text) {
+          [name = display_name(name), target, lo, hi](const std::string& text) {
             *target = static_cast<int>(parse_integer(name, text, lo, hi));
           },
           range_help(help, lo, hi))
+      ->type_name("INT")
       ->default_str(std::to_string(*target));
 }
 
@@ -128,8 +147,12 @@ CLI::Option* add_unsigned_option(CLI::App* cmd, const std::string& name, std::ui
                                  const std::string& help) {
   return cmd
       ->add_option_function<std::string>(
-          name, [name, target](const std::string& text) { *target = parse_unsigned(name, text); },
+          name,
+          [name = display_name(name), target](const std::string& text) {
+            *target = parse_unsigned(name, text);
+          },
           help)
+      ->type_name("UINT")
       ->default_str(std::to_string(*target));
 }
 
@@ -139,7 +162,7 @@ CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::stri
   return cmd
       ->add_option_function<std::string>(
           name,
-          [name, target, choices, list](const std::string& text) {
+          [name = display_name(name), target, choices, list](const std::string& text) {
             if (std::find(choices.begin(), choices.end(), text) == choices.end())
               throw std::invalid_argument(
                   fmt::format("{} {} is not one of: {}", name, as_typed(text), list));

@@ -112,7 +112,12 @@ json trajectory_json(const gait::GaitFile& file, const Eigen::VectorXd& alpha,
   gait::SimulationOptions options;
   options.periods = file.periods;
   options.steps_per_period = file.steps_per_period;
+  // At most ~2000 samples: a plot shows no more, and Python would choke on a 250000-step JSON.
+  const long steps = static_cast<long>(file.periods) * file.steps_per_period;
+  const long stride = std::max(1L, steps / 2000);
+  long sample = 0;
   gait::simulate_gait(file.params, g, z0, options, [&](double time, const Eigen::VectorXd& state) {
+    if (sample++ % stride != 0 && sample != steps + 1) return;
     t.push_back(time);
     z.push_back(gait::to_json(state));
     u.push_back(gait::to_json(g.velocity(std::fmod(time, g.basis.period()))));

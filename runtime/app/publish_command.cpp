@@ -39,6 +39,11 @@ struct PublishOptions {
   bool print = false;
 };
 
+// Whether the topic's type has a header (Twist has none).
+bool writer_has_header(const bus::JsonTopicWriter& writer) {
+  return writer.canonical(nlohmann::ordered_json::object()).contains("header");
+}
+
 void run_publish(const PublishOptions& options) {
   const bus::TopicSpec& spec = bus::find_topic(options.topic);
   nlohmann::ordered_json sample;
@@ -52,7 +57,16 @@ void run_publish(const PublishOptions& options) {
   participant_options.name = "anguilla publish";
   bus::Participant participant(participant_options);
   bus::JsonTopicWriter writer(participant, spec);
-  writer.canonical(sample);  // reject a bad sample before waiting
+  try {  // reject a bad sample before waiting
+    nlohmann::ordered_json stamped = sample;
+    if (options.stamp_now) stamped["header"]["stamp"] = {{"sec", 0}, {"nanosec", 0}};
+    writer.canonical(stamped);
+  } catch (const std::invalid_argument& e) {
+    if (options.stamp_now && !writer_has_header(writer))
+      throw std::invalid_argument(
+          fmt::format("--stamp-now: {} has no header to stamp", spec.name));
+    throw;
+  }
   if (options.wait_readers > 0 &&
       !wait_for([&] { return writer.matched_readers() >= options.wait_readers; },
                 std::chrono::duration<double>(options.timeout_s))) {

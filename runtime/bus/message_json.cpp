@@ -47,12 +47,12 @@ class Fields {
  public:
   Fields(const json& j, std::string path) : j_(j), path_(std::move(path)) {
     if (!j.is_object())
-      throw std::invalid_argument(path_ + ": expected a JSON object, got " + brief(j));
+      throw std::invalid_argument(where() + ": expected a JSON object, got " + brief(j));
   }
   ~Fields() noexcept(false) {
     for (const auto& [key, value] : j_.items()) {
       if (!seen_.contains(key) && std::uncaught_exceptions() == 0) {
-        throw std::invalid_argument(path_ + ": unknown field '" + key + "'");
+        throw std::invalid_argument(where() + ": unknown field '" + key + "'");
       }
     }
   }
@@ -63,10 +63,17 @@ class Fields {
     return it == j_.end() ? nullptr : &*it;
   }
   std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  /// The object in messages: its path, "the sample" at the top.
+  std::string where() const { return path_.empty() ? "the sample" : path_; }
 
   template <typename Setter>
   void real(const std::string& key, Setter set) {
     if (const json* v = get(key)) set(to_double(*v, path(key)));
+  }
+  template <typename Int>
+  static std::string range() {
+    return "[" + std::to_string(+std::numeric_limits<Int>::min()) + ", " +
+           std::to_string(+std::numeric_limits<Int>::max()) + "]";
   }
   template <typename Int, typename Setter>
   void integer(const std::string& key, Setter set) {
@@ -77,7 +84,7 @@ class Fields {
     if (v->is_number_unsigned()) {
       const auto u = v->get<std::uint64_t>();
       if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
-        throw std::invalid_argument(path(key) + ": " + brief(*v) + " out of range");
+        throw std::invalid_argument(path(key) + ": " + brief(*v) + " is out of range " + range<Int>());
       }
       set(static_cast<Int>(u));
     } else {
@@ -85,7 +92,7 @@ class Fields {
       if (i < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
           (i > 0 && static_cast<std::uint64_t>(i) >
                         static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
-        throw std::invalid_argument(path(key) + ": " + brief(*v) + " out of range");
+        throw std::invalid_argument(path(key) + ": " + brief(*v) + " is out of range " + range<Int>());
       }
       set(static_cast<Int>(i));
     }

@@ -1,5 +1,6 @@
 #include "runtime/gait/gait_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -33,6 +34,20 @@ std::string json_error_text(const json::exception& e) {
 }
 
 std::string brief(const json& value) { return model::abbreviate(value.dump(), 40); }
+
+namespace {
+// Every field a gait file may hold (README "Gait file"): another one is a typo that would be
+// ignored silently ("peroids": 3 plays one period), so it is refused.
+void reject_unknown_fields(const json& j, std::initializer_list<std::string_view> known,
+                           std::string_view prefix) {
+  for (const auto& [key, value] : j.items())
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw model::FieldError(
+          std::string(prefix) + key,
+          fmt::format("unknown field `{}{}` (a typo? the README's gait file table lists them)",
+                      prefix, model::abbreviate(key)));
+}
+}  // namespace
 
 Eigen::VectorXd vector_from_json(const json& j, const std::string& what) {
   if (!j.is_array())
@@ -132,6 +147,10 @@ model::EelParameters model_from_json(const json& j) {
   if (!j.is_object())
     throw FieldError("model", fmt::format("`model` = {} is not an object", brief(j)));
   const Fields fields(j, "model", "model.");
+  reject_unknown_fields(j,
+                        {"n_links", "body_link", "half_length", "mass", "inertia", "mu_perp",
+                         "mu_par", "drag"},
+                        "model.");
   model::EelParameters p;
   p.n_links = fields.integer("n_links", p.n_links, 3, model::kMaxLinks);
   p.body_link = fields.integer("body_link", p.body_link, -1, model::kMaxLinks - 1);
@@ -181,6 +200,12 @@ GaitFile gait_file_from_json(const json& j) {
   if (!j.is_object())
     throw FieldError("gait file", fmt::format("a gait file is a JSON object, not {}", brief(j)));
   const Fields fields(j, "the gait file");
+  reject_unknown_fields(
+      j, {"alpha",      "harmonics",       "period",    "z0",         "z_target",   "zT",
+          "j",          "terminal_error",  "success",   "message",    "periods",    "steps_per_period",
+          "weights",    "component_error", "iterations", "solve_time_s", "gamma",   "j_wave",
+          "model",      "primitive",       "wave"},
+      "");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
   const int n = f.params.state_dim();

@@ -12,8 +12,7 @@ set(dds_test_env
   MALFORMED=$<TARGET_FILE:dds_malformed_writer>)
 
 foreach(test roundtrip late_joiner rejection no_leak cli)
-  add_test(NAME dds_${test}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh)
   # Each test has its own namespace and /dev/shm, so the tests may run in parallel.
-  set_tests_properties(dds_${test} PROPERTIES ENVIRONMENT "${dds_test_env}" LABELS dds TIMEOUT 120)
+  anguilla_add_test(dds_${test} SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh NETNS
+    ENVIRONMENT ${dds_test_env} LABELS dds TIMEOUT 120)
 endforeach()

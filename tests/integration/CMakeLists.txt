@@ -1,7 +1,12 @@
-# Whole subsystems together: the gait CLI end to end; master + simulated drives in-process
-# and stepped (deterministic, faster than real time).
-add_test(NAME gait_cli_test
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gait_cli_test.sh $<TARGET_FILE:anguilla>)
+# Whole subsystems together: the gait CLI end to end; every command given bad input (inside
+# a private network namespace: its DDS cases make participants); master + simulated drives
+# in-process and stepped (deterministic, faster than real time).
+anguilla_add_test(gait_cli_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/gait_cli_test.sh ARGS $<TARGET_FILE:anguilla>
+  LABELS integration)
+anguilla_add_test(bad_input_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh ARGS $<TARGET_FILE:anguilla>
+  NETNS LABELS integration TIMEOUT 600)
 
 anguilla_add_test(joints_over_virtual_can_test
   SOURCES joints_over_virtual_can_test.cpp

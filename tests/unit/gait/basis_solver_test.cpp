@@ -60,7 +60,10 @@ TEST_P(PaperProblem, OptimalGaitMeetsTheTargetCheaperAndIsStationary) {
 
 INSTANTIATE_TEST_SUITE_P(Primitives, PaperProblem,
                          ::testing::Values(Primitive::kForward, Primitive::kTurn,
-                                           Primitive::kParallel));
+                                           Primitive::kParallel),
+                         [](const ::testing::TestParamInfo<Primitive>& info) {
+                           return std::string(to_string(info.param));  // "forward", ...
+                         });
 
 // Theorem 4.1's penalty: as gamma grows, J_gamma rises to J* and the terminal error falls ~1/gamma.
 TEST(BasisSolver, PenaltyErrorFallsAsOneOverGamma) {

@@ -76,7 +76,14 @@ INSTANTIATE_TEST_SUITE_P(Chains, JacobianAgainstJets,
                                            Case{5, -1, DragLaw::kQuadratic},
                                            Case{7, 2, DragLaw::kLinear},
                                            Case{4, 0, DragLaw::kQuadratic},
-                                           Case{3, 2, DragLaw::kLinear}));
+                                           Case{3, 2, DragLaw::kLinear}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           // "links5_body_middle_quadratic"
+                           const Case& c = info.param;
+                           return "links" + std::to_string(c.n_links) + "_body_" +
+                                  (c.body < 0 ? std::string("middle") : std::to_string(c.body)) +
+                                  "_" + to_string(c.drag);
+                         });
 
 }  // namespace
 }  // namespace anguilla::model

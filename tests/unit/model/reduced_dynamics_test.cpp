@@ -160,7 +160,10 @@ TEST_P(AgainstEulerLagrange, BodyTrajectoryMatchesTo1e8) {
 }
 
 INSTANTIATE_TEST_SUITE_P(DragLaws, AgainstEulerLagrange,
-                         ::testing::Values(DragLaw::kLinear, DragLaw::kQuadratic));
+                         ::testing::Values(DragLaw::kLinear, DragLaw::kQuadratic),
+                         [](const ::testing::TestParamInfo<DragLaw>& info) {
+                           return std::string(to_string(info.param));  // "linear", "quadratic"
+                         });
 
 // Reflecting the shape and its motion (r -> -r) reflects the path about the x axis.
 TEST(ReducedDynamics, MirroredGaitGivesTheMirroredPath) {

@@ -1,0 +1,361 @@
+#!/usr/bin/env bash
+# Every `anguilla` command given bad input, as a careless or hostile user would (issue 10):
+# each case must exit non-zero within its time bound, print exactly one line on stderr that
+# names the offending value, print no Python traceback and no raw Ceres/glog/Fast DDS log line,
+# and leave every file alone (no file other than the one named is written or removed).
+# The classes: 1 data loss (gait plot / solve -o), 2 hangs and time limits, 3 nonsense
+# accepted silently, 4 false success, 5 unclear messages, 6 output errors ignored,
+# 7 `anguilla sim` before its socket, 8 the DDS tools.
+# Runs inside tests/dds/in_netns.sh (the DDS cases create participants).
+# Usage: bad_input_test.sh ANGUILLA_BINARY
+set -uo pipefail
+anguilla=$1
+py=/usr/bin/python3
+top=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$top"' EXIT
+work=$top/work     # the user's folder: every command runs here
+export TMPDIR=$top/tmp  # temporary files must be gone when a command ends
+mkdir -p "$work" "$TMPDIR"
+cd "$work" || exit 1
+unset ANGUILLA_DDS_DOMAIN ROS_DOMAIN_ID
+failures=0
+cases=0
+
+fail_case() {
+  echo "FAIL [$1]: $2" >&2
+  failures=$((failures + 1))
+}
+
+snapshot() { find "$work" "$TMPDIR" -mindepth 1 -printf '%p %s %T@\n' | sort; }
+
+# run [VAR=value ...] -- ARGS...: runs anguilla ARGS in $work (bounded by `timeout`); sets rc,
+# out (stdout), err (stderr) and checks nothing changed in $work or $TMPDIR unless $changes
+# names the files that may (space-separated, relative to $work).
+run() {
+  local env_args=()
+  while [[ $# -gt 0 && $1 != -- ]]; do env_args+=("$1"); shift; done
+  shift
+  local before after
+  before=$(snapshot)
+  env "${env_args[@]}" timeout "${limit:-60}" "$anguilla" "$@" >"$top/out" 2>"$top/err" <"${stdin:-/dev/null}"
+  rc=$?
+  out=$(cat "$top/out")
+  err=$(cat "$top/err")
+  after=$(snapshot)
+  if [[ -n "${changes:-}" ]]; then
+    local f
+    for f in $changes; do
+      before=$(grep -v "^$work/$f " <<<"$before")
+      after=$(grep -v "^$work/$f " <<<"$after")
+    done
+  fi
+  files_changed=0
+  [[ "$before" == "$after" ]] || files_changed=1
+  [[ "$files_changed" -eq 0 ]] || diff <(echo "$before") <(echo "$after") >&2
+}
+
+# bad 'TEXT' [VAR=value ...] -- ARGS...: the command must fail (exit != 0, not a timeout) with
+# one stderr line containing TEXT, nothing on stdout, no library log, no file touched.
+# $avoid (optional, an extended regex) must not match the message.
+bad() {
+  local want=$1 name
+  shift
+  cases=$((cases + 1))
+  name="${*: -6}"
+  run "$@"
+  local lines
+  lines=$(printf '%s\n' "$err" | grep -c '')
+  if [[ $rc -eq 0 ]]; then fail_case "$name" "exit 0"; return; fi
+  if [[ $rc -eq 124 ]]; then fail_case "$name" "hung (killed after ${limit:-60} s)"; return; fi
+  [[ -z "$err" || $lines -ne 1 ]] && { fail_case "$name" "stderr is not one line: $err"; return; }
+  [[ "$err" == *"$want"* ]] || fail_case "$name" "message does not name '$want': $err"
+  [[ ${#err} -le 400 ]] || fail_case "$name" "message of ${#err} characters"
+  [[ -z "${keep_stdout:-}" && -n "$out" ]] && fail_case "$name" "stdout not empty: ${out:0:200}"
+  check_clean "$name"
+  [[ -n "${avoid:-}" ]] && grep -Eq -- "$avoid" <<<"$err" && fail_case "$name" "message matches '$avoid': $err"
+  [[ $files_changed -eq 0 ]] || fail_case "$name" "files written or removed"
+}
+
+# No raw library output anywhere: glog lines (E20261215 07:11:28.67 ...), Ceres' own words,
+# Fast DDS's "[CATEGORY Error]" lines, Python tracebacks, an unbounded double.
+check_clean() {
+  local all="$out"$'\n'"$err"
+  grep -Eq '^[IWEF][0-9]{8} ' <<<"$all" && fail_case "$1" "glog line: $all"
+  grep -q 'Terminating:' <<<"$all" && fail_case "$1" "Ceres log line: $all"
+  grep -Eq '\[[A-Z_]+ (Error|Warning)\]' <<<"$all" && fail_case "$1" "Fast DDS log line: $all"
+  grep -q 'Traceback' <<<"$all" && fail_case "$1" "Python traceback: $all"
+  grep -Eq '[0-9]{40}' <<<"$all" && fail_case "$1" "a number printed in full: $all"
+}
+
+# good [VAR=value ...] -- ARGS...: a control case that must succeed (changes as in run).
+good() {
+  cases=$((cases + 1))
+  local name="${*: -6}"
+  run "$@"
+  [[ $rc -eq 0 ]] || fail_case "$name" "exit $rc: $err"
+  check_clean "$name"
+  [[ $files_changed -eq 0 ]] || fail_case "$name" "files other than '${changes:-}' written or removed"
+}
+
+# A gait file to play with, and variants of it (made outside $work's snapshots).
+"$anguilla" gait solve --primitive forward --distance 1 -o "$work/g.json" >/dev/null ||
+  { echo "FAIL: cannot make a gait file" >&2; exit 1; }
+variant() {  # variant NAME PYTHON-STATEMENT: $work/NAME from g.json after `g[...] = ...`
+  "$py" -c "import json; g = json.load(open('$work/g.json')); $2; json.dump(g, open('$work/$1', 'w'))"
+}
+variant steps1.json "g['steps_per_period'] = 1"
+variant steps32.json "g['steps_per_period'] = 32"
+variant steps0.json "g['steps_per_period'] = 0"
+variant periods0.json "g['periods'] = 0"
+variant periods_huge.json "g['periods'] = 1000000000"
+variant total.json "g['periods'] = 1000; g['steps_per_period'] = 1000"
+variant typo.json "g['peroids'] = 3"
+variant alpha_big.json "g['alpha'] = [1e300] * len(g['alpha'])"
+variant alpha_fast.json "g['alpha'] = [30.0] * len(g['alpha'])"
+variant alpha_short.json "g['alpha'] = g['alpha'][:-1]"
+variant alpha_text.json "g['alpha'][3] = 'x' * 70000"
+variant period_tiny.json "g['period'] = 1e-300"
+variant period_huge.json "g['period'] = 1e300"
+variant harmonics0.json "g['harmonics'] = 0"
+variant z0_short.json "g['z0'] = g['z0'][:9]"
+variant z0_far.json "g['z0'][0] = 1e308"
+variant mu_big.json "g['model']['mu_perp'] = 1e308"
+variant mu_text.json "g['model']['mu_perp'] = 'x'"
+variant links2.json "g['model']['n_links'] = 2"
+variant model_typo.json "g['model']['mu_prep'] = 3"
+variant wave_short.json "g['wave']['alpha'] = [0.0]"
+printf '{"alpha": [1, 2\n' >"$work/broken.json"
+mkdir -p "$work/folder"
+
+echo "== 1. data loss: gait plot and solve -o write exactly the file named"
+echo keep >"$work/victim.json"
+echo keep >"$work/out.png.json"
+changes=victim good -- gait plot g.json -o victim
+[[ $(cat "$work/victim.json") == keep ]] || fail_case "plot -o victim" "victim.json changed"
+[[ $out == "wrote victim" ]] || fail_case "plot -o victim" "message: $out"
+head -c 8 "$work/victim" | od -c | grep -q 'P   N   G' || fail_case "plot -o victim" "victim is no PNG"
+changes=out.png good -- gait plot g.json -o out.png
+[[ $(cat "$work/out.png.json") == keep ]] || fail_case "plot -o out.png" "out.png.json changed"
+bad "is a folder" -- gait plot g.json -o "$work/folder"
+bad "is a folder" -- gait plot g.json -o /tmp
+bad "''" -- gait plot g.json -o ""
+bad "/proc/anguilla.png" -- gait plot g.json -o /proc/anguilla.png
+bad "no folder" -- gait plot g.json -o "$work/nowhere/x.png"
+mkdir -p "$top/scripts"
+printf 'import sys\nraise RuntimeError("matplotlib is broken here")\n' >"$top/scripts/plot_gait.py"
+bad "matplotlib is broken here" ANGUILLA_SCRIPTS="$top/scripts" -- gait plot g.json -o p.png
+bad "steps1.json" -- gait plot steps1.json -o p.png
+bad "''" -- gait solve --distance 1 -o ""
+bad "is a folder" -- gait solve --distance 1 -o "$work/folder"
+bad "no folder" -- gait solve --distance 1 -o "$work/nowhere/g.json"
+bad "/proc/anguilla.json" -- gait solve --distance 1 --time-limit 0.5 -o /proc/anguilla.json
+changes=new.json good -- gait solve --distance 1 -o new.json
+[[ $out == *"wrote new.json"* ]] || fail_case "solve -o new.json" "message: $out"
+
+echo "== 2. hangs and time limits"
+limit=20
+bad "--periods 1000000000" -- gait solve --distance 1 --periods 1000000000
+bad "--periods 10000" -- gait solve --distance 1 --periods 10000 --time-limit 1
+bad "--steps 1000000000" -- gait wave --steps 1000000000
+bad "--periods 1000000000" -- gait wave --periods 1000000000
+bad "--period 1e5" -- gait solve --distance 1 --period 1e5 --time-limit 1
+bad "--periods = 1000 x --steps = 1000" -- gait wave --periods 1000 --steps 1000
+bad "periods = 1000 x steps_per_period = 1000" -- gait simulate total.json
+bad "periods = 1000000000" -- gait simulate periods_huge.json
+bad "--repeats 100000" -- gait bench --repeats 100000
+# The time limit holds inside one long evaluation: the largest problem the ranges allow
+# (250000 RK4 steps, F = 64: one Jacobian takes several seconds) stops near its 0.5 s. CPU
+# time is what is bounded: a loaded machine stretches the wall clock, not the work done.
+cases=$((cases + 1))
+/usr/bin/time -f '%U %S' -o "$top/cpu" timeout 60 "$anguilla" gait solve --distance 3 \
+  --periods 100 --steps 2500 --harmonics 64 --time-limit 0.5 >/dev/null 2>"$top/err"
+rc=$?
+cpu=$(tail -n 1 "$top/cpu" | awk '{print $1 + $2}')
+[[ $rc -eq 3 ]] || fail_case "time limit 0.5" "exit $rc: $(cat "$top/err")"
+"$py" -c "import sys; sys.exit(0 if float(sys.argv[1]) < 2.5 else 1)" "$cpu" ||
+  fail_case "time limit 0.5" "used $cpu s of CPU"
+grep -q "time limit 0.5 s hit" "$top/err" || fail_case "time limit 0.5" "$(cat "$top/err")"
+unset limit
+
+echo "== 3. nonsense accepted silently"
+bad "--steps -1" -- gait wave --steps -1
+bad "--steps 0" -- gait wave --steps 0
+bad "--steps 0" -- gait solve --distance 1 --steps 0
+bad "--steps 1.5" -- gait wave --steps 1.5
+bad "--steps = 32" -- gait wave --steps 32
+bad "--z0 has 0 entries" -- gait solve --distance 1 --z0 '[]'
+bad "--z0 has 9 entries" -- gait solve --distance 1 --z0 '[0,0,0,0,0,0,0,0,0]'
+bad "--z0[2]" -- gait solve --distance 1 --z0 '[0,0,"a",0,0,0,0,0,0,0]'
+bad "--z0[6] = 4" -- gait solve --distance 1 --z0 '[0,0,0,0,0,0,4,0,0,0]'
+bad "--z0 [1,2 is not a JSON array" -- gait solve --distance 1 --z0 '[1,2'
+bad "--weights has 0 entries" -- gait solve --distance 1 --weights '[]'
+bad "--weights[0..5]) is 0" -- gait solve --distance 1 --weights '[0,0,0,0,0,0,0,0,0,0]'
+bad "--weights[0..5]) is 0" -- gait solve --distance 1 --weights '[0,0,0,0,0,0,1,1,1,1]'
+bad "--weights[1] = -1" -- gait solve --distance 1 --weights '[1,-1,1,0,0,0,0,0,0,0]'
+bad "--weights[0] = 10000000" -- gait solve --distance 1 --weights '[1e7,1,1,0,0,0,0,0,0,0]'
+bad "--harmonics 0" -- gait wave --harmonics 0
+bad "--harmonics 65" -- gait wave --harmonics 65
+bad "--period 0" -- gait wave --period 0
+bad "--period nan" -- gait wave --period nan
+bad "--period 6.28x" -- gait wave --period 6.28x
+bad "--period 0x10" -- gait wave --period 0x10
+bad "--tolerance 0" -- gait solve --distance 1 --tolerance 0
+bad "--time-limit 0" -- gait solve --distance 1 --time-limit 0
+bad "--time-limit -1" -- gait solve --distance 1 --time-limit -1
+bad "--links 2" -- gait wave --links 2
+bad "--links 13" -- gait wave --links 13
+bad "--drag cubic is not one of" -- gait wave --drag cubic
+bad "--primitive backflip" -- gait wave --primitive backflip
+bad "--distance" -- gait solve --primitive forward
+bad "--angle" -- gait solve --primitive turn --distance 1
+bad "--angle" -- gait solve --primitive forward --distance 1 --angle 1
+bad "--target-from-wave" -- gait solve --target-from-wave --distance 1
+bad "steps_per_period = 1" -- gait simulate steps1.json
+bad "steps_per_period = 32" -- gait simulate steps32.json
+bad "steps_per_period = 0" -- gait simulate steps0.json
+bad "periods = 0" -- gait simulate periods0.json
+bad "unknown field peroids" -- gait simulate typo.json
+bad "unknown field model.mu_prep" -- gait simulate model_typo.json
+bad "harmonics = 0" -- gait simulate harmonics0.json
+bad "alpha has 39 entries" -- gait simulate alpha_short.json
+bad "z0 has 9 entries" -- gait simulate z0_short.json
+bad "model.n_links = 2" -- gait simulate links2.json
+bad "model.mu_perp = \"x\" is not a number" -- gait simulate mu_text.json
+bad "wave.alpha has 1 entries" -- gait simulate wave_short.json
+bad "broken.json: not valid JSON: parse error at line 2" -- gait simulate broken.json
+bad "missing.json" -- gait simulate missing.json
+
+echo "== 4. false success: arithmetic that loses the target is refused"
+bad "--z0[0] = 1e+308" -- gait solve --distance 1 --z0 '[1e308,0,0,0,0,0,0,0.52,0,0.52]'
+bad "--z0[0] = 1000000: doubles there are" -- gait solve --distance 1 --tolerance 1e-10 \
+  --z0 '[1e6,0,0,0,0,0,0,0.52,0,0.52]'
+bad "z0[0] = 1e+308" -- gait simulate z0_far.json
+bad "--tolerance 1e-300" -- gait solve --distance 1 --tolerance 1e-300
+
+echo "== 5. unclear messages"
+avoid='Terminating|inf|Residual' bad "--distance 1e308" -- gait solve --distance 1e308
+avoid='Terminating|inf|Residual' bad "--period 1e300" -- gait solve --distance 1 --period 1e300
+avoid='Terminating|inf|Residual' bad "--mu-perp 1e308" -- gait solve --distance 1 --mu-perp 1e308
+avoid='Terminating|inf|Residual' bad "raise --steps" -- gait solve --distance 1 --mu-perp 100
+bad "raise --steps" -- gait wave --mu-perp 100
+avoid='2147483648' bad "--angle 1e10" -- gait solve --primitive turn --angle 1e10
+bad "split the turn into several (e.g. 3 turns" -- gait solve --primitive turn --angle 7
+bad "--period 1e-300" -- gait wave --period 1e-300
+bad "alpha_big.json: alpha[0] = 1e+300" -- gait simulate alpha_big.json
+bad "alpha_fast.json: the simulation diverged" -- gait simulate alpha_fast.json
+avoid='xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx' \
+  bad "alpha_text.json: alpha[3] = " -- gait simulate alpha_text.json
+bad "period = 1e-300" -- gait simulate period_tiny.json
+bad "period = 1e+300" -- gait simulate period_huge.json
+bad "model.mu_perp = 1e+308 is out of range [0, 1000]" -- gait simulate mu_big.json
+bad "[8, 1e+06]" -- gait wave --steps 99999999999999999999
+bad "[1, 1000]" -- gait bench --repeats 0
+bad "unknown command 'foo'" -- gait foo
+bad "unknown command 'foo'" -- foo
+bad "unknown command 'bar'" -- gait bar --json
+long=$(printf '1,%.0s' $(seq 20000))
+bad "--z0 '[${long:0:20}" -- gait solve --distance 1 --z0 "[$long"
+bad "--weights" -- gait solve --distance 1 --weights "{\"a\": [$long 1]}"
+
+echo "== 6. output errors are errors"
+cases=$((cases + 1))
+"$anguilla" gait wave --json >/dev/full 2>"$top/err" && fail_case "wave > /dev/full" "exit 0"
+"$anguilla" gait wave >/dev/full 2>>"$top/err" && fail_case "wave text > /dev/full" "exit 0"
+"$anguilla" gait solve --distance 1 --json >/dev/full 2>>"$top/err" && fail_case "solve > /dev/full" "exit 0"
+"$anguilla" gait simulate g.json --json >/dev/full 2>>"$top/err" && fail_case "simulate > /dev/full" "exit 0"
+"$anguilla" gait simulate g.json --trajectory >/dev/full 2>>"$top/err" && fail_case "simulate --trajectory > /dev/full" "exit 0"
+"$anguilla" gait paper --no-convergence >/dev/full 2>>"$top/err" && fail_case "paper > /dev/full" "exit 0"
+"$anguilla" gait bench --repeats 1 --json >/dev/full 2>>"$top/err" && fail_case "bench > /dev/full" "exit 0"
+"$anguilla" gait plot g.json -o "$top/p.png" --json >/dev/full 2>>"$top/err" && fail_case "plot > /dev/full" "exit 0"
+"$anguilla" topics --wait 0 >/dev/full 2>>"$top/err" && fail_case "topics > /dev/full" "exit 0"
+[[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 9 ]] ||
+  fail_case "> /dev/full" "not every command said so: $(cat "$top/err")"
+bad "/dev/full" -- gait solve --distance 1 -o /dev/full
+
+echo "== 7. anguilla sim checks everything before it opens the CAN socket"
+sim() { bad "$1" -- sim --can vcan0 "${@:2}"; }
+sim "--duration nan" --duration nan
+sim "--duration -1" --duration -1
+sim "--duration inf" --duration inf
+sim "--duration 1e300" --duration 1e300
+sim "--report-period nan" --report-period nan
+sim "--report-period -1" --report-period -1
+sim "--fault 'stuck:2@1:3': time 1:3" --fault stuck:2@1:3
+sim "--fault 'stuck:2@inf': time inf" --fault stuck:2@inf
+sim "--fault 'stuck:2@-1': time -1" --fault stuck:2@-1
+sim "--fault 'stuck:x@1': node x" --fault stuck:x@1
+sim "--fault 'stuck:2': expected" --fault stuck:2
+sim "unknown kind 'bogus'" --fault bogus:2@1
+sim "node 9 is not one of --nodes" --fault stuck:9@1
+sim "would never fire within --duration 3" --fault stuck:2@5 --duration 3
+sim "--seed -1" --seed -1
+sim "--seed 1.5" --seed 1.5
+sim "--seed 99999999999999999999" --seed 99999999999999999999
+sim "--servo-period-us 5" --servo-period-us 5
+sim "--servo-period-us nan" --servo-period-us nan
+sim "--bandwidth-hz 500 with --servo-period-us 1000" --bandwidth-hz 500
+sim "--counts-per-radian 0" --counts-per-radian 0
+sim "--max-velocity 0" --max-velocity 0
+sim "--encoder-noise -1" --encoder-noise -1
+sim "--nodes 1,2,3 names 3 drives" --nodes 1,2,3
+sim "node id 1 used twice" --nodes 1,1,2,3
+sim "--links 2" --links 2
+sim "--mu-perp 1e308" --mu-perp 1e308
+bad "--can '' is not a network interface name" -- sim --can ""
+bad "--can 'a/b'" -- sim --can a/b
+bad "--can 'an-interface-name-too-long'" -- sim --can an-interface-name-too-long
+# The control: good options fail only at the socket (no CAN in this namespace, or no vcan9).
+bad "SocketCAN" -- sim --can vcan9 --duration 1
+
+echo "== 8. the DDS tools"
+bad "--timeout nan" -- echo eel/state -n 1 --timeout nan
+bad "--timeout -1" -- echo eel/state -n 1 --timeout -1
+bad "--timeout inf" -- echo eel/state -n 1 --timeout inf
+bad "--timeout 1e300" -- echo eel/state -n 1 --timeout 1e300
+bad "--count -1" -- echo eel/state -n -1
+bad "--timeout nan" -- publish eel/cmd_vel '{}' --timeout nan
+bad "--timeout 1e300" -- publish eel/cmd_vel '{}' --timeout 1e300
+bad "--rate nan" -- publish eel/cmd_vel '{}' --rate nan
+bad "--rate 0" -- publish eel/cmd_vel '{}' --rate 0
+bad "--rate 1e9" -- publish eel/cmd_vel '{}' --rate 1e9
+bad "--linger inf" -- publish eel/cmd_vel '{}' --linger inf
+bad "--linger -5" -- publish eel/cmd_vel '{}' --linger -5
+bad "--count 0" -- publish eel/cmd_vel '{}' --count 0
+bad "--wait-readers -1" -- publish eel/cmd_vel '{}' --wait-readers -1
+bad "--settle nan" -- publish eel/cmd_vel '{}' --settle nan
+bad "--wait nan" -- topics --wait nan
+bad "--wait -1" -- topics --wait -1
+bad "--domain 233" -- topics --domain 233
+bad "--domain abc" -- topics --domain abc
+bad "ROS_DOMAIN_ID=999 is out of range [0, 232]" ROS_DOMAIN_ID=999 -- topics --wait 0
+bad "ROS_DOMAIN_ID=abc is not an integer" ROS_DOMAIN_ID=abc -- topics --wait 0
+bad "ANGUILLA_DDS_DOMAIN=-1" ANGUILLA_DDS_DOMAIN=-1 -- topics --wait 0
+bad "reason: the string has a NUL character at byte 1" -- \
+  publish eel/mission/command '{"command":1,"reason":"a\u0000b"}'
+bad "mission: the string has a NUL character" -- publish eel/mission/status '{"mission":"\u0000"}'
+bad "header.frame_id: the string has a NUL character" -- \
+  publish eel/pose '{"header":{"frame_id":"wor\u0000ld"}}'
+bad "name[1]: the string has a NUL character" -- \
+  publish eel/joint_states '{"name":["phi1","ph\u0000i2"]}'
+bad "the sample (JSON argument) '{x' is not JSON" -- publish eel/cmd_vel '{x'
+bad "the sample: expected a JSON object" -- publish eel/cmd_vel '[1]'
+bad "linear: expected a JSON object, got [1,1,1" -- publish eel/cmd_vel "{\"linear\": [$long 1]}"
+bad "state: 300 is out of range [0, 255]" -- publish eel/mission/status '{"state":300}'
+bad "--stamp-now: rt/eel/cmd_vel has no header" -- publish eel/cmd_vel '{}' --stamp-now
+bad "unknown topic 'eel/posse'" -- echo eel/posse -n 1 --timeout 1
+printf '<?xml version="1.0"?>\n<dds><profiles><participant profile_name="x"><oops/>\n' >"$top/bad.xml"
+bad "cannot load DDS XML profiles from $top/bad.xml" -- topics --wait 0 --dds-profile "$top/bad.xml"
+# echo's samples that cannot be written end it with an error.
+"$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 20 >/dev/null 2>&1 &
+publisher=$!
+cases=$((cases + 1))
+timeout 20 "$anguilla" echo eel/mission/status -n 1 --timeout 15 >/dev/full 2>"$top/err"
+rc=$?
+[[ $rc -ne 0 && $rc -ne 124 ]] || fail_case "echo > /dev/full" "exit $rc"
+grep -q "cannot write the results to stdout" "$top/err" || fail_case "echo > /dev/full" "$(cat "$top/err")"
+kill "$publisher" 2>/dev/null
+wait "$publisher" 2>/dev/null
+
+[[ -z "$(ls -A "$TMPDIR")" ]] || fail_case "TMPDIR" "left behind: $(ls -A "$TMPDIR")"
+echo "bad input: $cases cases, $failures failures"
+[[ $failures -eq 0 ]]
