@@ -32,14 +32,16 @@ inline constexpr double kRk4Weights[4] = {1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 /
 /// its own stage quantities along (the flow's sensitivities do).
 template <typename Vector, typename StageRhs>
 void rk4_step_staged(const StageRhs& rhs, double h, Vector& z) {
-  Vector k[4] = {z, z, z, z};
-  Vector stage = z;
-  for (int s = 0; s < 4; ++s) {
-    if (s > 0) stage = z + (kRk4Nodes[s] * h) * k[s - 1];
-    rhs(s, stage, k[s]);
-  }
-  z += h * (kRk4Weights[0] * k[0] + kRk4Weights[1] * k[1] + kRk4Weights[2] * k[2] +
-            kRk4Weights[3] * k[3]);
+  // Written out stage by stage (no loop, no copies of z): this is the solver's hot path.
+  Vector k1(z.size()), k2(z.size()), k3(z.size()), k4(z.size());
+  rhs(0, z, k1);
+  Vector stage = z + (kRk4Nodes[1] * h) * k1;
+  rhs(1, stage, k2);
+  stage = z + (kRk4Nodes[2] * h) * k2;
+  rhs(2, stage, k3);
+  stage = z + (kRk4Nodes[3] * h) * k3;
+  rhs(3, stage, k4);
+  z += h * (kRk4Weights[0] * k1 + kRk4Weights[1] * k2 + kRk4Weights[2] * k3 + kRk4Weights[3] * k4);
 }
 
 /// One RK4 step of size h from (t, z) for rhs(t, z, zdot).

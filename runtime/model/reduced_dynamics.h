@@ -113,14 +113,84 @@ T drag_force(DragLaw law, double mu, const T& v) {
   return law == DragLaw::kLinear ? T(-mu * v) : T(-mu * v * abs(v));
 }
 
+/// The chain's motion at momentum p, shape r and shape velocity u: link poses and shape
+/// velocities (body frame), the locked inertia, and the body velocity
+/// xi = I(r)^-1 (p - I_A(r) u) = (v_x, v_y, omega) in the body frame. Computed once, shared by
+/// state_derivative and its hand-derived Jacobian (reduced_dynamics_jacobian.h).
+template <typename T>
+struct BodyMotion {
+  /// Members built in place (no copies of the link arrays: this runs 4 times per RK4 step).
+  BodyMotion(const EelParameters& params, const T* momentum, const T* r, const T* u)
+      : poses(link_poses_in_body_frame(params, r)),
+        shape_velocities(link_shape_velocities(params, poses, u)),
+        inertia(locked_inertia(params, poses)),
+        p(momentum[0], momentum[1], momentum[2]),
+        xi(inertia.solve(p - shape_momentum(params, poses, shape_velocities))) {}
+
+  LinkPoses<T> poses;
+  LinkShapeVelocities<T> shape_velocities;
+  LockedInertia<T> inertia;
+  Eigen::Matrix<T, 3, 1> p;   ///< body momentum (p_x, p_y, p_theta)
+  Eigen::Matrix<T, 3, 1> xi;  ///< body velocity (v_x, v_y, omega)
+};
+
+template <typename T>
+BodyMotion<T> body_motion(const EelParameters& params, const T* p, const T* r, const T* u) {
+  return BodyMotion<T>(params, p, r, u);
+}
+
 /// Body velocity xi (body frame) from the momentum p, the shape r and the shape velocity u.
 template <typename T>
 Eigen::Matrix<T, 3, 1> body_velocity(const EelParameters& params, const T* p, const T* r,
                                      const T* u) {
-  const LinkPoses<T> poses = link_poses_in_body_frame(params, r);
-  const LinkShapeVelocities<T> v = link_shape_velocities(params, poses, u);
-  const Eigen::Matrix<T, 3, 1> pv(p[0], p[1], p[2]);
-  return locked_inertia(params, poses).solve(pv - shape_momentum(params, poses, v));
+  return body_motion(params, p, r, u).xi;
+}
+
+/// The drag on one link: its centre's velocity (v_x, v_y in the body frame) split along the
+/// link (v_par) and across it (v_perp), the drag forces along those directions and the force
+/// in the body frame (f_x, f_y).
+template <typename T>
+struct LinkDrag {
+  T vx, vy;
+  T v_par, v_perp;
+  T f_par, f_perp;
+  T fx, fy;
+};
+
+/// The drag on link i under the motion m (point drag at the link centre, drag_force per
+/// direction).
+template <typename T>
+LinkDrag<T> link_drag(const EelParameters& params, const BodyMotion<T>& m, int i) {
+  const LinkPoses<T>& poses = m.poses;
+  const LinkShapeVelocities<T>& v = m.shape_velocities;
+  LinkDrag<T> d;
+  d.vx = m.xi[0] - m.xi[2] * poses.cy[i] + v.cx_dot[i];
+  d.vy = m.xi[1] + m.xi[2] * poses.cx[i] + v.cy_dot[i];
+  const T& cb = poses.cos_beta[i];
+  const T& sb = poses.sin_beta[i];
+  d.v_par = d.vx * cb + d.vy * sb;
+  d.v_perp = -d.vx * sb + d.vy * cb;
+  d.f_par = drag_force(params.drag, params.mu_par, d.v_par);
+  d.f_perp = drag_force(params.drag, params.mu_perp, d.v_perp);
+  d.fx = d.f_par * cb - d.f_perp * sb;
+  d.fy = d.f_par * sb + d.f_perp * cb;
+  return d;
+}
+
+/// The drag wrench (f_x, f_y, torque) about the body link centre in the body frame: the sum
+/// of link_drag over the links; `links` (optional, n_links entries) receives each link's.
+template <typename T>
+Eigen::Matrix<T, 3, 1> drag_wrench(const EelParameters& params, const BodyMotion<T>& m,
+                                   LinkDrag<T>* links = nullptr) {
+  Eigen::Matrix<T, 3, 1> wrench = Eigen::Matrix<T, 3, 1>::Zero();
+  for (int i = 0; i < m.poses.n; ++i) {
+    const LinkDrag<T> d = link_drag(params, m, i);
+    wrench[0] += d.fx;
+    wrench[1] += d.fy;
+    wrench[2] += m.poses.cx[i] * d.fy - m.poses.cy[i] * d.fx;
+    if (links) links[i] = d;
+  }
+  return wrench;
 }
 
 /// The last step of state_derivative: gdot = g xi, pdot = ad*_xi p + W, rdot = u.
@@ -145,33 +215,10 @@ void assemble_state_derivative(int shape_dim, const T& theta, const Eigen::Matri
 /// zdot = f(z) + B(z) u for the state z (length params.state_dim()) and joint velocities u.
 template <typename T>
 void state_derivative(const EelParameters& params, const T* z, const T* u, T* zdot) {
-  using std::cos;
-  using std::sin;
   namespace si = state_index;
-  const T* r = z + si::kR;
-  const LinkPoses<T> poses = link_poses_in_body_frame(params, r);
-  const LinkShapeVelocities<T> v = link_shape_velocities(params, poses, u);
-  const LockedInertia<T> inertia = locked_inertia(params, poses);
-  const Eigen::Matrix<T, 3, 1> p(z[si::kP], z[si::kP + 1], z[si::kP + 2]);
-  const Eigen::Matrix<T, 3, 1> xi = inertia.solve(p - shape_momentum(params, poses, v));
-
-  // Drag wrench about the body link centre, body frame.
-  Eigen::Matrix<T, 3, 1> wrench = Eigen::Matrix<T, 3, 1>::Zero();
-  for (int i = 0; i < poses.n; ++i) {
-    const T vx = xi[0] - xi[2] * poses.cy[i] + v.cx_dot[i];
-    const T vy = xi[1] + xi[2] * poses.cx[i] + v.cy_dot[i];
-    const T& cb = poses.cos_beta[i];
-    const T& sb = poses.sin_beta[i];
-    const T f_par = drag_force(params.drag, params.mu_par, T(vx * cb + vy * sb));
-    const T f_perp = drag_force(params.drag, params.mu_perp, T(-vx * sb + vy * cb));
-    const T fx = f_par * cb - f_perp * sb;
-    const T fy = f_par * sb + f_perp * cb;
-    wrench[0] += fx;
-    wrench[1] += fy;
-    wrench[2] += poses.cx[i] * fy - poses.cy[i] * fx;
-  }
-
-  assemble_state_derivative(params.shape_dim(), z[si::kTheta], xi, p, wrench, u, zdot);
+  const BodyMotion<T> m = body_motion(params, z + si::kP, z + si::kR, u);
+  assemble_state_derivative(params.shape_dim(), z[si::kTheta], m.xi, m.p, drag_wrench(params, m), u,
+                            zdot);
 }
 
 /// Drift f(z) (linear drag: the exact affine split; quadratic drag: zdot at u = 0).

@@ -28,14 +28,21 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
   const int nz = params.state_dim();
   const double d = params.half_length;
   const double m = params.mass;
-  const double* r = z + si::kR;
 
-  const LinkPoses<double> poses = link_poses_in_body_frame(params, r);
-  const LinkShapeVelocities<double> v = link_shape_velocities(params, poses, u);
-  const LockedInertia<double> inertia = locked_inertia(params, poses);
-  const Eigen::Vector3d p(z[si::kP], z[si::kP + 1], z[si::kP + 2]);
-  const Eigen::Vector3d q = shape_momentum(params, poses, v);
-  const Eigen::Vector3d xi = inertia.solve(p - q);
+  // The motion and the drag are those of state_derivative (reduced_dynamics.h), computed once.
+  const BodyMotion<double> motion = body_motion(params, z + si::kP, z + si::kR, u);
+  const LinkPoses<double>& poses = motion.poses;
+  const LinkShapeVelocities<double>& v = motion.shape_velocities;
+  const LockedInertia<double>& inertia = motion.inertia;
+  const Eigen::Vector3d& p = motion.p;
+  const Eigen::Vector3d& xi = motion.xi;
+  std::array<LinkDrag<double>, kMaxLinks> link;
+  const Eigen::Vector3d wrench = drag_wrench(params, motion, link.data());
+  std::array<double, kMaxLinks> slope_par{}, slope_perp{};  // d f / d v per link and direction
+  for (int i = 0; i < n; ++i) {
+    slope_par[i] = drag_slope(params.drag, params.mu_par, link[i].v_par);
+    slope_perp[i] = drag_slope(params.drag, params.mu_perp, link[i].v_perp);
+  }
 
   // on_path[i][k]: joint k lies between link i and the body link (d beta_i / d r_k).
   // dc[i][k] = d c_i / d r_k (also d c_dot_i / d u_k); dcd[i][k] = d c_dot_i / d r_k.
@@ -63,52 +70,34 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
   for (int i = b + 1; i < n; ++i) walk(i, i - 1, 1.0);
   for (int i = b - 1; i >= 0; --i) walk(i, i + 1, -1.0);
 
-  // Per-link drag state at the evaluation point.
-  struct LinkDrag {
-    double vx, vy, v_par, v_perp, slope_par, slope_perp, fx, fy;
-  };
-  std::array<LinkDrag, kMaxLinks> link;
-  Eigen::Vector3d wrench = Eigen::Vector3d::Zero();
-  for (int i = 0; i < n; ++i) {
-    LinkDrag& l = link[i];
-    const double cb = poses.cos_beta[i], sb = poses.sin_beta[i];
-    l.vx = xi[0] - xi[2] * poses.cy[i] + v.cx_dot[i];
-    l.vy = xi[1] + xi[2] * poses.cx[i] + v.cy_dot[i];
-    l.v_par = l.vx * cb + l.vy * sb;
-    l.v_perp = -l.vx * sb + l.vy * cb;
-    const double f_par = drag_force(params.drag, params.mu_par, l.v_par);
-    const double f_perp = drag_force(params.drag, params.mu_perp, l.v_perp);
-    l.slope_par = drag_slope(params.drag, params.mu_par, l.v_par);
-    l.slope_perp = drag_slope(params.drag, params.mu_perp, l.v_perp);
-    l.fx = f_par * cb - f_perp * sb;
-    l.fy = f_par * sb + f_perp * cb;
-    wrench += Eigen::Vector3d(l.fx, l.fy, poses.cx[i] * l.fy - poses.cy[i] * l.fx);
-  }
-
   assemble_state_derivative(s, z[si::kTheta], xi, p, wrench, u, zdot);
   const double ct = std::cos(z[si::kTheta]), st = std::sin(z[si::kTheta]);
 
   f_z->setZero(nz, nz);
   f_u->setZero(nz, s);
-  // One directional derivative: the link-level derivatives (dbeta, dc, dc_dot, dbeta_dot) are
-  // given by callbacks, dp and the derivative of I_A u by the caller.
-  auto column = [&](const Eigen::Vector3d& dp, auto&& link_delta, Eigen::Ref<Eigen::VectorXd> out,
-                    double dtheta, bool shape_moves) {
-    // d(I_A u), dI xi
-    Eigen::Vector3d dq = Eigen::Vector3d::Zero();
-    double ds_x = 0.0, ds_y = 0.0, dj = 0.0;
-    std::array<std::array<double, 6>, kMaxLinks> dl{};  // dbeta, dcx, dcy, dcdx, dcdy, dbetadot
+  // The derivative of link i's quantities along one direction (a joint angle r_k or a joint
+  // velocity u_k): its angle beta, centre c, centre velocity c_dot and angular velocity.
+  struct LinkVariation {
+    double beta = 0.0, cx = 0.0, cy = 0.0, cx_dot = 0.0, cy_dot = 0.0, beta_dot = 0.0;
+  };
+  // One directional derivative: the link variations are given by `link_variation(i)`, dp and
+  // dtheta by the caller; d(I_A u) and dI xi follow from the link variations.
+  auto column = [&](const Eigen::Vector3d& dp, auto&& link_variation,
+                    Eigen::Ref<Eigen::VectorXd> out, double dtheta, bool shape_moves) {
+    Eigen::Vector3d dq = Eigen::Vector3d::Zero();  // d(I_A u)
+    double ds_x = 0.0, ds_y = 0.0, dj = 0.0;       // dI
+    std::array<LinkVariation, kMaxLinks> dl{};
     if (shape_moves) {
       for (int i = 0; i < n; ++i) {
-        auto& e = dl[i];
-        link_delta(i, e);
-        ds_x += m * e[1];
-        ds_y += m * e[2];
-        dj += 2.0 * m * (poses.cx[i] * e[1] + poses.cy[i] * e[2]);
-        dq[0] += m * e[3];
-        dq[1] += m * e[4];
-        dq[2] += params.inertia * e[5] + m * (e[1] * v.cy_dot[i] + poses.cx[i] * e[4] -
-                                              e[2] * v.cx_dot[i] - poses.cy[i] * e[3]);
+        LinkVariation& e = dl[i];
+        e = link_variation(i);
+        ds_x += m * e.cx;
+        ds_y += m * e.cy;
+        dj += 2.0 * m * (poses.cx[i] * e.cx + poses.cy[i] * e.cy);
+        dq[0] += m * e.cx_dot;
+        dq[1] += m * e.cy_dot;
+        dq[2] += params.inertia * e.beta_dot + m * (e.cx * v.cy_dot[i] + poses.cx[i] * e.cy_dot -
+                                                    e.cy * v.cx_dot[i] - poses.cy[i] * e.cx_dot);
       }
     }
     const Eigen::Vector3d di_xi(-ds_y * xi[2], ds_x * xi[2],
@@ -116,20 +105,20 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
     const Eigen::Vector3d dxi = inertia.solve(dp - dq - di_xi);
     Eigen::Vector3d dw = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
-      const LinkDrag& l = link[i];
-      const auto& e = dl[i];
+      const LinkDrag<double>& l = link[i];
+      const LinkVariation& e = dl[i];
       const double cb = poses.cos_beta[i], sb = poses.sin_beta[i];
-      const double dvx = dxi[0] - dxi[2] * poses.cy[i] - xi[2] * e[2] + e[3];
-      const double dvy = dxi[1] + dxi[2] * poses.cx[i] + xi[2] * e[1] + e[4];
-      const double dv_par = dvx * cb + dvy * sb + l.v_perp * e[0];
-      const double dv_perp = -dvx * sb + dvy * cb - l.v_par * e[0];
-      const double df_par = l.slope_par * dv_par;
-      const double df_perp = l.slope_perp * dv_perp;
-      const double dfx = df_par * cb - df_perp * sb - l.fy * e[0];
-      const double dfy = df_par * sb + df_perp * cb + l.fx * e[0];
+      const double dvx = dxi[0] - dxi[2] * poses.cy[i] - xi[2] * e.cy + e.cx_dot;
+      const double dvy = dxi[1] + dxi[2] * poses.cx[i] + xi[2] * e.cx + e.cy_dot;
+      const double dv_par = dvx * cb + dvy * sb + l.v_perp * e.beta;
+      const double dv_perp = -dvx * sb + dvy * cb - l.v_par * e.beta;
+      const double df_par = slope_par[i] * dv_par;
+      const double df_perp = slope_perp[i] * dv_perp;
+      const double dfx = df_par * cb - df_perp * sb - l.fy * e.beta;
+      const double dfy = df_par * sb + df_perp * cb + l.fx * e.beta;
       dw[0] += dfx;
       dw[1] += dfy;
-      dw[2] += e[1] * l.fy + poses.cx[i] * dfy - e[2] * l.fx - poses.cy[i] * dfx;
+      dw[2] += e.cx * l.fy + poses.cx[i] * dfy - e.cy * l.fx - poses.cy[i] * dfx;
     }
     out[si::kX] = ct * dxi[0] - st * dxi[1] - zdot[si::kY] * dtheta;
     out[si::kY] = st * dxi[0] + ct * dxi[1] + zdot[si::kX] * dtheta;
@@ -139,7 +128,7 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
     out[si::kP + 2] = dxi[1] * p[0] + xi[1] * dp[0] - dxi[0] * p[1] - xi[0] * dp[1] + dw[2];
   };
 
-  const auto no_links = [](int, std::array<double, 6>&) {};
+  const auto no_links = [](int) { return LinkVariation{}; };
   // theta: only the world-frame pose rate turns.
   column(Eigen::Vector3d::Zero(), no_links, f_z->col(si::kTheta), 1.0, false);
   for (int k = 0; k < 3; ++k)
@@ -147,14 +136,15 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
   for (int k = 0; k < s; ++k) {
     column(
         Eigen::Vector3d::Zero(),
-        [&](int i, std::array<double, 6>& e) {
-          e = {on_path[i][k] ? 1.0 : 0.0, dcx[i][k], dcy[i][k], dcdx[i][k], dcdy[i][k], 0.0};
+        [&](int i) {
+          return LinkVariation{
+              on_path[i][k] ? 1.0 : 0.0, dcx[i][k], dcy[i][k], dcdx[i][k], dcdy[i][k], 0.0};
         },
         f_z->col(si::kR + k), 0.0, true);
     column(
         Eigen::Vector3d::Zero(),
-        [&](int i, std::array<double, 6>& e) {
-          e = {0.0, 0.0, 0.0, dcx[i][k], dcy[i][k], on_path[i][k] ? 1.0 : 0.0};
+        [&](int i) {
+          return LinkVariation{0.0, 0.0, 0.0, dcx[i][k], dcy[i][k], on_path[i][k] ? 1.0 : 0.0};
         },
         f_u->col(k), 0.0, true);
     (*f_u)(si::kR + k, k) = 1.0;
