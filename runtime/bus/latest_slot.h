@@ -1,9 +1,12 @@
 #pragma once
 /// \file
-/// LatestSlot<T>: hands the latest sample from one producer thread (the control loop) to one
-/// consumer thread (the bus publisher), dropping older ones. The producer never waits on the
-/// consumer's work: both sides only swap a value under a mutex held for a move, never while
-/// serialising or writing to DDS.
+/// LatestSlot<T>: the one mailbox of the project. It hands the latest sample from a producer
+/// thread (the control loop) to a consumer thread (StatePublisher's publisher thread),
+/// dropping older ones. The producer never waits on the consumer's work: both sides only swap
+/// a value under a mutex held for a move, never while serialising or writing to DDS, and a
+/// displaced sample is freed after the lock is released (its buffers' free() never runs under
+/// it). Waking the consumer is the caller's business (StatePublisher uses a condition
+/// variable next to its slots).
 ///
 ///   slot.put(sample);                    // control loop, every tick
 ///   if (auto s = slot.take()) write(*s); // publisher thread, at the publish rate
@@ -17,10 +20,14 @@ namespace anguilla::bus {
 template <typename T>
 class LatestSlot {
  public:
-  /// Stores `value`, replacing an untaken one.
+  /// Stores `value`, replacing an untaken one (freed on return, outside the lock).
   void put(T value) {
     std::lock_guard lock(mutex_);
-    value_ = std::move(value);
+    if (value_) {
+      std::swap(*value_, value);  // `value` now holds the displaced sample, and a parameter
+    } else {                      // is destroyed after the function's locals: the lock
+      value_.emplace(std::move(value));
+    }
   }
 
   /// Stores `value` only if the slot is empty (gives back a taken value that could not be
@@ -30,6 +37,12 @@ class LatestSlot {
     if (!value_) value_ = std::move(value);
   }
 
+  /// Whether a value waits to be taken.
+  bool has_value() const {
+    std::lock_guard lock(mutex_);
+    return value_.has_value();
+  }
+
   /// The value put since the last take, if any.
   std::optional<T> take() {
     std::lock_guard lock(mutex_);
@@ -37,7 +50,7 @@ class LatestSlot {
   }
 
  private:
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::optional<T> value_;
 };
 

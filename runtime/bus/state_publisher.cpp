@@ -39,32 +39,21 @@ StatePublisher::~StatePublisher() {
   }
 }
 
-// Puts `sample` in `slot`; a sample the thread has not taken yet is swapped out into
-// `sample` rather than overwritten, so its buffers are freed by the caller's destructor of
-// `sample`, after the lock is released, not under it.
-template <typename Sample>
-static void post(std::optional<Sample>& slot, Sample& sample) {
-  if (slot) {
-    std::swap(*slot, sample);
-  } else {
-    slot.emplace(std::move(sample));
-  }
+// The slot's value is put before the (empty) critical section on mutex_: a publisher thread
+// that found the slots empty under mutex_ is then already waiting and gets the notification.
+void StatePublisher::wake() {
+  { std::lock_guard lock(mutex_); }
+  wake_.notify_one();
 }
 
 void StatePublisher::publish_state(EelStateSample sample) {
-  {
-    std::lock_guard lock(mutex_);
-    post(pending_state_, sample);  // replaces one the thread has not written yet
-  }
-  wake_.notify_one();
+  state_slot_.put(std::move(sample));  // replaces one the thread has not written yet
+  wake();
 }
 
 void StatePublisher::publish_mission_status(MissionStatusSample status) {
-  {
-    std::lock_guard lock(mutex_);
-    post(pending_status_, status);
-  }
-  wake_.notify_one();
+  status_slot_.put(std::move(status));
+  wake();
 }
 
 void StatePublisher::run() {
@@ -75,20 +64,21 @@ void StatePublisher::run() {
   std::unique_lock lock(mutex_);
   while (true) {
     // Wake for a new status at once; for a new state once the rate allows it.
-    if (pending_state_ && clock::now() < next_state) {
-      wake_.wait_until(lock, next_state, [this] { return stop_ || pending_status_.has_value(); });
+    if (state_slot_.has_value() && clock::now() < next_state) {
+      wake_.wait_until(lock, next_state, [this] { return stop_ || status_slot_.has_value(); });
     } else {
-      wake_.wait(lock, [this] { return stop_ || pending_status_ || pending_state_; });
+      wake_.wait(lock,
+                 [this] { return stop_ || status_slot_.has_value() || state_slot_.has_value(); });
     }
-    std::optional<MissionStatusSample> status = std::exchange(pending_status_, std::nullopt);
+    std::optional<MissionStatusSample> status = status_slot_.take();
     std::optional<EelStateSample> state;
     std::uint64_t sequence_number = 0;
     const auto now = clock::now();
-    if (pending_state_ && now >= next_state) {
-      // Numbered as it leaves the mailbox, under the lock, so that stats() and the sample
-      // agree on which number is next.
-      state = std::exchange(pending_state_, std::nullopt);
-      sequence_number = sequence_number_++;
+    if (now >= next_state) {
+      // Numbered as it leaves the mailbox, under mutex_, so that stats() and the sample agree
+      // on which number is next.
+      state = state_slot_.take();
+      if (state) sequence_number = sequence_number_++;
     }
     const bool stop = stop_;
     lock.unlock();
@@ -123,8 +113,7 @@ void StatePublisher::write_status(MissionStatusSample status) {
   }
   // A reliable write timed out (history full of unacknowledged samples): retry with the
   // next wake-up unless a newer status arrived meanwhile.
-  std::lock_guard lock(mutex_);
-  if (!pending_status_) pending_status_ = std::move(status);
+  status_slot_.put_if_empty(std::move(status));
 }
 
 bool StatePublisher::write(dds::DataWriter* writer, void* msg) {

@@ -3,9 +3,10 @@
 /// StatePublisher: the eel's outbound topics, written by a publisher thread of its own.
 ///
 /// The control loop calls publish_state() / publish_mission_status() at any rate; each call
-/// only moves the sample into a one-sample mailbox (under a mutex held for a move, never
-/// while serialising or writing) and wakes the publisher thread, so DDS (serialisation, a
-/// reliable write waiting for history space) never blocks the control loop.
+/// only moves the sample into a one-sample mailbox (a LatestSlot, latest_slot.h: a mutex
+/// held for a move, never while serialising or writing) and wakes the publisher thread, so
+/// DDS (serialisation, a reliable write waiting for history space) never blocks the control
+/// loop.
 /// The publisher thread writes the latest state on rt/eel/pose, rt/eel/joint_states and
 /// rt/eel/state (best effort) as soon as it arrives, but on average at most rate_hz states
 /// per second: a faster control loop is decimated (newer states replace unwritten ones).
@@ -25,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "runtime/bus/latest_slot.h"
 #include "runtime/bus/participant.h"
 #include "runtime/bus/samples.h"
 
@@ -68,6 +70,7 @@ class StatePublisher {
 
  private:
   void run();
+  void wake();
   void write_state(const EelStateSample& state, std::uint64_t sequence_number);
   void write_status(MissionStatusSample status);
   bool write(eprosima::fastdds::dds::DataWriter* writer, void* msg);
@@ -81,10 +84,10 @@ class StatePublisher {
   std::optional<MissionStatusSample> last_status_;  // publisher thread only
   std::uint64_t sequence_number_ = 0;               // guarded by mutex_: taken with the sample
   std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0};
-  mutable std::mutex mutex_;  // guards the mailbox, sequence_number_ and stop_
+  mutable std::mutex mutex_;  // guards sequence_number_ and stop_; the thread waits on it
   std::condition_variable wake_;
-  std::optional<EelStateSample> pending_state_;
-  std::optional<MissionStatusSample> pending_status_;
+  LatestSlot<EelStateSample> state_slot_;
+  LatestSlot<MissionStatusSample> status_slot_;
   bool stop_ = false;
   std::thread thread_;
 };
