@@ -20,6 +20,7 @@ option(ANGUILLA_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
+find_package(glog REQUIRED CONFIG)  # Ceres logs through it; the anguilla command routes it
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)

@@ -8,4 +8,4 @@ anguilla_add_library(sim
     simulated_eel.cpp
     simulated_joint_driver.cpp
     in_process_joints.cpp
-  DEPS anguilla_model anguilla_can)
+  DEPS anguilla_model anguilla_can anguilla_clock fmt::fmt)
