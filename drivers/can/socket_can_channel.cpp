@@ -18,8 +18,8 @@
 #include <fmt/format.h>
 
 #include "drivers/can/can_bus_error.h"
-#include "runtime/clock/clock.h"
 #include "drivers/can/socket_send_error.h"
+#include "runtime/clock/clock.h"
 
 namespace anguilla::can {
 
@@ -55,6 +55,14 @@ SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interfac
   const int on = 1;
   set_option(SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on), "SO_TIMESTAMPNS");
   set_option(SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on), "SO_RXQ_OVFL");
+  // A process the scheduler leaves waiting (a loaded host, user-mode Linux: a quarter of a
+  // second, say) must not lose frames: the default receive buffer (net.core.rmem_default,
+  // ~212 KB) holds some 280 CAN frames, a fraction of a second of a 200 Hz conversation with
+  // four drives. 4 MB holds seconds of it: SO_RCVBUFFORCE where permitted (CAP_NET_ADMIN),
+  // else SO_RCVBUF, which the kernel caps at net.core.rmem_max.
+  const int receive_buffer = kReceiveBufferBytes;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &receive_buffer, sizeof(receive_buffer)) != 0)
+    set_option(SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof(receive_buffer), "SO_RCVBUF");
   refresh_clock_offset();
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
@@ -175,10 +183,31 @@ std::size_t SocketCanChannel::send_batch(std::span<const CanFrame> frames) {
 }
 
 void SocketCanChannel::refresh_clock_offset() {
-  timespec mono{}, real{};
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  clock_gettime(CLOCK_REALTIME, &real);
-  realtime_minus_monotonic_ns_ = to_ns(real) - to_ns(mono);
+  // The kernel stamps frames on CLOCK_REALTIME; CanFrame::timestamp is CLOCK_MONOTONIC. The
+  // offset comes from a realtime read bracketed by two monotonic reads: a process descheduled
+  // between the reads (a starved user-mode Linux: a second, say) would otherwise shift every
+  // stamp by that long, and 1 s old-looking heartbeats trip the drives' watch. The tightest of
+  // a few brackets is kept; one already known is kept unless a tighter one is found.
+  std::int64_t best_bracket = -1;
+  std::int64_t best_offset = 0;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    timespec before{}, real{}, after{};
+    clock_gettime(CLOCK_MONOTONIC, &before);
+    clock_gettime(CLOCK_REALTIME, &real);
+    clock_gettime(CLOCK_MONOTONIC, &after);
+    const std::int64_t bracket = to_ns(after) - to_ns(before);
+    if (best_bracket < 0 || bracket < best_bracket) {
+      best_bracket = bracket;
+      best_offset = to_ns(real) - (to_ns(before) + bracket / 2);
+    }
+    if (bracket < 1'000'000) break;  // within 1 ms: good enough, stop reading clocks
+  }
+  // A bracket over 10 ms says this process was descheduled in every attempt: keep the last
+  // good offset (if any) rather than one that may be off by the gap.
+  if (best_bracket < 10'000'000 || !clock_offset_known_) {
+    realtime_minus_monotonic_ns_ = best_offset;
+    clock_offset_known_ = true;
+  }
   batches_since_offset_ = 0;
 }
 
@@ -207,6 +236,7 @@ bool SocketCanChannel::read_batch() {
   if (batches_since_offset_++ % 256 == 0) refresh_clock_offset();
   rx_.clear();
   rx_next_ = 0;
+  const std::int64_t received = SteadyClock().now().count();  // one clock read per batch
   for (int i = 0; i < n; ++i) {
     if (msgs[i].msg_len != sizeof(can_frame)) continue;  // not a classic frame (FD is off)
     const can_frame& r = raw[i];
@@ -231,7 +261,8 @@ bool SocketCanChannel::read_batch() {
         stamp = to_ns(kernel) - realtime_minus_monotonic_ns_;
       }
     }
-    if (stamp < 0) stamp = SteadyClock().now().count();  // no kernel stamp: reception time
+    // No kernel stamp, or one past the present (a stale offset): the reception time.
+    if (stamp < 0 || stamp > received) stamp = received;
     f.timestamp = Nanoseconds{stamp};
     rx_.push_back(f);
   }

@@ -15,7 +15,9 @@
 ///   the unsent frames and sends them, in order, before the next batch (so a SYNC stays behind
 ///   its RPDOs); they count as sent. Only more than kMaxCarryOver frames waiting, or a fatal
 ///   error (ENETDOWN, ENXIO, ...), makes send_batch() return fewer than it was given.
-/// - Frames the kernel dropped because the socket's receive queue was full are counted
+/// - The receive buffer is raised to kReceiveBufferBytes (4 MB; net.core.rmem_max caps it
+///   without CAP_NET_ADMIN) so that a process descheduled for a while loses no frames; frames
+///   the kernel still dropped because the socket's receive queue was full are counted
 ///   (SO_RXQ_OVFL) in rx_dropped().
 /// Every socket option the channel relies on is checked: a failure throws naming it and errno.
 ///
@@ -57,6 +59,7 @@ class SocketCanChannel final : public CanChannel {
   /// Frames waiting for room in the transmit queue (see the file comment).
   std::size_t tx_carried_over() const { return tx_pending_.size(); }
   static constexpr std::size_t kMaxCarryOver = 64;
+  static constexpr int kReceiveBufferBytes = 4 << 20;
 
  private:
   bool read_batch();  ///< recvmmsg into rx_; false if nothing was pending
@@ -71,6 +74,7 @@ class SocketCanChannel final : public CanChannel {
   std::vector<CanFrame> rx_;  ///< frames read but not yet returned
   std::size_t rx_next_ = 0;
   std::int64_t realtime_minus_monotonic_ns_ = 0;
+  bool clock_offset_known_ = false;
   unsigned batches_since_offset_ = 0;
   bool read_failed_ = false;          ///< the last read failed for another reason than "no frame"
   std::vector<CanFrame> tx_pending_;  ///< carried over: the transmit queue was full

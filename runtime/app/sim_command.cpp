@@ -200,11 +200,15 @@ void run_sim(const SimOptions& o) {
     }
   });
   if (!output_error.empty()) throw std::runtime_error(output_error);
+  // Resyncs (more than 1 s behind) and frames the kernel dropped because this process did not
+  // read them in time are the marks of a starved process (tests/uml/guest reads them).
   std::fprintf(stderr,
-               "anguilla sim: stopped after %llu servo steps (send failures %llu, resyncs %llu)\n",
+               "anguilla sim: stopped after %llu servo steps (send failures %llu, resyncs %llu, "
+               "dropped on reception %llu)\n",
                static_cast<unsigned long long>(driver.steps()),
                static_cast<unsigned long long>(driver.send_failures()),
-               static_cast<unsigned long long>(driver.resyncs()));
+               static_cast<unsigned long long>(driver.resyncs()),
+               static_cast<unsigned long long>(channel.rx_dropped()));
 }
 
 }  // namespace

@@ -120,12 +120,13 @@ Participant::Participant(const ParticipantOptions& options)
   // Fast DDS turns a participant into a discovery-server client when these are set, sending
   // discovery to the server's address whatever the profile: refuse them unless opened.
   for (const char* variable : {"ROS_DISCOVERY_SERVER", "FASTDDS_ENVIRONMENT_FILE"}) {
-    const char* value = std::getenv(variable);
-    if (!options.network && value != nullptr && *value != '\0') {
+    const char* raw = std::getenv(variable);
+    if (!options.network && raw != nullptr && *raw != '\0') {
+      const std::string_view value = raw;
       throw std::runtime_error(fmt::format(
           "{}={} would make Fast DDS send discovery beyond this machine; unset it, or open the "
-          "bus with --dds-network",
-          variable, value));
+          "participant to the network (ParticipantOptions::network)",
+          variable, value.substr(0, 200)));
     }
   }
   if (g_participant_exists.exchange(true)) {

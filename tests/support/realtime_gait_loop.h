@@ -9,7 +9,9 @@
 ///   wait (at most 0.8 T) for every drive's TPDO1 answering that SYNC.
 /// Figures: SYNC jitter = (time the SYNC was handed to the channel) - t_k; SYNC-to-feedback
 /// latency = (reception timestamp of the last TPDO1 answering it) - (SYNC send time); master
-/// CPU per cycle = thread CPU time of cycle() plus the wait (CLOCK_THREAD_CPUTIME_ID).
+/// CPU per cycle = thread CPU time of cycle() plus the wait (CLOCK_THREAD_CPUTIME_ID); the
+/// longest loop gap = the longest time between two consecutive wake-ups of the loop (a
+/// scheduler that did not run the process: under a starved user-mode Linux, seconds).
 
 #include <time.h>
 
@@ -48,8 +50,9 @@ struct GaitRunReport {
   double worst_tracking_error = 0.0;   ///< |feedback - gait(t - T)| after the first second [rad]
   std::vector<double> tracking_error;  ///< per cycle with fresh feedback, worst joint [rad]
   int cycles = 0;
-  int late_feedback = 0;  ///< cycles without every TPDO1 within 0.8 T
-  int overruns = 0;       ///< cycles skipped because the loop woke too late
+  int late_feedback = 0;         ///< cycles without every TPDO1 within 0.8 T
+  int overruns = 0;              ///< cycles skipped because the loop woke too late
+  double max_loop_gap_us = 0.0;  ///< longest time between two consecutive wake-ups
   std::vector<can::MasterEvent> safe_stop_events;  ///< every event requiring a safe stop
 };
 
@@ -59,15 +62,36 @@ inline double thread_cpu_us() {
   return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
 }
 
-/// Brings the drives up in real time (start + enable); false after `timeout`.
+/// Tracks the longest time between two calls of wake() [us].
+class LoopGap {
+ public:
+  explicit LoopGap(const SteadyClock& clock) : clock_(clock), last_(clock.now()) {}
+  void wake() {
+    const can::Nanoseconds now = clock_.now();
+    max_us_ = std::max(max_us_, std::chrono::duration<double, std::micro>(now - last_).count());
+    last_ = now;
+  }
+  double max_us() const { return max_us_; }
+
+ private:
+  const SteadyClock& clock_;
+  can::Nanoseconds last_;
+  double max_us_ = 0.0;
+};
+
+/// Brings the drives up in real time (start + enable); false after `timeout`. `max_gap_us`
+/// (optional) receives the longest gap between two wake-ups of the loop.
 inline bool bring_up_realtime(can::Cia402Master& master, const SteadyClock& clock,
-                              can::Nanoseconds timeout) {
+                              can::Nanoseconds timeout, double* max_gap_us = nullptr) {
   const can::Nanoseconds period = master.config().control_period;
   master.start();
   master.enable();
+  LoopGap gap(clock);
   const can::Nanoseconds end = clock.now() + timeout;
   for (can::Nanoseconds next = clock.now(); clock.now() < end; next += period) {
     SteadyClock::sleep_until(next);
+    gap.wake();
+    if (max_gap_us) *max_gap_us = gap.max_us();
     master.cycle();
     master.wait_for_feedback(period * 8 / 10);
     if (master.all_operation_enabled()) return true;
@@ -84,6 +108,7 @@ inline GaitRunReport stream_gait_realtime(can::Cia402Master& master, const Stead
   const int cycles = static_cast<int>(seconds / T);
   // Slew onto the gait's start from wherever the joints are (the master limits the speed).
   const can::Nanoseconds t0 = clock.now() + period;
+  LoopGap gap(clock);
   for (int k = 0; k < cycles; ++k) {
     // A wake-up later than a whole period skips the SYNCs that are past (an overrun).
     const int due = static_cast<int>((clock.now() - t0) / period);
@@ -94,6 +119,8 @@ inline GaitRunReport stream_gait_realtime(can::Cia402Master& master, const Stead
     }
     const can::Nanoseconds ideal = t0 + k * period;
     SteadyClock::sleep_until(ideal);
+    gap.wake();
+    r.max_loop_gap_us = gap.max_us();
     const double cpu0 = thread_cpu_us();
     const double t = k * T;
     master.set_target_positions(travelling_wave_joint_angles(t, omega));

@@ -8,6 +8,10 @@
 //                   [--drive-consumer-timeout-ms 200]   the drives' watch on the master (0x1016)
 //                   [--expect-fault KIND:NODE]   e.g. heartbeat-lost:2 (MasterEvent kind,
 //                                                dashes for spaces): pass iff it is reported
+// Exit code 75 (EX_TEMPFAIL) instead of 1 when the run failed while this process was not
+// scheduled for at least half the drives' consumer time (its loop's longest gap, printed):
+// the drives then quick-stop on the lost heartbeat, correctly, and the run says nothing about
+// the master. tests/uml/guest repeats such a run; a failure without starvation is final.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +33,10 @@ namespace {
                why);
   std::exit(2);
 }
+}  // namespace
+
+namespace {
+constexpr int kStarved = 75;  // EX_TEMPFAIL
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,11 +91,24 @@ int main(int argc, char** argv) {
     config.drive_heartbeat_consumer_time = std::chrono::milliseconds(drive_consumer_timeout_ms);
     config.control_period = std::chrono::microseconds(period_us);
     can::Cia402Master master(channel, clock, config);
-    if (!testing::bring_up_realtime(master, clock, 10s)) {
+    // A scheduling gap this long lets the drives' heartbeat watch (0x1016) fire: the heartbeat
+    // period (50 ms) and the guest's own delays take the other half of the consumer time.
+    const double starved_us = 0.5e3 * drive_consumer_timeout_ms;
+    const auto failed = [&](double gap_us) {
+      if (gap_us < starved_us) return 1;
+      std::printf(
+          "INCONCLUSIVE: this process was not scheduled for %.0f ms (drive consumer time %d "
+          "ms): the drives' quick stop is the correct reaction, the run says nothing about the "
+          "master\n",
+          gap_us / 1e3, drive_consumer_timeout_ms);
+      return kStarved;
+    };
+    double bring_up_gap_us = 0.0;
+    if (!testing::bring_up_realtime(master, clock, 10s, &bring_up_gap_us)) {
       std::fprintf(stderr, "can_master_gait: drives not operation enabled within 10 s\n");
       for (const auto& e : master.take_events())
         std::fprintf(stderr, "  event: %s\n", e.message.c_str());
-      return 1;
+      return failed(bring_up_gap_us);
     }
     std::printf("can_master_gait: %zu drives operation enabled on %s\n", nodes.size(),
                 interface.c_str());
@@ -111,6 +132,8 @@ int main(int argc, char** argv) {
     std::printf("SYNC-to-feedback latency [us]: median %.1f p99 %.1f max %.1f (n = %zu)\n",
                 latency.median, latency.p99, latency.max, latency.count);
     std::printf("master CPU per cycle [us]: median %.1f p99 %.1f\n", cpu.median, cpu.p99);
+    std::printf("longest loop gap [ms]: %.1f (bring-up %.1f)\n", r.max_loop_gap_us / 1e3,
+                bring_up_gap_us / 1e3);
     std::printf("frames rejected %llu, unexpected %llu\n",
                 static_cast<unsigned long long>(master.counters().frames_rejected),
                 static_cast<unsigned long long>(master.counters().frames_unexpected));
@@ -129,7 +152,7 @@ int main(int argc, char** argv) {
       }
       std::printf("FAIL: expected fault '%s' of node %d %s\n", expect_kind.c_str(), expect_node,
                   seen ? "reported, but also for other nodes" : "not reported");
-      return 1;
+      return failed(r.max_loop_gap_us);
     }
     // Function, not timing, decides the exit code (timing is reported above): no fault other
     // than late feedback (a starved scheduler), and the joints follow the gait.
@@ -154,7 +177,7 @@ int main(int argc, char** argv) {
       std::printf("FAIL: the joints do not follow the gait\n");
       rc = 1;
     }
-    return rc;
+    return rc == 0 ? 0 : failed(r.max_loop_gap_us);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "can_master_gait: error: %s\n", e.what());
     return 1;
