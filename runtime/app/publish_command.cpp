@@ -63,8 +63,7 @@ void run_publish(const PublishOptions& options) {
     writer.canonical(stamped);
   } catch (const std::invalid_argument& e) {
     if (options.stamp_now && !writer_has_header(writer))
-      throw std::invalid_argument(
-          fmt::format("--stamp-now: {} has no header to stamp", spec.name));
+      throw std::invalid_argument(fmt::format("--stamp-now: {} has no header to stamp", spec.name));
     throw;
   }
   if (options.wait_readers > 0 &&

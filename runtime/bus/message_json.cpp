@@ -84,7 +84,8 @@ class Fields {
     if (v->is_number_unsigned()) {
       const auto u = v->get<std::uint64_t>();
       if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
-        throw std::invalid_argument(path(key) + ": " + brief(*v) + " is out of range " + range<Int>());
+        throw std::invalid_argument(path(key) + ": " + brief(*v) + " is out of range " +
+                                    range<Int>());
       }
       set(static_cast<Int>(u));
     } else {
@@ -92,7 +93,8 @@ class Fields {
       if (i < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
           (i > 0 && static_cast<std::uint64_t>(i) >
                         static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
-        throw std::invalid_argument(path(key) + ": " + brief(*v) + " is out of range " + range<Int>());
+        throw std::invalid_argument(path(key) + ": " + brief(*v) + " is out of range " +
+                                    range<Int>());
       }
       set(static_cast<Int>(i));
     }

@@ -147,10 +147,9 @@ model::EelParameters model_from_json(const json& j) {
   if (!j.is_object())
     throw FieldError("model", fmt::format("`model` = {} is not an object", brief(j)));
   const Fields fields(j, "model", "model.");
-  reject_unknown_fields(j,
-                        {"n_links", "body_link", "half_length", "mass", "inertia", "mu_perp",
-                         "mu_par", "drag"},
-                        "model.");
+  reject_unknown_fields(
+      j, {"n_links", "body_link", "half_length", "mass", "inertia", "mu_perp", "mu_par", "drag"},
+      "model.");
   model::EelParameters p;
   p.n_links = fields.integer("n_links", p.n_links, 3, model::kMaxLinks);
   p.body_link = fields.integer("body_link", p.body_link, -1, model::kMaxLinks - 1);
@@ -201,10 +200,11 @@ GaitFile gait_file_from_json(const json& j) {
     throw FieldError("gait file", fmt::format("a gait file is a JSON object, not {}", brief(j)));
   const Fields fields(j, "the gait file");
   reject_unknown_fields(
-      j, {"alpha",      "harmonics",       "period",    "z0",         "z_target",   "zT",
-          "j",          "terminal_error",  "success",   "message",    "periods",    "steps_per_period",
-          "weights",    "component_error", "iterations", "solve_time_s", "gamma",   "j_wave",
-          "model",      "primitive",       "wave"},
+      j,
+      {"alpha",   "harmonics",       "period",     "z0",           "z_target", "zT",
+       "j",       "terminal_error",  "success",    "message",      "periods",  "steps_per_period",
+       "weights", "component_error", "iterations", "solve_time_s", "gamma",    "j_wave",
+       "model",   "primitive",       "wave"},
       "");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};

@@ -4,3 +4,4 @@ anguilla_add_test(gait_travelling_wave_test SOURCES travelling_wave_test.cpp DEP
 anguilla_add_test(gait_primitive_test SOURCES primitive_test.cpp DEPS anguilla_gait)
 anguilla_add_test(gait_basis_solver_test SOURCES basis_solver_test.cpp DEPS anguilla_gait)
 anguilla_add_test(gait_file_test SOURCES gait_file_test.cpp DEPS anguilla_gait)
+anguilla_add_test(gait_limits_test SOURCES gait_limits_test.cpp DEPS anguilla_gait)

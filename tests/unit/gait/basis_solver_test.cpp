@@ -1,5 +1,6 @@
 #include "runtime/gait/basis_solver.h"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -166,6 +167,72 @@ TEST(BasisSolver, RejectsMalformedInputNamingIt) {
   SolveOptions never_finishes;
   never_finishes.sqp_finish_gamma = 1e12;  // above gamma_max: every stage would stay coarse
   EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, never_finishes), std::invalid_argument);
+}
+
+// An evaluation still running at the flow's deadline stops (the clock is read inside it), and
+// one without a deadline runs to the end. Deterministic: the deadline is already past.
+TEST(GaitFlow, DeadlineStopsAnEvaluationFromInside) {
+  const PrimitiveProblem problem = paper(Primitive::kForward);
+  GaitFlow flow(kReel, problem.wave.gait.basis, 1, 128);
+  flow.set_deadline(std::chrono::steady_clock::now() - std::chrono::seconds(1));
+  Eigen::VectorXd end;
+  Eigen::MatrixXd jac;
+  EXPECT_THROW(flow.end_state(problem.wave.gait.alpha, problem.z0), TimeLimitReached);
+  EXPECT_THROW(flow.end_state_and_jacobian(problem.wave.gait.alpha, problem.z0, &end, &jac),
+               TimeLimitReached);
+  flow.set_deadline(std::nullopt);
+  EXPECT_TRUE(flow.end_state(problem.wave.gait.alpha, problem.z0).allFinite());
+}
+
+// A solve whose time is up before it starts (its clock started long ago) returns at once with
+// the evaluated start gait and says why; it neither throws nor runs a stage to its end.
+TEST(BasisSolver, TimeLimitHoldsWhenTheTimeIsUpAtTheStart) {
+  PrimitiveRequest request;
+  request.distance = 3.0;
+  const PrimitiveProblem problem = make_primitive_problem(kReel, request);
+  SolveOptions options;
+  options.weights = problem.weights;
+  options.time_limit_s = 1.0;
+  options.clock_start = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  BasisSolver solver(kReel, problem.wave.gait.basis, options);
+  const SolveReport report = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+  EXPECT_FALSE(report.success);
+  EXPECT_NE(report.message.find("time limit 1 s hit"), std::string::npos) << report.message;
+  EXPECT_EQ(report.alpha, problem.wave.gait.alpha);  // nothing accepted after the deadline
+  EXPECT_TRUE(std::isfinite(report.terminal_error));
+  EXPECT_LE(report.iterations, 1);
+}
+
+// The arithmetic of a far start cannot resolve the tolerance: refused, not a J = 0 "success".
+TEST(BasisSolver, RefusesATargetTheDoublesCannotResolve) {
+  PrimitiveRequest request;
+  request.distance = 1.0;
+  Eigen::VectorXd z0 = make_primitive_problem(kReel, request).z0;
+  z0[0] = 1e6;
+  request.z0 = z0;
+  const PrimitiveProblem problem = make_primitive_problem(kReel, request);
+  SolveOptions options;
+  options.weights = problem.weights;
+  options.tolerance = 1e-10;  // doubles near 1e6 are 1.2e-10 apart
+  BasisSolver solver(kReel, problem.wave.gait.basis, options);
+  try {
+    solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+    FAIL() << "accepted";
+  } catch (const model::FieldError& e) {
+    EXPECT_EQ(e.field(), "z0");
+    EXPECT_NE(std::string(e.what()).find("apart"), std::string::npos) << e.what();
+  }
+  options.tolerance = 1e-6;  // the same start with a resolvable tolerance is fine
+  BasisSolver fine(kReel, problem.wave.gait.basis, options);
+  EXPECT_NO_THROW(fine.solve(problem.z0, problem.z_target, problem.wave.gait.alpha));
+}
+
+TEST(BasisSolver, WeightsThatTargetNothingAreRefused) {
+  const PrimitiveProblem problem = paper(Primitive::kForward);
+  SolveOptions options;
+  options.weights = Eigen::VectorXd::Zero(10);
+  options.weights.tail(4).setOnes();  // shape only: met by every gait
+  EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, options), model::FieldError);
 }
 
 TEST(WrapAngle, MapsIntoHalfOpenInterval) {

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "drivers/can/master_config.h"
+
 #include <gtest/gtest.h>
 
 namespace anguilla::sim {
@@ -61,6 +63,23 @@ TEST(DriveObjectDictionary, PdoLayoutChangesFollowCiA301) {
   EXPECT_EQ(od.write({0x1800, 2}, 0xFE, 1), abort::kValueRange);  // only synchronous TPDOs
   od.reset_communication();
   EXPECT_TRUE(od.pdo_enabled(0x1800));
+}
+
+// The master's start-up writes (master_config.cpp) are what the simulated drive's dictionary
+// accepts, entry by entry and in order: both name their objects from object_dictionary.h, and
+// this checks they still agree (addresses here as numbers, independently of the names).
+TEST(DriveObjectDictionary, AcceptsEveryStartupWriteOfTheMaster) {
+  const can::MasterConfig config = can::MasterConfig::with_nodes({3, 4, 5, 6});
+  DriveObjectDictionary od(3);
+  const auto writes = can::startup_writes(config, 0);
+  ASSERT_FALSE(writes.empty());
+  for (const can::StartupWrite& w : writes) {
+    EXPECT_EQ(od.pdo_write_abort_code(w.address, w.value), 0u) << w.address.to_string();
+    EXPECT_EQ(od.write(w.address, w.value, w.size), 0u) << w.address.to_string();
+  }
+  EXPECT_EQ(od.get(0x6060), 8u);  // cyclic synchronous position
+  EXPECT_TRUE(od.pdo_enabled(0x1400) && od.pdo_enabled(0x1800) && od.pdo_enabled(0x1801));
+  EXPECT_EQ(od.get(0x1400, 1), 0x203u);  // RPDO1 COB-ID 0x200 + node
 }
 
 }  // namespace

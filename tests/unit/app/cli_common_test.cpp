@@ -1,0 +1,102 @@
+#include "runtime/app/cli_common.h"
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace anguilla::app {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ParseReal, TakesWholeFiniteNumbersInRange) {
+  EXPECT_EQ(parse_real("--period", "6.5", 0.1, 1000.0), 6.5);
+  EXPECT_EQ(parse_real("--period", "1e3", 0.1, 1000.0), 1000.0);
+  EXPECT_EQ(parse_real("--period", "+0.1", 0.1, 1000.0), 0.1);
+  EXPECT_EQ(parse_real("--x", "-2", -5.0, 5.0), -2.0);
+}
+
+TEST(ParseReal, RefusesEverythingElseNamingOptionAndValue) {
+  const auto period = [](const std::string& text) {
+    return error_of([&] { parse_real("--period", text, 0.1, 1000.0); });
+  };
+  EXPECT_EQ(period("1e300"), "--period 1e300 is out of range [0.1, 1000]");
+  EXPECT_EQ(period("1e999"), "--period 1e999 is out of range [0.1, 1000]");
+  EXPECT_EQ(period("nan"), "--period nan is not a finite number");
+  EXPECT_EQ(period("inf"), "--period inf is not a finite number");
+  EXPECT_EQ(period("6.28x"), "--period 6.28x is not a number");  // trailing characters
+  EXPECT_EQ(period("0x10"), "--period 0x10 is not a number");
+  EXPECT_EQ(period(" 5"), "--period ' 5' is not a number");
+  EXPECT_EQ(period(""), "--period '' is not a number");
+  EXPECT_EQ(period("--1"), "--period --1 is not a number");
+  EXPECT_EQ(error_of([] { parse_real("--x", "1", 0.0, std::numeric_limits<double>::max() / 2); }),
+            "(accepted)");
+  EXPECT_EQ(error_of([] { parse_real("--x", "-1", 0.0, std::numeric_limits<double>::max()); }),
+            "--x -1 is out of range [0, 1.79769e+308]");  // a large bound, compactly
+  const std::string long_text(70000, '7');
+  EXPECT_LT(error_of([&] { parse_real("--x", long_text + "x", 0.0, 1.0); }).size(), 200u);
+}
+
+TEST(ParseInteger, IsStrictAndRangeChecked) {
+  EXPECT_EQ(parse_integer("--steps", "128", 8, 1000000), 128);
+  EXPECT_EQ(error_of([] { parse_integer("--steps", "-1", 8, 1000000); }),
+            "--steps -1 is out of range [8, 1e+06]");
+  EXPECT_EQ(error_of([] { parse_integer("--steps", "1.5", 8, 1000000); }),
+            "--steps 1.5 is not an integer");
+  EXPECT_EQ(error_of([] { parse_integer("--steps", "1e9", 8, 1000000); }),
+            "--steps 1e9 is not an integer");
+  EXPECT_EQ(error_of([] { parse_integer("--steps", "99999999999999999999", 8, 1000000); }),
+            "--steps 99999999999999999999 is out of range [8, 1e+06]");
+  EXPECT_EQ(error_of([] { parse_integer("ROS_DOMAIN_ID=", "999", 0, 232); }),
+            "ROS_DOMAIN_ID=999 is out of range [0, 232]");
+  EXPECT_EQ(parse_unsigned("--seed", "18446744073709551615"), 18446744073709551615ULL);
+  EXPECT_EQ(error_of([] { parse_unsigned("--seed", "-1"); }),
+            "--seed -1 is not a non-negative integer");
+}
+
+TEST(FieldNames, LibraryFieldsComeOutAsOptions) {
+  const std::string what = error_of([] {
+    with_option_names({{"steps_per_period", "--steps"}}, [] {
+      throw model::FieldError("steps_per_period", "`steps_per_period` = 3 is too few");
+    });
+  });
+  EXPECT_EQ(what, "--steps = 3 is too few");
+  model::EelParameters params;
+  params.mu_perp = 1e308;
+  EXPECT_EQ(error_of([&] { finish_model_options(&params, "linear"); }),
+            "--mu-perp = 1e+308 is out of range [0, 1000]");
+  EXPECT_EQ(error_of([] { parse_vector_option("[0, 0, \"a\"]", "--z0"); }),
+            "--z0[2] = \"a\" is not a number");
+  EXPECT_NE(error_of([] { parse_vector_option("[1, 2", "--z0"); }).find("--z0 '[1, 2'"),
+            std::string::npos);
+}
+
+TEST(OutputPath, FoldersEmptyNamesAndMissingFoldersAreRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "anguilla_cli_common_test";
+  fs::create_directories(dir);
+  EXPECT_EQ(error_of([] { check_output_path("-o", ""); }),
+            "-o '' is empty: name the file to write");
+  EXPECT_NE(error_of([&] { check_output_path("-o", dir.string()); }).find("is a folder"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              check_output_path("-o", (dir / "no" / "x.png").string());
+            }).find("there is no folder"),
+            std::string::npos);
+  EXPECT_EQ(error_of([&] { check_output_path("-o", (dir / "x.png").string()); }), "(accepted)");
+  EXPECT_FALSE(fs::exists(dir / "x.png"));  // checking writes nothing
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace anguilla::app
