@@ -86,6 +86,10 @@ class ProgressCallback final : public ceres::IterationCallback {
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     if (summary.iteration > 0) ++*iterations_;
+    // The state after this iteration (update_state_every_iteration): kept, because a stage
+    // that ends in a failed evaluation (the deadline passed inside one) makes Ceres hand back
+    // the stage's starting point.
+    last_iterate_ = Eigen::Map<const Eigen::VectorXd>(alpha_, na_);
     if (progress_) {
       const double j = Eigen::Map<const Eigen::VectorXd>(alpha_, na_).squaredNorm();
       const double e = std::sqrt(std::max(0.0, 2.0 * summary.cost - j) / gamma_);
@@ -96,7 +100,11 @@ class ProgressCallback final : public ceres::IterationCallback {
     return ceres::SOLVER_CONTINUE;
   }
 
+  /// The last state an iteration reached (empty before the first).
+  const Eigen::VectorXd& last_iterate() const { return last_iterate_; }
+
  private:
+  Eigen::VectorXd last_iterate_;
   const double* alpha_;
   int na_;
   double gamma_;
@@ -208,6 +216,8 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::V
   }
   report->iterations += stage_iterations;
   report->gamma = gamma;
+  if (summary.termination_type == ceres::FAILURE && callback.last_iterate().size() == na)
+    alpha = callback.last_iterate();
   if (alpha.allFinite()) evaluate(alpha, z0, z_target, report);  // kept only if finite
   report->stages.push_back({gamma, report->j, report->terminal_error, stage_iterations});
 }

@@ -58,6 +58,15 @@ else
   echo "note: the slow solve took only ${slow_s} s here; progress not checked"
 fi
 
+# A stage cut by the time limit (the deadline passes inside an evaluation) keeps the progress
+# it made: the best gait so far, not the start (J and terminal error of the wave: 1.09).
+set +e
+"$anguilla" gait solve --primitive forward --distance 1 --period 1000 --time-limit 4 --json \
+  > "$tmp/cut.json" 2> /dev/null
+set -e
+$py -c "import json,sys; g=json.load(open(sys.argv[1])); assert not g['success'] and g['terminal_error'] < 0.5, g['terminal_error']" "$tmp/cut.json" \
+  || fail "a solve cut by its time limit lost its progress"
+
 # Bad input names the offending value.
 set +e
 "$anguilla" gait solve --primitive forward --distance nan > /dev/null 2> "$tmp/nan.err"; rc_nan=$?
