@@ -11,4 +11,4 @@ anguilla_add_library(sim
     in_process_joints.cpp
     simulated_tracker.cpp
     fault_injection.cpp
-  DEPS anguilla_model anguilla_can)
+  DEPS anguilla_model anguilla_can anguilla_clock fmt::fmt)
