@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdio>
 #include <stdexcept>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "drivers/sim/simulated_joint_driver.h"
 #include "runtime/app/cli_common.h"
 #include "runtime/config/robot_config.h"
+#include "drivers/sim/fault_injection.h"
 #include "runtime/app/commands.h"
 #include "runtime/clock/clock.h"
 
@@ -33,6 +35,7 @@ void request_stop(int) { g_stop.store(true); }
 
 struct SimOptions {
   std::string config;  ///< --config FILE; empty = REEL II's built-in file
+  std::string robot_line;  ///< "robot NAME from FILE, CAN interface IFACE", printed once checked
   /// The robot config's simulated driver: what no option sets (servo inertia and damping,
   /// link mass, inertia, length, body link) comes from here.
   sim::SimulatedJointDriverConfig base;
@@ -62,10 +65,7 @@ struct ScheduledFault {
   bool done = false;
 };
 
-constexpr std::array<std::string_view, 7> kFaultKinds{
-    "drop-heartbeat", "stuck", "refuse-sdo", "bus-off", "corrupt", "emcy", "fault"};
-
-std::string fault_kinds() { return fmt::format("{}", fmt::join(kFaultKinds, ", ")); }
+std::string fault_kinds() { return sim::fault_kind_list(); }
 
 // Longest run and latest fault time [s] (11.6 days): beyond, the nanosecond clock arithmetic
 // of the report schedule would lose its resolution long before any use.
@@ -80,7 +80,8 @@ ScheduledFault parse_fault(const std::string& spec) {
     throw std::invalid_argument(fmt::format("{}: expected <kind>:<node>@<seconds>", shown));
   ScheduledFault f;
   f.kind = spec.substr(0, colon);
-  if (std::find(kFaultKinds.begin(), kFaultKinds.end(), f.kind) == kFaultKinds.end())
+  const auto kinds = sim::fault_kinds();
+  if (std::find(kinds.begin(), kinds.end(), f.kind) == kinds.end())
     throw std::invalid_argument(fmt::format("{}: unknown kind '{}' (one of: {})", shown,
                                             model::abbreviate(f.kind), fault_kinds()));
   f.node = static_cast<int>(parse_integer(shown + ": node", spec.substr(colon + 1, at - colon - 1),
@@ -102,22 +103,7 @@ void check_interface_name(const std::string& name) {
 }
 
 void apply_fault(sim::SimulatedJointDriver& driver, const ScheduledFault& f) {
-  const std::size_t k = f.joint;
-  sim::SimulatedDrive& d = driver.drive(k);
-  if (f.kind == "drop-heartbeat")
-    d.set_heartbeat_dropped(true);
-  else if (f.kind == "stuck")
-    d.set_stuck(true);
-  else if (f.kind == "refuse-sdo")
-    d.set_sdo_refused(true);
-  else if (f.kind == "bus-off")
-    d.set_bus_off(true);
-  else if (f.kind == "corrupt")
-    d.corrupt_next_frames(10);
-  else if (f.kind == "emcy")
-    driver.inject_emergency(k, can::canopen::emcy_code::kDriveTemperature, false);
-  else if (f.kind == "fault")
-    driver.inject_emergency(k, can::canopen::emcy_code::kOverCurrent, true);
+  sim::apply_fault(driver, f.joint, f.kind);  // the one list of kinds: fault_injection.h
   std::fprintf(stderr, "anguilla sim: injected %s on node %d\n", f.kind.c_str(), f.node);
 }
 
@@ -143,8 +129,8 @@ void apply_robot_config(const CLI::App& cmd, SimOptions* o) {
   o->body = body;
   if (unset("--drag")) o->drag = model::to_string(s.body.drag);
   if (unset("--seed")) o->seed = s.seed;
-  std::fprintf(stderr, "anguilla sim: robot '%s' from %s, CAN interface %s\n", robot.name.c_str(),
-               robot.source.c_str(), o->interface.c_str());
+  o->robot_line = fmt::format("anguilla sim: robot '{}' from {}, CAN interface {}", robot.name,
+                              robot.source, o->interface);
 }
 
 void run_sim(const SimOptions& o) {
@@ -192,7 +178,18 @@ void run_sim(const SimOptions& o) {
     f.joint = static_cast<std::size_t>(node - o.nodes.begin());
   }
 
-  can::SocketCanChannel channel(o.interface);
+  // The robot line is said once the socket is open; a socket that fails gets it in its one-line
+  // error instead.
+  std::unique_ptr<can::SocketCanChannel> socket;
+  try {
+    socket = std::make_unique<can::SocketCanChannel>(o.interface);
+  } catch (const std::exception& e) {
+    if (o.robot_line.empty()) throw;
+    throw std::runtime_error(o.robot_line.substr(std::string("anguilla sim: ").size()) + ": " +
+                             e.what());
+  }
+  can::SocketCanChannel& channel = *socket;
+  if (!o.robot_line.empty()) std::fprintf(stderr, "%s\n", o.robot_line.c_str());
   SteadyClock clock;
   sim::SimulatedJointDriver driver(channel, clock, config);
   std::signal(SIGINT, request_stop);

@@ -181,7 +181,7 @@ TEST_F(RuntimeCore, SetpointsStayContinuousAcrossEveryGaitChange) {
 
 TEST_F(RuntimeCore, ASolverStarvedOfTimeStillSwimsAndReportsEveryFallback) {
   app::RunSessionOptions o = options("starved.jsonl");
-  o.config_path = write_config("robot.yaml", "solver:\n  time_limit_s: 0.0001\n");
+  o.config_path = write_config("robot.yaml", "solver:\n  time_limit_s: 0.01\n");
   const RunRecord r = run(o, {"forward:3.0"});
   const auto periods = r.of("period");
   ASSERT_FALSE(periods.empty());

@@ -60,7 +60,7 @@ no_err "good.yaml:"
 sim_gets_past_config --config good.yaml --can cfgtest3
 expect_err "CAN interface cfgtest3"
 sim_fails --config good.yaml --nodes 1,2,3
-expect_err "3 node ids for 4 joints"
+expect_err "--nodes 1,2,3 names 3 drives, --links 5 has 4 joints"
 no_err "SocketCAN"
 
 # No --config: REEL II's built-in file (can0).

@@ -140,7 +140,7 @@ TEST(GaitService, RepeatedAndMovedQueriesAreCacheHitsWithTheSameGait) {
 
 TEST(GaitService, StarvedSolverFallsBackToTheWaveAndSaysWhy) {
   SolveOptions o;
-  o.time_limit_s = 1e-6;
+  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h); a solve takes ~100 ms
   auto s = service(o);
   const GaitQuery q = forward(start(0, 0, 0), 1.0);
   const GaitPlan p = s->take(s->submit(q));
@@ -186,7 +186,7 @@ TEST(GaitService, FallbackPrefersTheNearestCachedGait) {
   }
   // A starved service over the same folder (the time limit is not part of the context).
   SolveOptions o;
-  o.time_limit_s = 1e-6;
+  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h); a solve takes ~100 ms
   auto s = service(o, reel_limits(), {}, cache);
   EXPECT_EQ(s->cache().size(), 1u);
   const GaitPlan p = s->take(s->submit(forward(start(0, 0, 0), 0.9)));
@@ -210,7 +210,7 @@ TEST(GaitService, SolvedPlansKeepTightLimitsAndTheWaveIsNamedWhenItLeavesThem) {
   expect_reaches(p, q, {-1.0, 0.0, 0.0});
   // Starved, the fallback is the wave, and the note says it leaves the limits too.
   SolveOptions o;
-  o.time_limit_s = 1e-6;
+  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h); a solve takes ~100 ms
   auto starved = service(o, tight);
   const GaitPlan w = starved->take(starved->submit(forward(start(0, 0, 0), 1.1)));
   EXPECT_EQ(w.source, GaitSource::kWave);
