@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "runtime/app/python_script.h"
 #include "runtime/app/cli_common.h"
 #include "runtime/app/gait_commands.h"
 #include "runtime/gait/gait_file.h"
@@ -131,20 +132,6 @@ json trajectory_json(const gait::GaitFile& file, const Eigen::VectorXd& alpha,
     links.push_back(row);
   });
   return {{"label", label}, {"j", g.cost()}, {"t", t}, {"z", z}, {"u", u}, {"links", links}};
-}
-
-std::filesystem::path find_script(const std::string& name) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> candidates;
-  if (const char* dir = std::getenv("ANGUILLA_SCRIPTS")) candidates.push_back(fs::path(dir) / name);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec)  // <repo>/<build>/bin/anguilla -> <repo>/scripts
-    candidates.push_back(exe.parent_path().parent_path().parent_path() / "scripts" / name);
-  candidates.push_back(fs::path(ANGUILLA_SOURCE_DIR) / "scripts" / name);
-  for (const auto& c : candidates)
-    if (fs::exists(c)) return c;
-  throw std::runtime_error(fmt::format("cannot find scripts/{} (set ANGUILLA_SCRIPTS)", name));
 }
 
 struct PlotArgs {

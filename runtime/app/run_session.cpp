@@ -431,6 +431,13 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
 
 void RunSession::log_event(const nlohmann::json& event) { impl_->log_event(event); }
 
+void RunSession::publish_status(const bus::MissionStatusSample& status) {
+  Impl& s = *impl_;
+  if (!s.publisher || status == s.last_status) return;
+  s.last_status = status;
+  s.publisher->publish_mission_status(status);
+}
+
 void RunSession::finish(const std::string& outcome, std::size_t steps, int succeeded) {
   Impl& s = *impl_;
   control::Executor& x = *s.executor;

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/bus/participant.h"
+#include "runtime/bus/samples.h"
 #include "runtime/config/robot_config.h"
 #include "runtime/control/executor.h"
 #include "runtime/control/step.h"
@@ -63,6 +64,8 @@ class RunSession {
   /// Writes the summary event ("outcome": succeeded | failed | aborted), closes the log and
   /// draws the plot. run_steps() calls it; a mission run calls it at its end.
   void finish(const std::string& outcome, std::size_t steps, int succeeded);
+  /// Publishes a mission status on rt/<name>/mission/status (if the bus is on) when it changed.
+  void publish_status(const bus::MissionStatusSample& status);
   /// Appends an event to the run log (if any); any thread.
   void log_event(const nlohmann::json& event);
 

@@ -262,26 +262,34 @@ void Executor::fault(const std::string& reason) {
   fault_reason_ = reason;
   timeline_->hold_at(t_ + period_s_);
   if (active_) finish(*active_, StepOutcome::kFailed, "fault: " + reason);
-  std::vector<StepResult> dropped;
   {
     std::lock_guard lock(mutex_);
     ++counters_.faults;
+    status_.state = ExecutorState::kFaulted;
+    status_.last_error = reason;
+  }
+  drop_queued(StepOutcome::kFailed, "stopped after a fault: " + reason);
+  changed_.notify_all();
+  if (observer_.on_fault) observer_.on_fault(t_, reason);
+}
+
+void Executor::drop_queued(StepOutcome outcome, const std::string& reason) {
+  std::vector<StepResult> dropped;
+  {
+    std::lock_guard lock(mutex_);
     while (!requests_.empty()) {
       StepResult r;
       r.id = requests_.front().first;
       r.request = requests_.front().second;
-      r.outcome = StepOutcome::kFailed;
-      r.reason = "not run: stopped after a fault: " + reason;
+      r.outcome = outcome;
+      r.reason = "not run: " + reason;
       r.t_start = r.t_end = t_;
       results_[r.id] = r;
       dropped.push_back(r);
       requests_.pop_front();
     }
-    status_.state = ExecutorState::kFaulted;
-    status_.last_error = reason;
   }
   changed_.notify_all();
-  if (observer_.on_fault) observer_.on_fault(t_, reason);
   for (const StepResult& r : dropped)
     if (observer_.on_step_end) observer_.on_step_end(r);
 }

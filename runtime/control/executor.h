@@ -200,6 +200,8 @@ class Executor {
   sim::TrackerOptions tracker_options() const;
   void handle_master_events();
   void fault(const std::string& reason);
+  /// Ends every queued step (not started) with `outcome` and "not run: <reason>".
+  void drop_queued(StepOutcome outcome, const std::string& reason);
   void take_requests();
   void begin(Active& a);
   void advance(Active& a);

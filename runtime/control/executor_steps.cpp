@@ -409,23 +409,7 @@ void Executor::apply_command(Command command, const std::string& reason) {
         timeline_->hold_at(t_sp);
         finish(*active_, StepOutcome::kAborted, "aborted: " + reason);
       }
-      std::vector<StepResult> dropped;
-      {
-        std::lock_guard lock(mutex_);
-        while (!requests_.empty()) {
-          StepResult r;
-          r.id = requests_.front().first;
-          r.request = requests_.front().second;
-          r.outcome = StepOutcome::kAborted;
-          r.reason = "not run: aborted: " + reason;
-          r.t_start = r.t_end = t_;
-          results_[r.id] = r;
-          dropped.push_back(r);
-          requests_.pop_front();
-        }
-      }
-      for (const StepResult& r : dropped)
-        if (observer_.on_step_end) observer_.on_step_end(r);
+      drop_queued(StepOutcome::kAborted, "aborted: " + reason);
       if (!faulted_) {
         // Controlled stop: straighten at limited speed, then hold.
         const Eigen::VectorXd from = timeline_->sample(t_sp).position;
