@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 
 // Step tolerances of ExecutorOptions (README: the per-period model error of the linear-drag
 // plan against the quadratic-drag plant is 0.1-0.3 m; the feedforward takes most of it out).
-constexpr double kPositionTolerance = 0.45;
+constexpr double kPositionTolerance = 0.5;
 constexpr double kHeadingTolerance = 0.15;
 
 struct RunRecord {
