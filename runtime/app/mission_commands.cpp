@@ -11,8 +11,8 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "runtime/app/commands.h"
@@ -170,7 +170,8 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
       if (n >= 1 && seen == 0) {
         seen = 1;
         first = std::chrono::steady_clock::now();
-        std::fprintf(stderr, "\nanguilla run: Ctrl-C: aborting the mission (Ctrl-C again to quick-stop)\n");
+        std::fprintf(stderr,
+                     "\nanguilla run: Ctrl-C: aborting the mission (Ctrl-C again to quick-stop)\n");
         engine.request_abort("Ctrl-C");
       }
       if (n >= 2 && seen == 1) {
@@ -187,12 +188,13 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const bool ok = outcome.status == mission::OutcomeStatus::kCompleted;
-  const std::string label = ok ? "succeeded"
+  const std::string label = ok                                                   ? "succeeded"
                             : outcome.status == mission::OutcomeStatus::kAborted ? "aborted"
-                                                                                  : "failed";
+                                                                                 : "failed";
   sb.session.finish(label, static_cast<std::size_t>(outcome.motions), ok ? outcome.motions : 0);
   if (!ok) {
-    std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(), describe(outcome).c_str());
+    std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(),
+                 describe(outcome).c_str());
     return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
   }
   std::fprintf(stderr, "anguilla run: mission %s completed (%d motions)\n", path.c_str(),
@@ -221,7 +223,8 @@ int run_check(const CheckArgs& a) {
   RecordingBackend rec(sb.backend);
   const auto wall0 = std::chrono::steady_clock::now();
   const mission::MissionOutcome outcome = mission::run_mission(mo, rec);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   bool ok = outcome.status == mission::OutcomeStatus::kCompleted;
   json steps = json::array();
   for (const auto& r : rec.records) {
@@ -264,9 +267,8 @@ int run_check(const CheckArgs& a) {
     throw std::runtime_error("cannot write the check's output");
   if (!ok) {
     std::fprintf(stderr, "anguilla check: %s: %s\n", a.path.c_str(),
-                 outcome.status == mission::OutcomeStatus::kCompleted
-                     ? "a motion failed"
-                     : describe(outcome).c_str());
+                 outcome.status == mission::OutcomeStatus::kCompleted ? "a motion failed"
+                                                                      : describe(outcome).c_str());
     return 1;
   }
   return 0;
@@ -297,7 +299,9 @@ int run_tests(const TestArgs& a) {
         }
         std::unique_ptr<SessionBackend> sb;
         mission::MissionBackend& b() { return sb->backend; }
-        std::uint64_t start_motion(const mission::MotionRequest& r) override { return b().start_motion(r); }
+        std::uint64_t start_motion(const mission::MotionRequest& r) override {
+          return b().start_motion(r);
+        }
         std::optional<mission::MotionResult> wait_motion(std::uint64_t id, double s) override {
           return b().wait_motion(id, s);
         }
@@ -307,8 +311,12 @@ int run_tests(const TestArgs& a) {
         void resume() override { b().resume(); }
         mission::EelState state() override { return b().state(); }
         double now() override { return b().now(); }
-        void log(const std::string& l, const std::string& m, const std::string& w) override { b().log(l, m, w); }
-        void checkpoint(const std::string& n, const std::string& w) override { b().checkpoint(n, w); }
+        void log(const std::string& l, const std::string& m, const std::string& w) override {
+          b().log(l, m, w);
+        }
+        void checkpoint(const std::string& n, const std::string& w) override {
+          b().checkpoint(n, w);
+        }
         std::optional<mission::EelState> truth() override { return b().truth(); }
         void inject_fault(const mission::FaultRequest& f) override { b().inject_fault(f); }
         void disturb(const mission::DisturbRequest& d) override { b().disturb(d); }
@@ -319,7 +327,8 @@ int run_tests(const TestArgs& a) {
     for (const auto& c : r.cases) {
       const bool ok = c.verdict == mission::TestVerdict::kPassed;
       (ok ? passed : failed) += 1;
-      std::printf("%-6s %s: %s (%.1f s)%s%s\n", ok ? "PASS" : (c.verdict == mission::TestVerdict::kFailed ? "FAIL" : "ERROR"),
+      std::printf("%-6s %s: %s (%.1f s)%s%s\n",
+                  ok ? "PASS" : (c.verdict == mission::TestVerdict::kFailed ? "FAIL" : "ERROR"),
                   file.c_str(), c.name.c_str(), c.seconds, c.message.empty() ? "" : "\n       ",
                   c.message.c_str());
     }
@@ -337,7 +346,8 @@ int run_tests(const TestArgs& a) {
 void add_check_command(CLI::App& app) {
   auto a = std::make_shared<CheckArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "check", "Check a Lua mission: syntax, parameters and a dry run on the simulated eel at full speed");
+      "check",
+      "Check a Lua mission: syntax, parameters and a dry run on the simulated eel at full speed");
   cmd->add_option("mission", a->path, "The mission file (.lua)")->required();
   cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
   cmd->add_flag("--json", a->json, "Machine-readable output");
@@ -358,7 +368,8 @@ void add_test_command(CLI::App& app) {
   cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
   cmd->footer(
       "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
-      "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated eel.\n"
+      "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated "
+      "eel.\n"
       "Exit code 0 only when every test passed.");
   cmd->callback([a] {
     const int code = run_tests(*a);

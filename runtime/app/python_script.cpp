@@ -59,7 +59,8 @@ void run_python_script(const fs::path& script, const std::vector<std::string>& a
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   pid_t pid = 0;
-  const int spawn_error = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  const int spawn_error =
+      posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_error != 0)
     throw std::runtime_error(fmt::format("cannot run {}: {}", python, std::strerror(spawn_error)));
@@ -70,11 +71,11 @@ void run_python_script(const fs::path& script, const std::vector<std::string>& a
   std::string line, last;
   while (std::getline(in, line))
     if (!line.empty()) last = line;
-  throw std::runtime_error(fmt::format(
-      "{} failed ({}){}", script.filename().string(),
-      WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status))
-                        : fmt::format("signal {}", WTERMSIG(status)),
-      last.empty() ? "" : ": " + last));
+  throw std::runtime_error(fmt::format("{} failed ({}){}", script.filename().string(),
+                                       WIFEXITED(status)
+                                           ? fmt::format("exit code {}", WEXITSTATUS(status))
+                                           : fmt::format("signal {}", WTERMSIG(status)),
+                                       last.empty() ? "" : ": " + last));
 }
 
 }  // namespace anguilla::app

@@ -64,8 +64,8 @@ void RunLog::close() {
   const bool close_failed = std::fclose(file_) != 0;
   file_ = nullptr;
   if (failed_ || close_failed)
-    throw std::runtime_error(fmt::format("--log {}: write failed: {}", path_,
-                                         failed_ ? error_ : std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("--log {}: write failed: {}", path_, failed_ ? error_ : std::strerror(errno)));
 }
 
 std::uint64_t RunLog::lines() const {

@@ -7,9 +7,10 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
+#include "drivers/sim/fault_injection.h"
 #include "runtime/app/bus_cli.h"
 #include "runtime/app/python_script.h"
 #include "runtime/app/run_log.h"
@@ -18,7 +19,6 @@
 #include "runtime/bus/conversions.h"
 #include "runtime/bus/state_publisher.h"
 #include "runtime/bus/topics.h"
-#include "drivers/sim/fault_injection.h"
 #include "runtime/control/joints.h"
 #include "runtime/estimate/state_estimator.h"
 #include "runtime/gait/gait_service.h"
@@ -64,7 +64,8 @@ void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
   cmd->add_flag("--quiet", o.quiet, "No progress line");
   cmd->add_option("--fault", o.faults,
                   "Simulated driver only: inject KIND on JOINT (1-based) at SECONDS of run time, "
-                  "e.g. fault:2@4 (kinds: " + sim::fault_kind_list() + ")");
+                  "e.g. fault:2@4 (kinds: " +
+                      sim::fault_kind_list() + ")");
   add_participant_options(cmd, o.participant);
 }
 
@@ -134,8 +135,8 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
     f.joint = static_cast<std::size_t>(j - 1);
     f.at = std::strtod(time.c_str(), &end);
     if (time.empty() || *end != '\0' || !std::isfinite(f.at) || f.at < 0.0 || f.at > 1e6)
-      throw std::invalid_argument(
-          fmt::format("--fault '{}': time '{}' must be a number of seconds in [0, 1e6]", spec, time));
+      throw std::invalid_argument(fmt::format(
+          "--fault '{}': time '{}' must be a number of seconds in [0, 1e6]", spec, time));
     if (!options.can_interface.empty())
       throw std::invalid_argument("--fault needs the simulated driver (--sim)");
     s.faults.push_back(f);
@@ -177,8 +178,7 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   cache.enabled = c.cache_enabled && !options.no_cache;
   cache.directory = cache.enabled ? config::expand_home(c.cache_dir) : "";
   s.gaits = std::make_unique<gait::GaitService>(
-      planning, gait::FourierBasis(c.gait.harmonics, c.model_period()), so, c.limits, units,
-      cache);
+      planning, gait::FourierBasis(c.gait.harmonics, c.model_period()), so, c.limits, units, cache);
 
   // DDS.
   s.t0_ns = bus::now_ns();
@@ -197,21 +197,27 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
     bus::CommandHandlers handlers;
     handlers.on_pose_fix = [&s, units](const bus::PoseFix& f) {
       const double t = static_cast<double>(f.stamp_ns - s.t0_ns) * 1e-9;
-      s.estimator->submit_fix(units.time_from_si(t),
-                              Eigen::Vector3d(units.length_from_si(f.x), units.length_from_si(f.y), f.theta));
+      s.estimator->submit_fix(
+          units.time_from_si(t),
+          Eigen::Vector3d(units.length_from_si(f.x), units.length_from_si(f.y), f.theta));
     };
     handlers.on_mission_command = [&s](const bus::MissionCommand& m) {
       if (!s.executor) return;
       switch (m.kind) {
-        case bus::MissionCommandKind::kPause: s.executor->pause(); break;
-        case bus::MissionCommandKind::kResume: s.executor->resume(); break;
+        case bus::MissionCommandKind::kPause:
+          s.executor->pause();
+          break;
+        case bus::MissionCommandKind::kResume:
+          s.executor->resume();
+          break;
         case bus::MissionCommandKind::kAbort:
           s.executor->abort(m.reason.empty() ? "DDS mission command" : m.reason);
           break;
       }
     };
     s.commands = std::make_unique<bus::CommandSubscriber>(*s.participant, handlers);
-    if (!options.fast) s.fix_writer = s.participant->create_writer(bus::find_topic(bus::kPoseFixTopic));
+    if (!options.fast)
+      s.fix_writer = s.participant->create_writer(bus::find_topic(bus::kPoseFixTopic));
   }
 
   // Log and plot.
@@ -266,7 +272,8 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
       st.vx = c.body_velocity[0];
       st.vy = c.body_velocity[1];
       st.omega = c.body_velocity[2];
-      for (int i = 0; i < 9; ++i) st.body_velocity_covariance[i] = c.body_velocity_covariance(i / 3, i % 3);
+      for (int i = 0; i < 9; ++i)
+        st.body_velocity_covariance[i] = c.body_velocity_covariance(i / 3, i % 3);
       st.shape.assign(c.joints.data(), c.joints.data() + c.joints.size());
       st.shape_velocity.assign(c.joint_velocities.data(),
                                c.joint_velocities.data() + c.joint_velocities.size());
@@ -328,8 +335,8 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
                {"robot", c.name},
                {"config", c.source},
                {"mode", !options.can_interface.empty() ? "can " + options.can_interface
-                        : options.fast                  ? std::string("sim fast")
-                                                        : std::string("sim")},
+                        : options.fast                 ? std::string("sim fast")
+                                                       : std::string("sim")},
                {"n_links", c.model.n_links},
                {"body_link", c.model.body()},
                {"half_length_m", units.length_to_si(c.model.half_length)},
@@ -367,7 +374,9 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
       if (interrupts >= 1 && !aborted) {
         aborted = true;
         first_interrupt = std::chrono::steady_clock::now();
-        std::fprintf(stderr, "\nanguilla run: Ctrl-C: aborting (controlled stop; Ctrl-C again to quick-stop)\n");
+        std::fprintf(
+            stderr,
+            "\nanguilla run: Ctrl-C: aborting (controlled stop; Ctrl-C again to quick-stop)\n");
         x.abort("Ctrl-C");
       }
       if (interrupts >= 2 && !quick &&
@@ -382,29 +391,33 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
         ms.step = static_cast<std::uint32_t>(k + 1);
         ms.primitive = control::to_string(steps[k].kind);
         ms.progress = st.progress;
-        ms.state = st.state == control::ExecutorState::kPaused ? bus::MissionState::kPaused
+        ms.state = st.state == control::ExecutorState::kPaused    ? bus::MissionState::kPaused
                    : st.state == control::ExecutorState::kFaulted ? bus::MissionState::kFailed
-                   : aborted ? bus::MissionState::kAborted
-                             : bus::MissionState::kRunning;
+                   : aborted                                      ? bus::MissionState::kAborted
+                                                                  : bus::MissionState::kRunning;
         ms.last_error = st.last_error;
         if (!(ms == s.last_status)) {
           s.last_status = ms;
           s.publisher->publish_mission_status(ms);
         }
       }
-      if (!s.options.quiet && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(1)) {
+      if (!s.options.quiet &&
+          std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(1)) {
         last_progress = std::chrono::steady_clock::now();
         const control::CycleSample c = x.latest();
-        std::fprintf(stderr, "t %7.1f s  step %zu/%zu %-14s %3.0f%%  %-8s estimate (%.2f, %.2f, %.2f)%s\n",
-                     c.t, k + 1, ids.size(), steps[k].label.c_str(), 100.0 * st.progress,
-                     control::to_string(st.state), c.z_estimate[0], c.z_estimate[1], c.z_estimate[2],
-                     c.truth ? fmt::format("  truth ({:.2f}, {:.2f}, {:.2f})", (*c.truth)[0],
-                                           (*c.truth)[1], (*c.truth)[2]).c_str()
-                             : "");
+        std::fprintf(
+            stderr, "t %7.1f s  step %zu/%zu %-14s %3.0f%%  %-8s estimate (%.2f, %.2f, %.2f)%s\n",
+            c.t, k + 1, ids.size(), steps[k].label.c_str(), 100.0 * st.progress,
+            control::to_string(st.state), c.z_estimate[0], c.z_estimate[1], c.z_estimate[2],
+            c.truth ? fmt::format("  truth ({:.2f}, {:.2f}, {:.2f})", (*c.truth)[0], (*c.truth)[1],
+                                  (*c.truth)[2])
+                          .c_str()
+                    : "");
       }
       if (r) {
         const bool ok = r->outcome == control::StepOutcome::kSucceeded;
-        if (ok) ++succeeded;
+        if (ok)
+          ++succeeded;
         else if (first_failure.empty())
           first_failure = fmt::format("step {} ({}) {}: {}", k + 1, steps[k].label,
                                       control::to_string(r->outcome), r->reason);

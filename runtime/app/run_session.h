@@ -28,8 +28,8 @@
 namespace anguilla::app {
 
 struct RunSessionOptions {
-  bool sim = false;   ///< --sim (the default when --can is not given)
-  bool fast = false;  ///< --fast: stepped simulation, as fast as the CPU allows
+  bool sim = false;           ///< --sim (the default when --can is not given)
+  bool fast = false;          ///< --fast: stepped simulation, as fast as the CPU allows
   std::string can_interface;  ///< --can IFACE
   std::string config_path;    ///< --config FILE ("" = REEL II's built-in file)
   std::string name;           ///< --name (overrides the config's)

@@ -78,7 +78,8 @@ control::StepRequest parse_step(const std::string& text) {
   if (parts.size() > max_parts)
     throw std::invalid_argument(fmt::format("--do {}: too many ':' fields for {}", text, kind));
   if (r.kind != StepKind::kStop && parts.size() < 2)
-    throw std::invalid_argument(fmt::format("--do {}: {} needs a value ({}:...)", text, kind, kind));
+    throw std::invalid_argument(
+        fmt::format("--do {}: {} needs a value ({}:...)", text, kind, kind));
   switch (r.kind) {
     case StepKind::kForward:
     case StepKind::kParallel:
@@ -91,8 +92,8 @@ control::StepRequest parse_step(const std::string& text) {
       r.amount = number(text, parts[1], {{"deg", std::numbers::pi / 180.0}, {"rad", 1.0}}, "angle");
       if (std::abs(r.amount) > std::numbers::pi + 1e-12)
         throw std::invalid_argument(fmt::format(
-            "--do {}: angle {:.4g} rad is beyond +-pi (180deg): split it into several turns",
-            text, r.amount));
+            "--do {}: angle {:.4g} rad is beyond +-pi (180deg): split it into several turns", text,
+            r.amount));
       break;
     case StepKind::kHold:
       r.amount = number(text, parts[1], {{"s", 1.0}}, "duration");
@@ -100,12 +101,15 @@ control::StepRequest parse_step(const std::string& text) {
         throw std::invalid_argument(
             fmt::format("--do {}: duration {:g} s is outside [0, 86400]", text, r.amount));
       break;
-    case StepKind::kStop: break;
+    case StepKind::kStop:
+      break;
   }
   if (parts.size() == 3) {
     std::string n = parts[2];
-    if (n.ends_with("periods")) n.resize(n.size() - 7);
-    else if (n.ends_with("period")) n.resize(n.size() - 6);
+    if (n.ends_with("periods"))
+      n.resize(n.size() - 7);
+    else if (n.ends_with("period"))
+      n.resize(n.size() - 6);
     char* end = nullptr;
     errno = 0;
     const long v = std::strtol(n.c_str(), &end, 10);

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/LU>
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "runtime/control/executor_active.h"
 #include "runtime/control/realtime_priority.h"
@@ -19,11 +19,16 @@ namespace si = model::state_index;
 
 const char* to_string(ExecutorState state) {
   switch (state) {
-    case ExecutorState::kIdle: return "idle";
-    case ExecutorState::kRunning: return "running";
-    case ExecutorState::kPaused: return "paused";
-    case ExecutorState::kStopping: return "stopping";
-    case ExecutorState::kFaulted: return "faulted";
+    case ExecutorState::kIdle:
+      return "idle";
+    case ExecutorState::kRunning:
+      return "running";
+    case ExecutorState::kPaused:
+      return "paused";
+    case ExecutorState::kStopping:
+      return "stopping";
+    case ExecutorState::kFaulted:
+      return "faulted";
   }
   return "?";
 }
@@ -40,8 +45,8 @@ double seconds(Nanoseconds d) { return std::chrono::duration<double>(d).count();
 
 }  // namespace
 
-Executor::Executor(Joints& joints, estimate::StateEstimator& estimator,
-                   gait::GaitService& gaits, ExecutorOptions options, ExecutorObserver observer)
+Executor::Executor(Joints& joints, estimate::StateEstimator& estimator, gait::GaitService& gaits,
+                   ExecutorOptions options, ExecutorObserver observer)
     : joints_(joints),
       master_(joints.master()),
       estimator_(estimator),
@@ -74,9 +79,9 @@ void Executor::bring_up() {
   std::string events;
   while (!master_.all_operation_enabled()) {
     if (clock.now() > deadline)
-      throw std::runtime_error(fmt::format(
-          "the drives did not reach operation enabled within {:g} s{}", options_.bring_up_timeout,
-          events.empty() ? "" : ": " + events));
+      throw std::runtime_error(
+          fmt::format("the drives did not reach operation enabled within {:g} s{}",
+                      options_.bring_up_timeout, events.empty() ? "" : ": " + events));
     if (!joints_.stepped()) {
       SteadyClock::sleep_until(next);
       next += period;
@@ -155,10 +160,12 @@ std::uint64_t Executor::start_step(const StepRequest& request) {
   };
   if (!std::isfinite(request.amount)) bad(fmt::format("amount {} is not finite", request.amount));
   if (request.kind == StepKind::kTurn && std::abs(request.amount) > M_PI)
-    bad(fmt::format("angle {:.4g} rad is beyond +-pi: split it into several turns", request.amount));
+    bad(fmt::format("angle {:.4g} rad is beyond +-pi: split it into several turns",
+                    request.amount));
   if ((request.kind == StepKind::kForward || request.kind == StepKind::kParallel) &&
       std::abs(request.amount) > 100.0)
-    bad(fmt::format("distance {:g} m is beyond 100 m: split it into several steps", request.amount));
+    bad(fmt::format("distance {:g} m is beyond 100 m: split it into several steps",
+                    request.amount));
   if (request.kind == StepKind::kHold && !(request.amount >= 0.0 && request.amount <= 86400.0))
     bad(fmt::format("hold of {:g} s must be in [0, 86400]", request.amount));
   if (request.periods && (*request.periods < 1 || *request.periods > 1000))
@@ -365,8 +372,8 @@ void Executor::cycle() {
   const Eigen::VectorXd um = u_mean * units.seconds_per_unit;
   const Eigen::Vector3d xi =
       model::body_velocity(p, z.data() + si::kP, z.data() + si::kR, um.data());
-  sample.body_velocity = Eigen::Vector3d(units.speed_to_si(xi[0]), units.speed_to_si(xi[1]),
-                                         units.rate_to_si(xi[2]));
+  sample.body_velocity =
+      Eigen::Vector3d(units.speed_to_si(xi[0]), units.speed_to_si(xi[1]), units.rate_to_si(xi[2]));
   {
     const auto poses = model::link_poses_in_body_frame(p, z.data() + si::kR);
     const Eigen::Matrix3d inv = model::locked_inertia(p, poses).matrix().inverse();
@@ -395,7 +402,8 @@ void Executor::cycle() {
       // handled below, outside the lock
     }
   }
-  if (estimator_.diverged() && !faulted_) fault("the state estimate diverged (NaN or covariance blow-up)");
+  if (estimator_.diverged() && !faulted_)
+    fault("the state estimate diverged (NaN or covariance blow-up)");
   if (observer_.on_cycle) observer_.on_cycle(sample);
   joints_.after_cycle();
 }

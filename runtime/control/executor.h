@@ -65,8 +65,8 @@ struct ExecutorOptions {
   model::EelParameters planning_model;  ///< the solver's model (linear drag)
   model::Units units;
   model::JointLimits limits;
-  double replan_fraction = 0.5;   ///< when in a period the next period's solve starts
-  double start_delay = 0.3;       ///< [s] from a step's start to its first gait (its solve)
+  double replan_fraction = 0.5;  ///< when in a period the next period's solve starts
+  double start_delay = 0.3;      ///< [s] from a step's start to its first gait (its solve)
   /// Real time: how much longer a step's first gait may wait for its solve, joints held,
   /// before the fallback is played (later periods never wait: they follow a moving body).
   double first_gait_wait = 2.0;
@@ -109,8 +109,8 @@ struct PeriodEvent {
 /// Every cycle (the run log's "state" lines are decimated from these).
 struct CycleSample {
   double t = 0.0;
-  Eigen::VectorXd z_estimate;   ///< SI
-  Eigen::MatrixXd covariance;   ///< SI
+  Eigen::VectorXd z_estimate;     ///< SI
+  Eigen::MatrixXd covariance;     ///< SI
   Eigen::Vector3d body_velocity;  ///< (vx, vy, omega) of the middle link, its body frame, SI
   /// Its covariance, SI: I(r)^-1 P_p I(r)^-T from the momentum's (xi = I^-1 (p - I_A u); the
   /// joints' own velocity noise is left out).
@@ -142,7 +142,7 @@ struct ExecutorStatus {
 
 struct ExecutorCounters {
   std::uint64_t cycles = 0, deadline_misses = 0, periods = 0, fallbacks = 0, faults = 0;
-  double max_velocity_jump = 0.0;  ///< [rad/s] largest setpoint velocity change at a gait change
+  double max_velocity_jump = 0.0;    ///< [rad/s] largest setpoint velocity change at a gait change
   double max_velocity_change = 0.0;  ///< [rad/s] largest cycle-to-cycle change anywhere
   std::vector<double> cycle_cpu_us;  ///< real-time loop only (kept for the summary)
 };
@@ -219,10 +219,10 @@ class Executor {
   gait::GaitService& gaits_;
   ExecutorOptions options_;
   ExecutorObserver observer_;
-  double period_s_;      ///< control period [s]
-  double gait_period_s_; ///< gait period [s]
-  Nanoseconds t0_{0};    ///< clock time of run time 0
-  double t_ = 0.0;       ///< run time of the current cycle
+  double period_s_;       ///< control period [s]
+  double gait_period_s_;  ///< gait period [s]
+  Nanoseconds t0_{0};     ///< clock time of run time 0
+  double t_ = 0.0;        ///< run time of the current cycle
   std::unique_ptr<SetpointTimeline> timeline_;
   std::unique_ptr<Active> active_;
   Eigen::VectorXd z_nominal_;  ///< open loop: the planning model's own state
@@ -254,7 +254,6 @@ class Executor {
 /// given: enough that each period asks for at most `fraction` of what the primitive's wave
 /// does in one period from rest (so each per-period target is comfortably reachable).
 int default_periods(const model::EelParameters& params, const gait::FourierBasis& basis,
-                    const model::Units& units, StepKind kind, double amount,
-                    double fraction = 0.8);
+                    const model::Units& units, StepKind kind, double amount, double fraction = 0.8);
 
 }  // namespace anguilla::control

@@ -19,20 +19,28 @@ namespace si = model::state_index;
 
 const char* to_string(StepKind kind) {
   switch (kind) {
-    case StepKind::kForward: return "forward";
-    case StepKind::kTurn: return "turn";
-    case StepKind::kParallel: return "parallel";
-    case StepKind::kHold: return "hold";
-    case StepKind::kStop: return "stop";
+    case StepKind::kForward:
+      return "forward";
+    case StepKind::kTurn:
+      return "turn";
+    case StepKind::kParallel:
+      return "parallel";
+    case StepKind::kHold:
+      return "hold";
+    case StepKind::kStop:
+      return "stop";
   }
   return "?";
 }
 
 const char* to_string(StepOutcome outcome) {
   switch (outcome) {
-    case StepOutcome::kSucceeded: return "succeeded";
-    case StepOutcome::kFailed: return "failed";
-    case StepOutcome::kAborted: return "aborted";
+    case StepOutcome::kSucceeded:
+      return "succeeded";
+    case StepOutcome::kFailed:
+      return "failed";
+    case StepOutcome::kAborted:
+      return "aborted";
   }
   return "?";
 }
@@ -41,9 +49,12 @@ namespace {
 
 gait::Primitive primitive_of(StepKind kind) {
   switch (kind) {
-    case StepKind::kTurn: return gait::Primitive::kTurn;
-    case StepKind::kParallel: return gait::Primitive::kParallel;
-    default: return gait::Primitive::kForward;
+    case StepKind::kTurn:
+      return gait::Primitive::kTurn;
+    case StepKind::kParallel:
+      return gait::Primitive::kParallel;
+    default:
+      return gait::Primitive::kForward;
   }
 }
 
@@ -58,10 +69,14 @@ bool reversed(StepKind kind, double amount) {
 Pose2 step_target(StepKind kind, double amount, const Pose2& start) {
   const double c = std::cos(start[2]), s = std::sin(start[2]);
   switch (kind) {
-    case StepKind::kForward: return {start[0] - amount * c, start[1] - amount * s, start[2]};
-    case StepKind::kParallel: return {start[0] - amount * s, start[1] + amount * c, start[2]};
-    case StepKind::kTurn: return {start[0], start[1], gait::wrap_angle(start[2] + amount)};
-    default: return start;
+    case StepKind::kForward:
+      return {start[0] - amount * c, start[1] - amount * s, start[2]};
+    case StepKind::kParallel:
+      return {start[0] - amount * s, start[1] + amount * c, start[2]};
+    case StepKind::kTurn:
+      return {start[0], start[1], gait::wrap_angle(start[2] + amount)};
+    default:
+      return start;
   }
 }
 
@@ -72,10 +87,12 @@ int default_periods(const model::EelParameters& params, const gait::FourierBasis
   if (kind == StepKind::kHold || kind == StepKind::kStop) return 0;
   const gait::TravellingWave wave = gait::travelling_wave(
       params, primitive_of(kind), basis.harmonics(), basis.period(), reversed(kind, amount));
-  const Eigen::VectorXd z = gait::simulate_gait(params, wave.gait, gait::rest_state(params, wave.shape0));
-  const double per_period = kind == StepKind::kTurn ? std::abs(z[si::kTheta])
-                                                    : units.length_to_si(z.head<2>().norm());
-  return std::max(1, static_cast<int>(std::ceil(std::abs(amount) / (fraction * per_period) - 1e-9)));
+  const Eigen::VectorXd z =
+      gait::simulate_gait(params, wave.gait, gait::rest_state(params, wave.shape0));
+  const double per_period =
+      kind == StepKind::kTurn ? std::abs(z[si::kTheta]) : units.length_to_si(z.head<2>().norm());
+  return std::max(1,
+                  static_cast<int>(std::ceil(std::abs(amount) / (fraction * per_period) - 1e-9)));
 }
 
 sim::TrackerOptions Executor::tracker_options() const {
@@ -130,8 +147,8 @@ void Executor::take_requests() {
 void Executor::begin(Active& a) {
   const model::Units& units = options_.units;
   const double t_sp = t_ + period_s_;
-  const double start = std::isfinite(timeline_->end_time()) ? std::max(t_sp, timeline_->end_time())
-                                                            : t_sp;
+  const double start =
+      std::isfinite(timeline_->end_time()) ? std::max(t_sp, timeline_->end_time()) : t_sp;
   {
     std::lock_guard lock(mutex_);
     status_.state = ExecutorState::kRunning;
@@ -156,7 +173,8 @@ void Executor::begin(Active& a) {
           start);
       return;
     }
-    default: break;
+    default:
+      break;
   }
   // A swimming step: target, periods, the wave's shape, the first period's solve.
   a.phase = Active::Phase::kSwim;
@@ -164,16 +182,15 @@ void Executor::begin(Active& a) {
   if (a.completed == 0) {  // not a resume: fix the target now
     Pose2 from = estimate_pose();
     if (options_.open_loop) {
-      z_nominal_ = predict_state(options_.planning_model, units, *timeline_, z_nominal_,
-                                 t_nominal_, t_);
+      z_nominal_ =
+          predict_state(options_.planning_model, units, *timeline_, z_nominal_, t_nominal_, t_);
       t_nominal_ = t_;
       from = {units.length_to_si(z_nominal_[si::kX]), units.length_to_si(z_nominal_[si::kY]),
               z_nominal_[si::kTheta]};
     }
     a.target = step_target(a.request.kind, a.request.amount, from);
-    a.periods = a.request.periods.value_or(
-        default_periods(options_.planning_model, gaits_.basis(), units, a.request.kind,
-                        a.request.amount));
+    a.periods = a.request.periods.value_or(default_periods(
+        options_.planning_model, gaits_.basis(), units, a.request.kind, a.request.amount));
   }
   a.started = a.completed;
   a.first_period = a.completed;
@@ -188,13 +205,12 @@ void Executor::begin(Active& a) {
 Eigen::VectorXd Executor::predicted_start(const Active&, double t_start) {
   const model::Units& units = options_.units;
   if (options_.open_loop) {
-    z_nominal_ = predict_state(options_.planning_model, units, *timeline_, z_nominal_,
-                               t_nominal_, t_start);
+    z_nominal_ =
+        predict_state(options_.planning_model, units, *timeline_, z_nominal_, t_nominal_, t_start);
     t_nominal_ = t_start;
     return z_nominal_;
   }
-  return predict_state(estimator_.parameters(), units, *timeline_, estimator_.state(), t_,
-                       t_start);
+  return predict_state(estimator_.parameters(), units, *timeline_, estimator_.state(), t_, t_start);
 }
 
 gait::GaitQuery Executor::period_query(const Active& a, const Eigen::VectorXd& z0) const {
@@ -240,16 +256,17 @@ void Executor::advance(Active& a) {
     return;
   }
   switch (a.phase) {
-    case Active::Phase::kPaused: return;
-    case Active::Phase::kTimed:
-      {
-        std::lock_guard lock(mutex_);
-        const double span = a.t_end - a.t_start;
-        status_.progress = span > 0.0 ? std::clamp((t_ - a.t_start) / span, 0.0, 1.0) : 1.0;
-      }
+    case Active::Phase::kPaused:
+      return;
+    case Active::Phase::kTimed: {
+      std::lock_guard lock(mutex_);
+      const double span = a.t_end - a.t_start;
+      status_.progress = span > 0.0 ? std::clamp((t_ - a.t_start) / span, 0.0, 1.0) : 1.0;
+    }
       if (t_ >= a.t_end) finish(a, StepOutcome::kSucceeded, "");
       return;
-    case Active::Phase::kSwim: break;
+    case Active::Phase::kSwim:
+      break;
   }
   // The next period's gait is needed by the next setpoint: take the solve (stepped: wait for
   // it; real time: whatever is ready, else a fallback).
@@ -259,8 +276,7 @@ void Executor::advance(Active& a) {
       plan = gaits_.take(*a.ticket);
     } else {
       plan = gaits_.poll(*a.ticket);
-      if (!plan && a.started == a.first_period &&
-          t_sp < a.first_deadline) {
+      if (!plan && a.started == a.first_period && t_sp < a.first_deadline) {
         // The step's first gait may wait for its solve (the joints are held, nothing is
         // interrupted): push its start back by a control period.
         timeline_->hold_at(t_sp);
@@ -269,8 +285,8 @@ void Executor::advance(Active& a) {
       }
       if (!plan) {
         gaits_.cancel(*a.ticket);
-        plan = gaits_.fallback(a.query, fmt::format("the solve missed its deadline ({:.3f} s)",
-                                                    a.next_boundary));
+        plan = gaits_.fallback(
+            a.query, fmt::format("the solve missed its deadline ({:.3f} s)", a.next_boundary));
       }
     }
     a.ticket.reset();
@@ -320,7 +336,8 @@ void Executor::advance(Active& a) {
   {
     const double in_period =
         a.started > a.completed
-            ? std::clamp((t_ - (a.period_ends[a.completed] - gait_period_s_)) / gait_period_s_, 0.0, 1.0)
+            ? std::clamp((t_ - (a.period_ends[a.completed] - gait_period_s_)) / gait_period_s_, 0.0,
+                         1.0)
             : 0.0;
     std::lock_guard lock(mutex_);
     status_.progress = std::clamp((a.completed + in_period) / a.periods, 0.0, 1.0);
@@ -365,7 +382,8 @@ void Executor::finish(Active& a, StepOutcome outcome, const std::string& reason)
     results_[r.id] = r;
     status_.progress = 1.0;
     if (outcome != StepOutcome::kSucceeded) status_.last_error = reason;
-    if (!faulted_) status_.state = requests_.empty() ? ExecutorState::kIdle : ExecutorState::kRunning;
+    if (!faulted_)
+      status_.state = requests_.empty() ? ExecutorState::kIdle : ExecutorState::kRunning;
   }
   changed_.notify_all();
   if (observer_.on_step_end) observer_.on_step_end(r);
@@ -374,7 +392,8 @@ void Executor::finish(Active& a, StepOutcome outcome, const std::string& reason)
 void Executor::apply_command(Command command, const std::string& reason) {
   const double t_sp = t_ + period_s_;
   switch (command) {
-    case Command::kNone: return;
+    case Command::kNone:
+      return;
     case Command::kQuickStop:
       if (!faulted_) fault("quick stop: " + reason);
       return;
@@ -415,11 +434,11 @@ void Executor::apply_command(Command command, const std::string& reason) {
         const Eigen::VectorXd from = timeline_->sample(t_sp).position;
         const Eigen::VectorXd straight = Eigen::VectorXd::Zero(from.size());
         timeline_->hold_at(t_sp);
-        timeline_->append_move(straight,
-                               SetpointTimeline::move_duration(from, straight,
-                                                               options_.limits.max_velocity,
-                                                               options_.limits.max_acceleration),
-                               t_sp);
+        timeline_->append_move(
+            straight,
+            SetpointTimeline::move_duration(from, straight, options_.limits.max_velocity,
+                                            options_.limits.max_acceleration),
+            t_sp);
         std::lock_guard lock(mutex_);
         status_.state = ExecutorState::kStopping;
         status_.last_error = "aborted: " + reason;

@@ -61,7 +61,8 @@ class SimulatedJoints final : public Joints {
 
 class RealtimeSimulatedJoints final : public Joints {
  public:
-  RealtimeSimulatedJoints(const can::MasterConfig& master, const sim::SimulatedJointDriverConfig& sim);
+  RealtimeSimulatedJoints(const can::MasterConfig& master,
+                          const sim::SimulatedJointDriverConfig& sim);
   ~RealtimeSimulatedJoints() override;
   can::Cia402Master& master() override { return *master_; }
   const Clock& clock() const override { return clock_; }

@@ -14,9 +14,10 @@ bool try_realtime_priority(int priority, const std::string& what) {
   param.sched_priority = priority;
   const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
   if (rc == 0) return true;
-  spdlog::warn("{}: no real-time priority (SCHED_FIFO {}: {}); the loop may miss deadlines on a "
-               "loaded machine",
-               what, priority, std::strerror(rc));
+  spdlog::warn(
+      "{}: no real-time priority (SCHED_FIFO {}: {}); the loop may miss deadlines on a "
+      "loaded machine",
+      what, priority, std::strerror(rc));
   return false;
 }
 

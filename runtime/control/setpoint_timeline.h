@@ -86,7 +86,7 @@ class SetpointTimeline {
     double t0 = 0.0, t1 = 0.0;  ///< [t0, t1); t1 may be infinite for a hold
     Eigen::VectorXd r0, r1;     ///< start shape; move target
     gait::Gait gait;
-    Eigen::VectorXd blend_du;   ///< velocity correction at the start (size 0: none)
+    Eigen::VectorXd blend_du;  ///< velocity correction at the start (size 0: none)
     double blend_tau = 0.0;
   };
   JointSetpoint sample_segment(const Segment& s, double t, bool with_blend) const;

@@ -42,11 +42,11 @@ struct StepResult {
   StepOutcome outcome = StepOutcome::kFailed;
   std::string reason;  ///< "" when succeeded
   Pose2 target{}, estimate{};
-  std::optional<Pose2> truth;  ///< simulated runs only
-  double position_error = 0.0;  ///< [m]: truth-to-target when known, else estimate-to-target
-  double heading_error = 0.0;   ///< [rad], wrapped to (-pi, pi]
-  int periods = 0;              ///< gait periods played
-  double energy = 0.0;          ///< sum of the played gaits' |alpha|^2 (model units)
+  std::optional<Pose2> truth;         ///< simulated runs only
+  double position_error = 0.0;        ///< [m]: truth-to-target when known, else estimate-to-target
+  double heading_error = 0.0;         ///< [rad], wrapped to (-pi, pi]
+  int periods = 0;                    ///< gait periods played
+  double energy = 0.0;                ///< sum of the played gaits' |alpha|^2 (model units)
   double t_start = 0.0, t_end = 0.0;  ///< run time [s]
 };
 

@@ -48,9 +48,9 @@ CanonicalQuery canonical_query(Primitive primitive, const Eigen::VectorXd& z0,
                                const Eigen::VectorXd& z_target, const Eigen::VectorXd& weights,
                                double quantum) {
   if (z0.size() != z_target.size() || z0.size() != weights.size() || z0.size() <= si::kR)
-    throw std::invalid_argument(fmt::format(
-        "gait query: z0, z_target and weights have {}, {} and {} entries", z0.size(),
-        z_target.size(), weights.size()));
+    throw std::invalid_argument(
+        fmt::format("gait query: z0, z_target and weights have {}, {} and {} entries", z0.size(),
+                    z_target.size(), weights.size()));
   if (!(quantum > 0.0) || !std::isfinite(quantum))
     throw std::invalid_argument(fmt::format("gait cache quantum = {:g} must be > 0", quantum));
   CanonicalQuery q;
@@ -64,8 +64,7 @@ CanonicalQuery canonical_query(Primitive primitive, const Eigen::VectorXd& z0,
   q.z_target = z_target;
   q.z_target[si::kX] = quantise(c * dx + s * dy, quantum);
   q.z_target[si::kY] = quantise(-s * dx + c * dy, quantum);
-  q.z_target[si::kTheta] =
-      quantise(wrap_angle(z_target[si::kTheta] - z0[si::kTheta]), quantum);
+  q.z_target[si::kTheta] = quantise(wrap_angle(z_target[si::kTheta] - z0[si::kTheta]), quantum);
   // Free components (weight 0) do not matter: keep them out of the key.
   for (int i = si::kP; i < z0.size(); ++i)
     q.z_target[i] = weights[i] == 0.0 ? 0.0 : quantise(z_target[i], quantum);
@@ -189,9 +188,9 @@ void GaitCache::load_directory() {
       // features() and key() index these: a file without them is not an entry.
       const auto n = g.file.params.state_dim();
       if (g.query.z0.size() != n || g.query.z_target.size() != n || g.query.weights.size() != n)
-        throw std::invalid_argument(fmt::format(
-            "z0, z_target and weights have {}, {} and {} entries, expected {}", g.query.z0.size(),
-            g.query.z_target.size(), g.query.weights.size(), n));
+        throw std::invalid_argument(
+            fmt::format("z0, z_target and weights have {}, {} and {} entries, expected {}",
+                        g.query.z0.size(), g.query.z_target.size(), g.query.weights.size(), n));
       if (key(g.query) != k) throw std::invalid_argument("its cache_key does not match its query");
       entries_[k] = std::move(g);
     } catch (const std::exception& e) {

@@ -41,9 +41,12 @@ std::string cache_context(const model::EelParameters& params, const FourierBasis
 /// parallel moves towards -y).
 bool reversed_for(Primitive primitive, const Eigen::VectorXd& canonical_target) {
   switch (primitive) {
-    case Primitive::kForward: return canonical_target[si::kX] > 0.0;
-    case Primitive::kTurn: return canonical_target[si::kTheta] > 0.0;
-    case Primitive::kParallel: return canonical_target[si::kY] > 0.0;
+    case Primitive::kForward:
+      return canonical_target[si::kX] > 0.0;
+    case Primitive::kTurn:
+      return canonical_target[si::kTheta] > 0.0;
+    case Primitive::kParallel:
+      return canonical_target[si::kY] > 0.0;
   }
   return false;
 }
@@ -52,10 +55,14 @@ bool reversed_for(Primitive primitive, const Eigen::VectorXd& canonical_target) 
 
 const char* to_string(GaitSource source) {
   switch (source) {
-    case GaitSource::kSolved: return "solved";
-    case GaitSource::kCache: return "cache";
-    case GaitSource::kFallback: return "fallback";
-    case GaitSource::kWave: return "wave";
+    case GaitSource::kSolved:
+      return "solved";
+    case GaitSource::kCache:
+      return "cache";
+    case GaitSource::kFallback:
+      return "fallback";
+    case GaitSource::kWave:
+      return "wave";
   }
   return "?";
 }
@@ -97,7 +104,8 @@ void GaitService::check_query(const GaitQuery& q) const {
           fmt::format("gait query: {} has {} entries, expected {}", what, v.size(), n));
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(v[i]))
-        throw std::invalid_argument(fmt::format("gait query: {}[{}] = {} is not finite", what, i, v[i]));
+        throw std::invalid_argument(
+            fmt::format("gait query: {}[{}] = {} is not finite", what, i, v[i]));
   };
   check(q.z0, "z0");
   check(q.z_target, "z_target");
@@ -187,10 +195,10 @@ GaitPlan GaitService::solve(const Job& job) {
   SolveOptions options = options_;
   options.weights = q.weights;
   // The joint limits in model units (gait_limits.h checks the result in SI afterwards).
-  options.limits.min_angle = Eigen::Map<const Eigen::VectorXd>(limits_.min_angle.data(),
-                                                               limits_.joints());
-  options.limits.max_angle = Eigen::Map<const Eigen::VectorXd>(limits_.max_angle.data(),
-                                                               limits_.joints());
+  options.limits.min_angle =
+      Eigen::Map<const Eigen::VectorXd>(limits_.min_angle.data(), limits_.joints());
+  options.limits.max_angle =
+      Eigen::Map<const Eigen::VectorXd>(limits_.max_angle.data(), limits_.joints());
   options.limits.max_velocity = limits_.max_velocity * units_.seconds_per_unit;
   options.limits.max_acceleration =
       limits_.max_acceleration * units_.seconds_per_unit * units_.seconds_per_unit;
@@ -260,8 +268,8 @@ GaitPlan GaitService::solve(const Job& job) {
   return plan;
 }
 
-GaitPlan GaitService::plan_from_cache(const CachedGait& hit, Primitive primitive,
-                                      GaitSource source, const std::string& note) const {
+GaitPlan GaitService::plan_from_cache(const CachedGait& hit, Primitive primitive, GaitSource source,
+                                      const std::string& note) const {
   GaitPlan plan;
   plan.primitive = primitive;
   plan.gait = hit.file.gait;
@@ -274,8 +282,8 @@ GaitPlan GaitService::plan_from_cache(const CachedGait& hit, Primitive primitive
 
 GaitPlan GaitService::fallback(const GaitQuery& query, const std::string& why) {
   check_query(query);
-  const CanonicalQuery q = canonical_query(query.primitive, query.z0, query.z_target,
-                                           query.weights, cache_options_.quantum);
+  const CanonicalQuery q = canonical_query(query.primitive, query.z0, query.z_target, query.weights,
+                                           cache_options_.quantum);
   {
     std::lock_guard lock(mutex_);
     ++stats_.fallbacks;
@@ -286,9 +294,9 @@ GaitPlan GaitService::fallback(const GaitQuery& query, const std::string& why) {
       return plan_from_cache(*near, query.primitive, GaitSource::kFallback,
                              why + "; played the cached gait for the nearest start state");
   }
-  const TravellingWave wave = travelling_wave(params_, query.primitive, basis_.harmonics(),
-                                              basis_.period(),
-                                              reversed_for(query.primitive, q.z_target));
+  const TravellingWave wave =
+      travelling_wave(params_, query.primitive, basis_.harmonics(), basis_.period(),
+                      reversed_for(query.primitive, q.z_target));
   GaitPlan plan;
   plan.primitive = query.primitive;
   plan.gait = wave.gait;

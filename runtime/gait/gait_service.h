@@ -8,8 +8,8 @@
 /// A query is one gait (one period, `SolveOptions::periods`) from a start state z0 to a pose
 /// target, in model units and the world frame (primitive.h conventions). The service solves
 /// its canonical, quantised form (gait_cache.h) with the BasisSolver, warm-started from the
-/// primitive's wave (never from another cached gait: see solve()), and checks the result against the joint limits
-/// (gait_limits.h) before handing it out.
+/// primitive's wave (never from another cached gait: see solve()), and checks the result against
+/// the joint limits (gait_limits.h) before handing it out.
 ///
 /// Threads: submit(), poll(), take() and fallback() may be called from any thread (the control
 /// loop calls submit() and poll(); it never calls take(), which blocks: take() is for stepped
@@ -55,12 +55,12 @@ const char* to_string(GaitSource source);
 
 struct GaitPlan {
   Primitive primitive = Primitive::kForward;
-  Gait gait;                  ///< joint velocities over one period (model units)
+  Gait gait;  ///< joint velocities over one period (model units)
   GaitSource source = GaitSource::kWave;
-  double solve_ms = 0.0;      ///< wall time of the solve (0 for cache and fallbacks)
-  double j = 0.0;             ///< |alpha|^2
+  double solve_ms = 0.0;        ///< wall time of the solve (0 for cache and fallbacks)
+  double j = 0.0;               ///< |alpha|^2
   double terminal_error = 0.0;  ///< of the planning model, canonical query
-  std::string note;           ///< why a fallback was used ("" otherwise)
+  std::string note;             ///< why a fallback was used ("" otherwise)
 };
 
 struct GaitServiceStats {

@@ -26,7 +26,7 @@
 namespace anguilla::gait {
 
 struct ShapeLimits {
-  Eigen::VectorXd min_angle, max_angle;  ///< per joint [rad]
+  Eigen::VectorXd min_angle, max_angle;                               ///< per joint [rad]
   double max_velocity = std::numeric_limits<double>::infinity();      ///< [rad/T]
   double max_acceleration = std::numeric_limits<double>::infinity();  ///< [rad/T^2]
   int samples_per_harmonic = 8;

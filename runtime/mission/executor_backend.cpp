@@ -21,7 +21,8 @@ control::StepRequest step(control::StepKind kind, double amount, const MotionReq
   s.amount = amount;
   s.periods = r.periods;
   s.timeout = r.timeout;
-  s.label = r.where.empty() ? to_string(r.kind) : fmt::format("{} ({})", to_string(r.kind), r.where);
+  s.label =
+      r.where.empty() ? to_string(r.kind) : fmt::format("{} ({})", to_string(r.kind), r.where);
   return s;
 }
 
@@ -37,14 +38,22 @@ std::uint64_t ExecutorBackend::start_motion(const MotionRequest& r) {
   Motion m;
   m.request = r;
   switch (r.kind) {
-    case MotionKind::kForward: m.pending.push_back(step(StepKind::kForward, r.distance, r)); break;
-    case MotionKind::kTurn: m.pending.push_back(step(StepKind::kTurn, r.angle, r)); break;
+    case MotionKind::kForward:
+      m.pending.push_back(step(StepKind::kForward, r.distance, r));
+      break;
+    case MotionKind::kTurn:
+      m.pending.push_back(step(StepKind::kTurn, r.angle, r));
+      break;
     case MotionKind::kParallel:
       m.pending.push_back(step(StepKind::kParallel, r.distance, r));
       break;
     case MotionKind::kHold:
-    case MotionKind::kWait: m.pending.push_back(step(StepKind::kHold, r.seconds, r)); break;
-    case MotionKind::kStop: m.pending.push_back(step(StepKind::kStop, 0.0, r)); break;
+    case MotionKind::kWait:
+      m.pending.push_back(step(StepKind::kHold, r.seconds, r));
+      break;
+    case MotionKind::kStop:
+      m.pending.push_back(step(StepKind::kStop, 0.0, r));
+      break;
     case MotionKind::kGoTo: {
       // Turn to face the goal (the eel faces theta + pi), swim to it, turn to the heading.
       const EelState s = state();
@@ -83,8 +92,7 @@ void ExecutorBackend::start_next(Motion& m) {
 std::optional<MotionResult> ExecutorBackend::wait_motion(std::uint64_t id, double slice_s) {
   apply_due_faults();
   auto it = motions_.find(id);
-  if (it == motions_.end())
-    throw std::logic_error(fmt::format("wait_motion: no motion {}", id));
+  if (it == motions_.end()) throw std::logic_error(fmt::format("wait_motion: no motion {}", id));
   Motion& m = it->second;
   if (!m.step) {  // nothing to do (a go_to already there)
     MotionResult r;
@@ -110,7 +118,8 @@ std::optional<MotionResult> ExecutorBackend::wait_motion(std::uint64_t id, doubl
   if (m.request.kind == MotionKind::kGoTo && m.result.ok) {
     const EelState s = truth().value_or(state());
     m.result.position_error = std::hypot(s.x - m.request.x, s.y - m.request.y);
-    m.result.heading_error = m.request.heading ? model::wrap_angle(s.theta - *m.request.heading) : 0.0;
+    m.result.heading_error =
+        m.request.heading ? model::wrap_angle(s.theta - *m.request.heading) : 0.0;
   }
   MotionResult out = m.result;
   motions_.erase(it);
@@ -170,8 +179,8 @@ void ExecutorBackend::inject_fault(const FaultRequest& request) {
   bool known = false;
   for (std::string_view k : sim::fault_kinds()) known = known || k == request.kind;
   if (!known)
-    throw std::invalid_argument(fmt::format("sim.fault: kind '{}' is not one of: {}",
-                                            request.kind, sim::fault_kind_list()));
+    throw std::invalid_argument(fmt::format("sim.fault: kind '{}' is not one of: {}", request.kind,
+                                            sim::fault_kind_list()));
   scheduled_faults_.push_back(request);
   apply_due_faults();
 }

@@ -32,9 +32,9 @@ namespace anguilla::mission {
 class ExecutorBackend final : public MissionBackend {
  public:
   /// `log_sink` (optional) receives log lines and checkpoints (terminal, run log, DDS status).
-  explicit ExecutorBackend(control::Executor& executor,
-                           std::function<void(const std::string& level, const std::string& text)>
-                               log_sink = {});
+  explicit ExecutorBackend(
+      control::Executor& executor,
+      std::function<void(const std::string& level, const std::string& text)> log_sink = {});
 
   std::uint64_t start_motion(const MotionRequest& request) override;
   std::optional<MotionResult> wait_motion(std::uint64_t id, double slice_s) override;
@@ -44,8 +44,7 @@ class ExecutorBackend final : public MissionBackend {
   void resume() override { executor_.resume(); }
   EelState state() override;
   double now() override { return executor_.now(); }
-  void log(const std::string& level, const std::string& message,
-           const std::string& where) override;
+  void log(const std::string& level, const std::string& message, const std::string& where) override;
   void checkpoint(const std::string& name, const std::string& where) override;
   std::optional<EelState> truth() override;
   void inject_fault(const FaultRequest& request) override;

@@ -32,8 +32,8 @@ void JointLimits::validate() const {
     throw std::invalid_argument(
         fmt::format("joint limits: max_velocity = {:g} rad/s must be > 0", max_velocity));
   if (!std::isfinite(max_acceleration) || max_acceleration <= 0.0)
-    throw std::invalid_argument(fmt::format(
-        "joint limits: max_acceleration = {:g} rad/s^2 must be > 0", max_acceleration));
+    throw std::invalid_argument(
+        fmt::format("joint limits: max_acceleration = {:g} rad/s^2 must be > 0", max_acceleration));
 }
 
 std::optional<std::string> JointLimits::violation(int joint, double t_s, double angle,

@@ -17,10 +17,10 @@
 namespace anguilla::model {
 
 struct JointLimits {
-  std::vector<double> min_angle;  ///< per joint [rad]
-  std::vector<double> max_angle;  ///< per joint [rad]
-  double max_velocity = 2.5;      ///< |u_j| [rad/s], every joint
-  double max_acceleration = 20.0; ///< |du_j/dt| [rad/s^2], every joint
+  std::vector<double> min_angle;   ///< per joint [rad]
+  std::vector<double> max_angle;   ///< per joint [rad]
+  double max_velocity = 2.5;       ///< |u_j| [rad/s], every joint
+  double max_acceleration = 20.0;  ///< |du_j/dt| [rad/s^2], every joint
 
   /// Every joint in [-max_angle, max_angle].
   static JointLimits uniform(int joints, double max_angle, double max_velocity,

@@ -14,9 +14,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "drivers/can/cia402_power_state.h"
 #include "runtime/app/run_session.h"
 #include "runtime/app/step_syntax.h"
-#include "drivers/can/cia402_power_state.h"
 
 namespace anguilla {
 namespace {
@@ -119,9 +119,10 @@ TEST_F(RuntimeCore, ClosedLoopEndsEveryStepWithinToleranceAndBeatsOpenLoop) {
   }
   // The same steps without feedback end measurably further off.
   const double closed = total_error(fixes), open_loop = total_error(open);
-  std::printf("sum of step position errors: closed loop %.3f m (no fixes %.3f m), open loop %.3f m, "
-              "ratio %.2f\n",
-              closed, total_error(no_fixes), open_loop, open_loop / closed);
+  std::printf(
+      "sum of step position errors: closed loop %.3f m (no fixes %.3f m), open loop %.3f m, "
+      "ratio %.2f\n",
+      closed, total_error(no_fixes), open_loop, open_loop / closed);
   EXPECT_GT(open_loop, 1.5 * closed);
   // The targets are where the steps say: 3 m ahead (towards -x at heading 0), then a quarter
   // turn in place, then 1 m to the left.
@@ -215,7 +216,8 @@ TEST_F(RuntimeCore, ADriveFaultQuickStopsEveryDriveWithinAControlPeriod) {
     }
     x.wait_for(0.1);
     x.joints().with_simulator([&](sim::SimulatedJointDriver& sim) {
-      for (std::size_t k = 0; k < sim.joint_count(); ++k) states.push_back(sim.drive(k).power_state());
+      for (std::size_t k = 0; k < sim.joint_count(); ++k)
+        states.push_back(sim.drive(k).power_state());
     });
   }
   EXPECT_EQ(result->outcome, control::StepOutcome::kFailed);
