@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 #include "runtime/app/mission_commands.h"
 #include "runtime/app/python_script.h"
@@ -133,6 +134,8 @@ class RecordingBackend final : public mission::MissionBackend {
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options) {
   mission::MissionOptions mo = mission_options(path, params, false);
+  if (!transcript_path.empty()) check_output_path("--transcript", transcript_path);
+  check_session_outputs(options);
   std::unique_ptr<mission::Transcript> transcript;
   if (!transcript_path.empty()) transcript = std::make_unique<mission::Transcript>(transcript_path);
   SessionBackend sb(options);
@@ -281,6 +284,7 @@ struct TestArgs {
 };
 
 int run_tests(const TestArgs& a) {
+  if (!a.junit.empty()) check_output_path("--junit", a.junit);
   std::vector<mission::TestFileResult> results;
   int passed = 0, failed = 0;
   for (const std::string& file : a.files) {
@@ -352,7 +356,9 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
   cmd->add_flag("--json", a->json, "Machine-readable output");
   cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
-  cmd->add_option("--seed", a->session.seed, "Seed of the simulated noise");
+  cmd->add_option_function<std::string>(
+      "--seed", [a](const std::string& text) { a->session.seed = parse_unsigned("--seed", text); },
+      "Seed of the simulated noise, 0..2^64-1");
   cmd->callback([a] {
     const int code = run_check(*a);
     if (code != 0) throw CLI::RuntimeError(code);

@@ -67,7 +67,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--do", args->steps, "A step (repeat for several)");
   cmd->add_option("-p,--param", args->params, "A mission parameter name=value (repeat)");
   cmd->add_option("--transcript", args->transcript,
-                  "Write the mission transcript (JSON lines: every API call, log line, error)");
+                  "Write the mission transcript (JSON lines: every API call, log line, error)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.empty() ? std::string("the value is empty") : std::string();
+          },
+          "NOT EMPTY"));
   cmd->callback([args] {
     const int code = run(*args);
     if (code != 0) throw CLI::RuntimeError(code);

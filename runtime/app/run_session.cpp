@@ -12,6 +12,7 @@
 
 #include "drivers/sim/fault_injection.h"
 #include "runtime/app/bus_cli.h"
+#include "runtime/app/cli_common.h"
 #include "runtime/app/python_script.h"
 #include "runtime/app/run_log.h"
 #include "runtime/bus/bus_time.h"
@@ -42,24 +43,36 @@ json vec_json(const Eigen::VectorXd& v) {
 
 }  // namespace
 
+namespace {
+// An option given with an empty value is an error, not "left out" (-o "" class, issue 10).
+const CLI::Validator kNotEmpty(
+    [](std::string& v) { return v.empty() ? std::string("the value is empty") : std::string(); },
+    "NOT EMPTY");
+}  // namespace
+
 void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
   cmd->add_flag("--sim", o.sim, "The simulated eel in-process (the default)");
   cmd->add_flag("--fast", o.fast,
                 "With --sim: stepped simulated time, as fast as the CPU allows (deterministic)");
-  cmd->add_option("--can", o.can_interface, "The robot's drives on this SocketCAN interface");
-  cmd->add_option("--config", o.config_path, "The robot's YAML file (default: REEL II's)");
-  cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...");
+  cmd->add_option("--can", o.can_interface, "The robot's drives on this SocketCAN interface")
+      ->check(kNotEmpty);
+  cmd->add_option("--config", o.config_path, "The robot's YAML file (default: REEL II's)")
+      ->check(kNotEmpty);
+  cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...")
+      ->check(kNotEmpty);
   cmd->add_flag("--open-loop", o.open_loop,
                 "Solve every gait from the nominal state, without the estimator (baseline)");
   cmd->add_flag("--no-cache", o.no_cache, "Solve every gait afresh (no gait cache)");
-  cmd->add_option("--fixes", o.fixes_hz, "Simulated pose-fix rate [Hz] (0: none; default: config)")
-      ->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--log", o.log_path, "Write the run log (JSON lines) here");
-  cmd->add_option("--log-rate", o.log_rate_hz, "Rate of the log's state lines [Hz]")
-      ->check(CLI::Range(0.1, 1000.0));
-  cmd->add_option("--plot", o.plot_path, "Plot the path and the estimate's error to FILE.png");
-  cmd->add_option("--seed", o.seed, "Seed of the simulated noise (encoders, tracker)")
-      ->check(CLI::Range(static_cast<std::int64_t>(0), static_cast<std::int64_t>(1) << 53));
+  add_real_option(cmd, "--fixes", &o.fixes_hz, 0.0, 100.0,
+                  "Simulated pose-fix rate [Hz] (0: none; default: the config's)");
+  cmd->add_option("--log", o.log_path, "Write the run log (JSON lines) here")->check(kNotEmpty);
+  add_real_option(cmd, "--log-rate", &o.log_rate_hz, 0.1, 1000.0,
+                  "Rate of the log's state lines [Hz]");
+  cmd->add_option("--plot", o.plot_path, "Plot the path and the estimate's error to FILE.png")
+      ->check(kNotEmpty);
+  cmd->add_option_function<std::string>(
+      "--seed", [&o](const std::string& text) { o.seed = parse_unsigned("--seed", text); },
+      "Seed of the simulated noise (encoders, tracker), 0..2^64-1");
   cmd->add_flag("--no-dds", o.no_dds, "Run without the DDS bus");
   cmd->add_flag("--quiet", o.quiet, "No progress line");
   cmd->add_option("--fault", o.faults,
@@ -100,10 +113,16 @@ struct RunSession::Impl {
   }
 };
 
+void check_session_outputs(const RunSessionOptions& o) {
+  if (!o.log_path.empty()) check_output_path("--log", o.log_path);
+  if (!o.plot_path.empty()) check_output_path("--plot", o.plot_path);
+}
+
 RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.options = options;
   s.wall_start = std::chrono::steady_clock::now();
+  check_session_outputs(options);
   if (!options.can_interface.empty() && (options.sim || options.fast))
     throw std::invalid_argument("--can and --sim/--fast exclude each other");
   if (options.fast && !options.can_interface.empty())
@@ -111,7 +130,7 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   s.config = options.config_path.empty() ? config::default_robot_config()
                                          : config::load_robot_config(options.config_path);
   if (!options.name.empty()) s.config.name = options.name;
-  if (options.seed) s.config.sim.seed = static_cast<std::uint64_t>(*options.seed);
+  if (options.seed) s.config.sim.seed = *options.seed;
   const config::RobotConfig& c = s.config;
   const model::Units& units = c.units;
   for (const std::string& spec : options.faults) {

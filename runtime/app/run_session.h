@@ -39,7 +39,7 @@ struct RunSessionOptions {
   std::string log_path;
   double log_rate_hz = 10.0;
   std::string plot_path;
-  std::optional<std::int64_t> seed;
+  std::optional<std::uint64_t> seed;
   bool no_dds = false;
   bus::ParticipantOptions participant;
   bool quiet = false;  ///< no progress line
@@ -47,8 +47,12 @@ struct RunSessionOptions {
   std::vector<std::string> faults;
 };
 
-/// Adds the shared options of `anguilla run` (and friends) to `cmd`.
+/// Adds the shared options of `anguilla run` (and friends) to `cmd`; numbers are parsed
+/// strictly (cli_common.h: NaN, inf, trailing junk and out-of-range values are refused).
 void add_session_options(CLI::App* cmd, RunSessionOptions& options);
+/// Checks the output files (--log, --plot) up front (cli_common.h check_output_path), before
+/// any work: a run must not end in an error about a file it could have refused at once.
+void check_session_outputs(const RunSessionOptions& options);
 
 class RunSession {
  public:

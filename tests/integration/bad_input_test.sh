@@ -357,6 +357,33 @@ grep -q "cannot write the results to stdout" "$top/err" || fail_case "echo > /de
 kill "$publisher" 2>/dev/null
 wait "$publisher" 2>/dev/null
 
+echo "== 9. anguilla run / check / test: the same classes for the runtime's options"
+rn() { bad "$1" -- run --sim --fast --no-dds --quiet --do forward:1 "${@:2}"; }
+rn "--fixes nan" --fixes nan
+rn "--fixes -1" --fixes -1
+rn "--fixes 1x" --fixes 1x
+rn "--log-rate inf" --log-rate inf
+rn "--log-rate 0" --log-rate 0
+rn "--seed -1" --seed -1
+rn "--seed 1.5" --seed 1.5
+rn "--log: the value is empty" --log ''
+rn "--plot: the value is empty" --plot ''
+rn "--log $top is a folder" --log "$top"
+rn "--plot $top/no/x.png: there is no folder" --plot "$top/no/x.png"
+rn "--fault 'fault:9@1': joint '9'" --fault fault:9@1
+rn "--fault 'fault:2@nan'" --fault fault:2@nan
+rn "--fault 'bogus:2@1': unknown kind" --fault bogus:2@1
+bad "--do forward:nan" -- run --sim --fast --no-dds --do forward:nan
+bad "--do turn:200deg" -- run --sim --fast --no-dds --do turn:200deg
+bad "--do forward:1abc" -- run --sim --fast --no-dds --do forward:1abc
+bad "nothing to do" -- run --sim --fast --no-dds
+bad "not both" -- run --sim --fast --no-dds "$top/none.lua" --do forward:1
+bad "no such mission file" -- run --sim --fast --no-dds "$top/none.lua"
+bad "--transcript: the value is empty" -- run --sim --fast --no-dds "$top/none.lua" --transcript ''
+bad "--junit $top is a folder" -- test "$top/none.lua" --junit "$top"
+bad "no such mission file" -- check "$top/none.lua"
+bad "--seed nan" -- check "$top/none.lua" --seed nan
+
 [[ -z "$(ls -A "$TMPDIR")" ]] || fail_case "TMPDIR" "left behind: $(ls -A "$TMPDIR")"
 echo "bad input: $cases cases, $failures failures"
 [[ $failures -eq 0 ]]
