@@ -97,6 +97,8 @@ struct RunSession::Impl {
   std::unique_ptr<control::Executor> executor;
   std::int64_t t0_ns = 0;  ///< bus time of run time 0
   double last_state_log = -1e9;
+  double last_publish = -1e9;
+  double publish_period = 0.01;  ///< 1 / dds.state_rate_hz
   std::chrono::steady_clock::time_point wall_start;
   bus::MissionStatusSample last_status;
 
@@ -208,6 +210,7 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
     s.participant = std::make_unique<bus::Participant>(po);
     bus::StatePublisherOptions spo;
     spo.rate_hz = c.dds.state_rate_hz;
+    s.publish_period = 1.0 / c.dds.state_rate_hz;
     if (c.name != bus::kDefaultRobotName) {  // several robots share rt/tf: frames of their own
       spo.odom_frame = c.name + "/odom";
       spo.base_frame = c.name + "/base_link";
@@ -279,7 +282,10 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
           [f](sim::SimulatedJointDriver& d) { sim::apply_fault(d, f.joint, f.kind); });
       s.log_event({{"t", c.t}, {"event", "injected"}, {"kind", f.kind}, {"joint", f.joint + 1}});
     }
-    if (s.publisher) {
+    // The publisher writes at most dds.state_rate_hz: build a sample only when one is due
+    // (not on every 200 Hz cycle, whose vectors the publisher would discard).
+    if (s.publisher && c.t - s.last_publish >= s.publish_period - 1e-9) {
+      s.last_publish = c.t;
       bus::EelStateSample st;
       st.stamp_ns = s.stamp(c.t);
       st.x = c.z_estimate[si::kX];
