@@ -57,7 +57,8 @@ MasterEvent Cia402Master::event(K kind, const Node& n, std::string message) cons
   e.time = clock_.now();
   e.node = n.id;
   e.joint = static_cast<int>(n.joint);
-  e.message = fmt::format("node {} (joint {}): {}", n.id, n.joint, message);
+  e.message =
+      fmt::format("node {} (joint {}): {}", n.id, n.joint + 1, message);  // 1-based, as users count
   return e;
 }
 

@@ -235,6 +235,9 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
         case bus::MissionCommandKind::kAbort:
           s.executor->abort(m.reason.empty() ? "DDS mission command" : m.reason);
           break;
+        case bus::MissionCommandKind::kRecover:
+          s.executor->recover(m.reason.empty() ? "DDS mission command" : m.reason);
+          break;
       }
     };
     s.commands = std::make_unique<bus::CommandSubscriber>(*s.participant, handlers);
@@ -255,11 +258,18 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   xo.units = units;
   xo.limits = c.limits;
   xo.open_loop = options.open_loop;
+  // At least two SYNCs: one SYNC without an answer is no silence.
+  xo.max_missed_syncs =
+      std::max(2, static_cast<int>(std::ceil(c.feedback_timeout_s * c.control_rate_hz - 1e-9)));
   xo.tracker.rate_hz = options.fixes_hz.value_or(c.tracker.rate_hz);
   xo.tracker.position_std = c.tracker.position_std_m;
   xo.tracker.heading_std = c.tracker.heading_std_rad;
   xo.tracker.latency = c.tracker.latency_s;
   xo.tracker.seed = c.sim.seed + 1000;
+  xo.supervisor.fallback_streak = c.supervisor.fallback_streak;
+  xo.supervisor.fix_timeout_s = c.supervisor.fix_timeout_s;
+  xo.supervisor.deadline_miss_streak = c.supervisor.deadline_miss_streak;
+  xo.supervisor.expect_fixes = options.can_interface.empty() && xo.tracker.rate_hz > 0.0;
   if (s.fix_writer) {
     xo.fix_sink = [&s](double t, const Eigen::Vector3d& pose) {
       bus::EelStateSample fix;
@@ -353,6 +363,38 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   ob.on_fault = [&s](double t, const std::string& reason) {
     spdlog::error("fault at t = {:.3f} s: {}; every drive quick-stopped", t, reason);
     s.log_event({{"t", t}, {"event", "fault"}, {"reason", reason}});
+  };
+  ob.on_safety = [&s](double t, const control::SafetyStatus& st) {
+    std::string reasons;
+    json list = json::array();
+    for (const std::string& r : st.reasons) {
+      reasons += (reasons.empty() ? "" : "; ") + r;
+      list.push_back(r);
+    }
+    if (st.state == control::SafetyState::kOk) {
+      if (st.stops > 0 || st.since > 0.0) spdlog::info("safety OK at t = {:.3f} s", t);
+    } else {
+      spdlog::warn("safety {}{} at t = {:.3f} s: {}", control::to_string(st.state),
+                   st.recovering ? " (recovering: faults reset, drives being re-enabled)" : "", t,
+                   reasons);
+    }
+    s.log_event({{"t", t},
+                 {"event", "safety"},
+                 {"state", control::to_string(st.state)},
+                 {"reasons", list},
+                 {"stops", st.stops},
+                 {"recoveries", st.recoveries},
+                 {"recovering", st.recovering}});
+    if (s.publisher) {
+      bus::SafetyStatusSample m;
+      m.state = static_cast<std::uint8_t>(st.state);
+      m.reasons = st.reasons;
+      m.since = st.since;
+      m.stops = static_cast<std::uint32_t>(st.stops);
+      m.recoveries = static_cast<std::uint32_t>(st.recoveries);
+      m.recovering = st.recovering;
+      s.publisher->publish_safety_status(std::move(m));
+    }
   };
   s.executor = std::make_unique<control::Executor>(*s.joints, *s.estimator, *s.gaits, xo, ob);
   s.log_event({{"t", 0.0},

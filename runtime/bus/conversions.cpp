@@ -146,4 +146,17 @@ anguilla_msgs::msg::dds_::MissionStatus_ to_mission_status_msg(const MissionStat
   return msg;
 }
 
+anguilla_msgs::msg::dds_::SafetyStatus_ to_safety_status_msg(const SafetyStatusSample& s,
+                                                             std::int64_t stamp_ns) {
+  anguilla_msgs::msg::dds_::SafetyStatus_ msg;
+  msg.header(header(stamp_ns, ""));
+  msg.state(s.state);
+  msg.reasons(s.reasons);
+  msg.since(s.since);
+  msg.stops(s.stops);
+  msg.recoveries(s.recoveries);
+  msg.recovering(s.recovering);
+  return msg;
+}
+
 }  // namespace anguilla::bus

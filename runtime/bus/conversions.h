@@ -58,6 +58,8 @@ nav_msgs::msg::dds_::Odometry_ to_odometry_msg(const EelStateSample& s,
                                                double planar_variance);
 tf2_msgs::msg::dds_::TFMessage_ to_tf_msg(const EelStateSample& s, const std::string& odom_frame,
                                           const std::string& base_frame);
+anguilla_msgs::msg::dds_::SafetyStatus_ to_safety_status_msg(const SafetyStatusSample& s,
+                                                             std::int64_t stamp_ns);
 anguilla_msgs::msg::dds_::MissionStatus_ to_mission_status_msg(const MissionStatusSample& s,
                                                                std::int64_t stamp_ns);
 

@@ -299,6 +299,12 @@ json to_json(const anguilla_msgs::msg::dds_::MissionCommand_& m) {
   return {{"header", header_json(m.header())}, {"command", m.command()}, {"reason", m.reason()}};
 }
 
+json to_json(const anguilla_msgs::msg::dds_::SafetyStatus_& m) {
+  return {{"header", header_json(m.header())}, {"state", m.state()}, {"reasons", m.reasons()},
+          {"since", num(m.since())},           {"stops", m.stops()}, {"recoveries", m.recoveries()},
+          {"recovering", m.recovering()}};
+}
+
 void from_json(const json& j, geometry_msgs::msg::dds_::PoseStamped_& m) {
   Fields f(j, "");
   f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
@@ -385,6 +391,29 @@ void from_json(const json& j, anguilla_msgs::msg::dds_::MissionCommand_& m) {
   f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
   f.integer<std::uint8_t>("command", [&](std::uint8_t v) { m.command(v); });
   f.string("reason", [&](std::string v) { m.reason(std::move(v)); });
+}
+
+void from_json(const json& j, anguilla_msgs::msg::dds_::SafetyStatus_& m) {
+  Fields f(j, "");
+  f.object("header", [&](const json& h, const std::string& p) { read_header(h, p, m.header()); });
+  f.integer<std::uint8_t>("state", [&](std::uint8_t v) { m.state(v); });
+  f.object("reasons", [&](const json& v, const std::string& p) {
+    if (!v.is_array()) throw std::invalid_argument(p + ": expected an array of strings");
+    std::vector<std::string> reasons;
+    for (const json& n : v) {
+      if (!n.is_string()) throw std::invalid_argument(p + ": expected strings, got " + brief(n));
+      reasons.push_back(checked_string(n, p + "[" + std::to_string(reasons.size()) + "]"));
+    }
+    m.reasons(std::move(reasons));
+  });
+  f.real("since", [&](double v) { m.since(v); });
+  f.integer<std::uint32_t>("stops", [&](std::uint32_t v) { m.stops(v); });
+  f.integer<std::uint32_t>("recoveries", [&](std::uint32_t v) { m.recoveries(v); });
+  f.object("recovering", [&](const json& v, const std::string& p) {
+    if (!v.is_boolean())
+      throw std::invalid_argument(p + ": expected true or false, got " + brief(v));
+    m.recovering(v.get<bool>());
+  });
 }
 
 namespace {

@@ -33,6 +33,7 @@ nlohmann::ordered_json to_json(const tf2_msgs::msg::dds_::TFMessage_& m);
 nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::BodyState_& m);
 nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::MissionStatus_& m);
 nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::MissionCommand_& m);
+nlohmann::ordered_json to_json(const anguilla_msgs::msg::dds_::SafetyStatus_& m);
 
 void from_json(const nlohmann::ordered_json& j, geometry_msgs::msg::dds_::PoseStamped_& m);
 void from_json(const nlohmann::ordered_json& j, geometry_msgs::msg::dds_::Twist_& m);
@@ -42,6 +43,7 @@ void from_json(const nlohmann::ordered_json& j, tf2_msgs::msg::dds_::TFMessage_&
 void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::BodyState_& m);
 void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::MissionStatus_& m);
 void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::MissionCommand_& m);
+void from_json(const nlohmann::ordered_json& j, anguilla_msgs::msg::dds_::SafetyStatus_& m);
 
 /// ros2-topic-echo-like text: one "path: value" line per leaf, e.g. "pose.position.x: 1.5";
 /// an array of objects is expanded by index ("transforms[0].child_frame_id: ..."), an array of

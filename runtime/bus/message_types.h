@@ -48,6 +48,9 @@ decltype(auto) with_message_types(std::string_view type_name, F&& f) {
   if (type_name == kMissionCommandType) {
     return f(MessageTypes<MissionCommand_, MissionCommand_PubSubType>{});
   }
+  if (type_name == kSafetyStatusType) {
+    return f(MessageTypes<SafetyStatus_, SafetyStatus_PubSubType>{});
+  }
   throw std::invalid_argument("not an Anguilla topic type: " + std::string(type_name));
 }
 

@@ -64,6 +64,16 @@ struct MissionStatusSample {
   bool operator==(const MissionStatusSample&) const = default;
 };
 
+/// The safety supervisor's state for rt/<name>/safety (runtime/control/supervisor.h).
+struct SafetyStatusSample {
+  std::uint8_t state = 0;  ///< SafetyStatus_Constants: OK 0, DEGRADED 1, STOPPED 2
+  std::vector<std::string> reasons;
+  double since = 0;  ///< run time [s] the state was entered
+  std::uint32_t stops = 0, recoveries = 0;
+  bool recovering = false;
+  bool operator==(const SafetyStatusSample&) const = default;
+};
+
 /// A validated teleop command from rt/eel/cmd_vel: planar body velocity of the middle link.
 struct VelocityCommand {
   std::int64_t stamp_ns = 0;  ///< DDS source timestamp (Twist has no header)
@@ -78,7 +88,7 @@ struct PoseFix {
   double x = 0, y = 0, theta = 0;
 };
 
-enum class MissionCommandKind : std::uint8_t { kPause = 1, kResume = 2, kAbort = 3 };
+enum class MissionCommandKind : std::uint8_t { kPause = 1, kResume = 2, kAbort = 3, kRecover = 4 };
 
 /// A validated mission command from rt/eel/mission/command.
 struct MissionCommand {

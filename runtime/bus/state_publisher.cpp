@@ -52,6 +52,7 @@ StatePublisher::StatePublisher(Participant& participant, StatePublisherOptions o
   odom_writer_ = participant.create_writer(find_topic(kOdomTopic));
   tf_writer_ = participant.create_writer(find_topic(kTfTopic));
   status_writer_ = participant.create_writer(find_topic(kMissionStatusTopic));
+  safety_writer_ = participant.create_writer(find_topic(kSafetyTopic));
   thread_ = std::thread([this] { run(); });
 }
 
@@ -62,8 +63,8 @@ StatePublisher::~StatePublisher() {
   }
   wake_.notify_all();
   thread_.join();
-  for (dds::DataWriter* writer :
-       {pose_writer_, joint_writer_, state_writer_, odom_writer_, tf_writer_, status_writer_}) {
+  for (dds::DataWriter* writer : {pose_writer_, joint_writer_, state_writer_, odom_writer_,
+                                  tf_writer_, status_writer_, safety_writer_}) {
     participant_.delete_writer(writer);
   }
 }
@@ -85,6 +86,11 @@ void StatePublisher::publish_mission_status(MissionStatusSample status) {
   wake();
 }
 
+void StatePublisher::publish_safety_status(SafetyStatusSample status) {
+  safety_slot_.put(std::move(status));
+  wake();
+}
+
 void StatePublisher::run() {
   using clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<clock::duration>(
@@ -94,12 +100,17 @@ void StatePublisher::run() {
   while (true) {
     // Wake for a new status at once; for a new state once the rate allows it.
     if (state_slot_.has_value() && clock::now() < next_state) {
-      wake_.wait_until(lock, next_state, [this] { return stop_ || status_slot_.has_value(); });
+      wake_.wait_until(lock, next_state, [this] {
+        return stop_ || status_slot_.has_value() || safety_slot_.has_value();
+      });
     } else {
-      wake_.wait(lock,
-                 [this] { return stop_ || status_slot_.has_value() || state_slot_.has_value(); });
+      wake_.wait(lock, [this] {
+        return stop_ || status_slot_.has_value() || safety_slot_.has_value() ||
+               state_slot_.has_value();
+      });
     }
     std::optional<MissionStatusSample> status = status_slot_.take();
+    std::optional<SafetyStatusSample> safety = safety_slot_.take();
     std::optional<EelStateSample> state;
     std::uint64_t sequence_number = 0;
     const auto now = clock::now();
@@ -112,6 +123,7 @@ void StatePublisher::run() {
     const bool stop = stop_;
     lock.unlock();
     if (status) write_status(std::move(*status));
+    if (safety) write_safety(std::move(*safety));
     if (state) {
       write_state(*state, sequence_number);
       // On average at most rate_hz states per second; after an idle spell at most one
@@ -155,6 +167,16 @@ void StatePublisher::write_status(MissionStatusSample status) {
   // A reliable write timed out (history full of unacknowledged samples): retry with the
   // next wake-up unless a newer status arrived meanwhile.
   status_slot_.put_if_empty(std::move(status));
+}
+
+void StatePublisher::write_safety(SafetyStatusSample status) {
+  if (last_safety_ && *last_safety_ == status) return;
+  auto msg = to_safety_status_msg(status, now_ns());
+  if (write(safety_writer_, &msg)) {
+    last_safety_ = std::move(status);
+    return;
+  }
+  safety_slot_.put_if_empty(std::move(status));  // as write_status: retried on the next wake
 }
 
 bool StatePublisher::write(dds::DataWriter* writer, void* msg) {

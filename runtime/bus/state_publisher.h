@@ -5,14 +5,15 @@
 ///
 /// The control loop calls publish_state() / publish_mission_status() at any rate; each call
 /// only moves the sample into a one-sample mailbox (a LatestSlot, latest_slot.h: a mutex held
-/// for a move, never while serialising or writing) and wakes the publisher thread, so DDS (serialisation, a
-/// reliable write waiting for history space) never blocks the control loop.
-/// The publisher thread writes the latest state on rt/<name>/pose, rt/<name>/joint_states,
+/// for a move, never while serialising or writing) and wakes the publisher thread, so DDS
+/// (serialisation, a reliable write waiting for history space) never blocks the control loop. The
+/// publisher thread writes the latest state on rt/<name>/pose, rt/<name>/joint_states,
 /// rt/<name>/state, rt/<name>/odom (best effort) and rt/tf (reliable, as tf2_ros) as soon as
 /// it arrives, but on average at most rate_hz states per second: a faster control loop is
 /// decimated (newer states replace unwritten ones), the same for all five topics.
 /// It writes rt/<name>/mission/status (reliable, transient local) as soon as a status that
-/// differs from the last one written arrives. No sample is written twice.
+/// differs from the last one written arrives, and rt/<name>/safety (the same QoS) likewise.
+/// No sample is written twice.
 /// Odometry and tf conventions (frames, covariance layout): runtime/bus/conversions.h.
 ///
 ///   bus::Participant participant(bus::ParticipantOptions{});
@@ -85,6 +86,8 @@ class StatePublisher {
   void publish_state(EelStateSample sample);
   /// Written at once if it differs from the last status written.
   void publish_mission_status(MissionStatusSample status);
+  /// rt/<name>/safety (reliable, transient local): written at once if it differs from the last.
+  void publish_safety_status(SafetyStatusSample status);
 
   PublisherStats stats() const;
   /// Readers currently matched on rt/<name>/state.
@@ -95,6 +98,7 @@ class StatePublisher {
   void wake();
   void write_state(const EelStateSample& state, std::uint64_t sequence_number);
   void write_status(MissionStatusSample status);
+  void write_safety(SafetyStatusSample status);
   bool write(eprosima::fastdds::dds::DataWriter* writer, void* msg);
 
   Participant& participant_;
@@ -105,6 +109,8 @@ class StatePublisher {
   eprosima::fastdds::dds::DataWriter* odom_writer_;
   eprosima::fastdds::dds::DataWriter* tf_writer_;
   eprosima::fastdds::dds::DataWriter* status_writer_;
+  eprosima::fastdds::dds::DataWriter* safety_writer_;
+  std::optional<SafetyStatusSample> last_safety_;   // publisher thread only
   std::optional<MissionStatusSample> last_status_;  // publisher thread only
   std::uint64_t sequence_number_ = 0;               // guarded by mutex_: taken with the sample
   std::atomic<std::uint64_t> states_written_{0}, status_written_{0}, write_failures_{0},
@@ -113,6 +119,7 @@ class StatePublisher {
   std::condition_variable wake_;
   LatestSlot<EelStateSample> state_slot_;
   LatestSlot<MissionStatusSample> status_slot_;
+  LatestSlot<SafetyStatusSample> safety_slot_;
   bool stop_ = false;
   std::thread thread_;
 };

@@ -24,12 +24,14 @@ constexpr std::array kTopics{
               "transform odom -> base_link, for tf2 (shared by every robot)"},
     TopicSpec{kMissionStatusTopic, kMissionStatusType, QosKind::kStatus, Direction::kOut,
               Scope::kRobot, "mission executor status, published on change (latched)"},
+    TopicSpec{kSafetyTopic, kSafetyStatusType, QosKind::kStatus, Direction::kOut, Scope::kRobot,
+              "safety supervisor: OK / DEGRADED / STOPPED and why, on change (latched)"},
     TopicSpec{kCmdVelTopic, kTwistType, QosKind::kCommand, Direction::kIn, Scope::kRobot,
               "teleop body velocity command"},
     TopicSpec{kPoseFixTopic, kPoseStampedType, QosKind::kSensorData, Direction::kIn, Scope::kRobot,
               "external pose fix (tracker, camera) of the middle link"},
     TopicSpec{kMissionCommandTopic, kMissionCommandType, QosKind::kCommand, Direction::kIn,
-              Scope::kRobot, "mission command: pause, resume, abort"},
+              Scope::kRobot, "mission command: pause, resume, abort, recover"},
 };
 
 std::string known_topics() {

@@ -60,6 +60,7 @@ inline constexpr std::string_view kMissionStatusTopic = "mission/status";
 inline constexpr std::string_view kCmdVelTopic = "cmd_vel";
 inline constexpr std::string_view kPoseFixTopic = "pose_fix";
 inline constexpr std::string_view kMissionCommandTopic = "mission/command";
+inline constexpr std::string_view kSafetyTopic = "safety";
 
 inline constexpr std::string_view kPoseStampedType = "geometry_msgs::msg::dds_::PoseStamped_";
 inline constexpr std::string_view kJointStateType = "sensor_msgs::msg::dds_::JointState_";
@@ -69,6 +70,7 @@ inline constexpr std::string_view kTfMessageType = "tf2_msgs::msg::dds_::TFMessa
 inline constexpr std::string_view kBodyStateType = "anguilla_msgs::msg::dds_::BodyState_";
 inline constexpr std::string_view kMissionStatusType = "anguilla_msgs::msg::dds_::MissionStatus_";
 inline constexpr std::string_view kMissionCommandType = "anguilla_msgs::msg::dds_::MissionCommand_";
+inline constexpr std::string_view kSafetyStatusType = "anguilla_msgs::msg::dds_::SafetyStatus_";
 
 /// Throws std::invalid_argument naming `name` unless it matches [a-z][a-z0-9_]{0,31}
 /// (a ROS 2 namespace token, lower case, so that topic and frame names stay portable).

@@ -161,10 +161,12 @@ Validated<MissionCommand> validate_mission_command(
     const ValidationLimits& limits) {
   namespace constants = anguilla_msgs::msg::MissionCommand_Constants;
   const std::uint8_t code = msg.command();
-  if (code != constants::PAUSE && code != constants::RESUME && code != constants::ABORT) {
-    return Rejection{RejectReason::kUnknownCommand,
-                     fmt::format("command = {} (expected PAUSE={}, RESUME={}, ABORT={})", code,
-                                 constants::PAUSE, constants::RESUME, constants::ABORT)};
+  if (code != constants::PAUSE && code != constants::RESUME && code != constants::ABORT &&
+      code != constants::RECOVER) {
+    return Rejection{
+        RejectReason::kUnknownCommand,
+        fmt::format("command = {} (expected PAUSE={}, RESUME={}, ABORT={}, RECOVER={})", code,
+                    constants::PAUSE, constants::RESUME, constants::ABORT, constants::RECOVER)};
   }
   if (auto r =
           first(check_length("header.frame_id", msg.header().frame_id(), limits.max_string_bytes),

@@ -103,6 +103,13 @@ struct TrackerSection {
   double latency_s = 0.1;  ///< a fix stamped t arrives at t + latency
 };
 
+/// The safety supervisor's thresholds (runtime/control/supervisor.h).
+struct SupervisorSection {
+  int fallback_streak = 3;        ///< solver fallbacks in a row -> DEGRADED; 0 = never
+  double fix_timeout_s = 2.0;     ///< no pose fix for longer -> DEGRADED; 0 = never
+  int deadline_miss_streak = 10;  ///< late control cycles in a row -> STOPPED; 0 = never
+};
+
 /// The simulated joint driver of `--sim` and `anguilla sim`.
 struct SimSection {
   model::DragLaw drag = model::DragLaw::kQuadratic;  ///< the plant's drag law
@@ -131,10 +138,14 @@ struct RobotConfig {
   model::JointLimits limits = model::JointLimits::uniform(4, 1.4, 2.5, 20.0);  ///< `joints`
   CanSection can;
   double control_rate_hz = 200.0;  ///< `control.rate_hz`, [10, 2000]; also the CiA 402 SYNC
+  /// `control.feedback_timeout_s`, [0.001, 10]: a drive whose feedback (TPDO1) has answered no
+  /// SYNC for this long (never fewer than two SYNCs) is silent: the run quick-stops every drive.
+  double feedback_timeout_s = 0.05;
   GaitSection gait;
   SolverSection solver;
   EstimatorSection estimator;
   TrackerSection tracker;
+  SupervisorSection supervisor;
   SimSection sim;
   DdsSection dds;
   std::string cache_dir = "~/.cache/anguilla/gaits";  ///< `cache.dir`; "~" is $HOME

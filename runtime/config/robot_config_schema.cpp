@@ -219,6 +219,7 @@ std::vector<KeySpec> robot_key_table(RobotConfig& c, ParseState& state) {
                                     1e3 / rate));
                               c.control_rate_hz = rate;
                             }),
+              number("feedback_timeout_s", &c.feedback_timeout_s, closed(0.001, 10, "s")),
           }),
       KeySpec::section("gait",
                        {
@@ -251,6 +252,13 @@ std::vector<KeySpec> robot_key_table(RobotConfig& c, ParseState& state) {
               number("position_std_m", &c.tracker.position_std_m, closed(0, 100, "m")),
               number("heading_std_rad", &c.tracker.heading_std_rad, closed(0, kPi, "rad")),
               number("latency_s", &c.tracker.latency_s, closed(0, 10, "s")),
+          }),
+      KeySpec::section(
+          "supervisor",
+          {
+              integer("fallback_streak", &c.supervisor.fallback_streak, 0, 1000),
+              number("fix_timeout_s", &c.supervisor.fix_timeout_s, closed(0, 3600, "s")),
+              integer("deadline_miss_streak", &c.supervisor.deadline_miss_streak, 0, 100000),
           }),
       KeySpec::section(
           "sim",

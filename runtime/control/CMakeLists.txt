@@ -2,6 +2,6 @@
 # timeline, the body predictor and the joint backends (simulated or SocketCAN).
 anguilla_add_library(control
   SOURCES setpoint_timeline.cpp body_predictor.cpp joints.cpp executor.cpp executor_steps.cpp
-          realtime_priority.cpp
+          realtime_priority.cpp supervisor.cpp
   DEPS anguilla_gait anguilla_estimate anguilla_sim anguilla_can anguilla_clock fmt::fmt
        spdlog::spdlog Threads::Threads)

@@ -54,7 +54,8 @@ Executor::Executor(Joints& joints, estimate::StateEstimator& estimator, gait::Ga
       options_(std::move(options)),
       observer_(std::move(observer)),
       period_s_(seconds(joints.master().config().control_period)),
-      gait_period_s_(options_.units.time_to_si(gaits.basis().period())) {
+      gait_period_s_(options_.units.time_to_si(gaits.basis().period())),
+      supervisor_(options_.supervisor) {
   options_.units.validate();
   options_.limits.validate();
   if (options_.limits.joints() != static_cast<int>(master_.joint_count()))
@@ -109,6 +110,9 @@ void Executor::bring_up() {
   tracker_ = options_.tracker.rate_hz > 0.0 && joints_.truth()
                  ? std::make_unique<sim::SimulatedTracker>(tracker_options())
                  : nullptr;
+  supervisor_.start(0.0);
+  fixes_seen_ = estimator_.counts().fixes_applied;
+  report_safety();
   std::lock_guard lock(mutex_);
   latest_.t = 0.0;
   latest_.z_estimate = options_.units.state_to_si(z0);
@@ -135,6 +139,7 @@ void Executor::run_realtime() {
       const Nanoseconds now = clock.now();
       std::lock_guard lock(mutex_);
       counters_.cycle_cpu_us.push_back(cpu);
+      last_cycle_late_ = now > next + period;  // the supervisor judges the streak
       if (now > next + period) {
         // The cycle ended after the next SYNC was due: a missed deadline. Far behind, skip
         // the SYNCs that are past instead of bursting them.
@@ -231,6 +236,10 @@ void Executor::quick_stop(const std::string& reason) {
   std::lock_guard lock(mutex_);
   commands_.emplace_back(Command::kQuickStop, reason);
 }
+void Executor::recover(const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  commands_.emplace_back(Command::kRecover, reason);
+}
 
 ExecutorStatus Executor::status() const {
   std::lock_guard lock(mutex_);
@@ -267,17 +276,81 @@ void Executor::fault(const std::string& reason) {
   master_.quick_stop();
   faulted_ = true;
   fault_reason_ = reason;
+  recovery_deadline_.reset();
   timeline_->hold_at(t_ + period_s_);
+  supervisor_.stop(t_, reason);
   if (active_) finish(*active_, StepOutcome::kFailed, "fault: " + reason);
   {
     std::lock_guard lock(mutex_);
     ++counters_.faults;
     status_.state = ExecutorState::kFaulted;
     status_.last_error = reason;
+    status_.recovering = false;
   }
+  report_safety();
   drop_queued(StepOutcome::kFailed, "stopped after a fault: " + reason);
   changed_.notify_all();
   if (observer_.on_fault) observer_.on_fault(t_, reason);
+}
+
+void Executor::report_safety() {
+  if (!supervisor_.take_changed()) return;
+  const SafetyStatus st = supervisor_.status();
+  {
+    std::lock_guard lock(mutex_);
+    status_.safety = st;
+  }
+  changed_.notify_all();
+  if (observer_.on_safety) observer_.on_safety(t_, st);
+}
+
+void Executor::advance_recovery() {
+  if (!recovery_enabling_) {
+    bool off = true;
+    for (std::size_t j = 0; j < master_.joint_count(); ++j)
+      off = off && master_.joint(j).power_state != can::cia402::PowerState::kOperationEnabled;
+    if (off) {
+      master_.enable();
+      recovery_enabling_ = true;
+    }
+  }
+  if (recovery_enabling_ && master_.all_operation_enabled()) {
+    recovery_deadline_.reset();
+    faulted_ = false;
+    fault_reason_.clear();
+    supervisor_.recovered(t_);
+    {
+      std::lock_guard lock(mutex_);
+      status_.state = ExecutorState::kIdle;
+      status_.last_error.clear();
+      status_.recovering = false;
+    }
+    report_safety();
+    return;
+  }
+  if (t_ <= *recovery_deadline_) return;
+  recovery_deadline_.reset();
+  std::string why;
+  for (std::size_t j = 0; j < master_.joint_count(); ++j) {
+    const can::JointFeedback& f = master_.joint(j);
+    if (f.power_state != can::cia402::PowerState::kOperationEnabled || f.missed_syncs > 0 ||
+        f.heartbeat_lost)
+      why += fmt::format("{}joint {}: {}{}{}", why.empty() ? "" : "; ", j + 1,
+                         f.power_state ? can::cia402::to_string(*f.power_state) : "no state",
+                         f.heartbeat_lost ? ", no heartbeat" : "",
+                         f.missed_syncs > 0 ? ", no feedback" : "");
+  }
+  const std::string reason =
+      fmt::format("recovery failed: the drives were not operation enabled within {:g} s ({})",
+                  options_.bring_up_timeout, why.empty() ? "no drive answered every SYNC" : why);
+  master_.quick_stop();
+  supervisor_.stop(t_, reason);
+  {
+    std::lock_guard lock(mutex_);
+    status_.last_error = reason;
+    status_.recovering = false;
+  }
+  report_safety();
 }
 
 void Executor::drop_queued(StepOutcome outcome, const std::string& reason) {
@@ -317,6 +390,9 @@ void Executor::cycle() {
   // 1. Feedback; a fault stops every drive before this cycle's setpoints go out.
   master_.process_received();
   handle_master_events();
+  if (auto why = supervisor_.cycle(t_, last_cycle_late_)) fault(*why);
+  last_cycle_late_ = false;
+  if (recovery_deadline_) advance_recovery();
   Eigen::VectorXd r(s), u(s);
   for (int j = 0; j < s; ++j) {
     const can::JointFeedback& f = master_.joint(j);
@@ -404,6 +480,12 @@ void Executor::cycle() {
   }
   if (estimator_.diverged() && !faulted_)
     fault("the state estimate diverged (NaN or covariance blow-up)");
+  const std::uint64_t fixes = estimator_.counts().fixes_applied;
+  if (fixes != fixes_seen_) {
+    fixes_seen_ = fixes;
+    supervisor_.fix_received(t_);
+  }
+  report_safety();
   if (observer_.on_cycle) observer_.on_cycle(sample);
   joints_.after_cycle();
 }

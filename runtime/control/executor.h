@@ -54,6 +54,7 @@
 #include "runtime/control/joints.h"
 #include "runtime/control/setpoint_timeline.h"
 #include "runtime/control/step.h"
+#include "runtime/control/supervisor.h"
 #include "runtime/estimate/state_estimator.h"
 #include "runtime/gait/gait_service.h"
 #include "runtime/model/joint_limits.h"
@@ -75,8 +76,11 @@ struct ExecutorOptions {
   double bring_up_timeout = 5.0;    ///< [s] drives to operation enabled
   /// Consecutive SYNCs a drive may leave unanswered before it counts as silent (a safe stop).
   /// One late answer is not a fault on a loaded host (user-mode Linux delays frames by
-  /// milliseconds); a dead drive is also caught by its heartbeat.
+  /// milliseconds); a dead drive is also caught by its heartbeat. `anguilla run` sets it from
+  /// the robot file's control.feedback_timeout_s (0.05 s = 10 SYNCs at 200 Hz).
   int max_missed_syncs = 10;
+  /// Safety supervisor thresholds (supervisor.h; the robot file's `supervisor` section).
+  SupervisorOptions supervisor;
   /// SCHED_FIFO priority of the real-time control thread (realtime_priority.h).
   int realtime_priority = 80;
   bool open_loop = false;
@@ -125,6 +129,8 @@ struct ExecutorObserver {
   std::function<void(const PeriodEvent&)> on_period;
   std::function<void(const StepResult&)> on_step_end;
   std::function<void(double t, const std::string& reason)> on_fault;
+  /// The safety status changed (state or reasons); also once at bring-up.
+  std::function<void(double t, const SafetyStatus& status)> on_safety;
 };
 
 enum class ExecutorState { kIdle, kRunning, kPaused, kStopping, kFaulted };
@@ -138,6 +144,8 @@ struct ExecutorStatus {
   double progress = 0.0;  ///< of the running step, [0, 1]
   std::string last_error;
   double t = 0.0;
+  SafetyStatus safety;      ///< the supervisor's (supervisor.h)
+  bool recovering = false;  ///< a recovery runs: faults reset, drives being re-enabled
 };
 
 struct ExecutorCounters {
@@ -179,6 +187,13 @@ class Executor {
   void resume();
   void abort(const std::string& reason);
   void quick_stop(const std::string& reason);
+  /// The operator's explicit recovery after a safe stop: resets the drives' faults and
+  /// re-enables them through CiA 402 (fault reset, then shutdown / switch on / enable
+  /// operation), holding the joints where they are. When every drive is operation enabled
+  /// (within bring_up_timeout) the supervisor leaves STOPPED and steps are taken again;
+  /// otherwise the executor stays stopped with "recovery failed: ..." as its last error.
+  /// Nothing happens unless stopped. Thread-safe (runs on the control thread).
+  void recover(const std::string& reason);
 
   ExecutorStatus status() const;
   ExecutorCounters counters() const;
@@ -194,12 +209,14 @@ class Executor {
 
  private:
   struct Active;
-  enum class Command { kNone, kPause, kResume, kAbort, kQuickStop };
+  enum class Command { kNone, kPause, kResume, kAbort, kQuickStop, kRecover };
   void apply_command(Command command, const std::string& reason);
   void feed_tracker();
   sim::TrackerOptions tracker_options() const;
   void handle_master_events();
   void fault(const std::string& reason);
+  void advance_recovery();
+  void report_safety();
   /// Ends every queued step (not started) with `outcome` and "not run: <reason>".
   void drop_queued(StepOutcome outcome, const std::string& reason);
   void take_requests();
@@ -233,6 +250,11 @@ class Executor {
   bool have_previous_joints_ = false;
   bool faulted_ = false;
   std::string fault_reason_;
+  Supervisor supervisor_;
+  std::optional<double> recovery_deadline_;  ///< run time; set while a recovery runs
+  bool recovery_enabling_ = false;           ///< the drives are off: enable() was called
+  std::uint64_t fixes_seen_ = 0;             ///< estimator fixes applied, at the last cycle
+  bool last_cycle_late_ = false;             ///< set by the real-time loop after a cycle
   std::unique_ptr<sim::SimulatedTracker> tracker_;
   double next_fix_time_ = 0.0;
 

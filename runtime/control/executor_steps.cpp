@@ -323,6 +323,7 @@ void Executor::advance(Active& a) {
       ++counters_.periods;
       if (fallback) ++counters_.fallbacks;
     }
+    supervisor_.period_started(t_, fallback);
     if (observer_.on_period) observer_.on_period(e);
     if (a.started < a.periods) {
       a.replan_at = a.next_boundary + options_.replan_fraction * gait_period_s_;
@@ -397,6 +398,35 @@ void Executor::apply_command(Command command, const std::string& reason) {
     case Command::kQuickStop:
       if (!faulted_) fault("quick stop: " + reason);
       return;
+    case Command::kRecover: {
+      if (!faulted_ || recovery_deadline_) return;  // nothing to recover, or running
+      const int s = static_cast<int>(master_.joint_count());
+      Eigen::VectorXd r(s);
+      for (int j = 0; j < s; ++j) {
+        const can::JointFeedback& f = master_.joint(j);
+        r[j] = f.has_position ? f.position : last_setpoint_[j];
+      }
+      // Held where they are: the timeline, the master's targets and the last setpoint all
+      // start from the measured angles, so the re-enabled drives do not move.
+      timeline_ = std::make_unique<SetpointTimeline>(r, t_, options_.units);
+      last_setpoint_ = r;
+      last_setpoint_velocity_.setZero();
+      master_.set_target_positions(std::span<const double>(r.data(), r.size()));
+      // Faults reset and every drive switched off first; enable() only once no drive still
+      // reports operation enabled (advance_recovery), so a statusword in flight from the stop
+      // is not taken for a drive leaving operation enabled on its own.
+      master_.fault_reset();
+      recovery_enabling_ = false;
+      recovery_deadline_ = t_ + options_.bring_up_timeout;
+      supervisor_.recovery_started(t_);
+      {
+        std::lock_guard lock(mutex_);
+        status_.recovering = true;
+        status_.last_error = "recovering: " + (reason.empty() ? std::string("operator") : reason);
+      }
+      report_safety();
+      return;
+    }
     case Command::kPause:
       if (!active_ || active_->phase == Active::Phase::kPaused) return;
       timeline_->hold_at(t_sp);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `anguilla topics` and `anguilla echo` as an operator uses them:
 #  - topics lists every topic of a running eel (dds_eel_peer), with its DDS type name and
-#    how many writers and readers it has (6 topics written, 3 read by the peer);
+#    how many writers and readers it has (7 topics written, 3 read by the peer);
 #  - echo's text form prints "field.path: value" lines separated by "---";
 #  - an unknown topic, and a sample with a field its type lacks, fail with a clear message;
 #  - the domain id separates buses: an eel on domain 7 is seen with --domain 7,
@@ -23,6 +23,7 @@ want = {
     "rt/eel/odom": ("nav_msgs::msg::dds_::Odometry_", 1, 0),
     "rt/tf": ("tf2_msgs::msg::dds_::TFMessage_", 1, 0),
     "rt/eel/mission/status": ("anguilla_msgs::msg::dds_::MissionStatus_", 1, 0),
+    "rt/eel/safety": ("anguilla_msgs::msg::dds_::SafetyStatus_", 1, 0),
     "rt/eel/cmd_vel": ("geometry_msgs::msg::dds_::Twist_", 0, 1),
     "rt/eel/pose_fix": ("geometry_msgs::msg::dds_::PoseStamped_", 0, 1),
     "rt/eel/mission/command": ("anguilla_msgs::msg::dds_::MissionCommand_", 0, 1),
@@ -30,7 +31,7 @@ want = {
 got = {t: (r["type"], r["writers"], r["readers"]) for t, r in rows.items()}
 if got != want:
     sys.exit(f"got {got}\nwant {want}")
-print("ok: topics lists the eel's 9 topics with types and writer/reader counts")
+print("ok: topics lists the eel's 10 topics with types and writer/reader counts")
 PYEOF
 grep -q "^rt/eel/state .*1 .*0 .*anguilla_msgs::msg::dds_::BodyState_" "$work/topics.txt" ||
   fail "topics table: $(cat "$work/topics.txt")"

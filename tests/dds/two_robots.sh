@@ -68,7 +68,7 @@ import json, sys
 def topics(path):
     return {json.loads(l)["topic"]: json.loads(l)["writers"] for l in open(path) if l.strip()}
 every, eel2 = topics(sys.argv[1]), topics(sys.argv[2])
-suffixes = ["pose", "joint_states", "state", "odom", "mission/status"]
+suffixes = ["pose", "joint_states", "state", "odom", "mission/status", "safety"]
 want_all = {f"rt/{r}/{s}": 1 for r in ("eel", "eel2") for s in suffixes} | {"rt/tf": 2}
 got_all = {t: w for t, w in every.items() if w > 0}
 if got_all != want_all:

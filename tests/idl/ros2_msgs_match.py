@@ -1,6 +1,6 @@
 """The ROS 2 .msg files of idl/ros2/anguilla_msgs describe the same wire layout as the
 structs of idl/anguilla_msgs.idl: same members, same order, same types (constants aside),
-and both hold exactly BodyState, MissionCommand and MissionStatus.
+and both hold exactly BodyState, MissionCommand, MissionStatus and SafetyStatus.
 Usage: ros2_msgs_match.py <top of the repository>"""
 import pathlib
 import re
@@ -11,6 +11,7 @@ MSG_TO_IDL = {
     "std_msgs/Header": "std_msgs::msg::dds_::Header_",
     "float64": "double", "float64[]": "sequence<double>",
     "uint64": "uint64", "uint32": "uint32", "uint8": "uint8", "string": "string",
+    "string[]": "sequence<string>", "bool": "boolean",
 }
 
 idl = (top / "idl/anguilla_msgs.idl").read_text()
@@ -19,7 +20,7 @@ structs = {name: [tuple(m.split()) for m in re.findall(r"^\s*([\w:<>]+\s+\w+)\s*
            for name, body in re.findall(r"struct\s+(\w+)_\s*\{(.*?)\};", idl, re.S)}
 # Exactly these messages, so that a moved folder or a renamed struct cannot make the
 # comparison below vacuous (zero files and zero structs would "match").
-EXPECTED = ["BodyState", "MissionCommand", "MissionStatus"]
+EXPECTED = ["BodyState", "MissionCommand", "MissionStatus", "SafetyStatus"]
 errors = []
 msgs = sorted((top / "idl/ros2/anguilla_msgs/msg").glob("*.msg"))
 if [m.stem for m in msgs] != EXPECTED:

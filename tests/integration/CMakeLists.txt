@@ -29,3 +29,10 @@ anguilla_add_test(runtime_core_test
   SOURCES runtime_core_test.cpp
   DEPS anguilla_app
   LABELS integration)
+
+# The safety supervisor end to end: every fault kind of the simulated driver, recovery, the
+# degradations (in-process, stepped).
+anguilla_add_test(safety_test
+  SOURCES safety_test.cpp
+  DEPS anguilla_app
+  LABELS integration)

@@ -384,6 +384,15 @@ bad "--junit $top is a folder" -- test "$top/none.lua" --junit "$top"
 bad "no such mission file" -- check "$top/none.lua"
 bad "--seed nan" -- check "$top/none.lua" --seed nan
 
+echo "== 10. anguilla recover"
+bad "--timeout nan" -- recover --timeout nan
+bad "--timeout 0" -- recover --timeout 0
+bad "--timeout 1e300" -- recover --timeout 1e300
+bad "--name" -- recover --name Eel-2
+bad "--reason" -- recover --reason "$(printf 'x%.0s' $(seq 300))"
+bad "no safety status on rt/eel/safety within 0.5 s" -- recover --timeout 0.5
+bad "no safety status on rt/eel2/safety" -- recover --timeout 0.5 --name eel2
+
 [[ -z "$(ls -A "$TMPDIR")" ]] || fail_case "TMPDIR" "left behind: $(ls -A "$TMPDIR")"
 echo "bad input: $cases cases, $failures failures"
 [[ $failures -eq 0 ]]

@@ -10,5 +10,6 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   msg/BodyState.msg
   msg/MissionStatus.msg
   msg/MissionCommand.msg
+  msg/SafetyStatus.msg
   DEPENDENCIES std_msgs)
 ament_package()

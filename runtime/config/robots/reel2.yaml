@@ -79,6 +79,9 @@ control:
   # m x 10^e s with m in 1..255 and e in -3..-6 (CiA 402 interpolation period), e.g. 100,
   # 125, 200, 250, 400, 500, 1000 Hz.
   rate_hz: 200.0
+  # A drive whose feedback answers no SYNC for this long is silent: the run quick-stops every
+  # drive [s], [0.001, 10]; never fewer than two SYNCs.
+  feedback_timeout_s: 0.05
 
 # The gaits: truncated Fourier series of the joint velocities.
 gait:
@@ -108,6 +111,13 @@ tracker:
   position_std_m: 0.02    # noise on x and y [m], [0, 100]
   heading_std_rad: 0.02   # noise on the heading [rad], [0, pi]
   latency_s: 0.1          # a fix taken at t arrives at t + latency [s], [0, 10]
+
+# The safety supervisor: OK / DEGRADED / STOPPED (README "Safety supervisor").
+supervisor:
+  fallback_streak: 3        # solver fallbacks in a row that make the state DEGRADED, 0..1000; 0 = never
+  fix_timeout_s: 2.0        # no pose fix for longer: DEGRADED [s], [0, 3600]; 0 = never. The watch
+                            # starts at the first fix (at start with the simulated tracker on)
+  deadline_miss_streak: 10  # late control cycles in a row: safe stop, 0..100000; 0 = never
 
 # The simulated joint driver (`anguilla sim`, --sim): drives, servos and the eel's physics.
 # The simulated body is `model` with the drag law and coefficients below.

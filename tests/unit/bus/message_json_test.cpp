@@ -39,6 +39,43 @@ TEST(MessageJson, BodyStateRoundTripsExactly) {
   EXPECT_EQ(to_json(back).dump(), j.dump());
 }
 
+TEST(MessageJson, SafetyStatusRoundTripsAndRefusesBadReasonsNamingThePath) {
+  anguilla_msgs::msg::dds_::SafetyStatus_ m;
+  m.header().stamp().sec(12);
+  m.state(2);
+  m.reasons({"emergency: node 3 (joint 2): EMCY 0x2310", "recovery failed: \u00e9"});
+  m.since(4.125);
+  m.stops(3);
+  m.recoveries(2);
+  m.recovering(true);
+  const json j = to_json(m);
+  EXPECT_EQ(j["reasons"].size(), 2u);
+  EXPECT_EQ(j["recovering"], true);
+  anguilla_msgs::msg::dds_::SafetyStatus_ back;
+  from_json(json::parse(j.dump()), back);
+  EXPECT_EQ(back.reasons(), m.reasons());
+  EXPECT_EQ(back.state(), 2);
+  EXPECT_EQ(back.since(), 4.125);
+  EXPECT_EQ(back.stops(), 3u);
+  EXPECT_EQ(back.recoveries(), 2u);
+  EXPECT_TRUE(back.recovering());
+  EXPECT_EQ(to_json(back).dump(), j.dump());
+  for (const char* bad : {R"({"reasons": "one"})", R"({"reasons": [1]})", R"({"recovering": 1})",
+                          R"({"state": 256})"}) {
+    anguilla_msgs::msg::dds_::SafetyStatus_ b;
+    try {
+      from_json(json::parse(bad), b);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("reasons") != std::string::npos ||
+                  what.find("recovering") != std::string::npos ||
+                  what.find("state") != std::string::npos)
+          << what;
+    }
+  }
+}
+
 TEST(MessageJson, OdometryRoundTripsExactlyWithBothCovariances) {
   nav_msgs::msg::dds_::Odometry_ m;
   m.header().stamp().sec(3);

@@ -42,10 +42,10 @@ TEST(Topics, NamesFollowRos2ConventionsInTheRobotsNamespace) {
     EXPECT_TRUE(spec.type_name.ends_with("_")) << spec.type_name;
     EXPECT_TRUE(names.insert(name).second) << "duplicate " << name;
   }
-  EXPECT_EQ(names,
-            (std::set<std::string>{"rt/eel/pose", "rt/eel/joint_states", "rt/eel/state",
-                                   "rt/eel/odom", "rt/tf", "rt/eel/mission/status",
-                                   "rt/eel/cmd_vel", "rt/eel/pose_fix", "rt/eel/mission/command"}));
+  EXPECT_EQ(names, (std::set<std::string>{"rt/eel/pose", "rt/eel/joint_states", "rt/eel/state",
+                                          "rt/eel/odom", "rt/tf", "rt/eel/mission/status",
+                                          "rt/eel/cmd_vel", "rt/eel/pose_fix", "rt/eel/safety",
+                                          "rt/eel/mission/command"}));
   EXPECT_EQ(find_topic(kTfTopic).scope, Scope::kGlobal);
   EXPECT_EQ(topic_name(find_topic(kMissionStatusTopic), "eel2"), "rt/eel2/mission/status");
 }

@@ -123,14 +123,14 @@ TEST(ValidateMissionCommand, AcceptsKnownCommandsAndRejectsOthers) {
   anguilla_msgs::msg::dds_::MissionCommand_ m;
   m.header().stamp(to_time_msg(kNow));
   m.reason("test");
-  for (std::uint8_t code : {1, 2, 3}) {
+  for (std::uint8_t code : {1, 2, 3, 4}) {
     m.command(code);
     auto v = validate_mission_command(m, kNow, {});
     ASSERT_TRUE(std::holds_alternative<MissionCommand>(v));
     EXPECT_EQ(static_cast<int>(std::get<MissionCommand>(v).kind), code);
     EXPECT_EQ(std::get<MissionCommand>(v).reason, "test");
   }
-  for (std::uint8_t code : {0, 4, 255}) {
+  for (std::uint8_t code : {0, 5, 255}) {
     m.command(code);
     auto v = validate_mission_command(m, kNow, {});
     EXPECT_EQ(reason(v), RejectReason::kUnknownCommand);

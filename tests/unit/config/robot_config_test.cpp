@@ -54,6 +54,7 @@ void expect_same(const RobotConfig& a, const RobotConfig& e) {
   EXPECT_EQ(a.can.sdo_timeout_s, e.can.sdo_timeout_s);
   EXPECT_EQ(a.can.boot_timeout_s, e.can.boot_timeout_s);
   EXPECT_EQ(a.control_rate_hz, e.control_rate_hz);
+  EXPECT_EQ(a.feedback_timeout_s, e.feedback_timeout_s);
   EXPECT_EQ(a.gait.period_s, e.gait.period_s);
   EXPECT_EQ(a.gait.harmonics, e.gait.harmonics);
   EXPECT_EQ(a.solver.tolerance, e.solver.tolerance);
@@ -66,6 +67,9 @@ void expect_same(const RobotConfig& a, const RobotConfig& e) {
   EXPECT_EQ(a.estimator.outlier_gate, e.estimator.outlier_gate);
   EXPECT_EQ(a.estimator.history_s, e.estimator.history_s);
   EXPECT_EQ(a.tracker.rate_hz, e.tracker.rate_hz);
+  EXPECT_EQ(a.supervisor.fallback_streak, e.supervisor.fallback_streak);
+  EXPECT_EQ(a.supervisor.fix_timeout_s, e.supervisor.fix_timeout_s);
+  EXPECT_EQ(a.supervisor.deadline_miss_streak, e.supervisor.deadline_miss_streak);
   EXPECT_EQ(a.tracker.position_std_m, e.tracker.position_std_m);
   EXPECT_EQ(a.tracker.heading_std_rad, e.tracker.heading_std_rad);
   EXPECT_EQ(a.tracker.latency_s, e.tracker.latency_s);
@@ -295,6 +299,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"MasterWatchTooShort",
                 "control:\n  rate_hz: 10\ncan:\n  drive_heartbeat_consumer_time_s: 0.15\n", 4,
                 "can.drive_heartbeat_consumer_time_s", "plus one control period", "0.15"},
+        BadCase{"FeedbackTimeoutOutOfRange", "control:\n  feedback_timeout_s: 0\n", 2,
+                "control.feedback_timeout_s", "must be in [0.001, 10] s", "0"},
         BadCase{"JointSpeedAboveSimDrives", "joints:\n  max_velocity: 3.0\n", 2,
                 "joints.max_velocity", "below the simulated drives' own limit", "3.0"},
         BadCase{"UnstableSimServo", "sim:\n  servo_period_s: 0.02\n", 2, "sim.servo_period_s",
