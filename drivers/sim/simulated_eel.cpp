@@ -1,5 +1,7 @@
 #include "drivers/sim/simulated_eel.h"
 
+#include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -41,9 +43,44 @@ void SimulatedEel::step(double dt, std::span<const double> joint_angles) {
   };
   model::rk4_step(rhs, t_, dt, z_);
   for (int j = 0; j < s; ++j) z_[si::kR + j] = joint_angles[j];
+  drift_[0] += current_[0] * dt;
+  drift_[1] += current_[1] * dt;
   t_ += dt;
 }
 
-BodyPose SimulatedEel::pose() const { return {z_[si::kX], z_[si::kY], z_[si::kTheta]}; }
+BodyPose SimulatedEel::pose() const {
+  return {z_[si::kX] + drift_[0], z_[si::kY] + drift_[1], z_[si::kTheta]};
+}
+
+namespace {
+void check_finite(const char* what, std::initializer_list<double> values) {
+  for (double v : values)
+    if (!std::isfinite(v))
+      throw std::invalid_argument(fmt::format("simulated eel: {} {} is not finite", what, v));
+}
+}  // namespace
+
+void SimulatedEel::set_current(double vx, double vy) {
+  check_finite("current", {vx, vy});
+  // The body's velocity relative to the water changes by -(v_new - v_old); its momentum in
+  // the new water frame by -I(r) [R^T dv; 0] (a pure translation of every link).
+  const double dvx = vx - current_[0], dvy = vy - current_[1];
+  const double c = std::cos(z_[si::kTheta]), sn = std::sin(z_[si::kTheta]);
+  const Eigen::Vector3d dxi(c * dvx + sn * dvy, -sn * dvx + c * dvy, 0.0);
+  const auto poses = model::link_poses_in_body_frame(params_, z_.data() + si::kR);
+  const Eigen::Vector3d dp = model::locked_inertia(params_, poses).matrix() * dxi;
+  for (int k = 0; k < 3; ++k) z_[si::kP + k] -= dp[k];
+  current_ = {vx, vy};
+}
+
+void SimulatedEel::push(double jx, double jy, double j_yaw) {
+  check_finite("push", {jx, jy, j_yaw});
+  // p is the momentum in the body link's frame, about its origin: an impulse through that
+  // origin changes its linear part by R^T J and leaves the angular part but for J_yaw.
+  const double c = std::cos(z_[si::kTheta]), sn = std::sin(z_[si::kTheta]);
+  z_[si::kP] += c * jx + sn * jy;
+  z_[si::kP + 1] += -sn * jx + c * jy;
+  z_[si::kP + 2] += j_yaw;
+}
 
 }  // namespace anguilla::sim

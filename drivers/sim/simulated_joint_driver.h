@@ -69,6 +69,8 @@ class SimulatedJointDriver {
   const SimulatedDrive& drive(std::size_t k) const { return drives_.at(k); }
   BodyPose body_pose() const { return eel_.pose(); }
   const SimulatedEel& body() const { return eel_; }
+  /// The body, for disturbances (SimulatedEel::set_current, push).
+  SimulatedEel& body() { return eel_; }
   std::vector<double> joint_positions() const;
   /// Frames the channel refused to send.
   std::uint64_t send_failures() const { return send_failures_; }

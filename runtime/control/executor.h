@@ -202,6 +202,8 @@ class Executor {
   /// Run time [s] of the latest cycle.
   double now() const;
   bool stepped() const { return joints_.stepped(); }
+  /// The model's physical scale (SI conversions of the simulated body, the estimate).
+  const model::Units& units() const { return options_.units; }
   Joints& joints() { return joints_; }
 
   /// One control cycle (the control thread, or the stepped caller).

@@ -200,9 +200,20 @@ void ExecutorBackend::apply_due_faults() {
   }
 }
 
-void ExecutorBackend::disturb(const DisturbRequest&) {
-  throw std::logic_error(
-      "sim.disturb is not supported yet: the simulated body has no water current or push");
+void ExecutorBackend::disturb(const DisturbRequest& d) {
+  // SI (world frame) to the simulated body's model units.
+  const model::Units& u = executor_.units();
+  const double momentum = u.kilograms_per_unit * u.metres_per_unit / u.seconds_per_unit;
+  const bool simulated =
+      executor_.joints().with_simulator([d, u, momentum](sim::SimulatedJointDriver& sim) {
+        sim::SimulatedEel& body = sim.body();
+        if (d.sets_current)
+          body.set_current(u.speed_from_si(d.current_x), u.speed_from_si(d.current_y));
+        if (d.push_x != 0.0 || d.push_y != 0.0 || d.push_yaw != 0.0)
+          body.push(d.push_x / momentum, d.push_y / momentum,
+                    d.push_yaw / (momentum * u.metres_per_unit));
+      });
+  if (!simulated) throw std::logic_error("sim.disturb needs the simulated driver (--sim)");
 }
 
 }  // namespace anguilla::mission

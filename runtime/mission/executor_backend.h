@@ -7,8 +7,8 @@
 /// planned from the estimate when it starts. A motion's result is its last step's errors, the
 /// sum of its periods and energy; it fails with the first step that fails.
 /// The test API's sim.fault{kind=, joint=, at=} goes to the simulated driver (fault kinds:
-/// drivers/sim/fault_injection.h) at mission time `at`; sim.disturb is not supported yet (the
-/// simulated body has no current or push) and says so.
+/// drivers/sim/fault_injection.h) at mission time `at`; sim.disturb{...} sets the simulated
+/// body's water current and/or pushes it (SimulatedEel::set_current, push) at once.
 ///
 /// Example:
 ///   app::RunSession session(options);

@@ -67,6 +67,7 @@ struct DisturbRequest {
   double current_x = 0.0, current_y = 0.0;  ///< steady current [m/s], world frame
   double push_x = 0.0, push_y = 0.0;        ///< impulse [N s], world frame, applied once
   double push_yaw = 0.0;                    ///< angular impulse [N m s]
+  bool sets_current = false;  ///< current_x or current_y given: the current is replaced
 };
 
 class MissionBackend {

@@ -285,6 +285,8 @@ bool disturb(lua_State* L) noexcept {
                                       {"push_y", &d.push_y},
                                       {"push_yaw", &d.push_yaw}},
                                      {}, &unused, &seen);
+    for (const std::string& k : seen)
+      if (k == "current_x" || k == "current_y") d.sets_current = true;
     if (error.empty() && seen.empty()) {
       error = "sim.disturb needs at least one of current_x, current_y, push_x, push_y, push_yaw";
     }

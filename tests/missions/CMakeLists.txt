@@ -6,4 +6,6 @@ add_test(NAME missions_examples_test
                  --junit ${CMAKE_CURRENT_BINARY_DIR}/examples_test.xml)
 add_test(NAME missions_fault_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_mission_test.sh $<TARGET_FILE:anguilla>)
-set_tests_properties(missions_examples_test missions_fault_test PROPERTIES LABELS "integration")
+add_test(NAME missions_disturb_test
+         COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/disturb_test.lua)
+set_tests_properties(missions_examples_test missions_fault_test missions_disturb_test PROPERTIES LABELS "integration")

@@ -44,6 +44,90 @@ TEST(SimulatedEel, DragLawChangesThePlant) {
   EXPECT_GT(std::abs(a.pose().x - b.pose().x), 1e-3);
 }
 
+// Galilean invariance, the law the current is built on, checked against an independent run:
+// a body moving with the water (pushed to the current's velocity, then the current switched
+// on) swims exactly as the same body from rest in still water, carried along by v_w t.
+TEST(SimulatedEel, InACurrentTheSwimIsTheStillWaterSwimCarriedAlong) {
+  const model::EelParameters p = default_plant_parameters();
+  const std::vector<double> r0 = testing::travelling_wave_joint_angles(0.0);
+  SimulatedEel still(p, r0), carried(p, r0);
+  const double vx = 0.3, vy = -0.2;
+  // The push that gives the whole body the water's velocity: p = I(r) [v; 0] (theta = 0).
+  const auto inertia = model::locked_inertia(p, model::link_poses_in_body_frame(p, r0.data()));
+  carried.push(inertia.total_mass * vx, inertia.total_mass * vy,
+               -inertia.s_y * vx + inertia.s_x * vy);
+  carried.set_current(vx, vy);
+  const double dt = 1e-3;
+  for (int k = 1; k <= 8000; ++k) {
+    still.step(dt, testing::travelling_wave_joint_angles(k * dt));
+    carried.step(dt, testing::travelling_wave_joint_angles(k * dt));
+    if (k % 1000 == 0) {
+      const double t = k * dt;
+      EXPECT_NEAR(carried.pose().x, still.pose().x + vx * t, 1e-9) << t;
+      EXPECT_NEAR(carried.pose().y, still.pose().y + vy * t, 1e-9) << t;
+      EXPECT_NEAR(carried.pose().theta, still.pose().theta, 1e-12) << t;
+    }
+  }
+  EXPECT_LT(still.pose().x, -0.5);  // it did swim
+}
+
+TEST(SimulatedEel, ACurrentKeepsTheGroundVelocityAtTheSwitchAndThenCarriesTheBody) {
+  const std::vector<double> r{0.0, 0.0, 0.0, 0.0};
+  SimulatedEel eel(default_plant_parameters(), r);
+  const double dt = 1e-3;
+  auto velocity = [&](double& vx, double& vy) {
+    const BodyPose a = eel.pose();
+    eel.step(dt, r);
+    const BodyPose b = eel.pose();
+    vx = (b.x - a.x) / dt;
+    vy = (b.y - a.y) / dt;
+  };
+  double vx = 1, vy = 1;
+  eel.set_current(0.2, 0.1);
+  velocity(vx, vy);  // right after the switch: still (nearly) at rest over the ground
+  EXPECT_LT(std::hypot(vx, vy), 0.2 * 0.01);
+  for (int k = 0; k < 300000; ++k) eel.step(dt, r);  // 300 s: drag pulls it to the water's speed
+  velocity(vx, vy);
+  EXPECT_NEAR(vx, 0.2, 2e-3);
+  EXPECT_NEAR(vy, 0.1, 2e-3);
+  EXPECT_NEAR(eel.pose().theta, 0.0, 1e-9);  // a straight symmetric body feels no torque
+  EXPECT_GT(eel.pose().x, 0.2 * 250);
+  eel.set_current(0.0, 0.0);  // back to still water: it glides to rest, keeping its place
+  const BodyPose before = eel.pose();
+  for (int k = 0; k < 300000; ++k) eel.step(dt, r);
+  velocity(vx, vy);
+  EXPECT_LT(std::hypot(vx, vy), 2e-3);
+  EXPECT_GT(eel.pose().x, before.x);
+}
+
+TEST(SimulatedEel, APushWithoutDragIsConservedMomentum) {
+  model::EelParameters p = default_plant_parameters();
+  p.mu_perp = p.mu_par = 0.0;
+  const std::vector<double> r{0.0, 0.0, 0.0, 0.0};
+  SimulatedEel eel(p, r);
+  const double mass = p.n_links * p.mass;
+  eel.push(2.0 * mass, -1.0 * mass, 0.0);  // 2 and -1 body lengths per time unit
+  for (int k = 0; k < 1000; ++k) eel.step(1e-3, r);
+  EXPECT_NEAR(eel.pose().x, 2.0, 1e-9);
+  EXPECT_NEAR(eel.pose().y, -1.0, 1e-9);
+  EXPECT_NEAR(eel.pose().theta, 0.0, 1e-12);
+  // An angular impulse spins it at J_yaw / J_total (about the middle link's centre).
+  SimulatedEel spin(p, r);
+  const auto poses = model::link_poses_in_body_frame(p, r.data());
+  const double j_total = model::locked_inertia(p, poses).j_total;
+  spin.push(0.0, 0.0, 0.5 * j_total);
+  for (int k = 0; k < 1000; ++k) spin.step(1e-3, r);
+  EXPECT_NEAR(spin.pose().theta, 0.5, 1e-9);
+  EXPECT_NEAR(spin.pose().x, 0.0, 1e-9);
+}
+
+TEST(SimulatedEel, NonFiniteDisturbancesAreRefused) {
+  SimulatedEel eel(default_plant_parameters(), std::vector<double>{0.0, 0.0, 0.0, 0.0});
+  EXPECT_THROW(eel.set_current(NAN, 0.0), std::invalid_argument);
+  EXPECT_THROW(eel.push(0.0, INFINITY, 0.0), std::invalid_argument);
+  EXPECT_EQ(eel.current()[0], 0.0);
+}
+
 TEST(SimulatedEel, WrongJointCountIsRefused) {
   EXPECT_THROW(SimulatedEel(default_plant_parameters(), std::vector<double>{0.0}),
                std::invalid_argument);
