@@ -108,6 +108,7 @@ set(ANGUILLA_FOLDERS
   runtime/config
   runtime/control
   runtime/mission
+  runtime/teleop
   runtime/app
 )
 foreach(folder IN LISTS ANGUILLA_FOLDERS)

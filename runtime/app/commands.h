@@ -17,5 +17,6 @@ void add_sim_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_topics_command(CLI::App& app);
 void add_publish_command(CLI::App& app);
+void add_teleop_command(CLI::App& app);
 
 }  // namespace anguilla::app

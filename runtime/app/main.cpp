@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   anguilla::app::add_echo_command(app);
   anguilla::app::add_topics_command(app);
   anguilla::app::add_publish_command(app);
+  anguilla::app::add_teleop_command(app);
   std::string path;
   try {
     app.parse(argc, argv);

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "drivers/can/cia402_power_state.h"
 #include "drivers/sim/fault_injection.h"
 #include "runtime/app/bus_cli.h"
 #include "runtime/app/cli_common.h"
@@ -101,6 +103,12 @@ struct RunSession::Impl {
   double publish_period = 0.01;  ///< 1 / dds.state_rate_hz
   std::chrono::steady_clock::time_point wall_start;
   bus::MissionStatusSample last_status;
+  RunSessionHooks hooks;
+  mutable std::mutex health_mutex;  // guards drives, last_fault
+  std::vector<DriveHealth> drives;
+  std::string last_fault;
+  double last_health = -1e9;
+  std::string mode;
 
   struct Fault {
     std::string kind;
@@ -120,9 +128,11 @@ void check_session_outputs(const RunSessionOptions& o) {
   if (!o.plot_path.empty()) check_output_path("--plot", o.plot_path);
 }
 
-RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_unique<Impl>()) {
+RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
+    : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.options = options;
+  s.hooks = std::move(hooks);
   s.wall_start = std::chrono::steady_clock::now();
   check_session_outputs(options);
   if (!options.can_interface.empty() && (options.sim || options.fast))
@@ -205,7 +215,7 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   s.t0_ns = bus::now_ns();
   if (!options.no_dds) {
     bus::ParticipantOptions po = options.participant;
-    po.name = "anguilla run " + c.name;
+    po.name = "anguilla " + options.program + " " + c.name;
     po.robot_name = c.name;
     s.participant = std::make_unique<bus::Participant>(po);
     bus::StatePublisherOptions spo;
@@ -217,6 +227,7 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
     }
     s.publisher = std::make_unique<bus::StatePublisher>(*s.participant, spo);
     bus::CommandHandlers handlers;
+    handlers.on_cmd_vel = s.hooks.on_cmd_vel;
     handlers.on_pose_fix = [&s, units](const bus::PoseFix& f) {
       const double t = static_cast<double>(f.stamp_ns - s.t0_ns) * 1e-9;
       s.estimator->submit_fix(
@@ -275,6 +286,23 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
   control::ExecutorObserver ob;
   const double log_period = 1.0 / options.log_rate_hz;
   ob.on_cycle = [&s, log_period, sim_truth](const control::CycleSample& c) {
+    if (c.t - s.last_health >= 0.1) {  // the drives as the control thread sees them, 10 Hz
+      s.last_health = c.t;
+      const can::Cia402Master& m = s.joints->master();
+      std::vector<DriveHealth> drives(m.joint_count());
+      for (std::size_t j = 0; j < drives.size(); ++j) {
+        const can::JointFeedback& f = m.joint(j);
+        drives[j].state = f.power_state ? can::cia402::to_string(*f.power_state)
+                                        : can::to_string(f.phase);
+        drives[j].position = f.position;
+        drives[j].setpoint = j < static_cast<std::size_t>(c.setpoints.size()) ? c.setpoints[j] : 0.0;
+        drives[j].heartbeat_lost = f.heartbeat_lost;
+        drives[j].missed_syncs = f.missed_syncs;
+      }
+      std::lock_guard lock(s.health_mutex);
+      s.drives = std::move(drives);
+    }
+    if (s.hooks.on_cycle) s.hooks.on_cycle(c);
     for (Impl::Fault& f : s.faults) {
       if (f.done || c.t < f.at) continue;
       f.done = true;
@@ -332,6 +360,7 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
     if (p.source == gait::GaitSource::kFallback || p.source == gait::GaitSource::kWave)
       spdlog::warn("step {} period {}: {}", p.step, p.period + 1, p.note);
     s.log_event(std::move(e));
+    if (s.hooks.on_period) s.hooks.on_period(p);
   };
   ob.on_step_end = [&s, sim_truth](const control::StepResult& r) {
     json e = {{"t", r.t_end},
@@ -349,19 +378,25 @@ RunSession::RunSession(const RunSessionOptions& options) : impl_(std::make_uniqu
               {"energy", r.energy}};
     if (sim_truth && r.truth) e["truth"] = pose_json(*r.truth);
     s.log_event(std::move(e));
+    if (s.hooks.on_step_end) s.hooks.on_step_end(r);
   };
   ob.on_fault = [&s](double t, const std::string& reason) {
+    {
+      std::lock_guard lock(s.health_mutex);
+      s.last_fault = fmt::format("t {:.3f} s: {}", t, reason);
+    }
     spdlog::error("fault at t = {:.3f} s: {}; every drive quick-stopped", t, reason);
     s.log_event({{"t", t}, {"event", "fault"}, {"reason", reason}});
   };
   s.executor = std::make_unique<control::Executor>(*s.joints, *s.estimator, *s.gaits, xo, ob);
+  s.mode = !options.can_interface.empty() ? "can " + options.can_interface
+           : options.fast                 ? std::string("sim fast")
+                                          : std::string("sim");
   s.log_event({{"t", 0.0},
                {"event", "start"},
                {"robot", c.name},
                {"config", c.source},
-               {"mode", !options.can_interface.empty() ? "can " + options.can_interface
-                        : options.fast                 ? std::string("sim fast")
-                                                       : std::string("sim")},
+               {"mode", s.mode},
                {"n_links", c.model.n_links},
                {"body_link", c.model.body()},
                {"half_length_m", units.length_to_si(c.model.half_length)},
@@ -376,6 +411,22 @@ RunSession::~RunSession() {
 }
 
 control::Executor& RunSession::executor() { return *impl_->executor; }
+
+SessionHealth RunSession::health() const {
+  const Impl& s = *impl_;
+  SessionHealth h;
+  {
+    std::lock_guard lock(s.health_mutex);
+    h.drives = s.drives;
+    h.last_fault = s.last_fault;
+  }
+  h.dds = s.participant != nullptr;
+  if (s.participant) h.dds_peers = s.participant->discovered_participants();
+  if (s.commands) h.inbound = s.commands->stats();
+  h.gaits = s.gaits->stats();
+  h.mode = s.mode;
+  return h;
+}
 const config::RobotConfig& RunSession::config() const { return impl_->config; }
 
 int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {

@@ -11,6 +11,7 @@
 /// wall clock, so DDS timestamps would be meaningless and the run would not be deterministic).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,11 +20,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "runtime/bus/command_subscriber.h"
 #include "runtime/bus/participant.h"
 #include "runtime/bus/samples.h"
 #include "runtime/config/robot_config.h"
 #include "runtime/control/executor.h"
 #include "runtime/control/step.h"
+#include "runtime/gait/gait_service.h"
 
 namespace anguilla::app {
 
@@ -45,6 +48,35 @@ struct RunSessionOptions {
   bool quiet = false;  ///< no progress line
   /// --fault KIND:JOINT@SECONDS (simulated driver only; kinds: drivers/sim/fault_injection.h)
   std::vector<std::string> faults;
+  /// The command, for the DDS participant's name ("anguilla <program> <robot>").
+  std::string program = "run";
+};
+
+/// What a command built on the session (teleop) adds to it. Each is optional; the observers
+/// run on the control thread and must only queue, on_cmd_vel on the DDS listener thread.
+struct RunSessionHooks {
+  std::function<void(const bus::VelocityCommand&)> on_cmd_vel;  ///< validated rt/<name>/cmd_vel
+  std::function<void(const control::CycleSample&)> on_cycle;
+  std::function<void(const control::PeriodEvent&)> on_period;
+  std::function<void(const control::StepResult&)> on_step_end;
+};
+
+/// One drive as the control loop last saw it (a snapshot taken at most 10 times a second).
+struct DriveHealth {
+  std::string state;  ///< CiA 402 power state, or the node's phase before the first statusword
+  double position = 0.0, setpoint = 0.0;  ///< [rad]
+  bool heartbeat_lost = false;
+  int missed_syncs = 0;
+};
+
+struct SessionHealth {
+  std::vector<DriveHealth> drives;
+  bool dds = false;
+  int dds_peers = 0;                        ///< other participants on the domain
+  std::vector<bus::InboundCounts> inbound;  ///< cmd_vel, pose_fix, mission command
+  gait::GaitServiceStats gaits;
+  std::string last_fault;  ///< "" if none
+  std::string mode;        ///< "sim", "sim fast", "can IFACE"
 };
 
 /// Adds the shared options of `anguilla run` (and friends) to `cmd`; numbers are parsed
@@ -58,7 +90,7 @@ class RunSession {
  public:
   /// Loads the configuration, opens the joints and the bus, brings the drives up. Throws with
   /// a one-line message naming the offending value on bad input.
-  explicit RunSession(const RunSessionOptions& options);
+  explicit RunSession(const RunSessionOptions& options, RunSessionHooks hooks = {});
   ~RunSession();
 
   /// Runs the steps in order; returns the exit code (0: every step succeeded). Writes the
@@ -75,6 +107,8 @@ class RunSession {
 
   control::Executor& executor();
   const config::RobotConfig& config() const;
+  /// Drives, DDS peers and inbound counts, solver counts (any thread).
+  SessionHealth health() const;
 
   struct Impl;
 

@@ -102,6 +102,7 @@ control::StepRequest parse_step(const std::string& text) {
             fmt::format("--do {}: duration {:g} s is outside [0, 86400]", text, r.amount));
       break;
     case StepKind::kStop:
+    case StepKind::kDrive:  // teleop's, not a --do step
       break;
   }
   if (parts.size() == 3) {

@@ -121,6 +121,16 @@ struct DdsSection {
   double state_rate_hz = 100.0;
 };
 
+/// `teleop`: `anguilla teleop` (runtime/teleop).
+struct TeleopSection {
+  /// DDS cmd_vel: no accepted command for this long [s] while moving means stop (as on space).
+  double deadman_s = 0.5;
+  /// Keys: the same for key presses; longer than a terminal's key-repeat delay (250-660 ms).
+  double key_deadman_s = 1.0;
+  /// Commands are clamped to this fraction of what each primitive's wave does in one period.
+  double reach_fraction = 0.8;
+};
+
 /// A whole robot file. `source` is not a key: it names where the values came from.
 struct RobotConfig {
   std::string name = "eel";  ///< topic namespace (rt/<name>/state); [a-z][a-z0-9_]*
@@ -137,6 +147,7 @@ struct RobotConfig {
   TrackerSection tracker;
   SimSection sim;
   DdsSection dds;
+  TeleopSection teleop;
   std::string cache_dir = "~/.cache/anguilla/gaits";  ///< `cache.dir`; "~" is $HOME
   bool cache_enabled = true;                          ///< `cache.enabled`
 

@@ -285,6 +285,13 @@ std::vector<KeySpec> robot_key_table(RobotConfig& c, ParseState& state) {
               flag("network", &c.dds.network),
               number("state_rate_hz", &c.dds.state_rate_hz, open_closed(0, 2000, "Hz")),
           }),
+      KeySpec::section(
+          "teleop",
+          {
+              number("deadman_s", &c.teleop.deadman_s, closed(0.05, 60, "s")),
+              number("key_deadman_s", &c.teleop.key_deadman_s, closed(0.05, 60, "s")),
+              number("reach_fraction", &c.teleop.reach_fraction, open_closed(0, 1, "")),
+          }),
       KeySpec::section("cache",
                        {
                            KeySpec::leaf("dir",

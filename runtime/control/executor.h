@@ -83,6 +83,9 @@ struct ExecutorOptions {
   /// Model-error feedforward gain: after each period, bias += gain * (estimate - intended end)
   /// (body frame), and the next period aims at its intended end minus the bias. 0 = off.
   double bias_gain = 0.7;
+  /// Drive steps: a changed drive command replaces the next period's planned solve only while
+  /// at least this much time [s] remains before the period boundary (the solve's time).
+  double drive_resubmit_lead = 1.0;
   /// Pose fixes from the simulated tracker (sim backends): where they go. Default: straight
   /// into the estimator; the app may route them over DDS instead.
   std::function<void(double t_stamp, const Eigen::Vector3d& pose_si)> fix_sink;
@@ -125,6 +128,15 @@ struct ExecutorObserver {
   std::function<void(const PeriodEvent&)> on_period;
   std::function<void(const StepResult&)> on_step_end;
   std::function<void(double t, const std::string& reason)> on_fault;
+};
+
+/// A drive step's displacement per gait period, in the middle link's body frame at the
+/// period's start: forward [m] towards the head (negative: tail first), sideways [m] towards
+/// +y of the middle link's frame (the eel's right, step.h), turn [rad] counter-clockwise.
+struct DriveCommand {
+  double forward = 0.0, sideways = 0.0, turn = 0.0;
+  bool zero() const { return forward == 0.0 && sideways == 0.0 && turn == 0.0; }
+  bool operator==(const DriveCommand&) const = default;
 };
 
 enum class ExecutorState { kIdle, kRunning, kPaused, kStopping, kFaulted };
@@ -180,6 +192,15 @@ class Executor {
   void abort(const std::string& reason);
   void quick_stop(const std::string& reason);
 
+  /// Drive steps (teleop): the displacement of every period planned from now on. Thread-safe;
+  /// a command with a non-finite component throws std::invalid_argument naming it.
+  void set_drive_command(const DriveCommand& command);
+  DriveCommand drive_command() const;
+  /// Ends the running drive step, and any queued before this call, at once: the joints are held
+  /// where they are (velocity blended to zero), the body glides; the step ends aborted with
+  /// "stopped: <reason>". Steps of other kinds are not touched. Thread-safe.
+  void halt_drive(const std::string& reason);
+
   ExecutorStatus status() const;
   ExecutorCounters counters() const;
   /// The latest cycle's sample (SI).
@@ -205,6 +226,9 @@ class Executor {
   void take_requests();
   void begin(Active& a);
   void advance(Active& a);
+  void begin_drive(Active& a, double start);
+  void advance_drive(Active& a);
+  void schedule_drive_period(Active& a, const DriveCommand& command, std::uint64_t seq);
   void schedule_period(Active& a);
   void finish(Active& a, StepOutcome outcome, const std::string& reason);
   Pose2 estimate_pose() const;
@@ -235,6 +259,7 @@ class Executor {
   std::string fault_reason_;
   std::unique_ptr<sim::SimulatedTracker> tracker_;
   double next_fix_time_ = 0.0;
+  std::optional<DriveCommand> wave_per_period_;  ///< drive steps: the waves' reach (lazily)
 
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable changed_;
@@ -245,6 +270,10 @@ class Executor {
   ExecutorStatus status_;
   ExecutorCounters counters_;
   CycleSample latest_;
+  DriveCommand drive_command_;
+  std::uint64_t drive_seq_ = 0;         ///< counts set_drive_command calls that changed it
+  std::uint64_t drive_halt_below_ = 0;  ///< drive steps with a smaller id are halted
+  std::string drive_halt_reason_;
 
   std::atomic<bool> loop_stop_{false};
   std::thread loop_;
@@ -255,5 +284,19 @@ class Executor {
 /// does in one period from rest (so each per-period target is comfortably reachable).
 int default_periods(const model::EelParameters& params, const gait::FourierBasis& basis,
                     const model::Units& units, StepKind kind, double amount, double fraction = 0.8);
+
+/// What each primitive's travelling wave does in one period from rest at its own starting
+/// shape, as magnitudes (SI): forward [m], sideways [m] (parallel), turn [rad]. Teleop scales
+/// its commands to a fraction of these (what a one-period gait can reach, as default_periods).
+DriveCommand wave_displacement_per_period(const model::EelParameters& params,
+                                          const gait::FourierBasis& basis,
+                                          const model::Units& units);
+
+/// The one-period gait query of a drive step: from `z0` (model units, world frame) to z0's pose
+/// displaced by `command` (SI, body frame at z0; DriveCommand), pose weighted, momentum free.
+/// Its primitive (warm start and fallback wave) is the command's largest component relative to
+/// `reach` (wave_displacement_per_period).
+gait::GaitQuery drive_query(const Eigen::VectorXd& z0, const DriveCommand& command,
+                            const DriveCommand& reach, const model::Units& units);
 
 }  // namespace anguilla::control

@@ -29,6 +29,8 @@ const char* to_string(StepKind kind) {
       return "hold";
     case StepKind::kStop:
       return "stop";
+    case StepKind::kDrive:
+      return "drive";
   }
   return "?";
 }
@@ -162,6 +164,9 @@ void Executor::begin(Active& a) {
       a.phase = Active::Phase::kTimed;
       a.t_end = timeline_->append_hold(a.request.amount, start);
       return;
+    case StepKind::kDrive:
+      begin_drive(a, start);
+      return;
     case StepKind::kStop: {
       a.phase = Active::Phase::kTimed;
       const Eigen::VectorXd from = timeline_->sample(start).position;
@@ -253,6 +258,10 @@ void Executor::advance(Active& a) {
     timeline_->hold_at(t_sp);
     if (a.ticket) gaits_.cancel(*a.ticket);
     finish(a, StepOutcome::kFailed, fmt::format("timeout after {:g} s", *a.request.timeout));
+    return;
+  }
+  if (a.request.kind == StepKind::kDrive) {
+    advance_drive(a);
     return;
   }
   switch (a.phase) {

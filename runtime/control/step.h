@@ -12,6 +12,13 @@
 ///   StepRequest{StepKind::kForward, 3.0}             // 3 m ahead, periods chosen
 ///   StepRequest{StepKind::kTurn, M_PI / 2, 4}        // a quarter turn in 4 periods
 ///   StepRequest{StepKind::kHold, 2.0}                // joints held 2 s, the body glides
+///   StepRequest{StepKind::kDrive}                    // teleop: periods from the drive command
+///
+/// A drive step (teleop) is open-ended: one gait period after another, each period's SE(2)
+/// displacement (forward, sideways and turn at once) read from the executor's drive command
+/// (Executor::set_drive_command) when that period's gait is planned. It ends when the command
+/// is zero at a period's planning time (the joints then hold the shape where the last gait
+/// ended) or at once on Executor::halt_drive (joints held where they are, the body glides).
 
 #include <array>
 #include <cstdint>
@@ -20,12 +27,12 @@
 
 namespace anguilla::control {
 
-enum class StepKind { kForward, kTurn, kParallel, kHold, kStop };
+enum class StepKind { kForward, kTurn, kParallel, kHold, kStop, kDrive };
 const char* to_string(StepKind kind);
 
 struct StepRequest {
   StepKind kind = StepKind::kHold;
-  double amount = 0.0;  ///< forward/parallel [m], turn [rad], hold [s]; unused for stop
+  double amount = 0.0;  ///< forward/parallel [m], turn [rad], hold [s]; unused for stop, drive
   std::optional<int> periods;
   std::optional<double> timeout;  ///< [s] from the step's start; nullopt = none
   std::string label;              ///< how the user wrote it ("forward:3.0", "mission.lua:7")

@@ -3,15 +3,18 @@
 # packet of a test can leave the machine. Label: dds.
 add_executable(dds_eel_peer eel_peer.cpp)
 target_link_libraries(dds_eel_peer PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
+add_executable(dds_stale_twist_writer stale_twist_writer.cpp)
+target_link_libraries(dds_stale_twist_writer PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
 add_executable(dds_malformed_writer malformed_writer.cpp)
 target_link_libraries(dds_malformed_writer PRIVATE anguilla_bus CLI11::CLI11 anguilla_warnings)
 
 set(dds_test_env
   ANGUILLA=$<TARGET_FILE:anguilla>
   EEL_PEER=$<TARGET_FILE:dds_eel_peer>
-  MALFORMED=$<TARGET_FILE:dds_malformed_writer>)
+  MALFORMED=$<TARGET_FILE:dds_malformed_writer>
+  STALE_TWIST=$<TARGET_FILE:dds_stale_twist_writer>)
 
-foreach(test roundtrip late_joiner rejection no_leak cli two_robots)
+foreach(test roundtrip late_joiner rejection no_leak cli two_robots teleop)
   # Each test has its own namespace and /dev/shm, so the tests may run in parallel.
   anguilla_add_test(dds_${test} SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh NETNS
     ENVIRONMENT ${dds_test_env} LABELS dds TIMEOUT 120)

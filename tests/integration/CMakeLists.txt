@@ -29,3 +29,12 @@ anguilla_add_test(runtime_core_test
   SOURCES runtime_core_test.cpp
   DEPS anguilla_app
   LABELS integration)
+# The executor's drive step (teleop) on the in-process simulated eel, stepped.
+anguilla_add_test(drive_step_test
+  SOURCES drive_step_test.cpp
+  DEPS anguilla_app
+  LABELS integration)
+# `anguilla teleop --sim` in a real terminal: tmux runs it, send-keys drives it (no DDS).
+anguilla_add_test(teleop_tmux_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/teleop_tmux_test.sh ARGS $<TARGET_FILE:anguilla>
+  LABELS integration TIMEOUT 300)

@@ -135,6 +135,12 @@ dds:
   network: false         # false: no packet leaves this machine; true: reach other hosts
   state_rate_hz: 100.0   # state topics published per second [Hz], (0, control.rate_hz]
 
+# anguilla teleop: the deadman, and how far a command may ask per gait period.
+teleop:
+  deadman_s: 0.5         # DDS cmd_vel: no command for this long while moving = stop [s], [0.05, 60]
+  key_deadman_s: 1.0     # keys: the same; above the terminal's key-repeat delay [s], [0.05, 60]
+  reach_fraction: 0.8    # commands clamped to this fraction of the waves' reach per period, (0, 1]
+
 # Solved gaits are kept on disk so a mission does not solve the same gait twice.
 cache:
   dir: ~/.cache/anguilla/gaits   # folder; a leading ~ is the user's home ($HOME)

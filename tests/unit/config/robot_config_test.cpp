@@ -84,6 +84,9 @@ void expect_same(const RobotConfig& a, const RobotConfig& e) {
   EXPECT_EQ(a.dds.domain_id, e.dds.domain_id);
   EXPECT_EQ(a.dds.network, e.dds.network);
   EXPECT_EQ(a.dds.state_rate_hz, e.dds.state_rate_hz);
+  EXPECT_EQ(a.teleop.deadman_s, e.teleop.deadman_s);
+  EXPECT_EQ(a.teleop.key_deadman_s, e.teleop.key_deadman_s);
+  EXPECT_EQ(a.teleop.reach_fraction, e.teleop.reach_fraction);
   EXPECT_EQ(a.cache_dir, e.cache_dir);
   EXPECT_EQ(a.cache_enabled, e.cache_enabled);
 }
@@ -301,6 +304,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "must be below 1 for a stable servo", "0.02"},
         BadCase{"StateFasterThanControl", "dds:\n  state_rate_hz: 500\n", 2, "dds.state_rate_hz",
                 "must not exceed control.rate_hz = 200 Hz", "500"},
+        BadCase{"DeadmanZero", "teleop:\n  deadman_s: 0\n", 2, "teleop.deadman_s",
+                "must be in [0.05, 60] s", "0"},
+        BadCase{"KeyDeadmanNan", "teleop:\n  key_deadman_s: .nan\n", 2, "teleop.key_deadman_s",
+                "must be a finite number", ".nan"},
         BadCase{"BodyLinkOutsideChain", "model:\n  body_link: 7\n", 2, "model.body_link",
                 "body link 7 is not a link of a 5-link chain", "7"},
         BadCase{"TooFewSamplesPerHarmonic",

@@ -1,0 +1,370 @@
+// `anguilla teleop`: drive the eel from the terminal (keys) and from DDS (geometry_msgs Twist
+// on rt/<name>/cmd_vel), on the simulated eel or the robot; README "Teleop".
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "runtime/app/commands.h"
+#include "runtime/app/run_session.h"
+#include "runtime/bus/bus_time.h"
+#include "runtime/bus/validation.h"
+#include "runtime/teleop/executor_drive_sink.h"
+#include "runtime/teleop/key_decoder.h"
+#include "runtime/teleop/teleop_controller.h"
+#include "runtime/teleop/teleop_screen.h"
+#include "runtime/teleop/terminal.h"
+
+namespace anguilla::app {
+
+using json = nlohmann::json;
+
+namespace {
+
+struct TeleopArgs {
+  RunSessionOptions session;
+  bool headless = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string short_state(const std::string& s) {
+  if (s == "operation enabled") return "enabled";
+  if (s == "quick stop active") return "QUICK STOP";
+  if (s == "switch on disabled") return "disabled";
+  if (s == "fault" || s == "fault reaction active") return "FAULT";
+  return s;
+}
+
+json triple(double a, double b, double c) { return json::array({a, b, c}); }
+
+/// The teleop state for the screen (one place; the supervisor's state goes here too).
+teleop::TeleopView make_view(RunSession& session, const teleop::TeleopController& teleop,
+                             double now, const std::optional<control::PeriodEvent>& last_period,
+                             int periods, const std::string& message) {
+  control::Executor& x = session.executor();
+  const control::CycleSample c = x.latest();
+  const control::ExecutorStatus st = x.status();
+  const SessionHealth h = session.health();
+  teleop::TeleopView v;
+  v.robot = session.config().name;
+  v.mode = h.mode;
+  v.t = c.t;
+  v.estimate = {c.z_estimate[0], c.z_estimate[1], c.z_estimate[2]};
+  v.truth = c.truth;
+  v.speed = std::hypot(c.body_velocity[0], c.body_velocity[1]);
+  v.yaw_rate = c.body_velocity[2];
+  if (last_period) {
+    v.gait_primitive = control::to_string(last_period->kind);
+    v.gait_source = gait::to_string(last_period->source);
+    v.gait_solve_ms = last_period->solve_ms;
+    v.gait_note = last_period->note;
+  }
+  v.periods = periods;
+  v.solver = fmt::format("{} submitted, {} solved, {} cache hits, {} failed, {} fallbacks",
+                         h.gaits.submitted, h.gaits.solved, h.gaits.cache_hits, h.gaits.failed,
+                         h.gaits.fallbacks);
+  for (const DriveHealth& d : h.drives)
+    v.drives.push_back({short_state(d.state), d.position, d.setpoint, d.heartbeat_lost,
+                        d.missed_syncs});
+  // The supervisor's state: for now the executor's (its state and last error).
+  v.supervisor = control::to_string(st.state);
+  v.supervisor_reason = st.last_error;
+  v.last_fault = h.last_fault;
+  v.dds = h.dds;
+  v.dds_peers = h.dds_peers;
+  if (!h.inbound.empty()) {
+    v.cmd_vel_accepted = h.inbound[0].accepted;
+    v.cmd_vel_rejected = h.inbound[0].rejected_total();
+  }
+  v.teleop = teleop.state();
+  v.now = now;
+  v.max_velocity = teleop.options().limits.max_velocity();
+  v.message = message;
+  return v;
+}
+
+json inbound_json(const bus::InboundCounts& n) {
+  json rejected = json::object();
+  for (int r = 0; r < bus::kRejectReasonCount; ++r)
+    if (n.rejected[r] > 0)
+      rejected[std::string(bus::to_string(static_cast<bus::RejectReason>(r)))] = n.rejected[r];
+  return {{"topic", n.topic}, {"accepted", n.accepted}, {"rejected", rejected}};
+}
+
+int run_teleop(const TeleopArgs& args) {
+  RunSessionOptions o = args.session;
+  o.program = "teleop";
+  o.quiet = true;
+  if (args.headless && o.no_dds)
+    throw std::invalid_argument("--headless takes its commands from DDS: it excludes --no-dds");
+  check_session_outputs(o);
+  // The screen owns the terminal: log lines go to a ring buffer (the last one is shown, all
+  // are printed once the terminal is restored).
+  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> ring;
+  std::vector<spdlog::sink_ptr> saved_sinks;
+  if (!args.headless) {
+    if (!::isatty(STDIN_FILENO) || !::isatty(STDOUT_FILENO))
+      throw std::invalid_argument(
+          "the teleop screen needs a terminal on stdin and stdout (or --headless: DDS only)");
+    ring = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+    saved_sinks = spdlog::default_logger()->sinks();
+    spdlog::default_logger()->sinks() = {ring};
+  }
+  struct RestoreSinks {
+    std::vector<spdlog::sink_ptr>* saved;
+    std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> ring;
+    ~RestoreSinks() {
+      if (!ring) return;
+      spdlog::default_logger()->sinks() = *saved;
+      for (const std::string& line : ring->last_formatted()) std::fputs(line.c_str(), stderr);
+    }
+  } restore{&saved_sinks, ring};
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::atomic<teleop::TeleopController*> controller{nullptr};
+  std::mutex period_mutex;
+  std::optional<control::PeriodEvent> last_period;
+  int periods = 0;
+  // Latency probe (README "Teleop", benchmark): from a command that starts the eel from rest
+  // (a key as read, a Twist as its DDS source timestamp says it was written) to the first
+  // control cycle whose joint setpoint differs from the one before.
+  struct Probe {
+    std::atomic<std::int64_t> armed_ns{0};
+    std::atomic<int> source{0};
+    Eigen::VectorXd last;  // control thread only
+  };
+  Probe probe;
+  std::atomic<RunSession*> live{nullptr};  // set once the session is up
+  RunSessionHooks hooks;
+  hooks.on_cmd_vel = [&](const bus::VelocityCommand& c) {
+    if (teleop::TeleopController* t = controller.load()) {
+      const bool from_rest = t->state().velocity.zero();
+      if (t->velocity({c.forward, c.lateral, c.yaw_rate}, seconds_since(wall0)) && from_rest &&
+          !(c.forward == 0.0 && c.lateral == 0.0 && c.yaw_rate == 0.0) && probe.armed_ns == 0) {
+        probe.source = 2;
+        probe.armed_ns = c.stamp_ns;
+      }
+    }
+  };
+  hooks.on_cycle = [&](const control::CycleSample& c) {
+    const std::int64_t armed = probe.armed_ns.load();
+    if (armed != 0 && probe.last.size() == c.setpoints.size() &&
+        (c.setpoints - probe.last).cwiseAbs().maxCoeff() > 1e-9) {
+      probe.armed_ns = 0;
+      if (RunSession* s = live.load())
+        s->log_event({{"t", c.t},
+                     {"event", "latency"},
+                     {"source", probe.source == 2 ? "dds" : "keys"},
+                     {"ms", static_cast<double>(bus::now_ns() - armed) * 1e-6}});
+    }
+    probe.last = c.setpoints;
+  };
+  hooks.on_period = [&](const control::PeriodEvent& p) {
+    std::lock_guard lock(period_mutex);
+    last_period = p;
+    ++periods;
+  };
+  RunSession session(o, hooks);
+  control::Executor& x = session.executor();
+  const config::RobotConfig& cfg = session.config();
+
+  teleop::TeleopOptions to;
+  to.limits.reach = control::wave_displacement_per_period(
+      cfg.model, gait::FourierBasis(cfg.gait.harmonics, cfg.model_period()), cfg.units);
+  to.limits.reach_fraction = cfg.teleop.reach_fraction;
+  to.limits.period_s = cfg.gait.period_s;
+  to.key_deadman_s = cfg.teleop.key_deadman_s;
+  to.dds_deadman_s = cfg.teleop.deadman_s;
+  teleop::ExecutorDriveSink sink(x);
+  std::mutex message_mutex;
+  std::string message = "ready: W/Up to swim, Space to stop, Esc to quit";
+  teleop::TeleopController teleop(sink, to, [&](const teleop::CommandEvent& e) {
+    json ev = {{"t", x.now()},
+               {"event", "command"},
+               {"source", teleop::to_string(e.source)},
+               {"command", e.what}};
+    if (e.stop) {
+      ev["reason"] = e.reason;
+    } else {
+      ev["requested"] = triple(e.requested.forward, e.requested.left, e.requested.yaw_rate);
+      ev["velocity"] = triple(e.velocity.forward, e.velocity.left, e.velocity.yaw_rate);
+      ev["per_period"] = triple(e.drive.forward, e.drive.sideways, e.drive.turn);
+      ev["clamped"] = e.clamped;
+    }
+    session.log_event(ev);
+    std::lock_guard lock(message_mutex);
+    if (e.stop)
+      message = "stopped: " + e.reason;
+    else if (e.what != "cmd_vel")
+      message = fmt::format("{}: {:+.2f} m/s, {:+.2f} m/s left, {:+.2f} rad/s{}", e.what,
+                            e.velocity.forward, e.velocity.left, e.velocity.yaw_rate,
+                            e.clamped ? " (clamped)" : "");
+  });
+  controller = &teleop;
+  live = &session;
+
+  teleop::signals().hangup = false;
+  teleop::signals().interrupted = false;
+  teleop::install_signal_flags(!args.headless);
+  std::unique_ptr<teleop::RawTerminal> term;
+  if (!args.headless) term = std::make_unique<teleop::RawTerminal>();
+  teleop::KeyDecoder keys;
+  std::string quit_reason;
+  bool lost = false;
+  double last_paint = -1.0;
+  for (;;) {
+    if (x.stepped()) x.wait_for(0.05);  // --fast: the simulated time runs in this thread
+    const double now = seconds_since(wall0);
+    if (term) {
+      const teleop::RawTerminal::Input in = term->read(x.stepped() ? 0.0 : 0.05);
+      std::vector<teleop::Key> got = keys.feed(in.bytes, now);
+      for (teleop::Key k : keys.flush(now)) got.push_back(k);
+      for (teleop::Key k : got) {
+        if (k == teleop::Key::kQuit) {
+          quit_reason = "quit (Esc or Ctrl-C)";
+          break;
+        }
+        const bool from_rest = teleop.state().velocity.zero();
+        const auto e = teleop.key(k, now);
+        if (e && !e->stop && !e->drive.zero() && from_rest && probe.armed_ns == 0) {
+          probe.source = 1;
+          probe.armed_ns = bus::now_ns();
+        }
+      }
+      if (in.closed && quit_reason.empty()) {
+        quit_reason = "the terminal closed (end of input)";
+        lost = true;
+      }
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (teleop::signals().hangup && quit_reason.empty()) {
+      quit_reason = "the terminal hung up (SIGHUP)";
+      lost = true;
+    }
+    if (teleop::signals().interrupted && quit_reason.empty()) quit_reason = "SIGINT or SIGTERM";
+    if (!quit_reason.empty()) break;
+    teleop.tick(now);
+    // Mission status on DDS: teleop has the eel (a drive step runs) or waits for commands.
+    {
+      const control::ExecutorStatus st = x.status();
+      const teleop::TeleopState ts = teleop.state();
+      bus::MissionStatusSample ms;
+      ms.mission = "teleop";
+      ms.primitive = st.kind == control::StepKind::kDrive ? "drive" : "";
+      ms.state = st.state == control::ExecutorState::kFaulted  ? bus::MissionState::kFailed
+                 : st.state == control::ExecutorState::kRunning ? bus::MissionState::kRunning
+                                                                : bus::MissionState::kIdle;
+      ms.last_error = !ts.gate_open ? "teleop refused: " + ts.gate_reason
+                      : st.state == control::ExecutorState::kFaulted ? st.last_error
+                                                                     : "teleop has control";
+      session.publish_status(ms);
+    }
+    const bool resized = teleop::signals().resized.exchange(false);
+    if (term && (resized || now - last_paint >= 0.1)) {
+      if (resized) term->update_size();  // and repaint from blank
+      last_paint = now;
+      std::optional<control::PeriodEvent> p;
+      int n = 0;
+      {
+        std::lock_guard lock(period_mutex);
+        p = last_period;
+        n = periods;
+      }
+      std::string msg;
+      {
+        std::lock_guard lock(message_mutex);
+        msg = message;
+      }
+      if (ring) {
+        const auto lines = ring->last_formatted(1);
+        if (!lines.empty()) msg += "  | " + lines.back().substr(0, lines.back().find('\n'));
+      }
+      term->paint(teleop::render_screen(make_view(session, teleop, now, p, n, msg),
+                                        term->columns(), term->rows()));
+    }
+  }
+  // Stop at once, let the joints be seen held while the body glides, then end.
+  controller = nullptr;
+  live = nullptr;
+  teleop.stop(quit_reason, teleop::CommandSource::kKeys, seconds_since(wall0));
+  term.reset();
+  teleop::restore_default_signals();
+  x.wait_for(1.0);
+  if (lost) {
+    // The operator is gone: every drive is stopped (quick stop), not only held.
+    x.quick_stop(quit_reason);
+    x.wait_for(0.2);
+  }
+  const SessionHealth h = session.health();
+  json summary = {{"t", x.now()}, {"event", "teleop"}, {"end", quit_reason}};
+  const teleop::TeleopState ts = teleop.state();
+  summary["accepted"] = ts.accepted;
+  summary["refused"] = ts.refused;
+  summary["stops"] = ts.stops;
+  summary["deadman_stops"] = ts.deadman_stops;
+  json inbound = json::array();
+  for (const bus::InboundCounts& n : h.inbound) inbound.push_back(inbound_json(n));
+  summary["inbound"] = inbound;
+  json drives = json::array();
+  for (const DriveHealth& d : h.drives) drives.push_back(d.state);
+  summary["drives"] = drives;
+  session.log_event(summary);
+  const bool faulted = x.status().state == control::ExecutorState::kFaulted && !lost;
+  session.finish(faulted ? "failed" : lost ? "aborted" : "succeeded",
+                 static_cast<std::size_t>(periods), periods);
+  std::fprintf(stderr, "anguilla teleop: %s; %llu commands accepted, %llu stops (%llu deadman)\n",
+               quit_reason.c_str(), static_cast<unsigned long long>(ts.accepted),
+               static_cast<unsigned long long>(ts.stops),
+               static_cast<unsigned long long>(ts.deadman_stops));
+  return faulted ? 1 : lost ? 129 : 0;
+}
+
+}  // namespace
+
+void add_teleop_command(CLI::App& app) {
+  auto args = std::make_shared<TeleopArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "teleop",
+      "Drive the eel from this terminal (keys) and from DDS (geometry_msgs Twist on "
+      "rt/<name>/cmd_vel), on the simulated eel (default) or the robot");
+  std::string keys;
+  for (const std::string& line : teleop::key_map_lines()) keys += "  " + line + "\n";
+  cmd->footer(
+      "Keys:\n" + keys +
+      "A key sets the motion at the speed level (1..10, start 5; each level is a tenth of what\n"
+      "a one-period gait can do); a change takes effect at the next gait period boundary.\n"
+      "Space stops at once: the joints are held where they are, the body glides to rest.\n"
+      "DDS: rt/<name>/cmd_vel, geometry_msgs Twist: linear.x forward (towards the head) [m/s],\n"
+      "linear.y to the eel's left [m/s], angular.z counter-clockwise [rad/s]; each period swims\n"
+      "velocity x period, clamped to the eel's reach. A zero Twist ends the motion when the\n"
+      "playing period ends. Deadman: no command for teleop.deadman_s (DDS, default 0.5 s) or\n"
+      "teleop.key_deadman_s (keys, default 1 s; keys repeat while held) stops as on Space; so\n"
+      "does a terminal that goes away (SIGHUP, end of input; then every drive is quick-stopped).\n"
+      "--headless: no screen, DDS commands only, until SIGINT or SIGTERM.");
+  add_session_options(cmd, args->session);
+  cmd->add_flag("--headless", args->headless,
+                "No terminal interface: DDS commands only (a robot computer run as a service)");
+  cmd->callback([args] {
+    const int code = run_teleop(*args);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace anguilla::app
