@@ -43,16 +43,14 @@ int main(int argc, char** argv) {
   twist.linear().x(x);
   for (int i = 0; i < count; ++i) {
     const std::int64_t stamp = bus::now_ns() - static_cast<std::int64_t>(age_s * 1e9);
-    eprosima::fastrtps::rtps::Time_t t;
-    t.seconds(static_cast<std::int32_t>(stamp / 1000000000));
-    t.nanosec(static_cast<std::uint32_t>(stamp % 1000000000));
+    const eprosima::fastrtps::Time_t t(static_cast<std::int32_t>(stamp / 1000000000),
+                                       static_cast<std::uint32_t>(stamp % 1000000000));
     if (!bus::dds_ok(writer->write_w_timestamp(&twist, fdds::HANDLE_NIL, t))) {
       std::fprintf(stderr, "dds_stale_twist_writer: write %d failed\n", i);
       return 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  fdds::Duration_t wait{5, 0};
-  writer->wait_for_acknowledgments(wait);
+  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
   return 0;
 }

@@ -73,13 +73,14 @@ TEST(TeleopController, KeyDeadmanFiresOnlyAfterItsTime) {
   FakeSink sink;
   TeleopController t(sink, options());
   t.key(Key::kForward, 0.0);
-  for (double now = 0.3; now < 3.0; now += 0.3) {  // the key repeats
+  for (int k = 1; k <= 10; ++k) {  // the key repeats, the last at 2.5 s (exact in binary)
+    const double now = 0.25 * k;
     t.key(Key::kForward, now);
     EXPECT_FALSE(t.tick(now + 0.05));
   }
   EXPECT_TRUE(sink.halts.empty());
-  EXPECT_FALSE(t.tick(2.7 + 1.0));  // exactly the deadman time: not yet
-  const auto e = t.tick(2.7 + 1.01);
+  EXPECT_FALSE(t.tick(2.5 + 1.0));  // exactly the deadman time: not yet
+  const auto e = t.tick(2.5 + 1.01);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->what, "deadman");
   ASSERT_EQ(sink.halts.size(), 1u);

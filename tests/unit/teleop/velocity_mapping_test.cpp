@@ -49,7 +49,11 @@ TEST(VelocityMapping, MaxVelocityIsReachFractionOverPeriod) {
   EXPECT_DOUBLE_EQ(v.forward, 0.8 * 2.0 / 4.0);
   EXPECT_DOUBLE_EQ(v.left, 0.8 * 1.0 / 4.0);
   EXPECT_DOUBLE_EQ(v.yaw_rate, 0.8 * 0.5 / 4.0);
-  EXPECT_FALSE(to_drive_command(v, limits()).clamped);
+  // Each axis alone at its top speed is within reach; all three at once are not.
+  EXPECT_FALSE(to_drive_command({v.forward, 0, 0}, limits()).clamped);
+  EXPECT_FALSE(to_drive_command({0, v.left, 0}, limits()).clamped);
+  EXPECT_FALSE(to_drive_command({0, 0, v.yaw_rate}, limits()).clamped);
+  EXPECT_TRUE(to_drive_command(v, limits()).clamped);
 }
 
 TEST(VelocityMapping, NonFiniteIsRefusedNamingTheComponent) {
