@@ -22,6 +22,7 @@
 #include "runtime/app/run_session.h"
 #include "runtime/bus/bus_time.h"
 #include "runtime/bus/validation.h"
+#include "runtime/control/realtime_priority.h"
 #include "runtime/teleop/executor_drive_sink.h"
 #include "runtime/teleop/key_decoder.h"
 #include "runtime/teleop/teleop_controller.h"
@@ -219,6 +220,11 @@ int run_teleop(const TeleopArgs& args) {
   controller = &teleop;
   live = &session;
 
+  // The screen thread takes the executor's lock (status, latest sample) several times a
+  // second; preempted while holding it by ordinary processes on a loaded machine, it would
+  // stall the SCHED_FIFO control loop behind it (std::mutex has no priority inheritance). A
+  // low real-time priority keeps it ahead of them; it sleeps in poll() most of the time.
+  if (!x.stepped()) control::try_realtime_priority(10, "teleop screen");
   teleop::signals().hangup = false;
   teleop::signals().interrupted = false;
   teleop::install_signal_flags(!args.headless);

@@ -10,7 +10,11 @@ log="$work/teleop.jsonl"
 
 "$ANGUILLA" teleop --sim --headless --no-cache --log "$log" >"$work/out.txt" 2>"$work/err.txt" &
 eel=$!
-show() { echo "--- stderr:" >&2; tail -30 "$work/err.txt" >&2; }
+show() {
+  echo "--- stderr:" >&2; tail -30 "$work/err.txt" >&2
+  echo "--- faults and step ends in the log:" >&2
+  grep -E '"event":"(fault|step_end|summary|teleop)"' "$log" >&2 || true
+}
 pub() { "$ANGUILLA" publish eel/cmd_vel "$@" --wait-readers 1 --timeout 60 >/dev/null; }
 # wait_log PY_CONDITION SECONDS: until the log's events `ev` satisfy the condition.
 wait_log() {

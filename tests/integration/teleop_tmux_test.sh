@@ -18,6 +18,10 @@ fail() {
   echo "FAIL: $*" >&2
   [[ -f "$work/pane.txt" ]] && { echo "--- last pane:" >&2; cat "$work/pane.txt" >&2; }
   for f in "$work"/err*.txt; do [[ -s "$f" ]] && { echo "--- $f:" >&2; tail -20 "$f" >&2; }; done
+  for f in "$work"/*.jsonl; do
+    echo "--- faults and step ends in $f:" >&2
+    grep -E '"event":"(fault|step_end|summary|teleop)"' "$f" >&2 || true
+  done
   exit 1
 }
 command -v tmux >/dev/null || fail "tmux is not installed (scripts/setup installs it)"
