@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -234,11 +235,19 @@ int run_teleop(const TeleopArgs& args) {
   std::string quit_reason;
   bool lost = false;
   double last_paint = -1.0;
+  double paced_offset = 0.0;  ///< --fast: wall time given up to solves [s]
   for (;;) {
-    if (x.stepped()) x.wait_for(0.05);  // --fast: the simulated time runs in this thread
+    if (x.stepped()) {
+      // --fast: the stepped simulation runs in this thread, paced to the wall clock. A late
+      // cycle delays simulated time instead of missing a deadline (no real-time threads), and
+      // a solve the stepped run waits for is caught up by at most 0.5 s (the rest is dropped).
+      const double behind = seconds_since(wall0) - x.now() - paced_offset;
+      if (behind > 0.5) paced_offset += behind - 0.5;
+      if (behind > 0.0) x.wait_for(std::min(behind, 0.05));
+    }
     const double now = seconds_since(wall0);
     if (term) {
-      const teleop::RawTerminal::Input in = term->read(x.stepped() ? 0.0 : 0.05);
+      const teleop::RawTerminal::Input in = term->read(x.stepped() ? 0.005 : 0.05);
       std::vector<teleop::Key> got = keys.feed(in.bytes, now);
       for (teleop::Key k : keys.flush(now)) got.push_back(k);
       for (teleop::Key k : got) {
@@ -258,7 +267,7 @@ int run_teleop(const TeleopArgs& args) {
         lost = true;
       }
     } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::this_thread::sleep_for(std::chrono::milliseconds(x.stepped() ? 5 : 50));
     }
     if (teleop::signals().hangup && quit_reason.empty()) {
       quit_reason = "the terminal hung up (SIGHUP)";
@@ -363,7 +372,9 @@ void add_teleop_command(CLI::App& app) {
       "playing period ends. Deadman: no command for teleop.deadman_s (DDS, default 0.5 s) or\n"
       "teleop.key_deadman_s (keys, default 1 s; keys repeat while held) stops as on Space; so\n"
       "does a terminal that goes away (SIGHUP, end of input; then every drive is quick-stopped).\n"
-      "--headless: no screen, DDS commands only, until SIGINT or SIGTERM.");
+      "--headless: no screen, DDS commands only, until SIGINT or SIGTERM.\n"
+      "--sim --fast: the stepped simulation runs in teleop's thread, paced to the wall clock (a\n"
+      "late cycle delays simulated time instead of missing a deadline: no real-time threads).");
   add_session_options(cmd, args->session);
   cmd->add_flag("--headless", args->headless,
                 "No terminal interface: DDS commands only (a robot computer run as a service)");

@@ -8,7 +8,7 @@ source "$(dirname "$0")/lib.sh"
 : "${STALE_TWIST:?}"
 log="$work/teleop.jsonl"
 
-"$ANGUILLA" teleop --sim --headless --no-cache --log "$log" >"$work/out.txt" 2>"$work/err.txt" &
+"$ANGUILLA" teleop --sim --fast --headless --no-cache --log "$log" >"$work/out.txt" 2>"$work/err.txt" &
 eel=$!
 show() {
   echo "--- stderr:" >&2; tail -30 "$work/err.txt" >&2

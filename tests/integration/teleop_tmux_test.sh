@@ -50,7 +50,7 @@ hold() {
 }
 start() {  # start NAME: teleop in a fresh 100x30 tmux session, its pid in $work/NAME.pid
   tm new-session -d -s t -x 100 -y 30 \
-    "echo \$\$ >'$work/$1.pid'; exec '$ANGUILLA' teleop --sim --no-dds --no-cache \
+    "echo \$\$ >'$work/$1.pid'; exec '$ANGUILLA' teleop --sim --fast --no-dds --no-cache \
        --config '$work/robot.yaml' --log '$work/$1.jsonl' 2>'$work/err_$1.txt'"
   wait_pane "teleop has control" 90
 }
