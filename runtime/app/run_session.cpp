@@ -292,10 +292,11 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
       std::vector<DriveHealth> drives(m.joint_count());
       for (std::size_t j = 0; j < drives.size(); ++j) {
         const can::JointFeedback& f = m.joint(j);
-        drives[j].state = f.power_state ? can::cia402::to_string(*f.power_state)
-                                        : can::to_string(f.phase);
+        drives[j].state =
+            f.power_state ? can::cia402::to_string(*f.power_state) : can::to_string(f.phase);
         drives[j].position = f.position;
-        drives[j].setpoint = j < static_cast<std::size_t>(c.setpoints.size()) ? c.setpoints[j] : 0.0;
+        drives[j].setpoint =
+            j < static_cast<std::size_t>(c.setpoints.size()) ? c.setpoints[j] : 0.0;
         drives[j].heartbeat_lost = f.heartbeat_lost;
         drives[j].missed_syncs = f.missed_syncs;
       }

@@ -2,8 +2,8 @@
 // on rt/<name>/cmd_vel), on the simulated eel or the robot; README "Teleop".
 #include <unistd.h>
 
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -82,8 +82,8 @@ teleop::TeleopView make_view(RunSession& session, const teleop::TeleopController
                          h.gaits.submitted, h.gaits.solved, h.gaits.cache_hits, h.gaits.failed,
                          h.gaits.fallbacks);
   for (const DriveHealth& d : h.drives)
-    v.drives.push_back({short_state(d.state), d.position, d.setpoint, d.heartbeat_lost,
-                        d.missed_syncs});
+    v.drives.push_back(
+        {short_state(d.state), d.position, d.setpoint, d.heartbeat_lost, d.missed_syncs});
   // The supervisor's state: for now the executor's (its state and last error).
   v.supervisor = control::to_string(st.state);
   v.supervisor_reason = st.last_error;
@@ -171,9 +171,9 @@ int run_teleop(const TeleopArgs& args) {
       probe.armed_ns = 0;
       if (RunSession* s = live.load())
         s->log_event({{"t", c.t},
-                     {"event", "latency"},
-                     {"source", probe.source == 2 ? "dds" : "keys"},
-                     {"ms", static_cast<double>(bus::now_ns() - armed) * 1e-6}});
+                      {"event", "latency"},
+                      {"source", probe.source == 2 ? "dds" : "keys"},
+                      {"ms", static_cast<double>(bus::now_ns() - armed) * 1e-6}});
     }
     probe.last = c.setpoints;
   };
@@ -283,7 +283,7 @@ int run_teleop(const TeleopArgs& args) {
       bus::MissionStatusSample ms;
       ms.mission = "teleop";
       ms.primitive = st.kind == control::StepKind::kDrive ? "drive" : "";
-      ms.state = st.state == control::ExecutorState::kFaulted  ? bus::MissionState::kFailed
+      ms.state = st.state == control::ExecutorState::kFaulted   ? bus::MissionState::kFailed
                  : st.state == control::ExecutorState::kRunning ? bus::MissionState::kRunning
                                                                 : bus::MissionState::kIdle;
       ms.last_error = !ts.gate_open ? "teleop refused: " + ts.gate_reason
@@ -311,8 +311,8 @@ int run_teleop(const TeleopArgs& args) {
         const auto lines = ring->last_formatted(1);
         if (!lines.empty()) msg += "  | " + lines.back().substr(0, lines.back().find('\n'));
       }
-      term->paint(teleop::render_screen(make_view(session, teleop, now, p, n, msg),
-                                        term->columns(), term->rows()));
+      term->paint(teleop::render_screen(make_view(session, teleop, now, p, n, msg), term->columns(),
+                                        term->rows()));
     }
   }
   // Stop at once, let the joints be seen held while the body glides, then end.
@@ -342,7 +342,9 @@ int run_teleop(const TeleopArgs& args) {
   summary["drives"] = drives;
   session.log_event(summary);
   const bool faulted = x.status().state == control::ExecutorState::kFaulted && !lost;
-  session.finish(faulted ? "failed" : lost ? "aborted" : "succeeded",
+  session.finish(faulted ? "failed"
+                 : lost  ? "aborted"
+                         : "succeeded",
                  static_cast<std::size_t>(periods), periods);
   std::fprintf(stderr, "anguilla teleop: %s; %llu commands accepted, %llu stops (%llu deadman)\n",
                quit_reason.c_str(), static_cast<unsigned long long>(ts.accepted),

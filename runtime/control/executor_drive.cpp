@@ -56,9 +56,9 @@ gait::GaitQuery drive_query(const Eigen::VectorXd& z0, const DriveCommand& comma
 }
 
 void Executor::set_drive_command(const DriveCommand& command) {
-  for (const auto& [name, v] : {std::pair{"forward", command.forward},
-                                std::pair{"sideways", command.sideways},
-                                std::pair{"turn", command.turn}})
+  for (const auto& [name, v] :
+       {std::pair{"forward", command.forward}, std::pair{"sideways", command.sideways},
+        std::pair{"turn", command.turn}})
     if (!std::isfinite(v))
       throw std::invalid_argument(fmt::format("drive command: {} = {} is not finite", name, v));
   std::lock_guard lock(mutex_);

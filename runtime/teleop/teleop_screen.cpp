@@ -32,7 +32,8 @@ std::vector<std::string> render_screen(const TeleopView& v, int cols, int rows) 
     std::string drives = "drives  ";
     for (std::size_t j = 0; j < v.drives.size(); ++j) {
       const DriveView& d = v.drives[j];
-      drives += fmt::format(" {}:{}{}", j + 1, d.state, d.heartbeat_lost ? " (heartbeat lost)" : "");
+      drives +=
+          fmt::format(" {}:{}{}", j + 1, d.state, d.heartbeat_lost ? " (heartbeat lost)" : "");
     }
     out.push_back(drives);
     out.push_back("faults   " + (v.last_fault.empty() ? std::string("none") : v.last_fault));
@@ -45,16 +46,17 @@ std::vector<std::string> render_screen(const TeleopView& v, int cols, int rows) 
                                           : " (last: " + v.cmd_vel_last_rejection + ")")
                         : std::string("dds      off"));
     out.push_back("");
-    out.push_back(fmt::format(
-        "command  {}  forward {:+.3f} m/s  left {:+.3f} m/s  turn {:+.3f} rad/s",
-        to_string(s.source), s.velocity.forward, s.velocity.left, s.velocity.yaw_rate));
+    out.push_back(
+        fmt::format("command  {}  forward {:+.3f} m/s  left {:+.3f} m/s  turn {:+.3f} rad/s",
+                    to_string(s.source), s.velocity.forward, s.velocity.left, s.velocity.yaw_rate));
     out.push_back(fmt::format("per period  forward {:+.2f} m  sideways {:+.2f} m  turn {:+.2f} rad",
                               s.drive.forward, s.drive.sideways, s.drive.turn));
-    const double left = s.velocity.zero() ? 0.0 : std::max(0.0, s.deadman_s - (v.now - s.last_command_t));
-    out.push_back(fmt::format(
-        "speed level {}/10 (max {:.2f} m/s, {:.2f} rad/s)  deadman {}", s.level,
-        v.max_velocity.forward, v.max_velocity.yaw_rate,
-        s.velocity.zero() ? std::string("idle") : fmt::format("{:.1f} s", left)));
+    const double left =
+        s.velocity.zero() ? 0.0 : std::max(0.0, s.deadman_s - (v.now - s.last_command_t));
+    out.push_back(
+        fmt::format("speed level {}/10 (max {:.2f} m/s, {:.2f} rad/s)  deadman {}", s.level,
+                    v.max_velocity.forward, v.max_velocity.yaw_rate,
+                    s.velocity.zero() ? std::string("idle") : fmt::format("{:.1f} s", left)));
     out.push_back(s.gate_open ? "control  teleop has control"
                               : "control  MISSION RUNNING: teleop refused (" + s.gate_reason + ")");
     out.push_back(fmt::format("stops    {} ({} deadman){}", s.stops, s.deadman_stops,
@@ -68,7 +70,8 @@ std::vector<std::string> render_screen(const TeleopView& v, int cols, int rows) 
   out.resize(std::min(out.size(), n));
   while (out.size() < n) out.emplace_back();
   for (std::string& line : out)
-    if (static_cast<int>(line.size()) > cols) line.resize(static_cast<std::size_t>(std::max(cols, 0)));
+    if (static_cast<int>(line.size()) > cols)
+      line.resize(static_cast<std::size_t>(std::max(cols, 0)));
   return out;
 }
 

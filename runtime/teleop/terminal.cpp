@@ -41,7 +41,8 @@ RawTerminal::RawTerminal() {
     throw std::runtime_error(
         "stdin and stdout must be a terminal (run it in a terminal, or use --headless)");
   if (::tcgetattr(STDIN_FILENO, &saved_) != 0)
-    throw std::runtime_error(fmt::format("cannot read the terminal's mode: {}", std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("cannot read the terminal's mode: {}", std::strerror(errno)));
   termios raw = saved_;
   raw.c_iflag &= ~static_cast<tcflag_t>(BRKINT | ICRNL | INPCK | ISTRIP | IXON);
   raw.c_lflag &= ~static_cast<tcflag_t>(ECHO | ICANON | IEXTEN | ISIG);
@@ -49,7 +50,8 @@ RawTerminal::RawTerminal() {
   raw.c_cc[VMIN] = 0;
   raw.c_cc[VTIME] = 0;
   if (::tcsetattr(STDIN_FILENO, TCSAFLUSH, &raw) != 0)
-    throw std::runtime_error(fmt::format("cannot set the terminal to raw mode: {}", std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("cannot set the terminal to raw mode: {}", std::strerror(errno)));
   raw_ = true;
   write_all("\x1b[?1049h\x1b[?25l");  // alternate screen, cursor hidden
   update_size();

@@ -13,8 +13,8 @@ Velocity DriveLimits::max_velocity() const {
 }
 
 MappedCommand to_drive_command(const Velocity& v, const DriveLimits& limits) {
-  for (const auto& [name, x] :
-       {std::pair{"forward", v.forward}, std::pair{"left", v.left}, std::pair{"yaw_rate", v.yaw_rate}})
+  for (const auto& [name, x] : {std::pair{"forward", v.forward}, std::pair{"left", v.left},
+                                std::pair{"yaw_rate", v.yaw_rate}})
     if (!std::isfinite(x))
       throw std::invalid_argument(fmt::format("velocity {} = {} is not finite", name, x));
   const double T = limits.period_s;

@@ -5,7 +5,8 @@
 /// A velocity command is held for one gait period of T seconds, so it asks the period for
 ///   forward  = linear.x T                 [m]   towards the head,
 ///   sideways = -linear.y T                [m]   towards +y of the middle link's frame (the eel's
-///                                               right: linear.y follows ROS, positive to the left),
+///                                               right: linear.y follows ROS, positive to the
+///                                               left),
 ///   turn     = angular.z T                [rad] counter-clockwise.
 /// Clamped to what the eel can do: each component's reach is `reach_fraction` of what its
 /// primitive's wave does in one period (control::wave_displacement_per_period), and a

@@ -384,6 +384,18 @@ bad "--junit $top is a folder" -- test "$top/none.lua" --junit "$top"
 bad "no such mission file" -- check "$top/none.lua"
 bad "--seed nan" -- check "$top/none.lua" --seed nan
 
+echo "== 10. anguilla teleop: options, the terminal, the robot file's teleop section"
+bad "needs a terminal on stdin and stdout" -- teleop --sim --fast --no-dds
+bad "--headless takes its commands from DDS: it excludes --no-dds" -- teleop --headless --no-dds
+bad "--log: the value is empty" -- teleop --headless --log ''
+bad "--log $top is a folder" -- teleop --headless --log "$top"
+bad "--can and --sim/--fast exclude each other" -- teleop --headless --can vcan0 --sim
+printf 'teleop:\n  deadman_s: 0\n' >"$top/deadman.yaml"
+bad "teleop.deadman_s: must be in [0.05, 60] s (got 0)" -- teleop --headless --config "$top/deadman.yaml"
+printf 'teleop:\n  key_deadman: 1\n' >"$top/key.yaml"
+bad "did you mean teleop.key_deadman_s?" -- teleop --headless --config "$top/key.yaml"
+bad "--fixes nan" -- teleop --headless --fixes nan
+
 [[ -z "$(ls -A "$TMPDIR")" ]] || fail_case "TMPDIR" "left behind: $(ls -A "$TMPDIR")"
 echo "bad input: $cases cases, $failures failures"
 [[ $failures -eq 0 ]]

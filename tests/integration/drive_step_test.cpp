@@ -63,8 +63,8 @@ TEST_F(DriveStep, ForwardPeriodsSwimTowardsTheHeadAndAChangeWaitsForTheBoundary)
   start_drive();
   x().wait_for(1.6 * period_);  // period 0 plays; period 1 is planned at 0.5 T
   ASSERT_EQ(rec_.periods.size(), 2u);
-  // The turn comes while period 1's forward gait is queued to start at the boundary: it is not
-  // played before it; period 2 turns.
+  // The turn comes while period 1 plays (it is not interrupted) and after period 2 was planned
+  // forward: the planned solve is replaced, period 2 turns from its boundary on.
   x().set_drive_command({0.0, 0.0, 0.4});
   x().wait_for(1.2 * period_);
   ASSERT_GE(rec_.periods.size(), 3u);

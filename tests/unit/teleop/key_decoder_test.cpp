@@ -49,7 +49,8 @@ TEST(KeyDecoder, EscapeFollowedByALetterIsEscThenTheLetter) {
 TEST(KeyDecoder, OtherSequencesAreIgnoredAndDoNotSwallowKeys) {
   KeyDecoder d;
   // Ctrl-Up (ESC [ 1 ; 5 A), F5 (ESC [ 1 5 ~), then w.
-  EXPECT_EQ(d.feed("\x1b[1;5A\x1b[15~w", 0.0), (std::vector<Key>{K::kOther, K::kOther, K::kForward}));
+  EXPECT_EQ(d.feed("\x1b[1;5A\x1b[15~w", 0.0),
+            (std::vector<Key>{K::kOther, K::kOther, K::kForward}));
 }
 
 TEST(KeyDecoder, KeyMapNamesEveryKey) {

@@ -37,8 +37,9 @@ TEST(TeleopScreen, ExactlyTheTerminalsSizeAndNoWiderLine) {
 
 TEST(TeleopScreen, ShowsPoseGaitDrivesStateDdsAndKeys) {
   const std::string s = joined(render_screen(view(), 100, 30));
-  for (const char* want : {"x   +1.250 m", "truth", "drive from solved", "3:FAULT", "state    running",
-                           "2 peers", "3 rejected", "Space", "teleop has control"})
+  for (const char* want :
+       {"x   +1.250 m", "truth", "drive from solved", "3:FAULT", "state    running", "2 peers",
+        "3 rejected", "Space", "teleop has control"})
     EXPECT_NE(s.find(want), std::string::npos) << want << "\n" << s;
 }
 
