@@ -131,6 +131,28 @@ class RecordingBackend final : public mission::MissionBackend {
 
 }  // namespace
 
+mission::MissionOptions mission_file_options(const std::string& path,
+                                             const std::vector<std::string>& params) {
+  return mission_options(path, params, false);
+}
+
+bus::MissionStatusSample mission_status_sample(const mission::EngineStatus& e, double progress) {
+  using S = mission::EngineStatus::State;
+  bus::MissionStatusSample m;
+  m.mission = e.mission;
+  m.step = static_cast<std::uint32_t>(e.step + 1);
+  m.primitive = e.primitive;
+  m.progress = progress;
+  m.state = e.state == S::kRunning     ? bus::MissionState::kRunning
+            : e.state == S::kPaused    ? bus::MissionState::kPaused
+            : e.state == S::kSucceeded ? bus::MissionState::kSucceeded
+            : e.state == S::kFailed    ? bus::MissionState::kFailed
+            : e.state == S::kAborted   ? bus::MissionState::kAborted
+                                       : bus::MissionState::kIdle;
+  m.last_error = e.last_error;
+  return m;
+}
+
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options) {
   mission::MissionOptions mo = mission_options(path, params, false);
@@ -144,20 +166,7 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
   // The mission's status (name, step, primitive, state, last error) on rt/<name>/mission/status;
   // the progress of the running step comes from the executor.
   engine.set_status_listener([&sb](const mission::EngineStatus& e) {
-    using S = mission::EngineStatus::State;
-    bus::MissionStatusSample m;
-    m.mission = e.mission;
-    m.step = static_cast<std::uint32_t>(e.step + 1);
-    m.primitive = e.primitive;
-    m.progress = sb.session.executor().status().progress;
-    m.state = e.state == S::kRunning     ? bus::MissionState::kRunning
-              : e.state == S::kPaused    ? bus::MissionState::kPaused
-              : e.state == S::kSucceeded ? bus::MissionState::kSucceeded
-              : e.state == S::kFailed    ? bus::MissionState::kFailed
-              : e.state == S::kAborted   ? bus::MissionState::kAborted
-                                         : bus::MissionState::kIdle;
-    m.last_error = e.last_error;
-    sb.session.publish_status(m);
+    sb.session.publish_status(mission_status_sample(e, sb.session.executor().status().progress));
   });
   // Ctrl-C: abort with a controlled stop; a second one within a second: quick stop. The
   // handler only counts; a watcher thread acts (the engine's calls are not signal-safe).

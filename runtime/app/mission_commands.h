@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "runtime/app/run_session.h"
+#include "runtime/bus/samples.h"
+#include "runtime/mission/mission_types.h"
 
 namespace anguilla::app {
 
@@ -14,5 +16,13 @@ namespace anguilla::app {
 /// when the mission completed).
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options);
+
+/// The options of mission file `path` with `-p name=value` items (checked: the file exists,
+/// each item once and well formed); require() reads scripts/missions/lib.
+mission::MissionOptions mission_file_options(const std::string& path,
+                                             const std::vector<std::string>& params);
+/// The mission status sample (rt/<name>/mission/status) of an engine status.
+bus::MissionStatusSample mission_status_sample(const mission::EngineStatus& status,
+                                               double progress);
 
 }  // namespace anguilla::app

@@ -235,6 +235,10 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
           Eigen::Vector3d(units.length_from_si(f.x), units.length_from_si(f.y), f.theta));
     };
     handlers.on_mission_command = [&s](const bus::MissionCommand& m) {
+      if (s.hooks.on_mission_command) {
+        s.hooks.on_mission_command(m);
+        return;
+      }
       if (!s.executor) return;
       switch (m.kind) {
         case bus::MissionCommandKind::kPause:

@@ -56,6 +56,9 @@ struct RunSessionOptions {
 /// run on the control thread and must only queue, on_cmd_vel on the DDS listener thread.
 struct RunSessionHooks {
   std::function<void(const bus::VelocityCommand&)> on_cmd_vel;  ///< validated rt/<name>/cmd_vel
+  /// Validated rt/<name>/mission/command; when set, it replaces the default (the executor's
+  /// pause, resume, abort), e.g. to pause a mission engine instead.
+  std::function<void(const bus::MissionCommand&)> on_mission_command;
   std::function<void(const control::CycleSample&)> on_cycle;
   std::function<void(const control::PeriodEvent&)> on_period;
   std::function<void(const control::StepResult&)> on_step_end;

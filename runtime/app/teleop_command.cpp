@@ -19,11 +19,16 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
+#include "runtime/app/mission_commands.h"
 #include "runtime/app/run_session.h"
 #include "runtime/bus/bus_time.h"
 #include "runtime/bus/validation.h"
 #include "runtime/control/realtime_priority.h"
+#include "runtime/mission/engine.h"
+#include "runtime/mission/executor_backend.h"
+#include "runtime/mission/transcript.h"
 #include "runtime/teleop/executor_drive_sink.h"
 #include "runtime/teleop/key_decoder.h"
 #include "runtime/teleop/teleop_controller.h"
@@ -39,6 +44,9 @@ namespace {
 struct TeleopArgs {
   RunSessionOptions session;
   bool headless = false;
+  std::string mission;  ///< --mission FILE.lua: runs first; teleop takes over when it pauses or ends
+  std::vector<std::string> params;
+  std::string transcript;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -116,6 +124,16 @@ int run_teleop(const TeleopArgs& args) {
   if (args.headless && o.no_dds)
     throw std::invalid_argument("--headless takes its commands from DDS: it excludes --no-dds");
   check_session_outputs(o);
+  std::optional<mission::MissionOptions> mission_options;
+  if (!args.mission.empty()) {
+    // The mission's waits run the stepped simulation in its own thread; the screen's would
+    // race them.
+    if (o.fast) throw std::invalid_argument("--mission runs in real time: it excludes --fast");
+    mission_options = mission_file_options(args.mission, args.params);
+    if (!args.transcript.empty()) check_output_path("--transcript", args.transcript);
+  } else if (!args.params.empty() || !args.transcript.empty()) {
+    throw std::invalid_argument("-p and --transcript need --mission FILE.lua");
+  }
   // The screen owns the terminal: log lines go to a ring buffer (the last one is shown, all
   // are printed once the terminal is restored).
   std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> ring;
@@ -182,6 +200,28 @@ int run_teleop(const TeleopArgs& args) {
     last_period = p;
     ++periods;
   };
+  // DDS mission commands act on the mission (so a DDS pause hands the eel to teleop too).
+  std::atomic<mission::MissionEngine*> mission_engine{nullptr};
+  hooks.on_mission_command = [&](const bus::MissionCommand& m) {
+    mission::MissionEngine* e = mission_engine.load();
+    RunSession* s = live.load();
+    if (e == nullptr) {  // no mission: the executor's own (as anguilla run)
+      if (s == nullptr) return;
+      if (m.kind == bus::MissionCommandKind::kPause) s->executor().pause();
+      if (m.kind == bus::MissionCommandKind::kResume) s->executor().resume();
+      if (m.kind == bus::MissionCommandKind::kAbort)
+        s->executor().abort(m.reason.empty() ? "DDS mission command" : m.reason);
+      return;
+    }
+    if (m.kind == bus::MissionCommandKind::kPause) e->request_pause();
+    if (m.kind == bus::MissionCommandKind::kResume) {
+      if (teleop::TeleopController* t = controller.load())
+        t->stop("the mission resumed", teleop::CommandSource::kDds, seconds_since(wall0));
+      e->request_resume();
+    }
+    if (m.kind == bus::MissionCommandKind::kAbort)
+      e->request_abort(m.reason.empty() ? "DDS mission command" : m.reason);
+  };
   RunSession session(o, hooks);
   control::Executor& x = session.executor();
   const config::RobotConfig& cfg = session.config();
@@ -221,6 +261,40 @@ int run_teleop(const TeleopArgs& args) {
   controller = &teleop;
   live = &session;
 
+  // The mission (--mission): teleop is refused while it runs, takes over while it is paused
+  // (P, or a DDS mission command) and after it ended (executor.h: a drive step takes over
+  // from a paused step; resume() hands the eel back).
+  std::unique_ptr<mission::Transcript> transcript;
+  std::unique_ptr<mission::ExecutorBackend> backend;
+  std::unique_ptr<mission::MissionEngine> engine;
+  std::thread mission_thread;
+  std::atomic<bool> mission_done{false};
+  mission::MissionOutcome mission_outcome;
+  if (mission_options) {
+    if (!args.transcript.empty())
+      transcript = std::make_unique<mission::Transcript>(args.transcript);
+    backend = std::make_unique<mission::ExecutorBackend>(
+        x, [&session, &x](const std::string& level, const std::string& text) {
+          session.log_event(
+              {{"t", x.now()}, {"event", "log"}, {"level", level}, {"text", text}});
+        });
+    engine = std::make_unique<mission::MissionEngine>(*mission_options, *backend, transcript.get());
+    mission_engine = engine.get();
+    mission_thread = std::thread([&] {
+      mission_outcome = engine->run();
+      mission_done = true;
+    });
+  }
+  struct JoinMission {  // on every way out (an exception too): the mission ends first
+    std::unique_ptr<mission::MissionEngine>& engine;
+    std::thread& thread;
+    ~JoinMission() {
+      if (!thread.joinable()) return;
+      engine->request_abort("teleop ended");
+      thread.join();
+    }
+  } join_mission{engine, mission_thread};
+
   // The screen thread takes the executor's lock (status, latest sample) several times a
   // second; preempted while holding it by ordinary processes on a loaded machine, it would
   // stall the SCHED_FIFO control loop behind it (std::mutex has no priority inheritance). A
@@ -255,6 +329,16 @@ int run_teleop(const TeleopArgs& args) {
           quit_reason = "quit (Esc or Ctrl-C)";
           break;
         }
+        if (k == teleop::Key::kMission && engine && !mission_done) {
+          const auto state = engine->status().state;
+          if (state == mission::EngineStatus::State::kPaused) {
+            teleop.stop("the mission resumed", teleop::CommandSource::kKeys, now);
+            engine->request_resume();
+          } else if (state == mission::EngineStatus::State::kRunning) {
+            engine->request_pause();
+          }
+          continue;
+        }
         const bool from_rest = teleop.state().velocity.zero();
         const auto e = teleop.key(k, now);
         if (e && !e->stop && !e->drive.zero() && from_rest && probe.armed_ns == 0) {
@@ -276,8 +360,30 @@ int run_teleop(const TeleopArgs& args) {
     if (teleop::signals().interrupted && quit_reason.empty()) quit_reason = "SIGINT or SIGTERM";
     if (!quit_reason.empty()) break;
     teleop.tick(now);
-    // Mission status on DDS: teleop has the eel (a drive step runs) or waits for commands.
-    {
+    // The mission gate, and the mission status on DDS: the mission's while it runs or is
+    // paused (saying who has the eel), teleop's after it ended or without one.
+    std::optional<bus::MissionStatusSample> mission_status;
+    if (engine) {
+      const mission::EngineStatus e = engine->status();
+      using S = mission::EngineStatus::State;
+      const std::string name = e.mission.empty() ? args.mission : e.mission;
+      if (mission_done || (e.state != S::kRunning && e.state != S::kPaused && e.state != S::kIdle)) {
+        teleop.set_gate(true, "mission " + name + " ended (" + mission::to_string(e.state) + ")",
+                        now);
+      } else if (e.state == S::kPaused) {
+        teleop.set_gate(true, "mission " + name + " paused (P resumes it)", now);
+        mission_status = mission_status_sample(e, x.status().progress);
+        mission_status->last_error = "paused: teleop has control";
+      } else {
+        teleop.set_gate(false, "mission " + name + " running; P pauses it", now);
+        mission_status = mission_status_sample(e, x.status().progress);
+        if (mission_status->last_error.empty())
+          mission_status->last_error = "teleop refused while the mission runs";
+      }
+    }
+    if (mission_status) {
+      session.publish_status(*mission_status);
+    } else {
       const control::ExecutorStatus st = x.status();
       const teleop::TeleopState ts = teleop.state();
       bus::MissionStatusSample ms;
@@ -286,9 +392,9 @@ int run_teleop(const TeleopArgs& args) {
       ms.state = st.state == control::ExecutorState::kFaulted   ? bus::MissionState::kFailed
                  : st.state == control::ExecutorState::kRunning ? bus::MissionState::kRunning
                                                                 : bus::MissionState::kIdle;
-      ms.last_error = !ts.gate_open ? "teleop refused: " + ts.gate_reason
-                      : st.state == control::ExecutorState::kFaulted ? st.last_error
-                                                                     : "teleop has control";
+      ms.last_error = st.state == control::ExecutorState::kFaulted ? st.last_error
+                      : engine ? "teleop has control: " + ts.gate_reason
+                               : "teleop has control";
       session.publish_status(ms);
     }
     const bool resized = teleop::signals().resized.exchange(false);
@@ -321,6 +427,16 @@ int run_teleop(const TeleopArgs& args) {
   teleop.stop(quit_reason, teleop::CommandSource::kKeys, seconds_since(wall0));
   term.reset();
   teleop::restore_default_signals();
+  if (engine) {
+    if (!mission_done) engine->request_abort("teleop quit: " + quit_reason);
+    mission_thread.join();
+    mission_engine = nullptr;
+    session.log_event({{"t", x.now()},
+                       {"event", "mission_end"},
+                       {"status", mission::to_string(mission_outcome.status)},
+                       {"reason", mission_outcome.reason},
+                       {"where", mission_outcome.where}});
+  }
   x.wait_for(1.0);
   if (lost) {
     // The operator is gone: every drive is stopped (quick stop), not only held.
@@ -380,6 +496,17 @@ void add_teleop_command(CLI::App& app) {
   add_session_options(cmd, args->session);
   cmd->add_flag("--headless", args->headless,
                 "No terminal interface: DDS commands only (a robot computer run as a service)");
+  cmd->add_option("--mission", args->mission,
+                  "Run this Lua mission first: teleop is refused while it runs and takes over "
+                  "while it is paused (P) or after it ended (real time only)")
+      ->check(CLI::Validator(
+          [](std::string& v) { return v.empty() ? std::string("the value is empty") : std::string(); },
+          "NOT EMPTY"));
+  cmd->add_option("-p,--param", args->params, "A mission parameter name=value (repeat)");
+  cmd->add_option("--transcript", args->transcript, "Write the mission transcript (JSON lines)")
+      ->check(CLI::Validator(
+          [](std::string& v) { return v.empty() ? std::string("the value is empty") : std::string(); },
+          "NOT EMPTY"));
   cmd->callback([args] {
     const int code = run_teleop(*args);
     if (code != 0) throw CLI::RuntimeError(code);

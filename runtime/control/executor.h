@@ -34,6 +34,17 @@
 /// estimate with its remaining periods; abort(reason): the step ends aborted, the shape
 /// straightens at limited speed and the joints are held. quick_stop(reason): every drive at
 /// once (a fault, a second Ctrl-C).
+///
+/// A drive step (teleop, step.h) plays one-period gaits back to back, each towards the
+/// displacement of the drive command current when the period is planned (replan_fraction into
+/// the period before; the first period at once). A command that changes after that replaces
+/// the planned solve while at least drive_resubmit_lead remains before the period boundary
+/// (stepped runs: always), so a change takes effect at the next boundary, with the blended,
+/// continuous joint motion of any gait change. A zero command ends the step when the playing
+/// period ends; halt_drive() ends it at once, joints held where they are.
+/// A drive step queued while another step is paused takes over from it (teleop during a paused
+/// mission): the paused step is set aside and the drive step runs; resume() halts the drive
+/// step and resumes the paused one from the estimate; abort() and a fault end both.
 
 #include <atomic>
 #include <condition_variable>
@@ -229,6 +240,11 @@ class Executor {
   void begin_drive(Active& a, double start);
   void advance_drive(Active& a);
   void schedule_drive_period(Active& a, const DriveCommand& command, std::uint64_t seq);
+  /// A paused active step and a drive step first in the queue: the drive step takes over.
+  void take_over_paused();
+  /// Halts a drive step that took over (ended aborted "stopped: <why>") and makes the paused
+  /// step it took over from active again (still paused). No-op without one.
+  void restore_suspended(const std::string& why);
   void schedule_period(Active& a);
   void finish(Active& a, StepOutcome outcome, const std::string& reason);
   Pose2 estimate_pose() const;
@@ -249,6 +265,7 @@ class Executor {
   double t_ = 0.0;        ///< run time of the current cycle
   std::unique_ptr<SetpointTimeline> timeline_;
   std::unique_ptr<Active> active_;
+  std::unique_ptr<Active> suspended_;  ///< a paused step a drive step took over from
   Eigen::VectorXd z_nominal_;  ///< open loop: the planning model's own state
   double t_nominal_ = 0.0;
   Eigen::VectorXd last_setpoint_, last_setpoint_velocity_;

@@ -220,4 +220,30 @@ void Executor::advance_drive(Active& a) {
   if (!a.ticket && !playing) finish(a, StepOutcome::kSucceeded, "");
 }
 
+void Executor::take_over_paused() {
+  if (suspended_) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (requests_.empty() || requests_.front().second.kind != StepKind::kDrive) return;
+  }
+  suspended_ = std::move(active_);
+  take_requests();
+}
+
+void Executor::restore_suspended(const std::string& why) {
+  if (!suspended_) return;
+  if (active_) {
+    timeline_->hold_at(t_ + period_s_);
+    if (active_->ticket) gaits_.cancel(*active_->ticket);
+    active_->ticket.reset();
+    finish(*active_, StepOutcome::kAborted, "stopped: " + why);
+  }
+  active_ = std::move(suspended_);
+  std::lock_guard lock(mutex_);
+  status_.state = ExecutorState::kPaused;
+  status_.step = active_->id;
+  status_.step_label = active_->request.label;
+  status_.kind = active_->request.kind;
+}
+
 }  // namespace anguilla::control

@@ -266,6 +266,7 @@ void Executor::advance(Active& a) {
   }
   switch (a.phase) {
     case Active::Phase::kPaused:
+      take_over_paused();  // a drive step queued behind a paused step runs meanwhile
       return;
     case Active::Phase::kTimed: {
       std::lock_guard lock(mutex_);
@@ -396,6 +397,11 @@ void Executor::finish(Active& a, StepOutcome outcome, const std::string& reason)
   }
   changed_.notify_all();
   if (observer_.on_step_end) observer_.on_step_end(r);
+  // A fault also ends the step a drive step took over from (executor_drive.cpp).
+  if (faulted_ && suspended_) {
+    active_ = std::move(suspended_);
+    finish(*active_, outcome, reason);
+  }
 }
 
 void Executor::apply_command(Command command, const std::string& reason) {
@@ -425,6 +431,7 @@ void Executor::apply_command(Command command, const std::string& reason) {
       }
       return;
     case Command::kResume:
+      restore_suspended("the paused step resumed");
       if (!active_ || active_->phase != Active::Phase::kPaused) return;
       if (active_->request.kind == StepKind::kHold || active_->request.kind == StepKind::kStop) {
         finish(*active_, StepOutcome::kSucceeded, "");
@@ -433,6 +440,7 @@ void Executor::apply_command(Command command, const std::string& reason) {
       begin(*active_);
       return;
     case Command::kAbort: {
+      restore_suspended("aborted: " + reason);
       if (active_) {
         timeline_->hold_at(t_sp);
         finish(*active_, StepOutcome::kAborted, "aborted: " + reason);

@@ -24,6 +24,8 @@ const char* to_string(Key key) {
       return "stop";
     case Key::kQuit:
       return "quit";
+    case Key::kMission:
+      return "mission";
     case Key::kOther:
       return "other";
   }
@@ -36,7 +38,7 @@ const std::vector<std::string>& key_map_lines() {
       "A / Left    turn left        D / Right   turn right",
       "Q           parallel left    E           parallel right",
       "+ / -       speed up / down  Space       stop at once (joints held)",
-      "Esc, Ctrl-C stop and quit    (hold a key: it repeats; released, the deadman stops)",
+      "Esc, Ctrl-C stop and quit    P           pause / resume the mission (--mission)",
   };
   return lines;
 }
@@ -71,6 +73,9 @@ Key plain(char c) {
       return Key::kSlower;
     case ' ':
       return Key::kStop;
+    case 'p':
+    case 'P':
+      return Key::kMission;
     case 0x03:  // Ctrl-C in raw mode
       return Key::kQuit;
     default:

@@ -7,6 +7,7 @@
 ///   Q                parallel left   E               parallel right
 ///   + (or =)         faster          - (or _)        slower
 ///   space            stop at once    Esc, Ctrl-C     stop and quit
+///   P                pause / resume the mission (anguilla teleop --mission)
 /// Letters in either case. Arrows come as ESC [ A..D or ESC O A..D (application cursor mode);
 /// a lone ESC is Esc only once no byte has followed it for `escape_timeout_s` (flush()), so an
 /// arrow split across two reads is still an arrow. Other bytes and sequences are kOther.
@@ -32,6 +33,7 @@ enum class Key {
   kSlower,
   kStop,
   kQuit,
+  kMission,
   kOther
 };
 const char* to_string(Key key);

@@ -118,6 +118,7 @@ std::optional<CommandEvent> TeleopController::key(Key key, double now) {
       case Key::kQuit:
         e = stop_locked("quit", CommandSource::kKeys, "quit", now);
         break;
+      case Key::kMission:  // the app's (the mission engine's pause and resume)
       case Key::kOther:
         return std::nullopt;
     }

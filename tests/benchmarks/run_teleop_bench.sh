@@ -14,7 +14,7 @@ anguilla="$build/bin/anguilla"
 tmp=$(mktemp -d)
 sock="$tmp/tmux.sock"
 tm() { tmux -S "$sock" -f /dev/null "$@"; }
-trap 'tm kill-server 2>/dev/null || true; rm -rf "$tmp"' EXIT
+trap 'tm kill-server 2>/dev/null || true; [[ -n "${KEEP:-}" ]] || rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
 echo "== teleop latency, $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg), $trials trials each"
 
@@ -45,7 +45,7 @@ for _ in \$(seq $trials); do
   sleep 2.0
 done
 kill -TERM \$eel
-wait \$eel
+wait \$eel || echo "teleop (dds) exited with \$? (see its faults below)"
 DDS
 "$top/tests/dds/in_netns.sh" bash "$tmp/dds.sh"
 
@@ -59,6 +59,9 @@ for path in sys.argv[1:]:
     lat = [e["ms"] for e in ev if e["event"] == "latency"]
     src = next((e["source"] for e in ev if e["event"] == "latency"), "?")
     s = [e for e in ev if e["event"] == "summary"][-1]
+    faults = [e["reason"] for e in ev if e["event"] == "fault"]
+    if faults:
+        print(f"  ({src}: the run faulted: {faults[0]}; the figures cover the part before it)")
     print(f"  {src:4s} -> first changed setpoint: median {pct(lat, 0.5):6.1f} ms, p99 {pct(lat, 0.99):6.1f} ms "
           f"({len(lat)} starts; {s['fallbacks']} fallbacks, {s['deadline_misses']} deadline misses)")
     solves = [e["solve_ms"] for e in ev if e["event"] == "period" and e["source"] == "solved"]

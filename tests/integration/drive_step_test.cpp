@@ -165,6 +165,78 @@ TEST_F(DriveStep, NonFiniteCommandIsRefusedNamingIt) {
   }
 }
 
+TEST_F(DriveStep, TakesOverFromAPausedStepAndHandsBackOnResume) {
+  control::StepRequest forward;
+  forward.kind = StepKind::kForward;
+  forward.amount = 1.0;
+  forward.periods = 2;
+  forward.label = "mission forward";
+  const std::uint64_t mission_step = x().start_step(forward);
+  x().wait_for(0.5 * period_);
+  x().pause();
+  x().wait_for(0.5);
+  const std::size_t before = rec_.periods.size();
+  x().set_drive_command({0.0, 0.0, 0.3});
+  const std::uint64_t drive = start_drive();
+  x().wait_for(1.2 * period_);
+  // The drive step runs while the forward step waits, paused.
+  ASSERT_GT(rec_.periods.size(), before);
+  EXPECT_EQ(rec_.periods[before].kind, StepKind::kDrive);
+  EXPECT_FALSE(x().result(mission_step));
+  EXPECT_EQ(x().status().kind, StepKind::kDrive);
+  // Resume: the drive step is stopped, the forward step goes on and ends.
+  x().resume();
+  x().wait_for(0.1);
+  const auto d = x().result(drive);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->outcome, control::StepOutcome::kAborted);
+  EXPECT_EQ(d->reason, "stopped: the paused step resumed");
+  std::optional<control::StepResult> m;
+  for (int k = 0; k < 100 && !m; ++k) m = x().wait(mission_step, 1.0);
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->outcome, control::StepOutcome::kAborted) << m->reason;
+  EXPECT_EQ(rec_.periods.back().kind, StepKind::kForward);
+}
+
+TEST_F(DriveStep, AbortEndsBothTheDriveAndTheStepItTookOverFrom) {
+  control::StepRequest hold;
+  hold.kind = StepKind::kHold;
+  hold.amount = 100.0;
+  const std::uint64_t held = x().start_step(hold);
+  x().wait_for(0.2);
+  x().pause();
+  x().set_drive_command({0.5, 0.0, 0.0});
+  const std::uint64_t drive = start_drive();
+  x().wait_for(1.0);
+  EXPECT_EQ(x().status().kind, StepKind::kDrive);
+  x().abort("test");
+  x().wait_for(0.1);
+  const auto d = x().result(drive), h = x().result(held);
+  ASSERT_TRUE(d && h);
+  EXPECT_EQ(d->outcome, control::StepOutcome::kAborted);
+  EXPECT_EQ(h->outcome, control::StepOutcome::kAborted);
+  EXPECT_EQ(h->reason, "aborted: test");
+}
+
+TEST_F(DriveStep, FaultEndsBothTheDriveAndTheStepItTookOverFrom) {
+  control::StepRequest hold;
+  hold.kind = StepKind::kHold;
+  hold.amount = 100.0;
+  const std::uint64_t held = x().start_step(hold);
+  x().wait_for(0.2);
+  x().pause();
+  x().set_drive_command({0.5, 0.0, 0.0});
+  const std::uint64_t drive = start_drive();
+  x().wait_for(1.0);
+  x().quick_stop("test fault");
+  x().wait_for(0.1);
+  const auto d = x().result(drive), h = x().result(held);
+  ASSERT_TRUE(d && h);
+  EXPECT_EQ(d->outcome, control::StepOutcome::kFailed);
+  EXPECT_EQ(h->outcome, control::StepOutcome::kFailed);
+  EXPECT_NE(h->reason.find("test fault"), std::string::npos) << h->reason;
+}
+
 TEST(DriveQuery, TargetIsTheDisplacementInTheStartsBodyFrame) {
   // theta = pi/2: the body frame's x is the world's +y, so the head (-x) points to -y and the
   // eel's right (+y of the frame) to world -x.

@@ -15,6 +15,7 @@ TEST(KeyDecoder, LettersInEitherCase) {
                               K::kParallelLeft, K::kParallelRight, K::kParallelRight, K::kFaster,
                               K::kFaster, K::kSlower, K::kSlower, K::kStop}));
   EXPECT_EQ(d.feed("x", 0.0), std::vector<Key>{K::kOther});
+  EXPECT_EQ(d.feed("pP", 0.0), (std::vector<Key>{K::kMission, K::kMission}));
   EXPECT_EQ(d.feed("\x03", 0.0), std::vector<Key>{K::kQuit});
 }
 
@@ -57,7 +58,7 @@ TEST(KeyDecoder, KeyMapNamesEveryKey) {
   std::string all;
   for (const std::string& l : key_map_lines()) all += l + "\n";
   for (const char* k : {"W", "Up", "S", "Down", "A", "Left", "D", "Right", "Q", "E", "+", "-",
-                        "Space", "Esc", "Ctrl-C"})
+                        "Space", "Esc", "Ctrl-C", "P"})
     EXPECT_NE(all.find(k), std::string::npos) << k;
 }
 
