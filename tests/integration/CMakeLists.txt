@@ -38,3 +38,9 @@ anguilla_add_test(drive_step_test
 anguilla_add_test(teleop_tmux_test
   SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/teleop_tmux_test.sh ARGS $<TARGET_FILE:anguilla>
   LABELS integration TIMEOUT 300)
+# `anguilla teleop --mission` (real time): refused while the mission runs, drives while it is
+# paused, hands it back; skipped (77) when the host starves the real-time simulation.
+anguilla_add_test(teleop_mission_tmux_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/teleop_mission_tmux_test.sh ARGS $<TARGET_FILE:anguilla>
+  LABELS integration TIMEOUT 400)
+set_tests_properties(teleop_mission_tmux_test PROPERTIES SKIP_RETURN_CODE 77)
