@@ -491,6 +491,8 @@ void add_teleop_command(CLI::App& app) {
       "teleop.key_deadman_s (keys, default 1 s; keys repeat while held) stops as on Space; so\n"
       "does a terminal that goes away (SIGHUP, end of input; then every drive is quick-stopped).\n"
       "--headless: no screen, DDS commands only, until SIGINT or SIGTERM.\n"
+      "--mission FILE.lua: the mission runs first; keys and cmd_vel are refused while it runs,\n"
+      "accepted while it is paused (P, or a DDS mission command) and after it ended.\n"
       "--sim --fast: the stepped simulation runs in teleop's thread, paced to the wall clock (a\n"
       "late cycle delays simulated time instead of missing a deadline: no real-time threads).");
   add_session_options(cmd, args->session);

@@ -395,6 +395,10 @@ bad "teleop.deadman_s: must be in [0.05, 60] s (got 0)" -- teleop --headless --c
 printf 'teleop:\n  key_deadman: 1\n' >"$top/key.yaml"
 bad "did you mean teleop.key_deadman_s?" -- teleop --headless --config "$top/key.yaml"
 bad "--fixes nan" -- teleop --headless --fixes nan
+bad "--mission runs in real time: it excludes --fast" -- teleop --sim --fast --mission "$top/none.lua"
+bad "no such mission file" -- teleop --headless --mission "$top/none.lua"
+bad "-p and --transcript need --mission FILE.lua" -- teleop --headless -p side=1
+bad "--mission: the value is empty" -- teleop --headless --mission ''
 
 [[ -z "$(ls -A "$TMPDIR")" ]] || fail_case "TMPDIR" "left behind: $(ls -A "$TMPDIR")"
 echo "bad input: $cases cases, $failures failures"
