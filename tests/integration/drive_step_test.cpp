@@ -237,6 +237,28 @@ TEST_F(DriveStep, FaultEndsBothTheDriveAndTheStepItTookOverFrom) {
   EXPECT_NE(h->reason.find("test fault"), std::string::npos) << h->reason;
 }
 
+TEST_F(DriveStep, StartsAndStopsInQuickSuccessionStayWithinTheJointLimits) {
+  // An operator tapping keys: drives of every kind halted at any phase and restarted soon
+  // after. Every setpoint is checked against the limits by the control loop (a fault if not).
+  const DriveCommand commands[] = {{0.8, 0, 0},   {0, 0, 0.4},  {0, -0.6, 0}, {-0.7, 0, 0},
+                                   {0.5, 0, 0.2}, {0, 0.5, -0.3}, {1.2, 0, 0},  {0, 0, -0.45}};
+  const double run_for[] = {0.3, 2.0, 3.7, 0.9, 5.1, 1.4, 4.4, 2.6};
+  const double rest_for[] = {0.05, 0.3, 0.1, 0.6, 0.02, 0.2, 0.4, 0.1};
+  for (int k = 0; k < 8; ++k) {
+    SCOPED_TRACE(k);
+    x().set_drive_command(commands[k]);
+    start_drive();
+    x().wait_for(run_for[k]);
+    x().halt_drive("tap");
+    x().set_drive_command({});
+    x().wait_for(rest_for[k]);
+    ASSERT_NE(x().status().state, control::ExecutorState::kFaulted) << x().status().last_error;
+  }
+  x().wait_for(1.0);
+  EXPECT_NE(x().status().state, control::ExecutorState::kFaulted) << x().status().last_error;
+  EXPECT_EQ(x().counters().faults, 0u);
+}
+
 TEST(DriveQuery, TargetIsTheDisplacementInTheStartsBodyFrame) {
   // theta = pi/2: the body frame's x is the world's +y, so the head (-x) points to -y and the
   // eel's right (+y of the frame) to world -x.
