@@ -106,6 +106,7 @@ void Executor::bring_up() {
   timeline_ = std::make_unique<SetpointTimeline>(r, 0.0, options_.units);
   last_setpoint_ = r;
   last_setpoint_velocity_ = Eigen::VectorXd::Zero(s);
+  last_setpoint_time_ = period_s_;
   next_fix_time_ = 0.0;
   tracker_ = options_.tracker.rate_hz > 0.0 && joints_.truth()
                  ? std::make_unique<sim::SimulatedTracker>(tracker_options())
@@ -427,7 +428,10 @@ void Executor::cycle() {
 
   // 4. Limits: every setpoint is checked before it is sent.
   if (!faulted_) {
-    const Eigen::VectorXd acc = dv / period_s_;
+    // Over the time since the last setpoint was sampled: after a late cycle (a real-time loop
+    // starved for a few periods) the change spans several periods, not one.
+    const double dt_sp = std::max(period_s_, t_sp - last_setpoint_time_);
+    const Eigen::VectorXd acc = dv / dt_sp;
     for (int j = 0; j < s && !faulted_; ++j)
       if (auto why = options_.limits.violation(j, t_sp, sp.position[j], sp.velocity[j], acc[j]))
         fault("setpoint outside the joint limits: " + *why);
@@ -466,6 +470,7 @@ void Executor::cycle() {
   sample.setpoint_velocities = sp.velocity;
   last_setpoint_ = sp.position;
   last_setpoint_velocity_ = sp.velocity;
+  last_setpoint_time_ = t_sp;
   {
     std::lock_guard lock(mutex_);
     ++counters_.cycles;

@@ -29,6 +29,8 @@ const char* to_string(StepKind kind) {
       return "hold";
     case StepKind::kStop:
       return "stop";
+    case StepKind::kDrive:
+      return "drive";
   }
   return "?";
 }
@@ -162,6 +164,9 @@ void Executor::begin(Active& a) {
       a.phase = Active::Phase::kTimed;
       a.t_end = timeline_->append_hold(a.request.amount, start);
       return;
+    case StepKind::kDrive:
+      begin_drive(a, start);
+      return;
     case StepKind::kStop: {
       a.phase = Active::Phase::kTimed;
       const Eigen::VectorXd from = timeline_->sample(start).position;
@@ -255,8 +260,13 @@ void Executor::advance(Active& a) {
     finish(a, StepOutcome::kFailed, fmt::format("timeout after {:g} s", *a.request.timeout));
     return;
   }
+  if (a.request.kind == StepKind::kDrive) {
+    advance_drive(a);
+    return;
+  }
   switch (a.phase) {
     case Active::Phase::kPaused:
+      take_over_paused();  // a drive step queued behind a paused step runs meanwhile
       return;
     case Active::Phase::kTimed: {
       std::lock_guard lock(mutex_);
@@ -388,6 +398,11 @@ void Executor::finish(Active& a, StepOutcome outcome, const std::string& reason)
   }
   changed_.notify_all();
   if (observer_.on_step_end) observer_.on_step_end(r);
+  // A fault also ends the step a drive step took over from (executor_drive.cpp).
+  if (faulted_ && suspended_) {
+    active_ = std::move(suspended_);
+    finish(*active_, outcome, reason);
+  }
 }
 
 void Executor::apply_command(Command command, const std::string& reason) {
@@ -411,6 +426,7 @@ void Executor::apply_command(Command command, const std::string& reason) {
       timeline_ = std::make_unique<SetpointTimeline>(r, t_, options_.units);
       last_setpoint_ = r;
       last_setpoint_velocity_.setZero();
+      last_setpoint_time_ = t_ + period_s_;
       master_.set_target_positions(std::span<const double>(r.data(), r.size()));
       // Faults reset and every drive switched off first; enable() only once no drive still
       // reports operation enabled (advance_recovery), so a statusword in flight from the stop
@@ -446,6 +462,7 @@ void Executor::apply_command(Command command, const std::string& reason) {
       }
       return;
     case Command::kResume:
+      restore_suspended("the paused step resumed");
       if (!active_ || active_->phase != Active::Phase::kPaused) return;
       if (active_->request.kind == StepKind::kHold || active_->request.kind == StepKind::kStop) {
         finish(*active_, StepOutcome::kSucceeded, "");
@@ -454,6 +471,7 @@ void Executor::apply_command(Command command, const std::string& reason) {
       begin(*active_);
       return;
     case Command::kAbort: {
+      restore_suspended("aborted: " + reason);
       if (active_) {
         timeline_->hold_at(t_sp);
         finish(*active_, StepOutcome::kAborted, "aborted: " + reason);
