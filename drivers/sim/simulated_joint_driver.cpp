@@ -1,5 +1,6 @@
 #include "drivers/sim/simulated_joint_driver.h"
 
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -13,6 +14,9 @@ using can::Nanoseconds;
 
 void SimulatedJointDriverConfig::validate() const {
   body.validate();
+  if (!(std::isfinite(seconds_per_unit) && seconds_per_unit > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "simulated joint driver: seconds_per_unit {} must be finite and > 0", seconds_per_unit));
   if (static_cast<int>(node_ids.size()) != body.shape_dim())
     throw std::invalid_argument(fmt::format("simulated joint driver: {} node ids for {} joints",
                                             node_ids.size(), body.shape_dim()));
@@ -77,7 +81,7 @@ void SimulatedJointDriver::advance(Nanoseconds now) {
   const double dt = std::chrono::duration<double>(config_.servo_period).count();
   for (SimulatedDrive& d : drives_) d.step(now, dt, out_);
   read_positions(positions_);  // reused buffer: no allocation per servo step
-  eel_.step(dt, positions_);
+  eel_.step(dt / config_.seconds_per_unit, positions_);
   flush();
   ++steps_;
 }

@@ -24,11 +24,11 @@
 #include <vector>
 
 #include "drivers/can/can_channel.h"
-#include "runtime/clock/clock.h"
 #include "drivers/can/joint_scaling.h"
 #include "drivers/sim/servo_axis.h"
 #include "drivers/sim/simulated_drive.h"
 #include "drivers/sim/simulated_eel.h"
+#include "runtime/clock/clock.h"
 
 namespace anguilla::sim {
 
@@ -40,6 +40,9 @@ struct SimulatedJointDriverConfig {
   model::EelParameters body = default_plant_parameters();
   can::Nanoseconds servo_period{1'000'000};  ///< 1 ms
   std::uint64_t seed = 1;                    ///< encoder noise draws (per drive: seed + k)
+  /// Seconds per model time unit of `body` (runtime/model/units.h): the body is integrated in
+  /// model time, dt / seconds_per_unit per servo period; its poses are in model lengths.
+  double seconds_per_unit = 1.0;
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
 };

@@ -269,6 +269,7 @@ sim::SimulatedJointDriverConfig sim_driver_config(const RobotConfig& config) {
   s.body.mu_par = config.sim.mu_par;
   s.servo_period = ns(config.sim.servo_period_s);
   s.seed = config.sim.seed;
+  s.seconds_per_unit = config.units.seconds_per_unit;
   s.validate();
   return s;
 }

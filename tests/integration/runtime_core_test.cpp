@@ -198,6 +198,35 @@ TEST_F(RuntimeCore, ASolverStarvedOfTimeStillSwimsAndReportsEveryFallback) {
   EXPECT_LT(end["truth"][0].get<double>(), -1.0);
 }
 
+// Similarity: a robot whose model unit is 0.5 m and 2 s (and whose gait period is 2 T in SI)
+// swims the same motion as REEL II scaled by 0.5 in length and 2 in time. The simulated plant
+// integrates in model time (dt / seconds_per_unit): were it stepped in SI seconds the scaled
+// robot would move twice as fast as its plan and miss by metres.
+TEST_F(RuntimeCore, AScaledRobotSwimsTheScaledMotion) {
+  const RunRecord unit = run(options("unit.jsonl"), {"forward:2.0", "turn:90deg"});
+  app::RunSessionOptions o = options("scaled.jsonl");
+  o.config_path = write_config("scaled.yaml",
+                               "units: {metres_per_unit: 0.5, seconds_per_unit: 2.0}\n"
+                               "gait: {period_s: 12.566370614359172}\n");
+  const RunRecord scaled = run(o, {"forward:1.0", "turn:90deg"});
+  ASSERT_EQ(unit.exit_code, 0);
+  ASSERT_EQ(scaled.exit_code, 0);
+  const auto a = unit.of("step_end"), b = scaled.of("step_end");
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a[k]["periods"], b[k]["periods"]) << "step " << k + 1;
+    for (int i = 0; i < 2; ++i)  // positions: half (0.05 m: the control rate is 200 Hz in SI
+                                 // for both, so twice as many cycles per model period)
+      EXPECT_NEAR(b[k]["truth"][i].get<double>(), 0.5 * a[k]["truth"][i].get<double>(), 0.05)
+          << "step " << k + 1 << " axis " << i;
+    EXPECT_NEAR(b[k]["truth"][2].get<double>(), a[k]["truth"][2].get<double>(), 0.05);
+  }
+  const double t_unit = unit.of("summary").at(0)["sim_s"],
+               t_scaled = scaled.of("summary").at(0)["sim_s"];
+  EXPECT_NEAR(t_scaled / t_unit, 2.0, 0.05);
+}
+
 TEST_F(RuntimeCore, ADriveFaultQuickStopsEveryDriveWithinAControlPeriod) {
   app::RunSessionOptions o = options("fault.jsonl");
   double t_inject = 0.0;

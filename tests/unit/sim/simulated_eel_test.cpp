@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "drivers/can/virtual_can_bus.h"
+#include "drivers/sim/simulated_joint_driver.h"
+#include "runtime/clock/clock.h"
 #include "tests/support/gait_reference.h"
 
 namespace anguilla::sim {
@@ -126,6 +129,31 @@ TEST(SimulatedEel, NonFiniteDisturbancesAreRefused) {
   EXPECT_THROW(eel.set_current(NAN, 0.0), std::invalid_argument);
   EXPECT_THROW(eel.push(0.0, INFINITY, 0.0), std::invalid_argument);
   EXPECT_EQ(eel.current()[0], 0.0);
+}
+
+// The driver integrates its body in model time: a robot whose model time unit is 2 s glides in
+// 2 s of run time what a 1 s unit glides in 1 s (no joint motion: only the momentum's decay
+// depends on time, so the scale shows undiluted).
+TEST(SimulatedJointDriver, TheBodyIsIntegratedInModelTime) {
+  auto glide = [](double seconds_per_unit, can::Nanoseconds run) {
+    SteppedClock clock;
+    can::VirtualCanBus bus(clock);
+    auto channel = bus.open("sim");
+    SimulatedJointDriverConfig c;
+    c.seconds_per_unit = seconds_per_unit;
+    SimulatedJointDriver d(*channel, clock, c);
+    d.body().push(5.0, 0.0, 0.0);
+    d.run_for(clock, run);
+    return d.body_pose().x;
+  };
+  using namespace std::chrono_literals;
+  const double unit = glide(1.0, 1s), scaled = glide(2.0, 2s), wrong = glide(1.0, 2s);
+  EXPECT_GT(unit, 0.1);
+  EXPECT_NEAR(scaled, unit, 1e-9);
+  EXPECT_GT(wrong - unit, 0.05) << "the glide must depend on time for this test to mean anything";
+  SimulatedJointDriverConfig bad;
+  bad.seconds_per_unit = 0.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 TEST(SimulatedEel, WrongJointCountIsRefused) {
