@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 
@@ -29,6 +30,8 @@ const OptionNames& gait_option_names() {
               {"period", "--period"},
               {"periods", "--periods"},
               {"steps_per_period", "--steps"},
+              {"integrator", "--integrator"},
+              {"phase_lag", "--phase-lag"},
               {"distance", "--distance"},
               {"angle", "--angle"},
               {"target_from_wave", "--target-from-wave"},
@@ -41,11 +44,11 @@ const OptionNames& gait_option_names() {
   return names;
 }
 
-// The RK4 steps a command will use (--steps, else the default for the period), checked with
-// the ranges every gait command shares.
-int checked_steps(double period, int periods, int steps) {
-  const int resolved = steps > 0 ? steps : gait::default_steps_per_period(period);
-  gait::check_integration(period, periods, resolved);
+// The steps a command will use (--steps, else the integrator's default for the period),
+// checked with the ranges every gait command shares.
+int checked_steps(double period, int periods, int steps, model::Integrator integrator) {
+  const int resolved = steps > 0 ? steps : gait::default_steps_per_period(period, integrator);
+  gait::check_integration(period, periods, resolved, integrator);
   return resolved;
 }
 
@@ -58,6 +61,9 @@ struct GaitShapeArgs {
   double period = gait::kPaperPeriod;
   int periods = 1;
   int steps = 0;  ///< 0: not given (the default for the period)
+  std::string integrator = "rk8";
+  double phase_lag = gait::kForwardPhaseLag;
+  model::Integrator method() const { return model::integrator_from_string(integrator); }
 };
 
 void add_gait_shape_options(CLI::App* cmd, GaitShapeArgs* a) {
@@ -69,9 +75,15 @@ void add_gait_shape_options(CLI::App* cmd, GaitShapeArgs* a) {
   add_integer_option(cmd, "--periods", &a->periods, gait::kMinPeriods, gait::kMaxPeriods,
                      "Periods of the gait");
   add_integer_option(cmd, "--steps", &a->steps, gait::kMinStepsPerPeriod, gait::kMaxStepsPerPeriod,
-                     "RK4 steps per period (step T / steps at most 2 pi / 64; periods x steps "
-                     "at most 250000)")
-      ->default_str("T / (2 pi / 128)");
+                     "Integrator steps per period (step T / steps at most 2 pi / 32 for rk8, "
+                     "2 pi / 64 for rk4 and rk6; periods x steps at most 250000)")
+      ->default_str("T / (2 pi / 64) for rk8, T / (2 pi / 128) for rk4 and rk6");
+  add_choice_option(cmd, "--integrator", &a->integrator, {"rk8", "rk6", "rk4"},
+                    "Fixed-step method: rk8 (DOP853's eighth-order formula, ~1e-8 from the exact "
+                    "solution at the default steps), rk6, or rk4 (the earlier ~2e-5)");
+  add_real_option(cmd, "--phase-lag", &a->phase_lag, 1e-9, std::numbers::pi,
+                  "forward: phase lag beta between joints [rad] (pi/3 reproduces the paper; "
+                  "1.5707963 is the earlier pi/2)");
   add_model_options(cmd, &a->params, &a->drag);
 }
 
@@ -85,9 +97,10 @@ void run_wave(const WaveArgs& a) {
   finish_model_options(&params, a.drag);
   gait::SimulationOptions options;
   options.periods = a.periods;
-  options.steps_per_period = checked_steps(a.period, a.periods, a.steps);
+  options.integrator = a.method();
+  options.steps_per_period = checked_steps(a.period, a.periods, a.steps, options.integrator);
   const auto wave = gait::travelling_wave(params, gait::primitive_from_string(a.primitive),
-                                          a.harmonics, a.period, a.reverse);
+                                          a.harmonics, a.period, a.reverse, a.phase_lag);
   const Eigen::VectorXd z0 = gait::rest_state(params, wave.shape0);
   const Eigen::VectorXd zT = gait::simulate_gait(params, wave.gait, z0, options);
   if (a.json) {
@@ -122,7 +135,8 @@ int run_solve(const SolveArgs& a) {
   const auto started = std::chrono::steady_clock::now();  // --time-limit counts from here
   model::EelParameters params = a.params;
   finish_model_options(&params, a.drag);
-  const int steps = checked_steps(a.period, a.periods, a.steps);
+  const model::Integrator integrator = a.method();
+  const int steps = checked_steps(a.period, a.periods, a.steps, integrator);
   if (a.output) check_output_path("--output", *a.output);
   gait::PrimitiveRequest request;
   request.primitive = gait::primitive_from_string(a.primitive);
@@ -133,12 +147,15 @@ int run_solve(const SolveArgs& a) {
   request.harmonics = a.harmonics;
   request.period = a.period;
   request.steps_per_period = steps;
+  request.integrator = integrator;
+  request.phase_lag = a.phase_lag;
   if (a.z0) request.z0 = parse_vector_option(*a.z0, "--z0");
   const gait::PrimitiveProblem problem = gait::make_primitive_problem(params, request);
 
   gait::SolveOptions options;
   options.periods = a.periods;
   options.steps_per_period = steps;
+  options.integrator = integrator;
   options.tolerance = a.tolerance;
   options.time_limit_s = a.time_limit;
   options.clock_start = started;
@@ -163,6 +180,7 @@ int run_solve(const SolveArgs& a) {
   file.primitive = a.primitive;
   file.periods = a.periods;
   file.steps_per_period = solver.flow().steps_per_period();
+  file.integrator = solver.flow().integrator();
   file.z0 = problem.z0;
   file.z_target = problem.z_target;
   file.zT = report.end_state;
@@ -220,6 +238,7 @@ void simulate_file(const SimulateArgs& a, const gait::GaitFile& file) {
   gait::SimulationOptions options;
   options.periods = file.periods;
   options.steps_per_period = file.steps_per_period;
+  options.integrator = file.integrator;
   options.adaptive = a.adaptive;
   json samples = json::array();
   gait::StateObserver observer;

@@ -59,6 +59,8 @@ void run_paper(const PaperArgs& a) {
     json out = {{"rows", json::array()}, {"convergence", json::array()}};
     for (const auto& r : rows)
       out["rows"].push_back({{"primitive", gait::to_string(r.primitive)},
+                             {"wave", r.wave},
+                             {"exact_error", r.exact_error},
                              {"j_wave", r.j_wave},
                              {"j_opt", r.j_opt},
                              {"terminal_error", r.terminal_error},
@@ -77,15 +79,19 @@ void run_paper(const PaperArgs& a) {
   }
   std::string out =
       "Paper reproduction (Cortés et al. sec. 5: z0 at rest, z_f = the wave's z(T), F = 5)\n";
-  out += fmt::format("{:<9} {:>9} {:>9} {:>12} {:>12} {:>12} {:>8}\n", "primitive", "J wave",
-                     "J opt", "term. error", "paper J wave", "paper J opt", "ms");
+  out += fmt::format("{:<28} {:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>8}\n", "wave", "J wave",
+                     "J opt", "term. error", "exact error", "paper J wave", "paper J opt", "ms");
   auto opt = [](const std::optional<double>& v) {
     return v ? fmt::format("{:.4f}", *v) : std::string("-");
   };
   for (const auto& r : rows)
-    out += fmt::format("{:<9} {:>9.4f} {:>9.4f} {:>12.2e} {:>12} {:>12} {:>8.1f}\n",
-                       gait::to_string(r.primitive), r.j_wave, r.j_opt, r.terminal_error,
+    out += fmt::format("{:<28} {:>9.4f} {:>9.4f} {:>12.2e} {:>12.2e} {:>12} {:>12} {:>8.1f}\n",
+                       r.wave, r.j_wave, r.j_opt, r.terminal_error, r.exact_error,
                        opt(r.paper_j_wave), opt(r.paper_j_opt), 1e3 * r.solve_time_s);
+  out +=
+      "(forward: beta = pi/3; the turn is a reconstruction of the paper's wave, one of several "
+      "that match its J values: it is not unique. term. error: the solver's model (rk8); exact "
+      "error: both end states by the adaptive reference at 1e-12)\n";
   if (!conv.empty()) {
     out += "\nConvergence (Theorem 4.1), forward problem: J / terminal error of P(N, gamma)\n";
     out += fmt::format("{:>3}", "F");
@@ -265,41 +271,139 @@ double median_us(int repeats, F&& f) {
   return t[t.size() / 2];
 }
 
+// The exact end state of a gait from z0: the adaptive reference at 1e-12.
+Eigen::VectorXd reference_end(const model::EelParameters& params, const gait::Gait& g,
+                              const Eigen::VectorXd& z0) {
+  gait::SimulationOptions reference;
+  reference.adaptive = true;
+  return gait::simulate_gait(params, g, z0, reference);
+}
+
 void run_bench(bool as_json, int repeats) {
   const model::EelParameters params;
   gait::PrimitiveRequest request;
   request.target_from_wave = true;
   const auto problem = gait::make_primitive_problem(params, request);
-  const int steps = gait::default_steps_per_period(request.period);
-  gait::GaitFlow flow(params, problem.wave.gait.basis, 1, steps);
+  const gait::Gait& wave = problem.wave.gait;
+  const Eigen::VectorXd wave_exact = reference_end(params, wave, problem.z0);
+
+  // Error per cost of the fixed-step methods on the forward wave (one period from rest).
+  struct Method {
+    model::Integrator integrator;
+    int steps;
+  };
+  const Method methods[] = {{model::Integrator::kRk4, 64},  {model::Integrator::kRk4, 128},
+                            {model::Integrator::kRk4, 256}, {model::Integrator::kRk4, 512},
+                            {model::Integrator::kRk6, 64},  {model::Integrator::kRk6, 128},
+                            {model::Integrator::kRk6, 256}, {model::Integrator::kRk8, 32},
+                            {model::Integrator::kRk8, 48},  {model::Integrator::kRk8, 64},
+                            {model::Integrator::kRk8, 96}};
+  json integrators = json::array();
+  std::string table;
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
-  const double sim =
-      median_us(repeats * 10, [&] { end = flow.end_state(problem.wave.gait.alpha, problem.z0); });
-  const double jacobian = median_us(repeats * 4, [&] {
-    flow.end_state_and_jacobian(problem.wave.gait.alpha, problem.z0, &end, &jac);
-  });
-  gait::SolveOptions options;
-  options.weights = problem.weights;
-  double error = 0.0;
-  const double solve = median_us(repeats, [&] {
-    gait::BasisSolver solver(params, problem.wave.gait.basis, options);
-    error = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha).terminal_error;
-  });
+  for (const Method& m : methods) {
+    const gait::GaitFlow flow(params, wave.basis, 1, m.steps, m.integrator);
+    const double us = median_us(repeats * 4, [&] { end = flow.end_state(wave.alpha, problem.z0); });
+    const double error = gait::BasisSolver::state_error(end, wave_exact).norm();
+    const int evaluations = m.steps * model::butcher_tableau(m.integrator).stages;
+    integrators.push_back({{"integrator", model::to_string(m.integrator)},
+                           {"steps", m.steps},
+                           {"evaluations", evaluations},
+                           {"time_us", us},
+                           {"error", error}});
+    table += fmt::format("  {:<4} {:>4} steps {:>5} evaluations {:9.1f} us  error {:.2g}\n",
+                         model::to_string(m.integrator), m.steps, evaluations, us, error);
+  }
+  // Jacobians: the coarse model (rk4 64), the plain method's (rk4 128), the exact model (rk8 64).
+  json jacobians = json::array();
+  std::string jac_table;
+  for (const Method& m : {Method{model::Integrator::kRk4, 64}, Method{model::Integrator::kRk4, 128},
+                          Method{model::Integrator::kRk8, 64}}) {
+    gait::GaitFlow flow(params, wave.basis, 1, m.steps, m.integrator);
+    const double us = median_us(repeats * 2, [&] {
+      flow.end_state_and_jacobian(wave.alpha, problem.z0, &end, &jac);
+    });
+    jacobians.push_back(
+        {{"integrator", model::to_string(m.integrator)}, {"steps", m.steps}, {"time_us", us}});
+    jac_table += fmt::format("  {:<4} {:>4} steps {:9.1f} us\n", model::to_string(m.integrator),
+                             m.steps, us);
+  }
+
+  // The paper's forward solve: Anguilla's solver against the plain method, in turns.
+  auto solve_with = [&](const gait::SolveOptions& base, gait::SolveReport* report) {
+    gait::SolveOptions options = base;
+    options.weights = problem.weights;
+    gait::BasisSolver solver(params, wave.basis, options);
+    *report = solver.solve(problem.z0, problem.z_target, wave.alpha);
+  };
+  gait::SolveReport ours, plain;
+  std::vector<double> ours_us, plain_us;
+  for (int i = 0; i < repeats; ++i) {
+    ours_us.push_back(median_us(1, [&] { solve_with(gait::SolveOptions{}, &ours); }));
+    plain_us.push_back(median_us(1, [&] { solve_with(gait::plain_paper_method_options(), &plain); }));
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double solve = median(ours_us) / 1e3, baseline = median(plain_us) / 1e3;
+  auto exact_error = [&](const gait::SolveReport& r) {
+    const gait::Gait g{wave.basis, params.shape_dim(), r.alpha};
+    return gait::BasisSolver::state_error(reference_end(params, g, problem.z0), wave_exact).norm();
+  };
+  const double ours_exact = exact_error(ours), plain_exact = exact_error(plain);
+
+  // A run-time solve: forward 3 from a moving start state (pose target, momentum free).
+  gait::PrimitiveRequest run_request;
+  run_request.distance = 3.0;
+  Eigen::VectorXd moving = gait::rest_state(
+      params, gait::travelling_wave(params, gait::Primitive::kForward, 5, request.period).shape0);
+  moving.segment<3>(model::state_index::kP) << -0.8, 0.1, 0.05;
+  run_request.z0 = moving;
+  const auto run_problem = gait::make_primitive_problem(params, run_request);
+  gait::SolveReport run_report;
+  const double run_solve = median_us(repeats, [&] {
+                             gait::SolveOptions options;
+                             options.weights = run_problem.weights;
+                             gait::BasisSolver solver(params, run_problem.wave.gait.basis, options);
+                             run_report = solver.solve(run_problem.z0, run_problem.z_target,
+                                                       run_problem.wave.gait.alpha);
+                           }) /
+                           1e3;
+
   if (as_json) {
-    print_json({{"simulate_period_us", sim},
-                {"jacobian_us", jacobian},
-                {"forward_solve_ms", solve / 1e3},
-                {"forward_terminal_error", error},
+    print_json({{"simulate_period_us", integrators[9]["time_us"]},
+                {"jacobian_us", jacobians[2]["time_us"]},
+                {"forward_solve_ms", solve},
+                {"forward_terminal_error", ours.terminal_error},
+                {"forward_exact_error", ours_exact},
+                {"forward_j", ours.j},
+                {"baseline_solve_ms", baseline},
+                {"baseline_terminal_error", plain.terminal_error},
+                {"baseline_exact_error", plain_exact},
+                {"baseline_j", plain.j},
+                {"speedup", baseline / solve},
+                {"runtime_solve_ms", run_solve},
+                {"runtime_terminal_error", run_report.terminal_error},
+                {"integrators", integrators},
+                {"jacobians", jacobians},
                 {"repeats", repeats}});
     return;
   }
-  write_stdout(
-      fmt::format("medians on this machine (one thread):\n"
-                  "  one-period simulation (RK4, {} steps)   {:10.1f} us\n"
-                  "  one Jacobian dz(T)/dalpha (sensitivities) {:8.1f} us\n"
-                  "  paper forward solve to 1e-6             {:10.2f} ms (terminal error {:.2g})\n",
-                  steps, sim, jacobian, solve / 1e3, error));
+  write_stdout(fmt::format(
+      "medians on this machine (one thread), REEL II forward wave, F = 5, T = 2 pi\n"
+      "one-period simulation: error against the adaptive reference at 1e-12\n{}"
+      "one Jacobian dz(T)/dalpha (forward sensitivities)\n{}"
+      "paper forward solve (exact error: the optimum's true end state from the wave's)\n"
+      "  Anguilla (rk4 64 penalty stage, SQP on rk8 64)  {:8.2f} ms  J {:.4f}, error {:.2g}, "
+      "exact {:.2g}\n"
+      "  plain paper method (LM gamma 1e4, rk4 128)      {:8.2f} ms  J {:.4f}, error {:.2g}, "
+      "exact {:.2g}\n"
+      "  speed-up {:.1f}x\n"
+      "run-time solve, forward 3 from a moving start    {:8.2f} ms  terminal error {:.2g}\n",
+      table, jac_table, solve, ours.j, ours.terminal_error, ours_exact, baseline, plain.j,
+      plain.terminal_error, plain_exact, baseline / solve, run_solve, run_report.terminal_error));
 }
 
 }  // namespace
@@ -327,10 +431,12 @@ void add_gait_study_commands(CLI::App* gait) {
   auto bench_json = std::make_shared<bool>(false);
   auto bench_repeats = std::make_shared<int>(15);
   CLI::App* bench =
-      gait->add_subcommand("bench", "Median times: simulation, Jacobian, paper forward solve");
+      gait->add_subcommand("bench",
+                           "Median times and errors: integrators, Jacobians, the paper forward "
+                           "solve against the plain paper method, a run-time solve");
   bench->add_flag("--json", *bench_json, "Machine-readable output");
   add_integer_option(bench, "--repeats", bench_repeats.get(), 1, 1000,
-                     "Solves to time (simulations x10, Jacobians x4)");
+                     "Solves to time (simulations x4, Jacobians x2)");
   bench->callback([bench_json, bench_repeats] { run_bench(*bench_json, *bench_repeats); });
 }
 

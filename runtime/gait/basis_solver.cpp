@@ -182,12 +182,15 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
       basis_(basis),
       options_(options),
       flow_(params, basis, options.periods,
-            options.steps_per_period > 0 ? options.steps_per_period
-                                         : default_steps_per_period(basis.period())),
+            options.steps_per_period > 0
+                ? options.steps_per_period
+                : default_steps_per_period(basis.period(), options.integrator),
+            options.integrator),
       coarse_flow_(params, basis, options.periods,
                    options.coarse_steps_per_period > 0
                        ? options.coarse_steps_per_period
-                       : default_steps_per_period(basis.period(), 0.5)) {
+                       : default_steps_per_period(basis.period(), model::Integrator::kRk4, 0.5),
+                   model::Integrator::kRk4) {
   using model::check_range;
   using model::FieldError;
   const int n = params_.state_dim();
@@ -206,13 +209,17 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
   check_range("gamma_initial", options_.gamma_initial, 1e-12, 1e12);
   check_range("gamma_max", options_.gamma_max, options_.gamma_initial, 1e20);
   check_range("gamma_factor", options_.gamma_factor, 1.0 + 1e-9, 1e6);
+  check_range("steer_function_tolerance", options_.steer_function_tolerance, 1e-16, 1.0);
+  check_range("steer_max_iterations", options_.steer_max_iterations, 0, 10'000);
+  check_range("steer_error", options_.steer_error, 0.0, 1e6);
   if (options_.sqp_finish_gamma > options_.gamma_max)
     throw FieldError("sqp_finish_gamma",
                      fmt::format("`sqp_finish_gamma` = {} is above `gamma_max` = {}",
                                  options_.sqp_finish_gamma, options_.gamma_max));
 }
 
-void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
+void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
+                                    const Eigen::VectorXd& z0,
                                     const Eigen::VectorXd& z_target, Clock::time_point start,
                                     const ProgressFn& progress, SolveReport* report) {
   const int na = flow_.alpha_dim();
@@ -228,8 +235,8 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::V
         alpha.data());
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options_.max_iterations_per_stage;
-  so.function_tolerance = options_.function_tolerance;
+  so.max_num_iterations = steer ? options_.steer_max_iterations : options_.max_iterations_per_stage;
+  so.function_tolerance = steer ? options_.steer_function_tolerance : options_.function_tolerance;
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-12;
   so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
@@ -260,8 +267,10 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   SqpResult result;
   {
     const DeadlineScope deadline(flow_, deadline_of(start, options_.time_limit_s));
+    const DeadlineScope coarse_deadline(coarse_flow_, deadline_of(start, options_.time_limit_s));
     result = gait::sqp_finish(
-        flow_, {z0, z_target, options_.weights, options_.tolerance}, report->alpha, options_.sqp,
+        flow_, options_.sqp_coarse_jacobian ? coarse_flow_ : flow_,
+        {z0, z_target, options_.weights, options_.tolerance}, report->alpha, options_.sqp,
         [&] { return seconds_since(start) >= options_.time_limit_s; },
         [&](const Eigen::VectorXd& alpha, double constraint_error) {
           ++report->iterations;
@@ -295,6 +304,27 @@ bool BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& 
   report->j = alpha.squaredNorm();
   report->limit_excess = limit_excess(alpha);
   return true;
+}
+
+double BasisSolver::model_error(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+                                const Eigen::VectorXd& end) const {
+  const int n = flow_.steps_per_period();
+  const long total = static_cast<long>(options_.periods) * n;
+  const model::ButcherTableau& method = model::butcher_tableau(flow_.integrator());
+  // Half the steps, whose error is 2^order times N's: |z_N/2 - z_N| / (2^order - 1) (a
+  // quarter of the cost of doubling). Where half the steps are too coarse for the method,
+  // twice the steps: their error is negligible against N's.
+  int other = n / 2;
+  double scale = 1.0 / (std::pow(2.0, method.order) - 1.0);
+  if (n % 2 != 0 || other < kMinStepsPerPeriod || basis_.period() / other > method.max_step) {
+    other = 2 * n;
+    scale = 1.0;
+    if (2 * total > kMaxTotalSteps) return 0.0;  // not estimated (never at the defaults)
+  }
+  const GaitFlow reference(params_, basis_, options_.periods, other, flow_.integrator());
+  const Eigen::VectorXd other_end = reference.end_state(alpha, z0);
+  if (!other_end.allFinite()) return std::numeric_limits<double>::infinity();
+  return scale * options_.weights.cwiseProduct(state_error(other_end, end)).norm();
 }
 
 double BasisSolver::limit_excess(const Eigen::VectorXd& alpha) const {
@@ -381,7 +411,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   const Eigen::VectorXd start_alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
   if (!evaluate(start_alpha, z0, z_target, &report))
     throw divergence_error(params_, Gait{basis_, s, start_alpha}, options_.periods,
-                           flow_.steps_per_period());
+                           flow_.steps_per_period(), flow_.integrator());
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
 
   // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP
@@ -404,7 +434,14 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
        gamma *= options_.gamma_factor) {
     if (gamma > options_.gamma_initial) add_violated_rows();
     const bool coarse = sqp && !tried_sqp;
-    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report);
+    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse, z0, z_target, start, progress,
+                      &report);
+    // A short steering stage that ends far from the target (the SQP finish may then fall into
+    // a poor basin: turns from a moving start did) or outside the joint limits (which the
+    // finish keeps no rows for) goes on to a full stage.
+    if (coarse && !out_of_time() &&
+        (report.terminal_error > options_.steer_error || report.limit_excess > 0.0))
+      run_penalty_stage(coarse_flow_, gamma, false, z0, z_target, start, progress, &report);
     if ((report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0) ||
         out_of_time())
       break;
@@ -414,12 +451,26 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     }
   }
   report.time_s = seconds_since(start);
-  report.success = report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0;
+  // The model's own error at the gait: against the same method at twice the steps (~256x
+  // more accurate for rk8, 16x for rk4), so |z_2N - z_N| is the N-step error to a few %.
+  // A gait fast enough to outrun the steps (the integration then leaves the exact solution,
+  // and a solver may exploit that) is caught here, not reported as reached.
+  report.model_error = model_error(report.alpha, z0, report.end_state);
+  const bool model_ok = report.terminal_error + report.model_error <= options_.tolerance;
+  report.success = model_ok && report.terminal_error <= options_.tolerance &&
+                   report.limit_excess <= 0.0;
   if (report.success) {
     report.message = fmt::format("reached the target: terminal error {:.3g} <= {:.3g}, J = {:.6g}",
                                  report.terminal_error, options_.tolerance, report.j);
   } else {
-    if (report.terminal_error <= options_.tolerance) {
+    if (report.terminal_error <= options_.tolerance && !model_ok) {
+      report.message = fmt::format(
+          "target not reached on the exact dynamics: the model's integration error at the gait "
+          "is {:.3g} ({} at `steps_per_period` = {}; terminal error {:.3g}, tolerance {:.3g}): "
+          "the gait is too fast for the steps (J = {:.6g}); raise `steps_per_period`",
+          report.model_error, model::to_string(flow_.integrator()), flow_.steps_per_period(),
+          report.terminal_error, options_.tolerance, report.j);
+    } else if (report.terminal_error <= options_.tolerance) {
       report.message = fmt::format(
           "the joint limits are not kept: {:.3g} (rad, rad/T or rad/T^2) beyond them after "
           "{:.2f} s and {} iterations (returning the best gait found, J = {:.6g})",

@@ -31,6 +31,7 @@
 
 #include "runtime/gait/fourier_basis.h"
 #include "runtime/gait/gait_flow.h"
+#include "runtime/gait/gait_ranges.h"
 #include "runtime/gait/shape_limits.h"
 #include "runtime/model/angles.h"
 #include "runtime/gait/sqp_finish.h"
@@ -40,12 +41,24 @@ namespace anguilla::gait {
 
 struct SolveOptions {
   int periods = 1;
-  int steps_per_period = 0;  ///< RK4 steps per period; 0 = default_steps_per_period(T)
-  /// RK4 steps per period for the penalty stages before the SQP finish (0: half the default,
-  /// default_steps_per_period(T, 0.5): 64 at T = 2 pi, ~5e-4 from the 128-step model). Those
-  /// stages only warm-start the finish, so the coarser model halves their cost; the finish,
-  /// any later stage and the reported error always use steps_per_period.
+  /// The model: `integrator` at `steps_per_period` steps per period (0 =
+  /// default_steps_per_period(T, integrator): rk8 at 96 per 2 pi, within ~1e-8 of the exact
+  /// solution). The terminal error, the reported end state and the success test are this
+  /// model's.
+  model::Integrator integrator = kDefaultIntegrator;
+  int steps_per_period = 0;
+  /// The coarse model of the penalty stages before the SQP finish: rk4 at
+  /// `coarse_steps_per_period` steps (0: default_steps_per_period(T, rk4, 0.5), 64 at
+  /// T = 2 pi, ~4e-4 from the exact solution). Those stages only steer the finish into its
+  /// basin, so they need no more; any later stage runs on the model itself.
   int coarse_steps_per_period = 0;
+  /// Where the SQP finish takes its constraint Jacobians from: the coarse model (true) or
+  /// the model itself. The constraint values are always the model's, so the finish converges
+  /// to the model's target either way; the coarse Jacobian is ~1e-3 off in relative terms,
+  /// which slows the finish's convergence from superlinear to a linear rate of ~1e-3 per step
+  /// (one extra step at most) and moves the optimum by ~1e-6 relative in J, at a third of
+  /// the cost per step (tests/benchmarks/gait_benchmark.cpp).
+  bool sqp_coarse_jacobian = true;
   /// One penalty stage at 1e3 (coarse model) steers into a basin, then the SQP finish.
   double gamma_initial = 1e3;
   double gamma_factor = 100.0;
@@ -57,6 +70,16 @@ struct SolveOptions {
   /// The SQP finish's constants (sqp_finish.h).
   SqpOptions sqp;
   int max_iterations_per_stage = 100;
+  /// The first (steering) stage on the coarse model before the SQP finish stops earlier:
+  /// at a relative cost change of `steer_function_tolerance` or after `steer_max_iterations`.
+  /// Gauss-Newton's last digits there are wasted: the finish converges from anywhere in the
+  /// basin, and the coarse model is ~4e-4 off anyway.
+  /// If the stage then ends further than `steer_error` from the target (on the coarse model)
+  /// or outside the joint limits, a full stage follows (max_iterations_per_stage,
+  /// function_tolerance) before the finish.
+  double steer_function_tolerance = 1e-3;
+  int steer_max_iterations = 15;
+  double steer_error = 1e-2;
   /// Ceres' relative cost-change stop per stage. Gauss-Newton converges only linearly here
   /// (it ignores the end state's curvature times the multipliers), so a tight value costs many
   /// iterations for J digits nobody uses; 1e-6 leaves J within ~2e-6 relative of 1e-12's.
@@ -102,7 +125,13 @@ struct SolveReport {
   std::string message;
   Eigen::VectorXd alpha;
   double j = 0.0;                   ///< |alpha|^2
-  double terminal_error = 0.0;      ///< |W (z(nT) - z_f)|
+  double terminal_error = 0.0;      ///< |W (z(nT) - z_f)| on the model
+  /// The model's integration error at the gait, |W (z_N/2 - z_N)| / (2^order - 1) from the
+  /// same method at half the steps (or |W (z_2N - z_N)| where half is too coarse). Success
+  /// needs terminal_error + model_error <= tolerance, so the target is met on the exact
+  /// dynamics, not only on the discretisation (a gait fast enough to outrun the steps, which
+  /// a solver will exploit, fails with a message saying to raise `steps_per_period`).
+  double model_error = 0.0;
   Eigen::VectorXd component_error;  ///< z(nT) - z_f per component (heading wrapped)
   Eigen::VectorXd end_state;        ///< z(nT)
   int iterations = 0;
@@ -139,7 +168,7 @@ class BasisSolver {
   static Eigen::VectorXd state_error(const Eigen::VectorXd& z, const Eigen::VectorXd& z_target);
 
  private:
-  void run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
+  void run_penalty_stage(GaitFlow& flow, double gamma, bool steer, const Eigen::VectorXd& z0,
                          const Eigen::VectorXd& z_target, Clock::time_point start,
                          const ProgressFn& progress, SolveReport* report);
   bool sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
@@ -156,6 +185,10 @@ class BasisSolver {
   FourierBasis basis_;
   SolveOptions options_;
   double limit_excess(const Eigen::VectorXd& alpha) const;
+  /// The model's integration error at alpha (SolveReport::model_error); `end` is the model's
+  /// end state there.
+  double model_error(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+                     const Eigen::VectorXd& end) const;
 
   GaitFlow flow_;
   GaitFlow coarse_flow_;

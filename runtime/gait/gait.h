@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "runtime/gait/fourier_basis.h"
+#include "runtime/gait/gait_ranges.h"
 #include "runtime/model/eel_parameters.h"
 #include "runtime/model/field_error.h"
 
@@ -33,22 +34,26 @@ struct Gait {
 /// How a gait is integrated.
 struct SimulationOptions {
   int periods = 1;
-  /// RK4 steps per period; 0 = default_steps_per_period(T).
+  /// Integrator steps per period; 0 = default_steps_per_period(T, integrator).
   int steps_per_period = 0;
-  /// Reference run: adaptive step-doubling RK4 at 1e-12 instead of fixed-step RK4.
+  model::Integrator integrator = kDefaultIntegrator;
+  /// Reference run: adaptive step-doubling RK4 at 1e-12 instead of the fixed-step method.
   bool adaptive = false;
 };
 
-/// RK4 steps for one period of length T at the default step h = 2 pi / 128 = 0.049: the drag
-/// makes the momentum equation stiff, and for REEL II at T = 2 pi 32 steps are unstable,
-/// 64 err ~5e-4, 128 ~2e-5, 256 ~1e-6 against the adaptive reference
-/// (tests/unit/model/integrators_test.cpp checks the 16x law). What matters is h, so the count
-/// scales with T. `scale` 0.5 gives the coarse model of the basis solver's first stage.
-int default_steps_per_period(double period, double scale = 1.0);
+/// Steps for one period of length T: what matters is the step h, so the count scales with T.
+/// rk8 (the default): h = 2 pi / 96, within ~1e-8 of the exact solution on the run-time
+/// gaits. rk6: 2 pi / 128, ~5e-7. rk4: h = 2 pi / 128, ~2e-5 from it (the drag makes the momentum equation stiff: 32
+/// rk4 steps per period are unstable, 64 err ~4e-4, 128 ~2e-5, 256 ~1e-6; the 16x law is
+/// checked in tests/unit/model/integrators_test.cpp). `scale` multiplies the count (0.5: the
+/// basis solver's coarse model).
+int default_steps_per_period(double period, model::Integrator integrator = kDefaultIntegrator,
+                             double scale = 1.0);
 
 using StateObserver = std::function<void(double t, const Eigen::VectorXd& z)>;
 
-/// z(periods * T) from z0 under the gait. `observer` sees every step (RK4) or accepted step.
+/// z(periods * T) from z0 under the gait. `observer` sees every step (fixed-step) or accepted
+/// step (adaptive).
 /// Throws model::FieldError for input outside gait_ranges.h and for a simulation that
 /// diverges (divergence_error).
 Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& gait,
@@ -58,7 +63,8 @@ Eigen::VectorXd simulate_gait(const model::EelParameters& params, const Gait& ga
 /// The error of a simulation that left the finite numbers: names the step count, the drag
 /// and the largest coefficient, and says what to change (field `steps_per_period`).
 model::FieldError divergence_error(const model::EelParameters& params, const Gait& gait,
-                                   int periods, int steps_per_period);
+                                   int periods, int steps_per_period,
+                                   model::Integrator integrator = kDefaultIntegrator);
 
 /// The rest state at the origin with shape r0: z = (0, 0, 0, 0, 0, 0, r0).
 Eigen::VectorXd rest_state(const model::EelParameters& params, const Eigen::VectorXd& r0);

@@ -179,9 +179,10 @@ json to_json(const GaitFile& f) {
             {"success", f.success},
             {"message", f.message},
             {"periods", f.periods},
-            {"steps_per_period", f.steps_per_period > 0
-                                     ? f.steps_per_period
-                                     : default_steps_per_period(f.gait.basis.period())},
+            {"steps_per_period",
+             f.steps_per_period > 0 ? f.steps_per_period
+                                    : default_steps_per_period(f.gait.basis.period(), f.integrator)},
+            {"integrator", model::to_string(f.integrator)},
             {"weights", to_json(f.weights)},
             {"component_error", to_json(f.component_error)},
             {"iterations", f.iterations},
@@ -204,7 +205,7 @@ GaitFile gait_file_from_json(const json& j) {
       {"alpha",   "harmonics",       "period",     "z0",           "z_target", "zT",
        "j",       "terminal_error",  "success",    "message",      "periods",  "steps_per_period",
        "weights", "component_error", "iterations", "solve_time_s", "gamma",    "j_wave",
-       "model",   "primitive",       "wave",       "cache_key"},  // cache_key: gait_cache.h's entries
+       "model",   "primitive",       "wave",       "cache_key",    "integrator"},  // cache_key: gait_cache.h's entries
       "");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
@@ -226,10 +227,12 @@ GaitFile gait_file_from_json(const json& j) {
     model::check_range("weights", f.weights[i], 0.0, kMaxWeight, fmt::format("`weights`[{}]", i));
   f.component_error = fields.state("component_error", n);
   f.periods = fields.integer("periods", 1, kMinPeriods, kMaxPeriods);
-  f.steps_per_period =
-      fields.integer("steps_per_period", default_steps_per_period(f.gait.basis.period()),
-                     kMinStepsPerPeriod, kMaxStepsPerPeriod);
-  check_integration(f.gait.basis.period(), f.periods, f.steps_per_period);
+  const std::string integrator = fields.text("integrator");
+  f.integrator = integrator.empty() ? kDefaultIntegrator : model::integrator_from_string(integrator);
+  f.steps_per_period = fields.integer("steps_per_period",
+                                      default_steps_per_period(f.gait.basis.period(), f.integrator),
+                                      kMinStepsPerPeriod, kMaxStepsPerPeriod);
+  check_integration(f.gait.basis.period(), f.periods, f.steps_per_period, f.integrator);
   f.primitive = fields.text("primitive");
   f.j = fields.number("j", f.gait.cost());
   f.terminal_error = fields.number("terminal_error", 0.0);

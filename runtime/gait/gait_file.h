@@ -10,6 +10,8 @@
 ///   zT             z(periods T) of the gait from z0
 ///   j              |alpha|^2
 ///   terminal_error |W (zT - z_target)|
+///   integrator     the fixed-step method of zT and of `gait simulate` (model/runge_kutta.h;
+///                  default rk8)
 /// and further: success, message, primitive, periods, steps_per_period, weights,
 /// component_error, iterations, solve_time_s, gamma, j_wave, wave {alpha, z0}, model.
 
@@ -28,7 +30,8 @@ struct GaitFile {
   model::EelParameters params;
   std::string primitive;  ///< may be empty
   int periods = 1;
-  int steps_per_period = 0;  ///< 0 = default_steps_per_period(period)
+  int steps_per_period = 0;  ///< 0 = default_steps_per_period(period, integrator)
+  model::Integrator integrator = kDefaultIntegrator;
   Eigen::VectorXd z0, z_target, zT, weights, component_error;
   double j = 0.0, terminal_error = 0.0, j_wave = 0.0, gamma = 0.0, solve_time_s = 0.0;
   int iterations = 0;

@@ -2,14 +2,19 @@
 /// \file
 /// The end-state map of the Basis Algorithm, g(alpha) = z(n T; alpha), and its Jacobian.
 ///
-/// The flow is the fixed-step RK4 discretisation of zdot = f(z) + B(z) u(t; alpha) over
-/// `periods` periods (SimulationOptions::steps_per_period steps each). The Jacobian is the
-/// exact derivative of that discrete map, computed by forward sensitivities: each RK4 stage
-/// K = F(z_s, u_s) carries dK = F_z(z_s) dz_s + F_u(z_s) du_s/dalpha, with F_z and F_u
-/// hand-derived (model/reduced_dynamics_jacobian.h). Differentiating the
-/// integrator with Jets over alpha gives the same numbers (gait_flow_autodiff.h, used as
-/// the test of this one); tests/benchmarks/gait_benchmark.cpp compares their speed.
+/// The flow is a fixed-step explicit Runge-Kutta discretisation (model/runge_kutta.h: rk8 by
+/// default, rk4 for the solver's coarse model) of zdot = f(z) + B(z) u(t; alpha) over
+/// `periods` periods of `steps_per_period` steps. The Jacobian is the exact derivative of that
+/// discrete map, computed by forward sensitivities: each stage K_i = F(z_i, u_i) carries
+/// dK_i = F_z(z_i) dz_i + F_u(z_i) du_i/dalpha with dz_i = dz + h sum_j a_ij dK_j, F_z and
+/// F_u hand-derived (model/reduced_dynamics_jacobian.h). Differentiating the integrator with
+/// Jets over alpha gives the same numbers (gait_flow_autodiff.h, used as the test of this one);
+/// tests/benchmarks/gait_benchmark.cpp compares their speed.
+///
+/// The Jacobian's work buffers are sized on the first call: later evaluations allocate
+/// nothing.
 
+#include <array>
 #include <chrono>
 #include <optional>
 #include <stdexcept>
@@ -18,7 +23,10 @@
 #include <Eigen/Core>
 
 #include "runtime/gait/fourier_basis.h"
+#include "runtime/gait/gait_ranges.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/reduced_dynamics.h"
+#include "runtime/model/runge_kutta.h"
 
 namespace anguilla::gait {
 
@@ -30,12 +38,12 @@ class TimeLimitReached : public std::runtime_error {
 
 class GaitFlow {
  public:
-  /// Throws model::FieldError for periods or steps outside gait_ranges.h.
+  /// Throws model::FieldError for periods or steps outside gait_ranges.h (for `integrator`).
   GaitFlow(const model::EelParameters& params, const FourierBasis& basis, int periods,
-           int steps_per_period);
+           int steps_per_period, model::Integrator integrator = kDefaultIntegrator);
 
   /// While set, an evaluation that is still running at `deadline` throws TimeLimitReached
-  /// (the clock is read every 32 RK4 steps): a solver's time limit holds inside one long
+  /// (the clock is read every few steps): a solver's time limit holds inside one long
   /// evaluation too. std::nullopt (the default) evaluates to the end.
   void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
     deadline_ = deadline;
@@ -47,6 +55,7 @@ class GaitFlow {
   const FourierBasis& basis() const { return basis_; }
   int periods() const { return periods_; }
   int steps_per_period() const { return steps_; }
+  model::Integrator integrator() const { return method_.integrator; }
 
   /// z(n T) from z0 under alpha.
   Eigen::VectorXd end_state(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0) const;
@@ -56,25 +65,29 @@ class GaitFlow {
                               Eigen::VectorXd* end, Eigen::MatrixXd* jacobian);
 
  private:
-  // Basis values at the RK4 stage times of one period: row 2k is t_k, 2k+1 is t_k + h/2.
-  const double* basis_at(int half_step) const {
-    return basis_table_.data() + half_step * basis_.per_joint();
+  using Vec = model::StateVector<double>;
+  // Basis values at stage i of step k: the row k * stages + i of the table.
+  const double* basis_at(int step, int stage) const {
+    return basis_table_.data() + (step * method_.stages + stage) * basis_.per_joint();
   }
-  void joint_velocity(const Eigen::VectorXd& alpha, int half_step, double* u) const;
+  void check_sizes(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0) const;
   void check_deadline(int step) const;
 
   model::EelParameters params_;
   FourierBasis basis_;
+  const model::ButcherTableau& method_;
   int joints_;
   int periods_;
   int steps_;
   double h_;
   std::vector<double> basis_table_;
   std::optional<std::chrono::steady_clock::time_point> deadline_;
-  // Work buffers for end_state_and_jacobian.
+  // Work buffers of end_state_and_jacobian (states are fixed-capacity: on the stack).
   using PoseMomentumRows = Eigen::Matrix<double, 6, Eigen::Dynamic>;  // rows of g and p
-  Eigen::MatrixXd jz_, ju_, sens_r_, stage_r_;
-  PoseMomentumRows sens_g_, stage_g_, dk_g_[4];
+  Eigen::MatrixXd jz_, ju_;
+  PoseMomentumRows sens_g_, stage_g_;
+  std::array<PoseMomentumRows, model::kMaxRkStages> dk_g_;
+  Eigen::RowVectorXd sens_r_, stage_r_;
 };
 
 }  // namespace anguilla::gait

@@ -1,10 +1,12 @@
 #pragma once
 /// \file
-/// The end-state Jacobian by automatic differentiation through the RK4 integrator: the whole
-/// integration runs on ceres::Jet<double, N> with N = alpha_dim. The same discrete map as
-/// GaitFlow, so the two agree to rounding; kept as the test (and benchmark rival) of
-/// GaitFlow's forward sensitivities.
+/// The end-state Jacobian by automatic differentiation through the flow's integrator (its
+/// Butcher tableau, model/runge_kutta.h): the whole integration runs on
+/// ceres::Jet<double, N> with N = alpha_dim. The same discrete map as GaitFlow, so the two
+/// agree to rounding; kept as the test (and benchmark rival) of GaitFlow's forward
+/// sensitivities.
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,7 +14,7 @@
 #include <fmt/format.h>
 
 #include "runtime/gait/gait_flow.h"
-#include "runtime/model/integrators.h"
+#include "runtime/model/runge_kutta.h"
 #include "runtime/model/reduced_dynamics.h"
 
 namespace anguilla::gait {
@@ -45,8 +47,17 @@ void end_state_and_jacobian_autodiff(const GaitFlow& flow, const Eigen::VectorXd
   for (int i = 0; i < n; ++i) z[i] = Jet(z0[i]);
   const double h = flow.basis().period() / flow.steps_per_period();
   const int steps = flow.periods() * flow.steps_per_period();
-  for (int k = 0; k < steps; ++k)
-    model::rk4_step(rhs, (k % flow.steps_per_period()) * h, h, z);  // inputs are T-periodic
+  const model::ButcherTableau& method = model::butcher_tableau(flow.integrator());
+  std::array<Vec, model::kMaxRkStages> k;
+  for (int i = 0; i < method.stages; ++i) k[i].resize(n);
+  Vec stage(n);
+  for (int step = 0; step < steps; ++step) {
+    const int in_period = step % flow.steps_per_period();  // inputs are T-periodic
+    model::explicit_rk_step(
+        method,
+        [&](int i, const Vec& zs, Vec& ki) { rhs((in_period + method.c[i]) * h, zs, ki); }, h, z,
+        k, stage);
+  }
   end->resize(n);
   jacobian->resize(n, N);
   for (int i = 0; i < n; ++i) {

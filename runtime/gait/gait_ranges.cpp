@@ -17,23 +17,25 @@ void check_basis(int harmonics, double period) {
   check_range("period", period, kMinPeriod, kMaxPeriod);
 }
 
-void check_integration(double period, int periods, int steps_per_period) {
+void check_integration(double period, int periods, int steps_per_period,
+                       model::Integrator integrator) {
   check_range("periods", periods, kMinPeriods, kMaxPeriods);
   check_range("steps_per_period", steps_per_period, kMinStepsPerPeriod, kMaxStepsPerPeriod);
   const double step = period / steps_per_period;
-  // A hair of slack: default_steps_per_period(T, 0.5) rounds to exactly kMaxStep.
-  if (!(step <= kMaxStep * (1.0 + 1e-9)))
+  const double max_step = model::butcher_tableau(integrator).max_step;
+  // A hair of slack: a step count at exactly the limit rounds to max_step.
+  if (!(step <= max_step * (1.0 + 1e-9)))
     throw FieldError(
         "steps_per_period",
-        fmt::format("`steps_per_period` = {} at `period` = {} is an RK4 step of {:.4g}, above the "
-                    "largest {:.4g} (2 pi / 64; the drag makes RK4 unstable near 0.16): use at "
-                    "least {} steps",
-                    steps_per_period, period, step, kMaxStep,
-                    static_cast<long>(std::ceil(period / kMaxStep - 1e-9))));
+        fmt::format("`steps_per_period` = {} at `period` = {} is a step of {:.4g}, above {}'s "
+                    "largest {:.4g} (the drag makes larger steps unstable): use at least {} "
+                    "steps",
+                    steps_per_period, period, step, model::to_string(integrator), max_step,
+                    static_cast<long>(std::ceil(period / max_step - 1e-9))));
   const long total = static_cast<long>(periods) * steps_per_period;
   if (total > kMaxTotalSteps)
     throw FieldError("periods",
-                     fmt::format("`periods` = {} x `steps_per_period` = {} is {} RK4 steps, more "
+                     fmt::format("`periods` = {} x `steps_per_period` = {} is {} steps, more "
                                  "than {} for one simulation: fewer periods, fewer steps or a "
                                  "shorter period",
                                  periods, steps_per_period, total, compact(kMaxTotalSteps)));

@@ -7,7 +7,7 @@
 /// names to its options.
 ///
 /// Example:
-///   check_integration(period, periods, steps);    // before any RK4 step is taken
+///   check_integration(period, periods, steps);    // before any step is taken
 ///   check_state("z0", z0, params);                 // sizes, finiteness, ranges per component
 
 #include <string>
@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/runge_kutta.h"
 
 namespace anguilla::gait {
 
@@ -27,15 +28,16 @@ inline constexpr double kMaxPeriod = 1000.0;
 /// Periods a gait runs for.
 inline constexpr int kMinPeriods = 1;
 inline constexpr int kMaxPeriods = 1000;
-/// RK4 steps per period.
+/// The integrator of every simulation, flow and reported state unless asked otherwise
+/// (model/runge_kutta.h): rk8 at 96 steps per 2 pi is within ~1e-8 of the exact solution of
+/// the model's ODE on the run-time gaits (tests/unit/gait/exactness_test.cpp).
+inline constexpr model::Integrator kDefaultIntegrator = model::Integrator::kRk8;
+/// Integrator steps per period. The largest step is the method's (ButcherTableau::max_step:
+/// 2 pi / 64 for rk4, 2 pi / 32 for rk8; REEL II's drag makes RK4 unstable from h ~ 0.16).
 inline constexpr int kMinStepsPerPeriod = 8;
 inline constexpr int kMaxStepsPerPeriod = 1'000'000;
-/// Largest RK4 step h = T / steps_per_period: 2 pi / 64 = 0.098, the coarse model of the
-/// solver's first stage. REEL II's drag makes RK4 unstable from h ~ 0.16 (40 steps at
-/// T = 2 pi are stable, 32 diverge); the default step is 2 pi / 128.
-inline constexpr double kMaxStep = 6.283185307179586 / 64.0;
-/// Largest periods x steps_per_period of one simulation: ~0.35 s for `gait simulate`, 0.15 s
-/// in the solver's flow, ~1 s for one Jacobian (the solver checks its time limit within it).
+/// Largest periods x steps_per_period of one simulation: ~1 s for `gait simulate` with rk8,
+/// ~3 s for one rk8 Jacobian (the solver checks its time limit within it).
 inline constexpr long kMaxTotalSteps = 250'000;
 /// Largest |alpha_k|. The travelling waves have |alpha_k| <= 7.3 (at T = 0.1); an entry of 1000
 /// spins a joint through ~1000 rad per period.
@@ -60,9 +62,10 @@ inline constexpr double kMaxTimeLimit = 86400.0;
 /// Checks harmonics and period (fields `harmonics`, `period`).
 void check_basis(int harmonics, double period);
 
-/// Checks `periods`, `steps_per_period` (already resolved: > 0), the step T / steps and the
-/// total step count; the messages say what to change.
-void check_integration(double period, int periods, int steps_per_period);
+/// Checks `periods`, `steps_per_period` (already resolved: > 0), the step T / steps against
+/// the integrator's largest and the total step count; the messages say what to change.
+void check_integration(double period, int periods, int steps_per_period,
+                       model::Integrator integrator = kDefaultIntegrator);
 
 /// Checks every entry of `alpha` (field `field`): finite and |alpha_k| <= kMaxAlpha.
 void check_alpha(const Eigen::VectorXd& alpha, const std::string& field = "alpha");

@@ -15,6 +15,9 @@ namespace si = model::state_index;
 
 namespace {
 
+// Version 2: rk8 flows exact to ~1e-8, the forward wave's lag pi/3, the two-model SQP finish.
+constexpr int kNumericsVersion = 2;
+
 std::string cache_context(const model::EelParameters& params, const FourierBasis& basis,
                           const SolveOptions& options, const model::JointLimits& limits,
                           const model::Units& units) {
@@ -29,11 +32,14 @@ std::string cache_context(const model::EelParameters& params, const FourierBasis
   std::string lim = fmt::format("v{:g}a{:g}", limits.max_velocity, limits.max_acceleration);
   for (int j = 0; j < limits.joints(); ++j)
     lim += fmt::format(",{:g}:{:g}", limits.min_angle[j], limits.max_angle[j]);
-  return fmt::format("{}|F{}|T{:.12g}|n{}|s{}|tol{:g}|lim{}|u{:g}", model_to_json(params).dump(),
-                     basis.harmonics(), basis.period(), options.periods,
-                     options.steps_per_period > 0 ? options.steps_per_period
-                                                  : default_steps_per_period(basis.period()),
-                     options.tolerance, lim, units.seconds_per_unit);
+  // kNumericsVersion: bumped whenever the solver's numerics change (integrators, waves, the
+  // solve's stages), so that files solved by an earlier version are never reused.
+  return fmt::format(
+      "num{}|{}|F{}|T{:.12g}|n{}|s{}{}|tol{:g}|lim{}|u{:g}", kNumericsVersion,
+      model_to_json(params).dump(), basis.harmonics(), basis.period(), options.periods,
+      options.steps_per_period > 0 ? options.steps_per_period
+                                   : default_steps_per_period(basis.period(), options.integrator),
+      model::to_string(options.integrator), options.tolerance, lim, units.seconds_per_unit);
 }
 
 /// The wave runs the other way when the canonical target points against the primitive's
@@ -244,6 +250,7 @@ GaitPlan GaitService::solve(const Job& job) {
   entry.file.primitive = to_string(q.primitive);
   entry.file.periods = options.periods;
   entry.file.steps_per_period = options.steps_per_period;
+  entry.file.integrator = options.integrator;
   entry.file.z0 = q.z0;
   entry.file.z_target = q.z_target;
   entry.file.zT = report.end_state;

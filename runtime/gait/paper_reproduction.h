@@ -2,7 +2,11 @@
 /// \file
 /// Reproduction of Cortés et al., section 5, as the paper does it: z0 at rest in the wave's
 /// initial shape, z_f = the travelling wave's own state after one period, then the optimal
-/// gait (F = 5, T = 2 pi) to the same z_f. And the convergence study of Theorem 4.1: J and
+/// gait (F = 5, T = 2 pi) to the same z_f. Rows: forward (beta = pi/3, the lag that gives
+/// the paper's 2.9), the paper's turn as reconstructed (paper_turn_reconstruction: not
+/// unique), the runtime's turn wave, and parallel (not in the paper). Each row's
+/// `exact_error` re-integrates the optimum and the wave with the adaptive reference at 1e-12:
+/// the distance of the optimum's true end state from the wave's true end state. And the convergence study of Theorem 4.1: J and
 /// terminal error of P(N, gamma) over F = 1..7 and gamma = 10..1e8 (penalty only, warm starts).
 
 #include <functional>
@@ -17,9 +21,11 @@ namespace anguilla::gait {
 
 struct PaperRow {
   Primitive primitive;
+  std::string wave;  ///< "forward", "turn (paper, reconstructed)", "turn (runtime)", ...
   double j_wave;
   double j_opt;
-  double terminal_error;
+  double terminal_error;  ///< the solver's (its model's)
+  double exact_error;     ///< |z*(T) - z_wave(T)| of both by the adaptive reference at 1e-12
   bool success;
   double solve_time_s;
   int iterations;
@@ -36,6 +42,13 @@ struct ConvergenceRow {
 };
 
 using ProgressLine = std::function<void(const std::string&)>;
+
+/// The paper's method done plainly, the yardstick of the solver's speed (`gait bench`,
+/// tests/benchmarks/gait_benchmark.cpp): one Levenberg-Marquardt solve (Ceres, dense QR) of
+/// the penalised problem at gamma = 1e4, forward-sensitivity Jacobians, RK4 at 128 steps per
+/// period, stopping where Ceres converges (a terminal error of ~4e-4 on the paper's forward
+/// problem: the penalty's own error at that gamma). No coarse model, no SQP finish.
+SolveOptions plain_paper_method_options();
 
 /// Forward, turn (both reported by the paper) and parallel (not reported there).
 std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,

@@ -51,7 +51,8 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
                        : request.primitive == Primitive::kTurn    ? amount > 0.0  // base turns cw
                                                                   : amount > 0.0;    // base goes -y
   PrimitiveProblem problem{
-      travelling_wave(params, request.primitive, request.harmonics, request.period, reverse),
+      travelling_wave(params, request.primitive, request.harmonics, request.period, reverse,
+                      request.phase_lag),
       {},
       {},
       {}};
@@ -61,12 +62,15 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
 
   problem.weights = Eigen::VectorXd::Zero(n);
   if (request.target_from_wave) {  // the only case that needs the wave played
-    const int steps = request.steps_per_period > 0 ? request.steps_per_period
-                                                   : default_steps_per_period(request.period);
-    const GaitFlow flow(params, problem.wave.gait.basis, request.periods, steps);
+    const int steps = request.steps_per_period > 0
+                          ? request.steps_per_period
+                          : default_steps_per_period(request.period, request.integrator);
+    const GaitFlow flow(params, problem.wave.gait.basis, request.periods, steps,
+                        request.integrator);
     problem.z_target = flow.end_state(problem.wave.gait.alpha, problem.z0);
     if (!problem.z_target.allFinite())
-      throw divergence_error(params, problem.wave.gait, request.periods, steps);
+      throw divergence_error(params, problem.wave.gait, request.periods, steps,
+                             request.integrator);
     problem.weights.setOnes();
     return problem;
   }

@@ -30,7 +30,9 @@ struct PrimitiveRequest {
   int periods = 1;
   int harmonics = 5;
   double period = kPaperPeriod;
-  int steps_per_period = 0;  ///< 0 = default_steps_per_period(period)
+  int steps_per_period = 0;  ///< 0 = default_steps_per_period(period, integrator)
+  model::Integrator integrator = kDefaultIntegrator;  ///< of the wave's z(nT) (target_from_wave)
+  double phase_lag = kForwardPhaseLag;                ///< the forward wave's (travelling_wave.h)
   /// Start state; none = at rest at the origin in the wave's initial shape.
   std::optional<Eigen::VectorXd> z0;
 };

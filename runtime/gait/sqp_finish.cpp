@@ -2,13 +2,15 @@
 
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "runtime/gait/basis_solver.h"
 
 namespace anguilla::gait {
 
-SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::VectorXd& alpha0,
+SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& problem,
+                     const Eigen::VectorXd& alpha0,
                      const SqpOptions& options, const std::function<bool()>& out_of_time,
                      const std::function<void(const Eigen::VectorXd&, double)>& on_step) {
   const int n = flow.state_dim();
@@ -20,18 +22,25 @@ SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::Vec
   const int k = static_cast<int>(rows.size());
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
-  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
+  // c (and A when `a` is given) at alpha. With `c_known` the caller already has c at alpha
+  // (from the line search): only A is computed.
+  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a,
+                         bool c_known = false) {
+    const bool separate = &jacobian_flow != &flow;
     if (a) {
-      flow.end_state_and_jacobian(alpha, problem.z0, &end, &jac);
+      jacobian_flow.end_state_and_jacobian(alpha, problem.z0, &end, &jac);
+      if (separate && !c_known) end = flow.end_state(alpha, problem.z0);
     } else {
       end = flow.end_state(alpha, problem.z0);
     }
-    const Eigen::VectorXd e = BasisSolver::state_error(end, problem.z_target);
-    c->resize(k);
-    if (a) a->resize(k, na);
-    for (int r = 0; r < k; ++r) {
-      (*c)[r] = w[rows[r]] * e[rows[r]];
-      if (a) a->row(r) = w[rows[r]] * jac.row(rows[r]);
+    if (!c_known || !separate) {
+      const Eigen::VectorXd e = BasisSolver::state_error(end, problem.z_target);
+      c->resize(k);
+      for (int r = 0; r < k; ++r) (*c)[r] = w[rows[r]] * e[rows[r]];
+    }
+    if (a) {
+      a->resize(k, na);
+      for (int r = 0; r < k; ++r) a->row(r) = w[rows[r]] * jac.row(rows[r]);
     }
     return c->allFinite() && (!a || a->allFinite());
   };
@@ -57,10 +66,43 @@ SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::Vec
       d = sol.head(na);
       lambda = sol.tail(k);
       const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
-      if (c.norm() <= options.constraint_fraction * problem.tolerance &&
-          kkt_residual <= options.kkt_tolerance * alpha.norm()) {
-        result.converged = true;
-        break;
+      const double feasible = options.constraint_fraction * problem.tolerance;
+      if (kkt_residual <= options.kkt_tolerance * alpha.norm()) {
+        if (c.norm() <= feasible) {
+          result.converged = true;
+          break;
+        }
+        // Stationary but not yet feasible: minimum-norm projections onto c = 0 with the A at
+        // hand, no new Jacobian. Their steps lie in the range of A^T, so they leave the cost
+        // stationary to first order; each one cuts |c| by about A's relative error.
+        bool restored = false;
+        int moved = 0;
+        for (int r = 0; r < options.restoration_steps; ++r) {
+          if (out_of_time()) break;
+          const Eigen::VectorXd step = -a.transpose() * (a * a.transpose()).ldlt().solve(c);
+          const Eigen::VectorXd next = alpha + step;
+          if (!step.allFinite() || !constraints(next, &c_next, nullptr) ||
+              !(c_next.norm() < 0.5 * c.norm()))
+            break;
+          alpha = next;
+          c = c_next;
+          ++moved;
+          ++result.steps;
+          result.alpha = alpha;
+          if (on_step) on_step(alpha, c.norm());
+          if (c.norm() <= feasible) {
+            restored = true;
+            break;
+          }
+        }
+        if (restored) {
+          result.converged = true;
+          break;
+        }
+        if (moved > 0) {  // a fresh SQP iteration from the new point, with its own A
+          if (!constraints(alpha, &c, &a, true)) break;
+          continue;
+        }
       }
       // Never jump further than the gait's own size (keeps the integration in range).
       const double cap = std::max(1.0, alpha.norm());
@@ -77,7 +119,7 @@ SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::Vec
           break;
         }
       }
-      if (!accepted || !constraints(next, &c_next, &a_next)) break;
+      if (!accepted || !constraints(next, &c_next, &a_next, true)) break;
       // Damped BFGS update of H with the Lagrangian's gradient change at the new multipliers.
       const Eigen::VectorXd step = next - alpha;
       Eigen::VectorXd y = 2.0 * step + (a_next - a).transpose() * lambda;

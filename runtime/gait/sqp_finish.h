@@ -13,10 +13,13 @@
 /// otherwise). Stricter merit-function tests (|alpha|^2 + rho |c|_1) cut steps short near the
 /// solution (the Maratos effect) and took 2-3x more iterations on the paper problems. Done
 /// when |c| <= `constraint_fraction` x tolerance and the KKT residual
-/// |2 alpha + A^T lambda| <= `kkt_tolerance` |alpha|.
+/// |2 alpha + A^T lambda| <= `kkt_tolerance` |alpha|. Stationary but not feasible yet, it
+/// projects onto c = 0 with the Jacobian at hand (`restoration_steps`): with a Jacobian from
+/// a coarser model than the constraint's, feasibility converges at the Jacobian's relative
+/// error per step while the cost, already stationary, stays put.
 ///
 /// Example (inside BasisSolver::solve):
-///   SqpResult r = sqp_finish(flow, {z0, z_target, weights, tolerance}, alpha, options.sqp,
+///   SqpResult r = sqp_finish(flow, flow, {z0, z_target, weights, tolerance}, alpha, options.sqp,
 ///                            out_of_time, on_step);
 ///   if (r.converged) alpha = r.alpha;
 
@@ -33,14 +36,20 @@ struct SqpOptions {
   int max_iterations = 60;
   /// Converged when |c| <= constraint_fraction x the solve's tolerance...
   double constraint_fraction = 0.1;
-  /// ... and |2 alpha + A^T lambda| <= kkt_tolerance |alpha|.
-  double kkt_tolerance = 1e-4;
+  /// ... and |2 alpha + A^T lambda| <= kkt_tolerance |alpha|. 1e-3 leaves J within ~1e-6 of
+  /// the optimum's (the error in J is second order in the residual): 1e-4 took 20 % more
+  /// iterations for digits of J nobody uses.
+  double kkt_tolerance = 1e-3;
   /// A step is halved until its scale falls below this (then the finish stops).
   double min_step_scale = 0.003;
   /// A step that lowers the cost may raise |c| by at most this factor.
   double max_constraint_growth = 2.0;
   /// Powell's damping of the BFGS update: s.y is kept >= bfgs_damping s.H.s.
   double bfgs_damping = 0.2;
+  /// Once stationary (the KKT test holds) but not yet feasible: up to this many minimum-norm
+  /// projections d = -A^T (A A^T)^-1 c with the last A (no new Jacobian), each accepted if it
+  /// halves |c|.
+  int restoration_steps = 4;
 };
 
 /// The constrained problem: reach z_target from z0 with weights W to `tolerance`.
@@ -57,10 +66,13 @@ struct SqpResult {
   Eigen::VectorXd alpha;  ///< the last accepted iterate (the start if none)
 };
 
-/// Runs the finish from `alpha` on `flow` until converged, stalled, max_iterations, or
-/// out_of_time() (also when the flow's deadline interrupts an evaluation). `on_step(alpha,
-/// |c|)` sees every accepted step.
-SqpResult sqp_finish(GaitFlow& flow, const SqpProblem& problem, const Eigen::VectorXd& alpha,
+/// Runs the finish from `alpha` until converged, stalled, max_iterations, or out_of_time()
+/// (also when a flow's deadline interrupts an evaluation). The constraint values are
+/// `flow`'s, the Jacobians A `jacobian_flow`'s (the same flow, or a cheaper model of it: the
+/// iteration then converges linearly at a rate of the Jacobian's relative error, to a point
+/// where `flow`'s constraint holds). `on_step(alpha, |c|)` sees every accepted step.
+SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& problem,
+                     const Eigen::VectorXd& alpha,
                      const SqpOptions& options, const std::function<bool()>& out_of_time,
                      const std::function<void(const Eigen::VectorXd&, double)>& on_step);
 

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "runtime/model/field_error.h"
 #include "runtime/model/link_kinematics.h"
 
 namespace anguilla::gait {
@@ -37,8 +38,11 @@ Primitive primitive_from_string(const std::string& name) {
 }
 
 TravellingWave travelling_wave(const model::EelParameters& params, Primitive primitive,
-                               int harmonics, double period, bool reverse) {
+                               int harmonics, double period, bool reverse, double phase_lag) {
   params.validate();
+  if (!(phase_lag > 0.0 && phase_lag <= kPi))
+    throw model::FieldError("phase_lag",
+                            fmt::format("`phase_lag` = {} rad is not in (0, pi]", phase_lag));
   const int s = params.shape_dim();
   // Phase and offset per relative angle psi_k, k = 0..s-1 (head to tail). For chains other
   // than REEL II the front half takes the first entries of the pattern, the rear half the last.
@@ -49,7 +53,7 @@ TravellingWave travelling_wave(const model::EelParameters& params, Primitive pri
     const int from_middle = in_front ? front - 1 - k : k - front;  // 0 next to the middle
     switch (primitive) {
       case Primitive::kForward:
-        phase[k] = k * kPi / 2.0;
+        phase[k] = k * phase_lag;
         break;
       case Primitive::kTurn: {
         // REEL II: phi = (0, pi/2 | pi/2, 0), c = (pi/4, pi/4 | 5pi/24, pi/24).
@@ -91,6 +95,31 @@ TravellingWave travelling_wave(const model::EelParameters& params, Primitive pri
   for (int j = 0; j < s; ++j) {
     wave.gait.alpha[j * m] = r_sin[j];
     wave.gait.alpha[j * m + harmonics] = r_cos[j];
+  }
+  return wave;
+}
+
+TravellingWave paper_turn_reconstruction(const model::EelParameters& params, int harmonics,
+                                         double period) {
+  params.validate();
+  if (params.n_links != 5)
+    throw model::FieldError(
+        "n_links", fmt::format("the paper's turning wave is REEL II's (5 links), not {} links",
+                               params.n_links));
+  constexpr double kTurnAmplitude = 0.52343;
+  const double phase[4] = {kPi, 2.0 * kPi / 3.0, kPi, 1.5 * kPi};
+  const double offset[4] = {kPi / 4.0, kPi / 4.0, -kPi / 4.0, -kPi / 4.0};
+  const double w = 2.0 * kPi / period;
+  const double c = std::sqrt(2.0 / period);  // basis normalisation (fourier_basis.h)
+  TravellingWave wave{Primitive::kTurn, false,
+                      Gait{FourierBasis(harmonics, period), 4, Eigen::VectorXd::Zero(8 * harmonics)},
+                      Eigen::VectorXd::Zero(4), kTurnAmplitude};
+  const int m = 2 * harmonics;
+  for (int j = 0; j < 4; ++j) {
+    // phi = c + a sin(w t + ph) => phi_dot = a w (cos(w t) cos(ph) - sin(w t) sin(ph)).
+    wave.shape0[j] = offset[j] + kTurnAmplitude * std::sin(phase[j]);
+    wave.gait.alpha[j * m] = -kTurnAmplitude * w * std::sin(phase[j]) / c;
+    wave.gait.alpha[j * m + harmonics] = kTurnAmplitude * w * std::cos(phase[j]) / c;
   }
   return wave;
 }

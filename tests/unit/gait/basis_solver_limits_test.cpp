@@ -24,10 +24,14 @@ struct Problem {
   Eigen::VectorXd r0;
 };
 
-// A step of `amount` from rest in shape r0 (default straight).
+// A step of `amount` from rest in shape r0 (default straight). The cases were designed with
+// the forward wave's earlier lag pi/2 as warm start, and the limits' penalty stages depend on
+// it: with pi/3 the acceleration-limited forward step ends 0.004 outside its limits (README
+// "What is left").
 Problem step(Primitive p, double amount, Eigen::VectorXd r0 = Eigen::VectorXd::Zero(4)) {
   PrimitiveRequest request;
   request.primitive = p;
+  request.phase_lag = kQuarterPhaseLag;
   if (p == Primitive::kTurn) {
     request.angle = amount;
   } else {

@@ -55,7 +55,18 @@ TEST_P(PaperProblem, OptimalGaitMeetsTheTargetCheaperAndIsStationary) {
   EXPECT_LE(BasisSolver::state_error(end, problem.z_target).norm(), 1e-6);
   EXPECT_NEAR(report.j, report.alpha.squaredNorm(), 1e-12);
   EXPECT_LT(report.j, 0.9 * problem.wave.gait.cost());
-  EXPECT_LT(null_space_fraction(problem, report.alpha), 1e-3);
+  // The SQP finish's Jacobians come from the coarse model (~1e-3 relative off), so the
+  // stationarity on the model itself holds to ~1e-2, and J is within ~4e-5 (relative) of the
+  // exactly stationary optimum (the finish on the model's own Jacobians, tight KKT test).
+  EXPECT_LT(null_space_fraction(problem, report.alpha), 1e-2);
+  SolveOptions exact;
+  exact.sqp_coarse_jacobian = false;
+  exact.sqp.kkt_tolerance = 1e-6;
+  const SolveReport tight = solve(problem, exact);
+  ASSERT_TRUE(tight.success) << tight.message;
+  EXPECT_LT(null_space_fraction(problem, tight.alpha), 1e-5);
+  EXPECT_NEAR(report.j, tight.j, 1e-4 * tight.j);
+  EXPECT_GE(report.j, tight.j - 1e-9);  // the tight one is the optimum
   EXPECT_GT(null_space_fraction(problem, problem.wave.gait.alpha), 0.1);  // the wave is not optimal
 }
 
@@ -110,7 +121,7 @@ TEST(BasisSolver, ReachesPoseTargetsOfEachPrimitive) {
   }
 }
 
-// Other periods: the RK4 step, not the step count, is what the stiffness limits, so the
+// Other periods: the step, not the step count, is what the stiffness limits, so the
 // default step count scales with T and the solve still works.
 TEST(BasisSolver, SolvesForOtherPeriods) {
   for (double period : {3.0, 12.566370614359172}) {
@@ -127,9 +138,10 @@ TEST(BasisSolver, SolvesForOtherPeriods) {
     EXPECT_TRUE(report.success) << "T = " << period << ": " << report.message;
     EXPECT_NEAR(report.end_state[2], -0.5, 1e-6);
   }
-  EXPECT_EQ(default_steps_per_period(kPaperPeriod), 128);
-  EXPECT_EQ(default_steps_per_period(kPaperPeriod, 0.5), 64);
-  EXPECT_EQ(default_steps_per_period(4 * kPaperPeriod), 512);
+  EXPECT_EQ(default_steps_per_period(kPaperPeriod), 96);  // rk8
+  EXPECT_EQ(default_steps_per_period(kPaperPeriod, model::Integrator::kRk4), 128);
+  EXPECT_EQ(default_steps_per_period(kPaperPeriod, model::Integrator::kRk4, 0.5), 64);
+  EXPECT_EQ(default_steps_per_period(4 * kPaperPeriod), 384);
 }
 
 // A target beyond reach comes back as a failure with the best gait, never as a silent success.
@@ -141,7 +153,9 @@ TEST(BasisSolver, UnreachableTargetFailsClearlyWithTheBestGait) {
   options.time_limit_s = 5.0;
   const SolveReport report = solve(problem, options);
   EXPECT_FALSE(report.success);
-  EXPECT_GT(report.terminal_error, 1.0);
+  // Either the model misses by far, or (rk8 at 64 steps can be outrun by a fast enough gait,
+  // whose discrete end state then leaves the exact one) the model's own error says so.
+  EXPECT_GT(report.terminal_error + report.model_error, 1.0);
   EXPECT_NE(report.message.find("target not reached"), std::string::npos) << report.message;
   EXPECT_TRUE(report.alpha.allFinite());
   EXPECT_LE(report.time_s, 5.0 + 1.0);

@@ -36,17 +36,22 @@ Eigen::MatrixXd finite_difference(const GaitFlow& flow, const Eigen::VectorXd& a
 TEST(GaitFlow, SensitivitiesMatchAutodiffThroughTheIntegrator) {
   model::EelParameters params;
   const auto wave = travelling_wave(params, Primitive::kForward, 5, 2 * std::numbers::pi);
-  for (int periods : {1, 2}) {
-    GaitFlow flow(params, wave.gait.basis, periods, 64);
-    const Eigen::VectorXd alpha = wave.gait.alpha + random_alpha(40, 3, 0.2);
-    const Eigen::VectorXd z0 = rest_state(params, wave.shape0);
-    Eigen::VectorXd end, end_ad;
-    Eigen::MatrixXd jac, jac_ad;
-    flow.end_state_and_jacobian(alpha, z0, &end, &jac);
-    end_state_and_jacobian_autodiff<40>(flow, alpha, z0, &end_ad, &jac_ad);
-    EXPECT_LT((end - end_ad).norm(), 1e-12);
-    EXPECT_LT((jac - jac_ad).norm(), 1e-13 * jac.norm()) << "periods " << periods;
-    EXPECT_GT(jac.norm(), 1.0);
+  for (model::Integrator method :
+       {model::Integrator::kRk4, model::Integrator::kRk6, model::Integrator::kRk8}) {
+    for (int periods : {1, 2}) {
+      GaitFlow flow(params, wave.gait.basis, periods, 64, method);
+      const Eigen::VectorXd alpha = wave.gait.alpha + random_alpha(40, 3, 0.2);
+      const Eigen::VectorXd z0 = rest_state(params, wave.shape0);
+      Eigen::VectorXd end, end_ad;
+      Eigen::MatrixXd jac, jac_ad;
+      flow.end_state_and_jacobian(alpha, z0, &end, &jac);
+      end_state_and_jacobian_autodiff<40>(flow, alpha, z0, &end_ad, &jac_ad);
+      EXPECT_LT((end - end_ad).norm(), 1e-12) << model::to_string(method);
+      EXPECT_LT((end - flow.end_state(alpha, z0)).norm(), 1e-13) << model::to_string(method);
+      EXPECT_LT((jac - jac_ad).norm(), 1e-13 * jac.norm())
+          << model::to_string(method) << " periods " << periods;
+      EXPECT_GT(jac.norm(), 1.0);
+    }
   }
 }
 

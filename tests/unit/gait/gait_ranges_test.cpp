@@ -44,9 +44,22 @@ std::string field_of(const std::function<void()>& f) {
 TEST(GaitLimits, DefaultStepsAreInsideTheRangesForEveryPeriod) {
   for (double period : {kMinPeriod, 1.0, kPaperPeriod, 100.0, kMaxPeriod}) {
     EXPECT_NO_THROW(check_integration(period, 1, default_steps_per_period(period))) << period;
-    EXPECT_NO_THROW(check_integration(period, 1, default_steps_per_period(period, 0.5))) << period;
+    for (model::Integrator m :
+         {model::Integrator::kRk4, model::Integrator::kRk6, model::Integrator::kRk8})
+      EXPECT_NO_THROW(check_integration(period, 1, default_steps_per_period(period, m), m))
+          << period << " " << model::to_string(m);
+    EXPECT_NO_THROW(check_integration(period, 1,
+                                      default_steps_per_period(period, model::Integrator::kRk4, 0.5),
+                                      model::Integrator::kRk4))
+        << period;
   }
-  EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 1, 32); }), "steps_per_period");
+  // rk8 takes steps up to 2 pi / 32, rk4 and rk6 up to 2 pi / 64.
+  EXPECT_NO_THROW(check_integration(kPaperPeriod, 1, 32));
+  EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 1, 31); }), "steps_per_period");
+  EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 1, 32, model::Integrator::kRk4); }),
+            "steps_per_period");
+  EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 1, 63, model::Integrator::kRk6); }),
+            "steps_per_period");
   EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 0, 128); }), "periods");
   EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 1000, 1000); }), "periods");
   EXPECT_EQ(field_of([] { check_integration(kPaperPeriod, 1, 0); }), "steps_per_period");
@@ -58,7 +71,7 @@ TEST(GaitLimits, DefaultStepsAreInsideTheRangesForEveryPeriod) {
 TEST(GaitLimits, FlowSimulationAndFileShareTheRanges) {
   const auto wave = travelling_wave(kReel, Primitive::kForward, 5, kPaperPeriod);
   const Eigen::VectorXd z0 = rest_state(kReel, wave.shape0);
-  for (const auto& [periods, steps] : {std::pair{1, 32}, {2000, 128}, {1000, 1000}, {1, 0}}) {
+  for (const auto& [periods, steps] : {std::pair{1, 31}, {2000, 128}, {1000, 1000}, {1, 0}}) {
     SimulationOptions options;
     options.periods = periods;
     options.steps_per_period = steps;

@@ -28,16 +28,47 @@ TEST(TravellingWave, CostIsFourPiASquared) {
   }
 }
 
-// The forward wave is psi_k(t) = a sin(t - (k-1) pi/2) in relative angles along the chain.
+// The forward wave is psi_k(t) = a sin(t - (k-1) beta) in relative angles along the chain,
+// beta = pi/3 by default (the paper's, README), pi/2 (the earlier wave) on request.
 TEST(TravellingWave, ForwardWaveIsTheSpecifiedRelativeAngleWave) {
-  const auto wave = travelling_wave(kReel, Primitive::kForward, 5, 2 * kPi);
-  for (double t : {0.0, 0.4, 2.0, 5.5}) {
-    const Eigen::VectorXd r = wave.shape0 + wave.gait.basis.displacement(wave.gait.alpha, 4, t);
-    double psi[4];
-    model::relative_angles_from_joint(kReel, r.data(), psi);
-    for (int k = 0; k < 4; ++k)
-      EXPECT_NEAR(psi[k], kPi / 6 * std::sin(t - k * kPi / 2), 1e-14) << "t=" << t << " k=" << k;
+  for (double beta : {kPi / 3, kPi / 2}) {
+    const auto wave = beta == kPi / 3
+                          ? travelling_wave(kReel, Primitive::kForward, 5, 2 * kPi)
+                          : travelling_wave(kReel, Primitive::kForward, 5, 2 * kPi, false, beta);
+    EXPECT_NEAR(wave.gait.cost(), 4 * kPi * (kPi / 6) * (kPi / 6), 1e-12);
+    for (double t : {0.0, 0.4, 2.0, 5.5}) {
+      const Eigen::VectorXd r = wave.shape0 + wave.gait.basis.displacement(wave.gait.alpha, 4, t);
+      double psi[4];
+      model::relative_angles_from_joint(kReel, r.data(), psi);
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(psi[k], kPi / 6 * std::sin(t - k * beta), 1e-14)
+            << "beta=" << beta << " t=" << t << " k=" << k;
+    }
   }
+  EXPECT_THROW(travelling_wave(kReel, Primitive::kForward, 5, 2 * kPi, false, 0.0),
+               model::FieldError);
+  EXPECT_THROW(travelling_wave(kReel, Primitive::kForward, 5, 2 * kPi, false, 4.0),
+               model::FieldError);
+}
+
+// The paper's turning wave as reconstructed: phi_j = c_j + a sin(t + ph_j) in the joint angles
+// themselves, J = 4 pi a^2 = 3.443 (the paper's J_wave).
+TEST(TravellingWave, PaperTurnReconstructionIsTheStatedWave) {
+  const auto wave = paper_turn_reconstruction(kReel, 5, 2 * kPi);
+  const double a = 0.52343;
+  const double ph[4] = {kPi, 2 * kPi / 3, kPi, 1.5 * kPi};
+  const double c[4] = {kPi / 4, kPi / 4, -kPi / 4, -kPi / 4};
+  EXPECT_NEAR(wave.gait.cost(), 4 * kPi * a * a, 1e-12);
+  EXPECT_NEAR(wave.gait.cost(), 3.443, 5e-4);
+  for (double t : {0.0, 1.0, 3.3}) {
+    const Eigen::VectorXd r = wave.shape0 + wave.gait.basis.displacement(wave.gait.alpha, 4, t);
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(r[j], c[j] + a * std::sin(t + ph[j]), 1e-14);
+  }
+  // It turns (0.97 rad per period, the reconstruction's figure).
+  EXPECT_NEAR(std::abs(play(wave)[2]), 0.97, 0.01);
+  model::EelParameters seven;
+  seven.n_links = 7;
+  EXPECT_THROW(paper_turn_reconstruction(seven, 5, 2 * kPi), model::FieldError);
 }
 
 TEST(TravellingWave, ForwardSwimsHeadFirstAndReverseSwimsTailFirst) {
