@@ -27,6 +27,7 @@
 #include "runtime/gait/gait_file.h"
 #include "runtime/gait/gait_flow.h"
 #include "runtime/gait/paper_reproduction.h"
+#include "runtime/gait/plain_paper_method.h"
 #include "runtime/gait/primitive.h"
 #include "runtime/model/link_kinematics.h"
 
@@ -315,11 +316,11 @@ void run_bench(bool as_json, int repeats) {
     table += fmt::format("  {:<4} {:>4} steps {:>5} evaluations {:9.1f} us  error {:.2g}\n",
                          model::to_string(m.integrator), m.steps, evaluations, us, error);
   }
-  // Jacobians: the coarse model (rk4 64), the plain method's (rk4 128), the exact model (rk8 64).
+  // Jacobians: the coarse model (rk4 64: the solver's), rk4 128, the model itself (rk8 96).
   json jacobians = json::array();
   std::string jac_table;
   for (const Method& m : {Method{model::Integrator::kRk4, 64}, Method{model::Integrator::kRk4, 128},
-                          Method{model::Integrator::kRk8, 64}}) {
+                          Method{model::Integrator::kRk8, 96}}) {
     gait::GaitFlow flow(params, wave.basis, 1, m.steps, m.integrator);
     const double us = median_us(repeats * 2, [&] {
       flow.end_state_and_jacobian(wave.alpha, problem.z0, &end, &jac);
@@ -331,28 +332,31 @@ void run_bench(bool as_json, int repeats) {
   }
 
   // The paper's forward solve: Anguilla's solver against the plain method, in turns.
-  auto solve_with = [&](const gait::SolveOptions& base, gait::SolveReport* report) {
-    gait::SolveOptions options = base;
-    options.weights = problem.weights;
-    gait::BasisSolver solver(params, wave.basis, options);
-    *report = solver.solve(problem.z0, problem.z_target, wave.alpha);
-  };
-  gait::SolveReport ours, plain;
+  gait::SolveReport ours;
+  gait::PlainResult plain;
   std::vector<double> ours_us, plain_us;
   for (int i = 0; i < repeats; ++i) {
-    ours_us.push_back(median_us(1, [&] { solve_with(gait::SolveOptions{}, &ours); }));
-    plain_us.push_back(median_us(1, [&] { solve_with(gait::plain_paper_method_options(), &plain); }));
+    ours_us.push_back(median_us(1, [&] {
+      gait::SolveOptions options;
+      options.weights = problem.weights;
+      gait::BasisSolver solver(params, wave.basis, options);
+      ours = solver.solve(problem.z0, problem.z_target, wave.alpha);
+    }));
+    plain_us.push_back(median_us(1, [&] {
+      plain = gait::solve_plain_paper_method(params, wave.basis, problem.z0, problem.z_target,
+                                             wave.alpha);
+    }));
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
   const double solve = median(ours_us) / 1e3, baseline = median(plain_us) / 1e3;
-  auto exact_error = [&](const gait::SolveReport& r) {
-    const gait::Gait g{wave.basis, params.shape_dim(), r.alpha};
+  auto exact_error = [&](const Eigen::VectorXd& alpha) {
+    const gait::Gait g{wave.basis, params.shape_dim(), alpha};
     return gait::BasisSolver::state_error(reference_end(params, g, problem.z0), wave_exact).norm();
   };
-  const double ours_exact = exact_error(ours), plain_exact = exact_error(plain);
+  const double ours_exact = exact_error(ours.alpha), plain_exact = exact_error(plain.alpha);
 
   // A run-time solve: forward 3 from a moving start state (pose target, momentum free).
   gait::PrimitiveRequest run_request;
@@ -373,8 +377,8 @@ void run_bench(bool as_json, int repeats) {
                            1e3;
 
   if (as_json) {
-    print_json({{"simulate_period_us", integrators[9]["time_us"]},
-                {"jacobian_us", jacobians[2]["time_us"]},
+    print_json({{"simulate_period_us", integrators[10]["time_us"]},  // rk8 96, the default
+                {"jacobian_us", jacobians[0]["time_us"]},             // rk4 64, the solver's
                 {"forward_solve_ms", solve},
                 {"forward_terminal_error", ours.terminal_error},
                 {"forward_exact_error", ours_exact},
@@ -396,9 +400,9 @@ void run_bench(bool as_json, int repeats) {
       "one-period simulation: error against the adaptive reference at 1e-12\n{}"
       "one Jacobian dz(T)/dalpha (forward sensitivities)\n{}"
       "paper forward solve (exact error: the optimum's true end state from the wave's)\n"
-      "  Anguilla (rk4 64 penalty stage, SQP on rk8 64)  {:8.2f} ms  J {:.4f}, error {:.2g}, "
+      "  Anguilla (rk4 64 steering, SQP to rk8 96)  {:8.2f} ms  J {:.4f}, error {:.2g}, "
       "exact {:.2g}\n"
-      "  plain paper method (LM gamma 1e4, rk4 128)      {:8.2f} ms  J {:.4f}, error {:.2g}, "
+      "  plain paper method (LM gamma 1e4, rk4 128) {:8.2f} ms  J {:.4f}, error {:.2g}, "
       "exact {:.2g}\n"
       "  speed-up {:.1f}x\n"
       "run-time solve, forward 3 from a moving start    {:8.2f} ms  terminal error {:.2g}\n",

@@ -28,9 +28,14 @@ double seconds_since(Clock::time_point start) {
 // Residuals [alpha; sqrt(gamma) W (z(nT) - z_f)], one parameter block alpha.
 class PenaltyCost final : public ceres::CostFunction {
  public:
+  /// `history` (optional) receives every Jacobian evaluated (the SQP finish's BFGS warm start).
   PenaltyCost(GaitFlow* flow, const Eigen::VectorXd& z0, const Eigen::VectorXd& target,
-              const Eigen::VectorXd& weights, double gamma)
-      : flow_(flow), z0_(z0), target_(target), scaled_weights_(std::sqrt(gamma) * weights) {
+              const Eigen::VectorXd& weights, double gamma, std::vector<JacobianSample>* history)
+      : flow_(flow),
+        z0_(z0),
+        target_(target),
+        scaled_weights_(std::sqrt(gamma) * weights),
+        history_(history) {
     set_num_residuals(flow->alpha_dim() + flow->state_dim());
     mutable_parameter_block_sizes()->push_back(flow->alpha_dim());
   }
@@ -45,6 +50,7 @@ class PenaltyCost final : public ceres::CostFunction {
     try {
       if (want_jacobian) {
         flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
+        if (history_ && end.allFinite()) history_->push_back({alpha, jacobian_});
       } else {
         end = flow_->end_state(alpha, z0_);
       }
@@ -68,6 +74,7 @@ class PenaltyCost final : public ceres::CostFunction {
  private:
   GaitFlow* flow_;
   Eigen::VectorXd z0_, target_, scaled_weights_;
+  std::vector<JacobianSample>* history_;
   mutable Eigen::MatrixXd jacobian_;
 };
 
@@ -227,8 +234,9 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma), nullptr,
-                           alpha.data());
+  problem.AddResidualBlock(
+      new PenaltyCost(&flow, z0, z_target, options_.weights, gamma, &flow == &coarse_flow_ ? &history_ : nullptr),
+      nullptr, alpha.data());
   if (!limit_rows_.empty())
     problem.AddResidualBlock(
         new LimitCost(&limit_rows_, basis_.per_joint(), na, options_.limit_weight), nullptr,
@@ -270,7 +278,7 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     const DeadlineScope coarse_deadline(coarse_flow_, deadline_of(start, options_.time_limit_s));
     result = gait::sqp_finish(
         flow_, options_.sqp_coarse_jacobian ? coarse_flow_ : flow_,
-        {z0, z_target, options_.weights, options_.tolerance}, report->alpha, options_.sqp,
+        {z0, z_target, options_.weights, options_.tolerance}, history_, report->alpha, options_.sqp,
         [&] { return seconds_since(start) >= options_.time_limit_s; },
         [&](const Eigen::VectorXd& alpha, double constraint_error) {
           ++report->iterations;
@@ -395,6 +403,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
 
   limit_rows_.clear();
   dense_rows_.clear();
+  history_.clear();
   if (!options_.limits.empty()) {
     if (options_.limits.max_angle.size() != s || options_.limits.min_angle.size() != s)
       throw std::invalid_argument(fmt::format("limits list {} joints, the model has {}",
@@ -416,8 +425,9 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
 
   // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP
   // finish. The first stage always runs: a warm start that already meets the target (the
-  // paper's setting) is feasible but not optimal. Stages before the finish only steer it
-  // into a basin, so they run on the coarse model.
+  // paper's setting) is feasible but not optimal, and the finish's first KKT step from there
+  // overshoots (measured: no step accepted). Stages before the finish only steer it into a
+  // basin, so they run on the coarse model.
   const bool sqp = options_.sqp_finish_gamma > 0.0;
   bool tried_sqp = false;
   // Cutting planes: before each later stage, the dense samples the gait leaves join the
@@ -451,10 +461,9 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     }
   }
   report.time_s = seconds_since(start);
-  // The model's own error at the gait: against the same method at twice the steps (~256x
-  // more accurate for rk8, 16x for rk4), so |z_2N - z_N| is the N-step error to a few %.
-  // A gait fast enough to outrun the steps (the integration then leaves the exact solution,
-  // and a solver may exploit that) is caught here, not reported as reached.
+  // The model's own error at the gait (SolveReport::model_error): a gait fast enough to outrun
+  // the steps (the integration then leaves the exact solution, and a solver may exploit
+  // that) is caught here, not reported as reached.
   report.model_error = model_error(report.alpha, z0, report.end_state);
   const bool model_ok = report.terminal_error + report.model_error <= options_.tolerance;
   report.success = model_ok && report.terminal_error <= options_.tolerance &&

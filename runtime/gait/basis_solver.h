@@ -194,6 +194,7 @@ class BasisSolver {
   GaitFlow coarse_flow_;
   std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape (penalty stages)
   std::vector<LimitRow> dense_rows_;  ///< the same at 64 samples per harmonic (SQP, success)
+  std::vector<JacobianSample> history_;  ///< the coarse stages' Jacobians (the finish's BFGS)
 };
 
 /// Wraps an angle to (-pi, pi] (the one definition is runtime/model/angles.h).

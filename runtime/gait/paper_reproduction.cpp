@@ -26,17 +26,6 @@ PrimitiveProblem paper_problem(const model::EelParameters& params, Primitive pri
 }
 }  // namespace
 
-SolveOptions plain_paper_method_options() {
-  SolveOptions o;
-  o.integrator = model::Integrator::kRk4;
-  o.steps_per_period = 128;
-  o.gamma_initial = 1e4;
-  o.gamma_max = 1e4;
-  o.sqp_finish_gamma = 0.0;  // penalty only: every stage on the model itself
-  o.tolerance = kMaxTolerance;  // one stage, whatever its error
-  return o;
-}
-
 std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
                                       const SolveOptions& options, const ProgressLine& progress) {
   struct Reported {

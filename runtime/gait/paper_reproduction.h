@@ -43,13 +43,6 @@ struct ConvergenceRow {
 
 using ProgressLine = std::function<void(const std::string&)>;
 
-/// The paper's method done plainly, the yardstick of the solver's speed (`gait bench`,
-/// tests/benchmarks/gait_benchmark.cpp): one Levenberg-Marquardt solve (Ceres, dense QR) of
-/// the penalised problem at gamma = 1e4, forward-sensitivity Jacobians, RK4 at 128 steps per
-/// period, stopping where Ceres converges (a terminal error of ~4e-4 on the paper's forward
-/// problem: the penalty's own error at that gamma). No coarse model, no SQP finish.
-SolveOptions plain_paper_method_options();
-
 /// Forward, turn (both reported by the paper) and parallel (not reported there).
 std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
                                       const SolveOptions& options,

@@ -1,5 +1,6 @@
 #include "runtime/gait/sqp_finish.h"
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -10,7 +11,7 @@
 namespace anguilla::gait {
 
 SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& problem,
-                     const Eigen::VectorXd& alpha0,
+                     const std::vector<JacobianSample>& history, const Eigen::VectorXd& alpha0,
                      const SqpOptions& options, const std::function<bool()>& out_of_time,
                      const std::function<void(const Eigen::VectorXd&, double)>& on_step) {
   const int n = flow.state_dim();
@@ -52,8 +53,46 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
   Eigen::MatrixXd h = 2.0 * Eigen::MatrixXd::Identity(na, na);
   Eigen::MatrixXd kkt(na + k, na + k);
   Eigen::VectorXd rhs(na + k);
+  const double feasible = options.constraint_fraction * problem.tolerance;
+  // Damped BFGS update of H with the step s and the Lagrangian's gradient change y.
+  auto bfgs_update = [&](const Eigen::VectorXd& step, Eigen::VectorXd y) {
+    const Eigen::VectorXd hs = h * step;
+    const double shs = step.dot(hs);
+    double sy = step.dot(y);
+    if (sy < options.bfgs_damping * shs) {
+      const double theta = (1.0 - options.bfgs_damping) * shs / (shs - sy);
+      y = theta * y + (1.0 - theta) * hs;
+      sy = step.dot(y);
+    }
+    if (shs > 1e-300 && sy > 1e-300) h += y * y.transpose() / sy - hs * hs.transpose() / shs;
+  };
+  auto weighted_rows = [&](const Eigen::MatrixXd& j) {
+    Eigen::MatrixXd out(k, na);
+    for (int r = 0; r < k; ++r) out.row(r) = w[rows[r]] * j.row(rows[r]);
+    return out;
+  };
   try {
     if (!constraints(alpha, &c, &a)) return result;
+    if (options.warm_bfgs && history.size() >= 2) {
+      // lambda_0 of the first KKT system (H = 2I), then the penalty stages' steps.
+      kkt.setZero();
+      kkt.topLeftCorner(na, na) = h;
+      kkt.topRightCorner(na, k) = a.transpose();
+      kkt.bottomLeftCorner(k, na) = a;
+      rhs << -2.0 * alpha, -c;
+      const Eigen::VectorXd sol = kkt.partialPivLu().solve(rhs);
+      if (sol.allFinite()) {
+        const Eigen::VectorXd lambda0 = sol.tail(k);
+        for (std::size_t i = 0; i + 1 < history.size(); ++i) {
+          const Eigen::VectorXd step = history[i + 1].alpha - history[i].alpha;
+          if (step.squaredNorm() == 0.0) continue;
+          const Eigen::MatrixXd da =
+              weighted_rows(history[i + 1].jacobian) - weighted_rows(history[i].jacobian);
+          if (!da.allFinite()) continue;
+          bfgs_update(step, 2.0 * step + da.transpose() * lambda0);
+        }
+      }
+    }
     for (int it = 0; it < options.max_iterations; ++it) {
       if (out_of_time()) break;
       kkt.setZero();
@@ -66,7 +105,6 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
       d = sol.head(na);
       lambda = sol.tail(k);
       const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
-      const double feasible = options.constraint_fraction * problem.tolerance;
       if (kkt_residual <= options.kkt_tolerance * alpha.norm()) {
         if (c.norm() <= feasible) {
           result.converged = true;
@@ -114,24 +152,16 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
         if (constraints(next, &c_next, nullptr) &&
             (c_next.norm() <= c.norm() ||
              (next.squaredNorm() < alpha.squaredNorm() &&
-              c_next.norm() <= options.max_constraint_growth * c.norm()))) {
+              c_next.norm() <= std::max(options.max_constraint_growth * c.norm(),
+                                        10.0 * feasible)))) {
           accepted = true;
           break;
         }
       }
       if (!accepted || !constraints(next, &c_next, &a_next, true)) break;
-      // Damped BFGS update of H with the Lagrangian's gradient change at the new multipliers.
+      // The Lagrangian's gradient change at the new multipliers.
       const Eigen::VectorXd step = next - alpha;
-      Eigen::VectorXd y = 2.0 * step + (a_next - a).transpose() * lambda;
-      const Eigen::VectorXd hs = h * step;
-      const double shs = step.dot(hs);
-      double sy = step.dot(y);
-      if (sy < options.bfgs_damping * shs) {
-        const double theta = (1.0 - options.bfgs_damping) * shs / (shs - sy);
-        y = theta * y + (1.0 - theta) * hs;
-        sy = step.dot(y);
-      }
-      if (shs > 1e-300 && sy > 1e-300) h += y * y.transpose() / sy - hs * hs.transpose() / shs;
+      bfgs_update(step, 2.0 * step + (a_next - a).transpose() * lambda);
       alpha = next;
       c = c_next;
       a = a_next;

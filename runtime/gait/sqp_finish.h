@@ -9,7 +9,8 @@
 /// 2I + sum lambda_i d2c_i, started at 2I: the curvature term the penalty's Gauss-Newton
 /// steps leave out, so convergence is superlinear instead of linear. A step is accepted when
 /// it is finite and lowers the constraint error, or lowers the cost while at most
-/// `max_constraint_growth`-folding the constraint error (halved down to `min_step_scale`
+/// `max_constraint_growth`-folding the constraint error or keeping it within the tolerance
+/// (so that a start exactly on the constraint can move; halved down to `min_step_scale`
 /// otherwise). Stricter merit-function tests (|alpha|^2 + rho |c|_1) cut steps short near the
 /// solution (the Maratos effect) and took 2-3x more iterations on the paper problems. Done
 /// when |c| <= `constraint_fraction` x tolerance and the KKT residual
@@ -19,11 +20,13 @@
 /// error per step while the cost, already stationary, stays put.
 ///
 /// Example (inside BasisSolver::solve):
-///   SqpResult r = sqp_finish(flow, flow, {z0, z_target, weights, tolerance}, alpha, options.sqp,
+///   SqpResult r = sqp_finish(flow, flow, {z0, z_target, weights, tolerance}, {}, alpha,
+///                            options.sqp,
 ///                            out_of_time, on_step);
 ///   if (r.converged) alpha = r.alpha;
 
 #include <functional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -50,6 +53,9 @@ struct SqpOptions {
   /// projections d = -A^T (A A^T)^-1 c with the last A (no new Jacobian), each accepted if it
   /// halves |c|.
   int restoration_steps = 4;
+  /// Pre-train the BFGS model with the penalty stages' steps (JacobianSample history):
+  /// y = 2 s + (A_k+1 - A_k)^T lambda_0, lambda_0 the multipliers of the first KKT solve.
+  bool warm_bfgs = true;
 };
 
 /// The constrained problem: reach z_target from z0 with weights W to `tolerance`.
@@ -58,6 +64,14 @@ struct SqpProblem {
   const Eigen::VectorXd& z_target;
   const Eigen::VectorXd& weights;
   double tolerance;
+};
+
+/// A Jacobian dz(nT)/dalpha (state_dim x alpha_dim, unweighted) the penalty stages computed
+/// at alpha: their iterates' Jacobians differ by the constraint curvature along the steps, so
+/// the finish can start its BFGS model from them instead of from 2I (SqpOptions::warm_bfgs).
+struct JacobianSample {
+  Eigen::VectorXd alpha;
+  Eigen::MatrixXd jacobian;
 };
 
 struct SqpResult {
@@ -72,7 +86,7 @@ struct SqpResult {
 /// iteration then converges linearly at a rate of the Jacobian's relative error, to a point
 /// where `flow`'s constraint holds). `on_step(alpha, |c|)` sees every accepted step.
 SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& problem,
-                     const Eigen::VectorXd& alpha,
+                     const std::vector<JacobianSample>& history, const Eigen::VectorXd& alpha,
                      const SqpOptions& options, const std::function<bool()>& out_of_time,
                      const std::function<void(const Eigen::VectorXd&, double)>& on_step);
 

@@ -35,7 +35,7 @@ assert max(abs(a - b) for a, b in zip(s["zT"], g["zT"])) < 1e-12
 assert abs(g["j"] - sum(a * a for a in g["alpha"])) < 1e-9
 PY
 "$anguilla" gait simulate "$tmp/turn.json" --trajectory --json > "$tmp/traj.json"
-$py -c "import json,sys; t=json.load(open(sys.argv[1]))['trajectory']; assert len(t)==129 and len(t[0])==11" "$tmp/traj.json"
+$py -c "import json,sys; g=json.load(open(sys.argv[2])); t=json.load(open(sys.argv[1]))['trajectory']; assert g['integrator']=='rk8' and g['steps_per_period']==96 and len(t)==97 and len(t[0])==11" "$tmp/traj.json" "$tmp/turn.json"
 
 # Unreachable target: exit 3, a clear message, and the best gait still written.
 set +e
@@ -92,13 +92,17 @@ set -e
 $py - "$tmp/paper.json" "$tmp/bench.json" <<'PY'
 import json, sys
 p = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
-rows = {r["primitive"]: r for r in p["rows"]}
-assert set(rows) == {"forward", "turn", "parallel"}, rows.keys()
+rows = {r["wave"]: r for r in p["rows"]}
+assert set(rows) == {"forward", "turn (paper, reconstructed)", "turn (runtime)", "parallel"}, rows.keys()
 for r in rows.values():
-    for k in ("primitive", "j_wave", "j_opt", "terminal_error", "paper_j_wave", "paper_j_opt"):
+    for k in ("primitive", "wave", "j_wave", "j_opt", "terminal_error", "exact_error",
+              "paper_j_wave", "paper_j_opt"):
         assert k in r, k
-    assert r["terminal_error"] <= 1e-6 and r["j_opt"] < r["j_wave"], r
-assert rows["forward"]["paper_j_opt"] == 2.9 and rows["turn"]["paper_j_opt"] == 1.4414
+    assert r["terminal_error"] <= 1e-6 and r["exact_error"] <= 1e-6 and r["j_opt"] < r["j_wave"], r
+assert rows["forward"]["paper_j_opt"] == 2.9 and abs(rows["forward"]["j_opt"] - 2.90) < 0.005
+assert rows["turn (paper, reconstructed)"]["paper_j_opt"] == 1.4414
+assert abs(rows["turn (paper, reconstructed)"]["j_opt"] - 1.4414) < 0.005
+assert rows["turn (runtime)"]["primitive"] == "turn" and rows["turn (runtime)"]["paper_j_opt"] is None
 assert rows["parallel"]["paper_j_opt"] is None
 conv = p["convergence"]
 assert {c["harmonics"] for c in conv} == set(range(1, 8))
@@ -106,8 +110,13 @@ assert {c["gamma"] for c in conv} == {10.0 ** e for e in range(1, 9)}
 for c in conv:
     for k in ("harmonics", "gamma", "j", "terminal_error"):
         assert k in c, k
-for k in ("simulate_period_us", "jacobian_us", "forward_solve_ms"):
+for k in ("simulate_period_us", "jacobian_us", "forward_solve_ms", "baseline_solve_ms", "speedup",
+          "runtime_solve_ms"):
     assert b[k] > 0, k
+assert b["forward_exact_error"] <= 1e-6 and b["baseline_exact_error"] > 1e-6, b
+assert {(m["integrator"], m["steps"]) for m in b["integrators"]} >= {("rk4", 128), ("rk8", 96)}
+for m in b["integrators"] + b["jacobians"]:
+    assert m["time_us"] > 0, m
 PY
 
 # --help works on every gait subcommand.

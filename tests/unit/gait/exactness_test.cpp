@@ -13,7 +13,7 @@
 #include "runtime/gait/basis_solver.h"
 #include "runtime/gait/gait.h"
 #include "runtime/gait/gait_flow.h"
-#include "runtime/gait/paper_reproduction.h"
+#include "runtime/gait/plain_paper_method.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::gait {
@@ -149,13 +149,14 @@ TEST(Exactness, PlainPaperMethodIsFarFromExact) {
   const Eigen::VectorXd wave_exact = exact_end(problem.wave.gait, problem.z0);
   EXPECT_GT(max_abs(problem.z_target, wave_exact), 1e-6);  // rk4's z(T) is not the exact one
   EXPECT_LT(max_abs(problem.z_target, wave_exact), 1e-4);
-  SolveOptions options = plain_paper_method_options();
-  options.weights = problem.weights;
-  BasisSolver solver(kReel, problem.wave.gait.basis, options);
-  const SolveReport report = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
-  EXPECT_GT(report.terminal_error, 5e-5);
-  EXPECT_LT(report.terminal_error, 2e-3);
-  EXPECT_NEAR(report.j, 2.90, 0.01);
+  const PlainResult plain = solve_plain_paper_method(kReel, problem.wave.gait.basis, problem.z0,
+                                                     problem.z_target, problem.wave.gait.alpha);
+  EXPECT_GT(plain.terminal_error, 5e-5);
+  EXPECT_LT(plain.terminal_error, 2e-3);
+  EXPECT_NEAR(plain.j, 2.90, 0.01);
+  // Its result re-simulated exactly misses the wave's exact end state by more than 1e-5.
+  const Gait g{problem.wave.gait.basis, kReel.shape_dim(), plain.alpha};
+  EXPECT_GT(BasisSolver::state_error(exact_end(g, problem.z0), wave_exact).norm(), 1e-5);
 }
 
 // Error per cost, the measurement that picked rk8 (README "Exact to the dynamics"): on the
