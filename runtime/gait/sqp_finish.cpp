@@ -23,27 +23,42 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
   const int k = static_cast<int>(rows.size());
   Eigen::VectorXd end;
   Eigen::MatrixXd jac;
-  // c (and A when `a` is given) at alpha. With `c_known` the caller already has c at alpha
-  // (from the line search): only A is computed.
-  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a,
-                         bool c_known = false) {
-    const bool separate = &jacobian_flow != &flow;
+  // With a separate Jacobian model, every evaluation inside the iteration is that model's
+  // (its end state comes with its Jacobian, and is 4x cheaper than the model's own), shifted by
+  // the defect c_model - c_jacobian_model measured at the last check. The defect changes by
+  // the Jacobian model's relative error times the change of c, so the iteration converges to
+  // where the shifted constraint vanishes; there check_model() measures the model itself, and
+  // if it is not yet met, the defect is renewed and the iteration goes on.
+  const bool separate = &jacobian_flow != &flow;
+  Eigen::VectorXd defect = Eigen::VectorXd::Zero(k);
+  auto weighted = [&](const Eigen::VectorXd& end_state) {
+    const Eigen::VectorXd e = BasisSolver::state_error(end_state, problem.z_target);
+    Eigen::VectorXd c(k);
+    for (int r = 0; r < k; ++r) c[r] = w[rows[r]] * e[rows[r]];
+    return c;
+  };
+  // c (and A when `a` is given) at alpha.
+  auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
     if (a) {
       jacobian_flow.end_state_and_jacobian(alpha, problem.z0, &end, &jac);
-      if (separate && !c_known) end = flow.end_state(alpha, problem.z0);
     } else {
-      end = flow.end_state(alpha, problem.z0);
+      end = jacobian_flow.end_state(alpha, problem.z0);
     }
-    if (!c_known || !separate) {
-      const Eigen::VectorXd e = BasisSolver::state_error(end, problem.z_target);
-      c->resize(k);
-      for (int r = 0; r < k; ++r) (*c)[r] = w[rows[r]] * e[rows[r]];
-    }
+    *c = weighted(end) + defect;
     if (a) {
       a->resize(k, na);
       for (int r = 0; r < k; ++r) a->row(r) = w[rows[r]] * jac.row(rows[r]);
     }
     return c->allFinite() && (!a || a->allFinite());
+  };
+  // The model's own c at alpha, where `c` holds the shifted one: renews the defect.
+  auto check_model = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c) {
+    if (!separate) return true;
+    const Eigen::VectorXd model_c = weighted(flow.end_state(alpha, problem.z0));
+    if (!model_c.allFinite()) return false;
+    defect += model_c - *c;
+    *c = model_c;
+    return true;
   };
 
   SqpResult result;
@@ -72,7 +87,7 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
     return out;
   };
   try {
-    if (!constraints(alpha, &c, &a)) return result;
+    if (!constraints(alpha, &c, &a) || !check_model(alpha, &c)) return result;
     if (options.warm_bfgs && history.size() >= 2) {
       // lambda_0 of the first KKT system (H = 2I), then the penalty stages' steps.
       kkt.setZero();
@@ -107,8 +122,11 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
       const double kkt_residual = (2.0 * alpha + a.transpose() * lambda).norm();
       if (kkt_residual <= options.kkt_tolerance * alpha.norm()) {
         if (c.norm() <= feasible) {
-          result.converged = true;
-          break;
+          if (!check_model(alpha, &c)) break;
+          if (c.norm() <= feasible) {
+            result.converged = true;
+            break;
+          }
         }
         // Stationary but not yet feasible: minimum-norm projections onto c = 0 with the A at
         // hand, no new Jacobian. Their steps lie in the range of A^T, so they leave the cost
@@ -129,8 +147,11 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
           result.alpha = alpha;
           if (on_step) on_step(alpha, c.norm());
           if (c.norm() <= feasible) {
-            restored = true;
-            break;
+            if (!check_model(alpha, &c)) break;
+            if (c.norm() <= feasible) {
+              restored = true;
+              break;
+            }
           }
         }
         if (restored) {
@@ -138,7 +159,7 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
           break;
         }
         if (moved > 0) {  // a fresh SQP iteration from the new point, with its own A
-          if (!constraints(alpha, &c, &a, true)) break;
+          if (!constraints(alpha, &c, &a)) break;
           continue;
         }
       }
@@ -158,7 +179,7 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
           break;
         }
       }
-      if (!accepted || !constraints(next, &c_next, &a_next, true)) break;
+      if (!accepted || !constraints(next, &c_next, &a_next)) break;
       // The Lagrangian's gradient change at the new multipliers.
       const Eigen::VectorXd step = next - alpha;
       bfgs_update(step, 2.0 * step + (a_next - a).transpose() * lambda);

@@ -36,7 +36,7 @@ namespace anguilla::gait {
 
 /// The SQP finish's constants (SolveOptions::sqp).
 struct SqpOptions {
-  int max_iterations = 60;
+  int max_iterations = 100;
   /// Converged when |c| <= constraint_fraction x the solve's tolerance...
   double constraint_fraction = 0.1;
   /// ... and |2 alpha + A^T lambda| <= kkt_tolerance |alpha|. 1e-3 leaves J within ~1e-6 of
