@@ -21,9 +21,9 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include "runtime/app/python_script.h"
 #include "runtime/app/cli_common.h"
 #include "runtime/app/gait_commands.h"
+#include "runtime/app/python_script.h"
 #include "runtime/gait/gait_file.h"
 #include "runtime/gait/gait_flow.h"
 #include "runtime/gait/paper_reproduction.h"
@@ -322,9 +322,8 @@ void run_bench(bool as_json, int repeats) {
   for (const Method& m : {Method{model::Integrator::kRk4, 64}, Method{model::Integrator::kRk4, 128},
                           Method{model::Integrator::kRk8, 96}}) {
     gait::GaitFlow flow(params, wave.basis, 1, m.steps, m.integrator);
-    const double us = median_us(repeats * 2, [&] {
-      flow.end_state_and_jacobian(wave.alpha, problem.z0, &end, &jac);
-    });
+    const double us = median_us(
+        repeats * 2, [&] { flow.end_state_and_jacobian(wave.alpha, problem.z0, &end, &jac); });
     jacobians.push_back(
         {{"integrator", model::to_string(m.integrator)}, {"steps", m.steps}, {"time_us", us}});
     jac_table += fmt::format("  {:<4} {:>4} steps {:9.1f} us\n", model::to_string(m.integrator),
@@ -367,18 +366,20 @@ void run_bench(bool as_json, int repeats) {
   run_request.z0 = moving;
   const auto run_problem = gait::make_primitive_problem(params, run_request);
   gait::SolveReport run_report;
-  const double run_solve = median_us(repeats, [&] {
-                             gait::SolveOptions options;
-                             options.weights = run_problem.weights;
-                             gait::BasisSolver solver(params, run_problem.wave.gait.basis, options);
-                             run_report = solver.solve(run_problem.z0, run_problem.z_target,
-                                                       run_problem.wave.gait.alpha);
-                           }) /
-                           1e3;
+  const double run_solve =
+      median_us(repeats,
+                [&] {
+                  gait::SolveOptions options;
+                  options.weights = run_problem.weights;
+                  gait::BasisSolver solver(params, run_problem.wave.gait.basis, options);
+                  run_report = solver.solve(run_problem.z0, run_problem.z_target,
+                                            run_problem.wave.gait.alpha);
+                }) /
+      1e3;
 
   if (as_json) {
     print_json({{"simulate_period_us", integrators[10]["time_us"]},  // rk8 96, the default
-                {"jacobian_us", jacobians[0]["time_us"]},             // rk4 64, the solver's
+                {"jacobian_us", jacobians[0]["time_us"]},            // rk4 64, the solver's
                 {"forward_solve_ms", solve},
                 {"forward_terminal_error", ours.terminal_error},
                 {"forward_exact_error", ours_exact},

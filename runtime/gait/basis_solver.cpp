@@ -226,17 +226,17 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
 }
 
 void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
-                                    const Eigen::VectorXd& z0,
-                                    const Eigen::VectorXd& z_target, Clock::time_point start,
-                                    const ProgressFn& progress, SolveReport* report) {
+                                    const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                                    Clock::time_point start, const ProgressFn& progress,
+                                    SolveReport* report) {
   const int na = flow_.alpha_dim();
   Eigen::VectorXd alpha = report->alpha;
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(
-      new PenaltyCost(&flow, z0, z_target, options_.weights, gamma, &flow == &coarse_flow_ ? &history_ : nullptr),
-      nullptr, alpha.data());
+  problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma,
+                                           &flow == &coarse_flow_ ? &history_ : nullptr),
+                           nullptr, alpha.data());
   if (!limit_rows_.empty())
     problem.AddResidualBlock(
         new LimitCost(&limit_rows_, basis_.per_joint(), na, options_.limit_weight), nullptr,
@@ -466,8 +466,8 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   // that) is caught here, not reported as reached.
   report.model_error = model_error(report.alpha, z0, report.end_state);
   const bool model_ok = report.terminal_error + report.model_error <= options_.tolerance;
-  report.success = model_ok && report.terminal_error <= options_.tolerance &&
-                   report.limit_excess <= 0.0;
+  report.success =
+      model_ok && report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0;
   if (report.success) {
     report.message = fmt::format("reached the target: terminal error {:.3g} <= {:.3g}, J = {:.6g}",
                                  report.terminal_error, options_.tolerance, report.j);
@@ -483,8 +483,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
       report.message = fmt::format(
           "the joint limits are not kept: {:.3g} (rad, rad/T or rad/T^2) beyond them after "
           "{:.2f} s and {} iterations (returning the best gait found, J = {:.6g})",
-          report.limit_excess, report.time_s, report.iterations,
-          report.j);
+          report.limit_excess, report.time_s, report.iterations, report.j);
     } else {
       report.message = fmt::format(
           "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "

@@ -33,8 +33,8 @@
 #include "runtime/gait/gait_flow.h"
 #include "runtime/gait/gait_ranges.h"
 #include "runtime/gait/shape_limits.h"
-#include "runtime/model/angles.h"
 #include "runtime/gait/sqp_finish.h"
+#include "runtime/model/angles.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::gait {
@@ -124,8 +124,8 @@ struct SolveReport {
   bool success = false;
   std::string message;
   Eigen::VectorXd alpha;
-  double j = 0.0;                   ///< |alpha|^2
-  double terminal_error = 0.0;      ///< |W (z(nT) - z_f)| on the model
+  double j = 0.0;               ///< |alpha|^2
+  double terminal_error = 0.0;  ///< |W (z(nT) - z_f)| on the model
   /// The model's integration error at the gait, |W (z_N/2 - z_N)| / (2^order - 1) from the
   /// same method at half the steps (or |W (z_2N - z_N)| where half is too coarse). Success
   /// needs terminal_error + model_error <= tolerance, so the target is met on the exact
@@ -192,8 +192,8 @@ class BasisSolver {
 
   GaitFlow flow_;
   GaitFlow coarse_flow_;
-  std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape (penalty stages)
-  std::vector<LimitRow> dense_rows_;  ///< the same at 64 samples per harmonic (SQP, success)
+  std::vector<LimitRow> limit_rows_;     ///< of the current solve's start shape (penalty stages)
+  std::vector<LimitRow> dense_rows_;     ///< the same at 64 samples per harmonic (SQP, success)
   std::vector<JacobianSample> history_;  ///< the coarse stages' Jacobians (the finish's BFGS)
 };
 

@@ -105,8 +105,8 @@ model::FieldError divergence_error(const model::EelParameters& params, const Gai
                   "`mu_par` = {:g}) is too stiff or the joint velocities (`alpha`, largest "
                   "|alpha_k| = {:.3g}) too fast; raise `steps_per_period` or lower `alpha`",
                   periods, steps_per_period, model::to_string(integrator),
-                  gait.basis.period() / steps_per_period, params.mu_perp,
-                  params.mu_par, gait.alpha.lpNorm<Eigen::Infinity>()));
+                  gait.basis.period() / steps_per_period, params.mu_perp, params.mu_par,
+                  gait.alpha.lpNorm<Eigen::Infinity>()));
 }
 
 int default_steps_per_period(double period, model::Integrator integrator, double scale) {

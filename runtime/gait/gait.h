@@ -43,10 +43,10 @@ struct SimulationOptions {
 
 /// Steps for one period of length T: what matters is the step h, so the count scales with T.
 /// rk8 (the default): h = 2 pi / 96, within ~1e-8 of the exact solution on the run-time
-/// gaits. rk6: 2 pi / 128, ~5e-7. rk4: h = 2 pi / 128, ~2e-5 from it (the drag makes the momentum equation stiff: 32
-/// rk4 steps per period are unstable, 64 err ~4e-4, 128 ~2e-5, 256 ~1e-6; the 16x law is
-/// checked in tests/unit/model/integrators_test.cpp). `scale` multiplies the count (0.5: the
-/// basis solver's coarse model).
+/// gaits. rk6: 2 pi / 128, ~5e-7. rk4: h = 2 pi / 128, ~2e-5 from it (the drag makes the momentum
+/// equation stiff: 32 rk4 steps per period are unstable, 64 err ~4e-4, 128 ~2e-5, 256 ~1e-6; the
+/// 16x law is checked in tests/unit/model/integrators_test.cpp). `scale` multiplies the count (0.5:
+/// the basis solver's coarse model).
 int default_steps_per_period(double period, model::Integrator integrator = kDefaultIntegrator,
                              double scale = 1.0);
 

@@ -179,9 +179,9 @@ json to_json(const GaitFile& f) {
             {"success", f.success},
             {"message", f.message},
             {"periods", f.periods},
-            {"steps_per_period",
-             f.steps_per_period > 0 ? f.steps_per_period
-                                    : default_steps_per_period(f.gait.basis.period(), f.integrator)},
+            {"steps_per_period", f.steps_per_period > 0 ? f.steps_per_period
+                                                        : default_steps_per_period(
+                                                              f.gait.basis.period(), f.integrator)},
             {"integrator", model::to_string(f.integrator)},
             {"weights", to_json(f.weights)},
             {"component_error", to_json(f.component_error)},
@@ -200,13 +200,19 @@ GaitFile gait_file_from_json(const json& j) {
   if (!j.is_object())
     throw FieldError("gait file", fmt::format("a gait file is a JSON object, not {}", brief(j)));
   const Fields fields(j, "the gait file");
-  reject_unknown_fields(
-      j,
-      {"alpha",   "harmonics",       "period",     "z0",           "z_target", "zT",
-       "j",       "terminal_error",  "success",    "message",      "periods",  "steps_per_period",
-       "weights", "component_error", "iterations", "solve_time_s", "gamma",    "j_wave",
-       "model",   "primitive",       "wave",       "cache_key",    "integrator"},  // cache_key: gait_cache.h's entries
-      "");
+  reject_unknown_fields(j, {"alpha",      "harmonics",
+                            "period",     "z0",
+                            "z_target",   "zT",
+                            "j",          "terminal_error",
+                            "success",    "message",
+                            "periods",    "steps_per_period",
+                            "weights",    "component_error",
+                            "iterations", "solve_time_s",
+                            "gamma",      "j_wave",
+                            "model",      "primitive",
+                            "wave",       "cache_key",
+                            "integrator"},  // cache_key: gait_cache.h's entries
+                        "");
   GaitFile f;
   f.params = j.contains("model") ? model_from_json(j["model"]) : model::EelParameters{};
   const int n = f.params.state_dim();
@@ -228,7 +234,8 @@ GaitFile gait_file_from_json(const json& j) {
   f.component_error = fields.state("component_error", n);
   f.periods = fields.integer("periods", 1, kMinPeriods, kMaxPeriods);
   const std::string integrator = fields.text("integrator");
-  f.integrator = integrator.empty() ? kDefaultIntegrator : model::integrator_from_string(integrator);
+  f.integrator =
+      integrator.empty() ? kDefaultIntegrator : model::integrator_from_string(integrator);
   f.steps_per_period = fields.integer("steps_per_period",
                                       default_steps_per_period(f.gait.basis.period(), f.integrator),
                                       kMinStepsPerPeriod, kMaxStepsPerPeriod);

@@ -126,7 +126,8 @@ void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen:
       for (int i = 0; i < stages; ++i) {
         if (b[i] == 0.0) continue;
         sens_g_.noalias() += (h_ * b[i]) * dk_g_[i];
-        sens_r_.noalias() += (h_ * b[i]) * Eigen::Map<const Eigen::RowVectorXd>(basis_at(step, i), m);
+        sens_r_.noalias() +=
+            (h_ * b[i]) * Eigen::Map<const Eigen::RowVectorXd>(basis_at(step, i), m);
       }
     }
   }

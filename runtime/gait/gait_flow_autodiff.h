@@ -14,8 +14,8 @@
 #include <fmt/format.h>
 
 #include "runtime/gait/gait_flow.h"
-#include "runtime/model/runge_kutta.h"
 #include "runtime/model/reduced_dynamics.h"
+#include "runtime/model/runge_kutta.h"
 
 namespace anguilla::gait {
 
@@ -54,9 +54,8 @@ void end_state_and_jacobian_autodiff(const GaitFlow& flow, const Eigen::VectorXd
   for (int step = 0; step < steps; ++step) {
     const int in_period = step % flow.steps_per_period();  // inputs are T-periodic
     model::explicit_rk_step(
-        method,
-        [&](int i, const Vec& zs, Vec& ki) { rhs((in_period + method.c[i]) * h, zs, ki); }, h, z,
-        k, stage);
+        method, [&](int i, const Vec& zs, Vec& ki) { rhs((in_period + method.c[i]) * h, zs, ki); },
+        h, z, k, stage);
   }
   end->resize(n);
   jacobian->resize(n, N);

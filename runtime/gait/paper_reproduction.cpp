@@ -45,12 +45,12 @@ std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
     if (r.reconstruction) {
       problem.wave = paper_turn_reconstruction(params, 5, 2.0 * std::numbers::pi);
       problem.z0 = rest_state(params, problem.wave.shape0);
-      const GaitFlow flow(params, problem.wave.gait.basis, options.periods,
-                          options.steps_per_period > 0
-                              ? options.steps_per_period
-                              : default_steps_per_period(problem.wave.gait.basis.period(),
-                                                         options.integrator),
-                          options.integrator);
+      const GaitFlow flow(
+          params, problem.wave.gait.basis, options.periods,
+          options.steps_per_period > 0
+              ? options.steps_per_period
+              : default_steps_per_period(problem.wave.gait.basis.period(), options.integrator),
+          options.integrator);
       problem.z_target = flow.end_state(problem.wave.gait.alpha, problem.z0);
     }
     SolveOptions o = options;
@@ -62,7 +62,8 @@ std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
     reference.periods = options.periods;
     reference.adaptive = true;
     const Gait optimum{problem.wave.gait.basis, params.shape_dim(), report.alpha};
-    const Eigen::VectorXd wave_end = simulate_gait(params, problem.wave.gait, problem.z0, reference);
+    const Eigen::VectorXd wave_end =
+        simulate_gait(params, problem.wave.gait, problem.z0, reference);
     const Eigen::VectorXd opt_end = simulate_gait(params, optimum, problem.z0, reference);
     const double exact_error = BasisSolver::state_error(opt_end, wave_end).norm();
     if (progress)
@@ -71,9 +72,9 @@ std::vector<PaperRow> reproduce_paper(const model::EelParameters& params,
           "{:.0f} ms",
           r.label, problem.wave.gait.cost(), report.j, report.terminal_error, exact_error,
           report.iterations, 1e3 * report.time_s));
-    rows.push_back({r.primitive, r.label, problem.wave.gait.cost(), report.j,
-                    report.terminal_error, exact_error, report.success, report.time_s,
-                    report.iterations, r.j_wave, r.j_opt, report.alpha});
+    rows.push_back({r.primitive, r.label, problem.wave.gait.cost(), report.j, report.terminal_error,
+                    exact_error, report.success, report.time_s, report.iterations, r.j_wave,
+                    r.j_opt, report.alpha});
   }
   return rows;
 }

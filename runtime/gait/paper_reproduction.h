@@ -6,8 +6,9 @@
 /// the paper's 2.9), the paper's turn as reconstructed (paper_turn_reconstruction: not
 /// unique), the runtime's turn wave, and parallel (not in the paper). Each row's
 /// `exact_error` re-integrates the optimum and the wave with the adaptive reference at 1e-12:
-/// the distance of the optimum's true end state from the wave's true end state. And the convergence study of Theorem 4.1: J and
-/// terminal error of P(N, gamma) over F = 1..7 and gamma = 10..1e8 (penalty only, warm starts).
+/// the distance of the optimum's true end state from the wave's true end state. And the convergence
+/// study of Theorem 4.1: J and terminal error of P(N, gamma) over F = 1..7 and gamma = 10..1e8
+/// (penalty only, warm starts).
 
 #include <functional>
 #include <optional>

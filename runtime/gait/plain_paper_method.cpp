@@ -80,8 +80,7 @@ class PlainFlow {
 
 class PlainCost final : public ceres::CostFunction {
  public:
-  PlainCost(const PlainFlow* flow, const Eigen::VectorXd& z0, const Eigen::VectorXd& target,
-            int na)
+  PlainCost(const PlainFlow* flow, const Eigen::VectorXd& z0, const Eigen::VectorXd& target, int na)
       : flow_(flow), z0_(z0), target_(target), na_(na) {
     set_num_residuals(na + static_cast<int>(z0.size()));
     mutable_parameter_block_sizes()->push_back(na);
@@ -140,8 +139,7 @@ PlainResult solve_plain_paper_method(const model::EelParameters& params, const F
   result.j = result.alpha.squaredNorm();
   // The terminal error from the cost: 2 cost = |alpha|^2 + gamma |e|^2.
   result.terminal_error = std::sqrt(std::max(0.0, 2.0 * summary.final_cost - result.j) / kGamma);
-  result.time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -50,12 +50,11 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
                        : request.primitive == Primitive::kForward ? amount < 0.0
                        : request.primitive == Primitive::kTurn    ? amount > 0.0  // base turns cw
                                                                   : amount > 0.0;    // base goes -y
-  PrimitiveProblem problem{
-      travelling_wave(params, request.primitive, request.harmonics, request.period, reverse,
-                      request.phase_lag),
-      {},
-      {},
-      {}};
+  PrimitiveProblem problem{travelling_wave(params, request.primitive, request.harmonics,
+                                           request.period, reverse, request.phase_lag),
+                           {},
+                           {},
+                           {}};
   const int n = params.state_dim();
   problem.z0 = request.z0 ? *request.z0 : rest_state(params, problem.wave.shape0);
   check_state("z0", problem.z0, params);
@@ -69,8 +68,7 @@ PrimitiveProblem make_primitive_problem(const model::EelParameters& params,
                         request.integrator);
     problem.z_target = flow.end_state(problem.wave.gait.alpha, problem.z0);
     if (!problem.z_target.allFinite())
-      throw divergence_error(params, problem.wave.gait, request.periods, steps,
-                             request.integrator);
+      throw divergence_error(params, problem.wave.gait, request.periods, steps, request.integrator);
     problem.weights.setOnes();
     return problem;
   }

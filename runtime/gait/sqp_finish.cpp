@@ -173,8 +173,8 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
         if (constraints(next, &c_next, nullptr) &&
             (c_next.norm() <= c.norm() ||
              (next.squaredNorm() < alpha.squaredNorm() &&
-              c_next.norm() <= std::max(options.max_constraint_growth * c.norm(),
-                                        10.0 * feasible)))) {
+              c_next.norm() <=
+                  std::max(options.max_constraint_growth * c.norm(), 10.0 * feasible)))) {
           accepted = true;
           break;
         }

@@ -111,9 +111,10 @@ TravellingWave paper_turn_reconstruction(const model::EelParameters& params, int
   const double offset[4] = {kPi / 4.0, kPi / 4.0, -kPi / 4.0, -kPi / 4.0};
   const double w = 2.0 * kPi / period;
   const double c = std::sqrt(2.0 / period);  // basis normalisation (fourier_basis.h)
-  TravellingWave wave{Primitive::kTurn, false,
-                      Gait{FourierBasis(harmonics, period), 4, Eigen::VectorXd::Zero(8 * harmonics)},
-                      Eigen::VectorXd::Zero(4), kTurnAmplitude};
+  TravellingWave wave{
+      Primitive::kTurn, false,
+      Gait{FourierBasis(harmonics, period), 4, Eigen::VectorXd::Zero(8 * harmonics)},
+      Eigen::VectorXd::Zero(4), kTurnAmplitude};
   const int m = 2 * harmonics;
   for (int j = 0; j < 4; ++j) {
     // phi = c + a sin(w t + ph) => phi_dot = a w (cos(w t) cos(ph) - sin(w t) sin(ph)).

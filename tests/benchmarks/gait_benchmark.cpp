@@ -82,8 +82,7 @@ void BM_PaperForwardPlainMethod(benchmark::State& state) {
   const auto p = paper_forward();
   double error = 0.0;
   for (auto _ : state)
-    error = solve_plain_paper_method(kReel, p.wave.gait.basis, p.z0, p.z_target,
-                                     p.wave.gait.alpha)
+    error = solve_plain_paper_method(kReel, p.wave.gait.basis, p.z0, p.z_target, p.wave.gait.alpha)
                 .terminal_error;
   state.counters["terminal_error"] = error;
 }
@@ -93,8 +92,8 @@ BENCHMARK(BM_PaperForwardPlainMethod)->Unit(benchmark::kMillisecond);
 void BM_RunTimeForwardSolve(benchmark::State& state) {
   PrimitiveRequest request;
   request.distance = 3.0;
-  Eigen::VectorXd z0 = rest_state(
-      kReel, travelling_wave(kReel, Primitive::kForward, 5, kPaperPeriod).shape0);
+  Eigen::VectorXd z0 =
+      rest_state(kReel, travelling_wave(kReel, Primitive::kForward, 5, kPaperPeriod).shape0);
   z0.segment<3>(model::state_index::kP) << -0.8, 0.1, 0.05;
   request.z0 = z0;
   const auto p = make_primitive_problem(kReel, request);

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include "runtime/gait/basis_solver.h"
 #include "runtime/gait/gait.h"
@@ -85,15 +85,15 @@ TEST_P(Exactness, SolvedGaitMeetsItsTargetOnTheExactDynamics) {
 
 INSTANTIATE_TEST_SUITE_P(
     RunTimeTargets, Exactness,
-    ::testing::Values(Target{Primitive::kForward, 0.5, false}, Target{Primitive::kForward, 1.5, false},
-                      Target{Primitive::kForward, 3.0, false}, Target{Primitive::kForward, 0.5, true},
-                      Target{Primitive::kForward, 3.0, true}, Target{Primitive::kForward, -1.0, true},
-                      Target{Primitive::kTurn, 0.5, false}, Target{Primitive::kTurn, -kPi / 2, false},
-                      Target{Primitive::kTurn, 3.14, false}, Target{Primitive::kTurn, kPi / 2, true},
-                      Target{Primitive::kTurn, -2.5, true}, Target{Primitive::kParallel, 0.3, false},
-                      Target{Primitive::kParallel, 1.0, false},
-                      Target{Primitive::kParallel, -1.0, true},
-                      Target{Primitive::kParallel, 0.6, true}),
+    ::testing::Values(
+        Target{Primitive::kForward, 0.5, false}, Target{Primitive::kForward, 1.5, false},
+        Target{Primitive::kForward, 3.0, false}, Target{Primitive::kForward, 0.5, true},
+        Target{Primitive::kForward, 3.0, true}, Target{Primitive::kForward, -1.0, true},
+        Target{Primitive::kTurn, 0.5, false}, Target{Primitive::kTurn, -kPi / 2, false},
+        Target{Primitive::kTurn, 3.14, false}, Target{Primitive::kTurn, kPi / 2, true},
+        Target{Primitive::kTurn, -2.5, true}, Target{Primitive::kParallel, 0.3, false},
+        Target{Primitive::kParallel, 1.0, false}, Target{Primitive::kParallel, -1.0, true},
+        Target{Primitive::kParallel, 0.6, true}),
     [](const ::testing::TestParamInfo<Target>& info) {
       std::string s = name_of(info.param);
       for (char& c : s)

@@ -48,9 +48,9 @@ TEST(GaitLimits, DefaultStepsAreInsideTheRangesForEveryPeriod) {
          {model::Integrator::kRk4, model::Integrator::kRk6, model::Integrator::kRk8})
       EXPECT_NO_THROW(check_integration(period, 1, default_steps_per_period(period, m), m))
           << period << " " << model::to_string(m);
-    EXPECT_NO_THROW(check_integration(period, 1,
-                                      default_steps_per_period(period, model::Integrator::kRk4, 0.5),
-                                      model::Integrator::kRk4))
+    EXPECT_NO_THROW(
+        check_integration(period, 1, default_steps_per_period(period, model::Integrator::kRk4, 0.5),
+                          model::Integrator::kRk4))
         << period;
   }
   // rk8 takes steps up to 2 pi / 32, rk4 and rk6 up to 2 pi / 64.

@@ -44,7 +44,7 @@ TEST(RungeKutta, TableauxAreConsistent) {
       double row = 0.0;
       for (int j = 0; j < s; ++j) row += m.a[s][j];
       EXPECT_NEAR(row, m.c[s], 1e-14) << to_string(i) << " stage " << s;  // c_i = sum_j a_ij
-      for (int j = s; j < kMaxRkStages; ++j) EXPECT_EQ(m.a[s][j], 0.0);  // explicit
+      for (int j = s; j < kMaxRkStages; ++j) EXPECT_EQ(m.a[s][j], 0.0);   // explicit
     }
     EXPECT_NEAR(b, 1.0, 1e-14) << to_string(i);
   }
