@@ -4,11 +4,15 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include "runtime/gait/gait_limits.h"
 
@@ -193,6 +197,40 @@ TEST(GaitService, FallbackPrefersTheNearestCachedGait) {
   EXPECT_EQ(p.source, GaitSource::kFallback);
   EXPECT_EQ(p.gait.alpha, solved.gait.alpha);
   EXPECT_TRUE(contains(p.note, "solve failed")) << p.note;
+  fs::remove_all(dir);
+}
+
+// A cache file names the numerics that solved it (a version and the integrator): a file
+// from an earlier solver (here: the same entry relabelled version 1) is never reused.
+TEST(GaitService, CacheFilesFromAnEarlierSolverAreNotReused) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("anguilla_gait_numerics_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  GaitCacheOptions cache;
+  cache.directory = dir.string();
+  const GaitQuery q = forward(start(0, 0, 0), 1.0);
+  {
+    auto s = service({}, reel_limits(), {}, cache);
+    ASSERT_EQ(s->take(s->submit(q)).source, GaitSource::kSolved);
+  }
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(files[0]));
+  std::string key = j.at("cache_key").get<std::string>();
+  ASSERT_EQ(key.rfind("num2|", 0), 0u) << key;
+  EXPECT_TRUE(contains(key, "|s96rk8|")) << key;
+  {
+    auto s = service({}, reel_limits(), {}, cache);  // the same numerics: a hit
+    EXPECT_EQ(s->cache().size(), 1u);
+    EXPECT_EQ(s->take(s->submit(q)).source, GaitSource::kCache);
+  }
+  key.replace(0, 4, "num1");
+  j["cache_key"] = key;
+  std::ofstream(files[0]) << j.dump();
+  auto s = service({}, reel_limits(), {}, cache);
+  EXPECT_EQ(s->cache().size(), 0u);
+  EXPECT_EQ(s->take(s->submit(q)).source, GaitSource::kSolved);
   fs::remove_all(dir);
 }
 
