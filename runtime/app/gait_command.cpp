@@ -109,6 +109,8 @@ void run_wave(const WaveArgs& a) {
                 {"period", a.period},
                 {"periods", a.periods},
                 {"primitive", a.primitive},
+                {"integrator", model::to_string(options.integrator)},
+                {"steps_per_period", options.steps_per_period},
                 {"j", wave.gait.cost()},
                 {"z0", gait::to_json(z0)},
                 {"zT", gait::to_json(zT)}});
@@ -255,6 +257,8 @@ void simulate_file(const SimulateArgs& a, const gait::GaitFile& file) {
                 {"harmonics", file.gait.basis.harmonics()},
                 {"period", file.gait.basis.period()},
                 {"periods", file.periods},
+                {"integrator", a.adaptive ? "adaptive" : model::to_string(file.integrator)},
+                {"steps_per_period", file.steps_per_period},
                 {"z0", gait::to_json(file.z0)},
                 {"zT", gait::to_json(zT)}};
     if (a.trajectory) out["trajectory"] = samples;  // rows [t, z...]

@@ -14,8 +14,9 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 $py - "$tmp/wave.json" <<'PY'
 import json, math, sys
 w = json.load(open(sys.argv[1]))
-for k in ("alpha", "harmonics", "period", "z0", "zT"):
+for k in ("alpha", "harmonics", "period", "z0", "zT", "integrator", "steps_per_period"):
     assert k in w, k
+assert w["integrator"] == "rk8" and w["steps_per_period"] == 96, w
 assert w["harmonics"] == 3 and len(w["alpha"]) == 4 * 6 and len(w["z0"]) == 10 and len(w["zT"]) == 10
 assert abs(sum(a * a for a in w["alpha"]) - 4 * math.pi * (math.pi / 6) ** 2) < 1e-9
 assert w["zT"][0] < -1.0, "forward swims towards -x"
@@ -33,6 +34,14 @@ assert g["success"] and g["terminal_error"] <= 1e-6
 assert abs(s["zT"][2] - 0.7) < 1e-6, s["zT"]
 assert max(abs(a - b) for a, b in zip(s["zT"], g["zT"])) < 1e-12
 assert abs(g["j"] - sum(a * a for a in g["alpha"])) < 1e-9
+PY
+# What simulate reports is the exact solution to 1e-7: the adaptive reference agrees.
+"$anguilla" gait simulate "$tmp/turn.json" --adaptive --json > "$tmp/exact.json"
+$py - "$tmp/sim.json" "$tmp/exact.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1])); e = json.load(open(sys.argv[2]))
+assert s["integrator"] == "rk8" and e["integrator"] == "adaptive"
+assert max(abs(a - b) for a, b in zip(s["zT"], e["zT"])) < 1e-7, (s["zT"], e["zT"])
 PY
 "$anguilla" gait simulate "$tmp/turn.json" --trajectory --json > "$tmp/traj.json"
 $py -c "import json,sys; g=json.load(open(sys.argv[2])); t=json.load(open(sys.argv[1]))['trajectory']; assert g['integrator']=='rk8' and g['steps_per_period']==96 and len(t)==97 and len(t[0])==11" "$tmp/traj.json" "$tmp/turn.json"
