@@ -28,9 +28,14 @@ double seconds_since(Clock::time_point start) {
 // Residuals [alpha; sqrt(gamma) W (z(nT) - z_f)], one parameter block alpha.
 class PenaltyCost final : public ceres::CostFunction {
  public:
+  /// `history` (optional) receives every Jacobian evaluated (the SQP finish's BFGS warm start).
   PenaltyCost(GaitFlow* flow, const Eigen::VectorXd& z0, const Eigen::VectorXd& target,
-              const Eigen::VectorXd& weights, double gamma)
-      : flow_(flow), z0_(z0), target_(target), scaled_weights_(std::sqrt(gamma) * weights) {
+              const Eigen::VectorXd& weights, double gamma, std::vector<JacobianSample>* history)
+      : flow_(flow),
+        z0_(z0),
+        target_(target),
+        scaled_weights_(std::sqrt(gamma) * weights),
+        history_(history) {
     set_num_residuals(flow->alpha_dim() + flow->state_dim());
     mutable_parameter_block_sizes()->push_back(flow->alpha_dim());
   }
@@ -45,6 +50,7 @@ class PenaltyCost final : public ceres::CostFunction {
     try {
       if (want_jacobian) {
         flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
+        if (history_ && end.allFinite()) history_->push_back({alpha, jacobian_});
       } else {
         end = flow_->end_state(alpha, z0_);
       }
@@ -68,6 +74,7 @@ class PenaltyCost final : public ceres::CostFunction {
  private:
   GaitFlow* flow_;
   Eigen::VectorXd z0_, target_, scaled_weights_;
+  std::vector<JacobianSample>* history_;
   mutable Eigen::MatrixXd jacobian_;
 };
 
@@ -182,12 +189,15 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
       basis_(basis),
       options_(options),
       flow_(params, basis, options.periods,
-            options.steps_per_period > 0 ? options.steps_per_period
-                                         : default_steps_per_period(basis.period())),
+            options.steps_per_period > 0
+                ? options.steps_per_period
+                : default_steps_per_period(basis.period(), options.integrator),
+            options.integrator),
       coarse_flow_(params, basis, options.periods,
                    options.coarse_steps_per_period > 0
                        ? options.coarse_steps_per_period
-                       : default_steps_per_period(basis.period(), 0.5)) {
+                       : default_steps_per_period(basis.period(), model::Integrator::kRk4, 0.5),
+                   model::Integrator::kRk4) {
   using model::check_range;
   using model::FieldError;
   const int n = params_.state_dim();
@@ -206,30 +216,35 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
   check_range("gamma_initial", options_.gamma_initial, 1e-12, 1e12);
   check_range("gamma_max", options_.gamma_max, options_.gamma_initial, 1e20);
   check_range("gamma_factor", options_.gamma_factor, 1.0 + 1e-9, 1e6);
+  check_range("steer_function_tolerance", options_.steer_function_tolerance, 1e-16, 1.0);
+  check_range("steer_max_iterations", options_.steer_max_iterations, 0, 10'000);
+  check_range("steer_error", options_.steer_error, 0.0, 1e6);
   if (options_.sqp_finish_gamma > options_.gamma_max)
     throw FieldError("sqp_finish_gamma",
                      fmt::format("`sqp_finish_gamma` = {} is above `gamma_max` = {}",
                                  options_.sqp_finish_gamma, options_.gamma_max));
 }
 
-void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, const Eigen::VectorXd& z0,
-                                    const Eigen::VectorXd& z_target, Clock::time_point start,
-                                    const ProgressFn& progress, SolveReport* report) {
+void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
+                                    const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                                    Clock::time_point start, const ProgressFn& progress,
+                                    SolveReport* report) {
   const int na = flow_.alpha_dim();
   Eigen::VectorXd alpha = report->alpha;
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma), nullptr,
-                           alpha.data());
+  problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma,
+                                           &flow == &coarse_flow_ ? &history_ : nullptr),
+                           nullptr, alpha.data());
   if (!limit_rows_.empty())
     problem.AddResidualBlock(
         new LimitCost(&limit_rows_, basis_.per_joint(), na, options_.limit_weight), nullptr,
         alpha.data());
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options_.max_iterations_per_stage;
-  so.function_tolerance = options_.function_tolerance;
+  so.max_num_iterations = steer ? options_.steer_max_iterations : options_.max_iterations_per_stage;
+  so.function_tolerance = steer ? options_.steer_function_tolerance : options_.function_tolerance;
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-12;
   so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
@@ -260,8 +275,10 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   SqpResult result;
   {
     const DeadlineScope deadline(flow_, deadline_of(start, options_.time_limit_s));
+    const DeadlineScope coarse_deadline(coarse_flow_, deadline_of(start, options_.time_limit_s));
     result = gait::sqp_finish(
-        flow_, {z0, z_target, options_.weights, options_.tolerance}, report->alpha, options_.sqp,
+        flow_, options_.sqp_coarse_jacobian ? coarse_flow_ : flow_,
+        {z0, z_target, options_.weights, options_.tolerance}, history_, report->alpha, options_.sqp,
         [&] { return seconds_since(start) >= options_.time_limit_s; },
         [&](const Eigen::VectorXd& alpha, double constraint_error) {
           ++report->iterations;
@@ -295,6 +312,27 @@ bool BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& 
   report->j = alpha.squaredNorm();
   report->limit_excess = limit_excess(alpha);
   return true;
+}
+
+double BasisSolver::model_error(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
+                                const Eigen::VectorXd& end) const {
+  const int n = flow_.steps_per_period();
+  const long total = static_cast<long>(options_.periods) * n;
+  const model::ButcherTableau& method = model::butcher_tableau(flow_.integrator());
+  // Half the steps, whose error is 2^order times N's: |z_N/2 - z_N| / (2^order - 1) (a
+  // quarter of the cost of doubling). Where half the steps are too coarse for the method,
+  // twice the steps: their error is negligible against N's.
+  int other = n / 2;
+  double scale = 1.0 / (std::pow(2.0, method.order) - 1.0);
+  if (n % 2 != 0 || other < kMinStepsPerPeriod || basis_.period() / other > method.max_step) {
+    other = 2 * n;
+    scale = 1.0;
+    if (2 * total > kMaxTotalSteps) return 0.0;  // not estimated (never at the defaults)
+  }
+  const GaitFlow reference(params_, basis_, options_.periods, other, flow_.integrator());
+  const Eigen::VectorXd other_end = reference.end_state(alpha, z0);
+  if (!other_end.allFinite()) return std::numeric_limits<double>::infinity();
+  return scale * options_.weights.cwiseProduct(state_error(other_end, end)).norm();
 }
 
 double BasisSolver::limit_excess(const Eigen::VectorXd& alpha) const {
@@ -365,6 +403,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
 
   limit_rows_.clear();
   dense_rows_.clear();
+  history_.clear();
   if (!options_.limits.empty()) {
     if (options_.limits.max_angle.size() != s || options_.limits.min_angle.size() != s)
       throw std::invalid_argument(fmt::format("limits list {} joints, the model has {}",
@@ -381,13 +420,14 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
   const Eigen::VectorXd start_alpha = alpha0.size() == 0 ? Eigen::VectorXd::Zero(na) : alpha0;
   if (!evaluate(start_alpha, z0, z_target, &report))
     throw divergence_error(params_, Gait{basis_, s, start_alpha}, options_.periods,
-                           flow_.steps_per_period());
+                           flow_.steps_per_period(), flow_.integrator());
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
 
   // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP
   // finish. The first stage always runs: a warm start that already meets the target (the
-  // paper's setting) is feasible but not optimal. Stages before the finish only steer it
-  // into a basin, so they run on the coarse model.
+  // paper's setting) is feasible but not optimal, and the finish's first KKT step from there
+  // overshoots (measured: no step accepted). Stages before the finish only steer it into a
+  // basin, so they run on the coarse model.
   const bool sqp = options_.sqp_finish_gamma > 0.0;
   bool tried_sqp = false;
   // Cutting planes: before each later stage, the dense samples the gait leaves join the
@@ -404,7 +444,14 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
        gamma *= options_.gamma_factor) {
     if (gamma > options_.gamma_initial) add_violated_rows();
     const bool coarse = sqp && !tried_sqp;
-    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, z0, z_target, start, progress, &report);
+    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse, z0, z_target, start, progress,
+                      &report);
+    // A short steering stage that ends far from the target (the SQP finish may then fall into
+    // a poor basin: turns from a moving start did) or outside the joint limits (which the
+    // finish keeps no rows for) goes on to a full stage.
+    if (coarse && !out_of_time() &&
+        (report.terminal_error > options_.steer_error || report.limit_excess > 0.0))
+      run_penalty_stage(coarse_flow_, gamma, false, z0, z_target, start, progress, &report);
     if ((report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0) ||
         out_of_time())
       break;
@@ -414,17 +461,29 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     }
   }
   report.time_s = seconds_since(start);
-  report.success = report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0;
+  // The model's own error at the gait (SolveReport::model_error): a gait fast enough to outrun
+  // the steps (the integration then leaves the exact solution, and a solver may exploit
+  // that) is caught here, not reported as reached.
+  report.model_error = model_error(report.alpha, z0, report.end_state);
+  const bool model_ok = report.terminal_error + report.model_error <= options_.tolerance;
+  report.success =
+      model_ok && report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0;
   if (report.success) {
     report.message = fmt::format("reached the target: terminal error {:.3g} <= {:.3g}, J = {:.6g}",
                                  report.terminal_error, options_.tolerance, report.j);
   } else {
-    if (report.terminal_error <= options_.tolerance) {
+    if (report.terminal_error <= options_.tolerance && !model_ok) {
+      report.message = fmt::format(
+          "target not reached on the exact dynamics: the model's integration error at the gait "
+          "is {:.3g} ({} at `steps_per_period` = {}; terminal error {:.3g}, tolerance {:.3g}): "
+          "the gait is too fast for the steps (J = {:.6g}); raise `steps_per_period`",
+          report.model_error, model::to_string(flow_.integrator()), flow_.steps_per_period(),
+          report.terminal_error, options_.tolerance, report.j);
+    } else if (report.terminal_error <= options_.tolerance) {
       report.message = fmt::format(
           "the joint limits are not kept: {:.3g} (rad, rad/T or rad/T^2) beyond them after "
           "{:.2f} s and {} iterations (returning the best gait found, J = {:.6g})",
-          report.limit_excess, report.time_s, report.iterations,
-          report.j);
+          report.limit_excess, report.time_s, report.iterations, report.j);
     } else {
       report.message = fmt::format(
           "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "
