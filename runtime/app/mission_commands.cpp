@@ -70,8 +70,8 @@ std::string describe(const mission::MissionOutcome& o) {
 
 /// A session and its backend, for one mission or one test.
 struct SessionBackend {
-  explicit SessionBackend(const RunSessionOptions& options)
-      : session(options),
+  explicit SessionBackend(const RunSessionOptions& options, RunSessionHooks hooks = {})
+      : session(options, std::move(hooks)),
         backend(session.executor(), [this](const std::string& level, const std::string& text) {
           session.log_event({{"t", session.executor().now()},
                              {"event", "log"},
@@ -160,9 +160,23 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
   check_session_outputs(options);
   std::unique_ptr<mission::Transcript> transcript;
   if (!transcript_path.empty()) transcript = std::make_unique<mission::Transcript>(transcript_path);
-  SessionBackend sb(options);
+  // DDS mission commands act on the mission engine (its state, its on_abort), not only on the
+  // executor underneath: a DDS pause shows as the mission's PAUSED. RECOVER stays the
+  // executor's (run_session.cpp).
+  std::atomic<mission::MissionEngine*> live_engine{nullptr};
+  RunSessionHooks hooks;
+  hooks.on_mission_command = [&live_engine](const bus::MissionCommand& m) {
+    mission::MissionEngine* e = live_engine.load();
+    if (e == nullptr) return;
+    if (m.kind == bus::MissionCommandKind::kPause) e->request_pause();
+    if (m.kind == bus::MissionCommandKind::kResume) e->request_resume();
+    if (m.kind == bus::MissionCommandKind::kAbort)
+      e->request_abort(m.reason.empty() ? "DDS mission command" : m.reason);
+  };
+  SessionBackend sb(options, std::move(hooks));
   sb.quiet = options.quiet;
   mission::MissionEngine engine(mo, sb.backend, transcript.get());
+  live_engine = &engine;
   // The mission's status (name, step, primitive, state, last error) on rt/<name>/mission/status;
   // the progress of the running step comes from the executor.
   engine.set_status_listener([&sb](const mission::EngineStatus& e) {
@@ -195,6 +209,7 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
     }
   });
   const mission::MissionOutcome outcome = engine.run();
+  live_engine = nullptr;
   done = true;
   watcher.join();
   std::signal(SIGINT, SIG_DFL);

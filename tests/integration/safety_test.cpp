@@ -5,12 +5,15 @@
 // failing while the cause persists and working once it is gone; the degradations.
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -237,6 +240,31 @@ TEST_F(Safety, FaultsThatNeedNoStopDoNotStop) {
   ASSERT_TRUE(run_until(x, 30.0, [&] { return (r = x.result(id)).has_value(); }));
   EXPECT_EQ(r->outcome, control::StepOutcome::kSucceeded) << r->reason;
   EXPECT_NE(x.status().safety.state, SafetyState::kStopped) << joined(x.status().safety);
+}
+
+TEST_F(Safety, AStreakOfLateControlCyclesStopsTheRobot) {
+  // Real time (the in-process simulated drives on their own thread): a control cycle that
+  // takes 40 ms (an observer that blocks, 8 control periods) makes the next cycles late on any
+  // host, loaded or not; with supervisor.deadline_miss_streak = 1 that is a safe stop.
+  app::RunSessionOptions o = options("late.jsonl");
+  o.fast = false;
+  o.config_path = write_config("robot.yaml", "supervisor:\n  deadline_miss_streak: 1\n");
+  std::atomic<bool> block{false};
+  app::RunSessionHooks hooks;
+  hooks.on_cycle = [&block](const control::CycleSample&) {
+    if (block.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  };
+  app::RunSession session(o, hooks);
+  control::Executor& x = session.executor();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // (A host loaded enough to make a cycle late by itself stops it earlier, for the same
+  // reason: the test then still sees the streak's stop.)
+  block = true;
+  for (int k = 0; k < 300 && x.status().safety.state != SafetyState::kStopped; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(x.status().safety.state, SafetyState::kStopped);
+  EXPECT_NE(joined(x.status().safety).find("missed its deadline"), std::string::npos)
+      << joined(x.status().safety);
 }
 
 TEST_F(Safety, RecoverWhenNothingIsStoppedDoesNothing) {
