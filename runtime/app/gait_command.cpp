@@ -77,7 +77,7 @@ void add_gait_shape_options(CLI::App* cmd, GaitShapeArgs* a) {
   add_integer_option(cmd, "--steps", &a->steps, gait::kMinStepsPerPeriod, gait::kMaxStepsPerPeriod,
                      "Integrator steps per period (step T / steps at most 2 pi / 32 for rk8, "
                      "2 pi / 64 for rk4 and rk6; periods x steps at most 250000)")
-      ->default_str("T / (2 pi / 64) for rk8, T / (2 pi / 128) for rk4 and rk6");
+      ->default_str("T / (2 pi / 96) for rk8, T / (2 pi / 128) for rk4 and rk6");
   add_choice_option(cmd, "--integrator", &a->integrator, {"rk8", "rk6", "rk4"},
                     "Fixed-step method: rk8 (DOP853's eighth-order formula, ~1e-8 from the exact "
                     "solution at the default steps), rk6, or rk4 (the earlier ~2e-5)");

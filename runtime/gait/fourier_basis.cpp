@@ -19,7 +19,7 @@ FourierBasis::FourierBasis(int harmonics, double period) : harmonics_(harmonics)
 
 void FourierBasis::values(double t, double* out) const {
   // sin(f x), cos(f x) by rotating (sin x, cos x) f - 1 times: one sin and one cos per call
-  // (the flow tabulates 2 x 2F values per RK4 step); the rounding grows like f eps, 1e-14 at
+  // (the flow tabulates 2F values per stage of every step, once); the rounding grows like f eps, 1e-14 at
   // F = 64.
   const double s1 = std::sin(omega_ * t), c1 = std::cos(omega_ * t);
   double s = s1, c = c1;

@@ -8,8 +8,8 @@
 /// start, (R(-theta0) (x_f - x0, y_f - y0), wrap(theta_f - theta0)). Its components (target
 /// pose, momentum p, shape r) are quantised to `quantum` (model units, default 1e-3), and the
 /// key is those integers plus everything else the solution depends on: the planning model's
-/// parameters, the basis (F, T), the RK4 steps, the weights, the solver tolerance and the
-/// primitive. The solver is run on the quantised canonical query itself, so a cached gait is
+/// parameters, the basis (F, T), the integrator and its steps, the numerics version, the
+/// weights, the solver tolerance and the primitive. The solver is run on the quantised canonical query itself, so a cached gait is
 /// exactly the gait a fresh solve of that key would give (runs stay deterministic whether
 /// the cache is cold or warm).
 ///

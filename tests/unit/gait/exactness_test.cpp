@@ -90,10 +90,10 @@ INSTANTIATE_TEST_SUITE_P(
         Target{Primitive::kForward, 3.0, false}, Target{Primitive::kForward, 0.5, true},
         Target{Primitive::kForward, 3.0, true}, Target{Primitive::kForward, -1.0, true},
         Target{Primitive::kTurn, 0.5, false}, Target{Primitive::kTurn, -kPi / 2, false},
-        Target{Primitive::kTurn, 3.14, false}, Target{Primitive::kTurn, kPi / 2, true},
-        Target{Primitive::kTurn, -2.5, true}, Target{Primitive::kParallel, 0.3, false},
-        Target{Primitive::kParallel, 1.0, false}, Target{Primitive::kParallel, -1.0, true},
-        Target{Primitive::kParallel, 0.6, true}),
+        Target{Primitive::kTurn, 3.0, false}, Target{Primitive::kTurn, 3.14, false},
+        Target{Primitive::kTurn, kPi / 2, true}, Target{Primitive::kTurn, -2.5, true},
+        Target{Primitive::kParallel, 0.3, false}, Target{Primitive::kParallel, 1.0, false},
+        Target{Primitive::kParallel, -1.0, true}, Target{Primitive::kParallel, 0.6, true}),
     [](const ::testing::TestParamInfo<Target>& info) {
       std::string s = name_of(info.param);
       for (char& c : s)
