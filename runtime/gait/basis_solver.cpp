@@ -278,8 +278,8 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     const DeadlineScope coarse_deadline(coarse_flow_, deadline_of(start, options_.time_limit_s));
     result = gait::sqp_finish(
         flow_, options_.sqp_coarse_jacobian ? coarse_flow_ : flow_,
-        {z0, z_target, options_.weights, options_.tolerance}, history_, report->alpha, options_.sqp,
-        [&] { return seconds_since(start) >= options_.time_limit_s; },
+        {z0, z_target, options_.weights, options_.tolerance, &report->end_state}, history_,
+        report->alpha, options_.sqp, [&] { return seconds_since(start) >= options_.time_limit_s; },
         [&](const Eigen::VectorXd& alpha, double constraint_error) {
           ++report->iterations;
           if (progress)
@@ -287,7 +287,9 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
                       seconds_since(start)});
         });
   }
-  if (result.converged || result.steps > 0) evaluate(result.alpha, z0, z_target, report);
+  if (result.converged || result.steps > 0)
+    evaluate(result.alpha, z0, z_target, report,
+             result.model_end.size() > 0 ? &result.model_end : nullptr);
   // The SQP keeps no joint limits: a result outside them is not accepted, and the penalty
   // stages (with their hinge rows) go on from the start point.
   const bool reached = result.converged && report->terminal_error <= options_.tolerance &&
@@ -302,8 +304,9 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
 }
 
 bool BasisSolver::evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
-                           const Eigen::VectorXd& z_target, SolveReport* report) {
-  const Eigen::VectorXd end = flow_.end_state(alpha, z0);
+                           const Eigen::VectorXd& z_target, SolveReport* report,
+                           const Eigen::VectorXd* known_end) {
+  const Eigen::VectorXd end = known_end ? *known_end : flow_.end_state(alpha, z0);
   if (!end.allFinite()) return false;
   report->alpha = alpha;
   report->end_state = end;

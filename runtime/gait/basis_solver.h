@@ -175,8 +175,10 @@ class BasisSolver {
                   Clock::time_point start, const ProgressFn& progress, SolveReport* report);
   /// Sets report's alpha-dependent fields (end state, errors, J) for alpha on the fine model
   /// (to the end, whatever the deadline). False (and report unchanged) if not finite.
+  /// `known_end`: the model's end state at alpha, when already integrated.
   bool evaluate(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
-                const Eigen::VectorXd& z_target, SolveReport* report);
+                const Eigen::VectorXd& z_target, SolveReport* report,
+                const Eigen::VectorXd* known_end = nullptr);
   /// Throws model::FieldError if a weighted component of z0 or z_target is so large that
   /// neighbouring doubles are too far apart for the tolerance.
   void check_resolution(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target) const;

@@ -52,9 +52,13 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
     return c->allFinite() && (!a || a->allFinite());
   };
   // The model's own c at alpha, where `c` holds the shifted one: renews the defect.
-  auto check_model = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c) {
+  Eigen::VectorXd model_end, model_alpha;  // the last model evaluation and where
+  auto check_model = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c,
+                         const Eigen::VectorXd* known_end = nullptr) {
     if (!separate) return true;
-    const Eigen::VectorXd model_c = weighted(flow.end_state(alpha, problem.z0));
+    model_end = known_end ? *known_end : flow.end_state(alpha, problem.z0);
+    model_alpha = alpha;
+    const Eigen::VectorXd model_c = weighted(model_end);
     if (!model_c.allFinite()) return false;
     defect += model_c - *c;
     *c = model_c;
@@ -87,7 +91,7 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
     return out;
   };
   try {
-    if (!constraints(alpha, &c, &a) || !check_model(alpha, &c)) return result;
+    if (!constraints(alpha, &c, &a) || !check_model(alpha, &c, problem.start_end)) return result;
     if (options.warm_bfgs && history.size() >= 2) {
       // lambda_0 of the first KKT system (H = 2I), then the penalty stages' steps.
       kkt.setZero();
@@ -193,6 +197,8 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
   } catch (const TimeLimitReached&) {
     // The flow's deadline passed inside an evaluation: stop with the last accepted iterate.
   }
+  if (separate && model_alpha.size() == result.alpha.size() && model_alpha == result.alpha)
+    result.model_end = model_end;
   return result;
 }
 

@@ -64,6 +64,8 @@ struct SqpProblem {
   const Eigen::VectorXd& z_target;
   const Eigen::VectorXd& weights;
   double tolerance;
+  /// The model's z(nT) at the start alpha when the caller has it (saves an integration).
+  const Eigen::VectorXd* start_end = nullptr;
 };
 
 /// A Jacobian dz(nT)/dalpha (state_dim x alpha_dim, unweighted) the penalty stages computed
@@ -78,6 +80,8 @@ struct SqpResult {
   bool converged = false;
   int steps = 0;          ///< accepted steps
   Eigen::VectorXd alpha;  ///< the last accepted iterate (the start if none)
+  /// The model's z(nT) at `alpha` when the finish measured it there last (else empty).
+  Eigen::VectorXd model_end;
 };
 
 /// Runs the finish from `alpha` until converged, stalled, max_iterations, or out_of_time()
