@@ -94,13 +94,15 @@ teleop::TeleopView make_view(RunSession& session, const teleop::TeleopController
     v.drives.push_back(
         {short_state(d.state), d.position, d.setpoint, d.heartbeat_lost, d.missed_syncs});
   // The safety supervisor's state and reasons, and the executor's own state.
-  v.supervisor =
-      fmt::format("{}{}  (executor {})", control::to_string(st.safety.state),
-                  st.safety.recovering ? ", recovering" : "", control::to_string(st.state));
+  // The hint first: a long reason is cut at the screen's edge.
+  const bool stopped = st.safety.state == control::SafetyState::kStopped;
+  v.supervisor = fmt::format("{}{}  (executor {})", control::to_string(st.safety.state),
+                             st.safety.recovering ? ", recovering"
+                             : stopped            ? "  [R: recover]"
+                                                  : "",
+                             control::to_string(st.state));
   for (const std::string& r : st.safety.reasons)
     v.supervisor_reason += (v.supervisor_reason.empty() ? "" : "; ") + r;
-  if (st.safety.state == control::SafetyState::kStopped && !st.safety.recovering)
-    v.supervisor_reason += "  [R: recover]";
   if (v.supervisor_reason.empty()) v.supervisor_reason = st.last_error;
   v.last_fault = h.last_fault;
   v.dds = h.dds;

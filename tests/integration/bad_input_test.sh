@@ -104,7 +104,7 @@ variant() {  # variant NAME PYTHON-STATEMENT: $work/NAME from g.json after `g[..
   "$py" -c "import json; g = json.load(open('$work/g.json')); $2; json.dump(g, open('$work/$1', 'w'))"
 }
 variant steps1.json "g['steps_per_period'] = 1"
-variant steps32.json "g['steps_per_period'] = 32"
+variant steps16.json "g['steps_per_period'] = 16"
 variant steps0.json "g['steps_per_period'] = 0"
 variant periods0.json "g['periods'] = 0"
 variant periods_huge.json "g['periods'] = 1000000000"
@@ -183,7 +183,7 @@ bad "--steps -1" -- gait wave --steps -1
 bad "--steps 0" -- gait wave --steps 0
 bad "--steps 0" -- gait solve --distance 1 --steps 0
 bad "--steps 1.5" -- gait wave --steps 1.5
-bad "--steps = 32" -- gait wave --steps 32
+bad "--steps = 16" -- gait wave --steps 16
 bad "--z0 has 0 entries" -- gait solve --distance 1 --z0 '[]'
 bad "--z0 has 9 entries" -- gait solve --distance 1 --z0 '[0,0,0,0,0,0,0,0,0]'
 bad "--z0[2]" -- gait solve --distance 1 --z0 '[0,0,"a",0,0,0,0,0,0,0]'
@@ -212,7 +212,7 @@ bad "--angle" -- gait solve --primitive turn --distance 1
 bad "--angle" -- gait solve --primitive forward --distance 1 --angle 1
 bad "--target-from-wave" -- gait solve --target-from-wave --distance 1
 bad "steps_per_period = 1" -- gait simulate steps1.json
-bad "steps_per_period = 32" -- gait simulate steps32.json
+bad "steps_per_period = 16" -- gait simulate steps16.json
 bad "steps_per_period = 0" -- gait simulate steps0.json
 bad "periods = 0" -- gait simulate periods0.json
 bad "unknown field peroids" -- gait simulate typo.json
@@ -237,8 +237,8 @@ echo "== 5. unclear messages"
 avoid='Terminating|inf|Residual' bad "--distance 1e308" -- gait solve --distance 1e308
 avoid='Terminating|inf|Residual' bad "--period 1e300" -- gait solve --distance 1 --period 1e300
 avoid='Terminating|inf|Residual' bad "--mu-perp 1e308" -- gait solve --distance 1 --mu-perp 1e308
-avoid='Terminating|inf|Residual' bad "raise --steps" -- gait solve --distance 1 --mu-perp 100
-bad "raise --steps" -- gait wave --mu-perp 100
+avoid='Terminating|inf|Residual' bad "raise --steps" -- gait solve --distance 1 --mu-perp 400
+bad "raise --steps" -- gait wave --mu-perp 400
 avoid='2147483648' bad "--angle 1e10" -- gait solve --primitive turn --angle 1e10
 bad "split the turn into several (e.g. 3 turns" -- gait solve --primitive turn --angle 7
 bad "--period 1e-300" -- gait wave --period 1e-300

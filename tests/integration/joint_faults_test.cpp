@@ -96,7 +96,9 @@ TEST_F(JointFaults, DriveFaultIsReportedAndCanBeReset) {
 TEST_F(JointFaults, StuckJointIsReportedAsFollowingError) {
   joints.sim.drive(3).set_stuck(true);
   const can::Nanoseconds t0 = joints.clock.now();
-  const auto dt = detect(Kind::kFollowingError, 4, t0);
+  // Within one gait period (1300 cycles of 5 ms > 2 pi s) the stuck joint's setpoint moves a
+  // whole wave amplitude (pi/6 = 0.52 rad) away from where it stuck, whatever the phase.
+  const auto dt = detect(Kind::kFollowingError, 4, t0, 1300);
   ASSERT_TRUE(dt.has_value());
   // The error grows at the gait's speed (<= pi/6 rad/s): 0.3 rad takes at least 0.57 s.
   EXPECT_GT(*dt, 300ms);

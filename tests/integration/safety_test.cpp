@@ -349,7 +349,7 @@ TEST_F(Safety, FallbacksInARowDegrade) {
       "robot.yaml", "solver:\n  time_limit_s: 0.01\nsupervisor:\n  fallback_streak: 3\n");
   app::RunSession session(o);
   control::Executor& x = session.executor();
-  const auto id = x.start_step(app::parse_step("forward:4.0"));
+  const auto id = x.start_step(app::parse_step("forward:4.0:4"));
   std::optional<control::StepResult> r;
   bool degraded = false;
   run_until(x, 60.0, [&] {

@@ -5,6 +5,8 @@
 #     joint setpoints are constant from then on while the body glides to rest. A resize to a
 #     too-small window says so; back to full size the screen returns. Esc quits (exit 0).
 #  2. A killed tmux session (SIGHUP) stops the eel and quick-stops every drive.
+#  3. A drive fault (--fault fault:2@5) shows STOPPED on the safety line with its reason; keys
+#     do not move the eel then; R (the operator's recovery) brings it back to OK and W swims.
 # No DDS (--no-dds). Waits are on conditions with generous timeouts (busy 2-core machines).
 # Usage: teleop_tmux_test.sh ANGUILLA
 set -euo pipefail
@@ -48,10 +50,12 @@ hold() {
     sleep 0.25
   done
 }
-start() {  # start NAME: teleop in a fresh 100x30 tmux session, its pid in $work/NAME.pid
+start() {  # start NAME [OPTION...]: teleop in a fresh 100x30 tmux session, pid in $work/NAME.pid
+  local name=$1
+  shift
   tm new-session -d -s t -x 100 -y 30 \
-    "echo \$\$ >'$work/$1.pid'; exec '$ANGUILLA' teleop --sim --fast --no-dds --no-cache \
-       --config '$work/robot.yaml' --log '$work/$1.jsonl' 2>'$work/err_$1.txt'"
+    "echo \$\$ >'$work/$name.pid'; exec '$ANGUILLA' teleop --sim --fast --no-dds --no-cache \
+       --config '$work/robot.yaml' --log '$work/$name.jsonl' $* 2>'$work/err_$name.txt'"
   wait_pane "teleop has control" 90
 }
 wait_exit() {  # wait_exit NAME SECONDS: the teleop process has ended and its log is complete
@@ -146,5 +150,37 @@ assert held, "no state after the stop"
 spread = max(max(abs(s["setpoints"][j] - held[0]["setpoints"][j]) for s in held) for j in range(4))
 assert spread < 1e-9, f"setpoints moved {spread} rad after the hang-up"
 print(f"ok: SIGHUP: {stops[-1]['reason']}; every drive in quick stop, setpoints held")
+PYEOF
+
+# --- 3: a fault, STOPPED on screen, R recovers --------------------------------------------
+start three --fault fault:2@5
+wait_pane "safety   STOPPED" 60
+grep -q "EMCY 0x2310" "$work/pane.txt" || fail "the safety line does not name the fault"
+grep -q "R: recover" "$work/pane.txt" || fail "the safety line does not say how to recover"
+hold w 2  # refused while stopped
+sleep 2
+wait_pane "safety   STOPPED" 5
+tm send-keys -t t r
+wait_pane "safety   OK" 60
+hold w 10
+tm send-keys -t t Escape
+wait_exit three 60
+"$PY" - "$work/three.jsonl" <<'PYEOF' || fail "run log 3"
+import json, math, sys
+ev = [json.loads(l) for l in open(sys.argv[1])]
+story = [(e["t"], e["state"]) for e in ev if e["event"] == "safety"]
+assert [s for _, s in story][:2] == ["OK", "STOPPED"] and story[-1][1] == "OK", story
+t_ok = story[-1][0]
+rec = [e for e in ev if e["event"] == "safety" and e["state"] == "OK" and e["recoveries"] == 1]
+assert rec, story
+t_stop = [t for t, s in story if s == "STOPPED"][0]
+states = [e for e in ev if e["event"] == "state"]
+during = [s for s in states if t_stop + 1.0 < s["t"] < t_ok]
+assert during, "no state lines while stopped"
+still = max(math.hypot(s["truth"][0] - during[0]["truth"][0], s["truth"][1] - during[0]["truth"][1]) for s in during)
+after = [s for s in states if s["t"] > t_ok]
+moved = math.hypot(after[-1]["truth"][0] - after[0]["truth"][0], after[-1]["truth"][1] - after[0]["truth"][1])
+assert moved > 0.2, f"moved {moved:.3f} m after R"
+print(f"ok: STOPPED on the fault (drifted {still:.3f} m while stopped), R recovered, then swam {moved:.2f} m")
 PYEOF
 echo "PASS"
