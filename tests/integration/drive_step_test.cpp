@@ -15,6 +15,7 @@
 
 #include "runtime/app/run_session.h"
 #include "runtime/gait/basis_solver.h"
+#include "tests/support/sim_session.h"
 
 namespace anguilla {
 namespace {
@@ -32,12 +33,7 @@ struct Recorder {
 class DriveStep : public ::testing::Test {
  protected:
   void SetUp() override {
-    app::RunSessionOptions o;
-    o.sim = true;
-    o.fast = true;
-    o.no_dds = true;
-    o.no_cache = true;
-    o.quiet = true;
+    const app::RunSessionOptions o = testing::fast_sim_options();
     app::RunSessionHooks h;
     h.on_cycle = [this](const control::CycleSample& c) { rec_.cycles.push_back(c); };
     h.on_period = [this](const control::PeriodEvent& p) { rec_.periods.push_back(p); };
@@ -240,7 +236,7 @@ TEST_F(DriveStep, FaultEndsBothTheDriveAndTheStepItTookOverFrom) {
 TEST_F(DriveStep, StartsAndStopsInQuickSuccessionStayWithinTheJointLimits) {
   // An operator tapping keys: drives of every kind halted at any phase and restarted soon
   // after. Every setpoint is checked against the limits by the control loop (a fault if not).
-  const DriveCommand commands[] = {{0.8, 0, 0},   {0, 0, 0.4},  {0, -0.6, 0}, {-0.7, 0, 0},
+  const DriveCommand commands[] = {{0.8, 0, 0},   {0, 0, 0.4},    {0, -0.6, 0}, {-0.7, 0, 0},
                                    {0.5, 0, 0.2}, {0, 0.5, -0.3}, {1.2, 0, 0},  {0, 0, -0.45}};
   const double run_for[] = {0.3, 2.0, 3.7, 0.9, 5.1, 1.4, 4.4, 2.6};
   const double rest_for[] = {0.05, 0.3, 0.1, 0.6, 0.02, 0.2, 0.4, 0.1};

@@ -17,6 +17,7 @@
 #include "drivers/can/cia402_power_state.h"
 #include "runtime/app/run_session.h"
 #include "runtime/app/step_syntax.h"
+#include "tests/support/sim_session.h"
 
 namespace anguilla {
 namespace {
@@ -32,40 +33,12 @@ constexpr double kHeadingTolerance = 0.15;
 struct RunRecord {
   int exit_code = -1;
   std::vector<json> events;
-  std::vector<json> of(const std::string& kind) const {
-    std::vector<json> out;
-    for (const json& e : events)
-      if (e["event"] == kind) out.push_back(e);
-    return out;
-  }
+  std::vector<json> of(const std::string& kind) const { return testing::events_of(events, kind); }
 };
 
-class RuntimeCore : public ::testing::Test {
+class RuntimeCore : public testing::SimSessionTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("anguilla_runtime_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  app::RunSessionOptions options(const std::string& log_name) const {
-    app::RunSessionOptions o;
-    o.sim = true;
-    o.fast = true;
-    o.no_dds = true;
-    o.no_cache = true;
-    o.quiet = true;
-    o.log_path = (dir_ / log_name).string();
-    return o;
-  }
-  static std::vector<json> read_log(const std::string& path) {
-    std::vector<json> events;
-    std::ifstream in(path);
-    for (std::string line; std::getline(in, line);) events.push_back(json::parse(line));
-    return events;
-  }
+  static std::vector<json> read_log(const std::string& path) { return testing::read_run_log(path); }
   RunRecord run(app::RunSessionOptions o, const std::vector<std::string>& steps) {
     std::vector<control::StepRequest> requests;
     for (const auto& s : steps) requests.push_back(app::parse_step(s));
@@ -77,12 +50,6 @@ class RuntimeCore : public ::testing::Test {
     r.events = read_log(o.log_path);
     return r;
   }
-  std::string write_config(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
 };
 
 const std::vector<std::string> kSquareCorner = {"forward:3.0", "turn:90deg", "parallel:1.0"};

@@ -23,6 +23,7 @@
 #include "runtime/app/run_session.h"
 #include "runtime/app/step_syntax.h"
 #include "runtime/config/robot_config.h"
+#include "tests/support/sim_session.h"
 
 namespace anguilla {
 namespace {
@@ -34,17 +35,9 @@ using control::SafetyState;
 constexpr double kControlPeriod = 0.005;  // REEL II: 200 Hz
 constexpr double kInjectAt = 4.0;         // [s] run time, mid-period of a forward step
 
-std::vector<json> read_log(const std::string& path) {
-  std::vector<json> events;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) events.push_back(json::parse(line));
-  return events;
-}
+std::vector<json> read_log(const std::string& path) { return testing::read_run_log(path); }
 std::vector<json> of(const std::vector<json>& events, const std::string& kind) {
-  std::vector<json> out;
-  for (const json& e : events)
-    if (e["event"] == kind) out.push_back(e);
-  return out;
+  return testing::events_of(events, kind);
 }
 std::string joined(const control::SafetyStatus& s) {
   std::string out;
@@ -52,32 +45,7 @@ std::string joined(const control::SafetyStatus& s) {
   return out;
 }
 
-class Safety : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("anguilla_safety_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  app::RunSessionOptions options(const std::string& log_name) const {
-    app::RunSessionOptions o;
-    o.sim = true;
-    o.fast = true;
-    o.no_dds = true;
-    o.no_cache = true;
-    o.quiet = true;
-    o.log_path = (dir_ / log_name).string();
-    return o;
-  }
-  std::string write_config(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
-};
+class Safety : public testing::SimSessionTest {};
 
 // Runs cycles until `done` or `seconds` of run time passed.
 template <typename Done>
