@@ -20,7 +20,10 @@ local function loop(r, name)
   eel.turn{angle = turn / 2}
   for i = 1, segments do
     -- A side longer than eel.limits.forward (big radius, few segments) takes several steps.
-    for _, result in ipairs(geometry.forward(chord)) do
+    -- Two gait periods per side even when one would do: the second is planned from where the
+    -- first really ended, so the closed loop corrects the model's miss (one period cannot; a
+    -- short leg right after a turn missed by 0.53 m with one, by under 0.3 m with two).
+    for _, result in ipairs(geometry.forward(chord, {periods = 2})) do
       energy = energy + result.energy  -- every result says what the step cost
     end
     eel.turn{angle = (i < segments) and turn or turn / 2}

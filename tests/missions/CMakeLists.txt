@@ -8,4 +8,8 @@ add_test(NAME missions_fault_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_mission_test.sh $<TARGET_FILE:anguilla>)
 add_test(NAME missions_disturb_test
          COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/disturb_test.lua)
-set_tests_properties(missions_examples_test missions_fault_test missions_disturb_test PROPERTIES LABELS "integration")
+add_test(NAME missions_examples_swim_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_swim_test.sh $<TARGET_FILE:anguilla>
+                 ${CMAKE_SOURCE_DIR}/scripts/missions)
+set_tests_properties(missions_examples_test missions_fault_test missions_disturb_test
+                     missions_examples_swim_test PROPERTIES LABELS "integration")
