@@ -14,7 +14,7 @@ set(dds_test_env
   MALFORMED=$<TARGET_FILE:dds_malformed_writer>
   STALE_TWIST=$<TARGET_FILE:dds_stale_twist_writer>)
 
-foreach(test roundtrip late_joiner rejection no_leak cli two_robots teleop recover)
+foreach(test roundtrip late_joiner rejection no_leak cli two_robots teleop recover mission_commands)
   # Each test has its own namespace and /dev/shm, so the tests may run in parallel.
   anguilla_add_test(dds_${test} SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh NETNS
     ENVIRONMENT ${dds_test_env} LABELS dds TIMEOUT 120)
