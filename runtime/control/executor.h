@@ -265,6 +265,13 @@ class Executor {
   /// step it took over from active again (still paused). No-op without one.
   void restore_suspended(const std::string& why);
   void schedule_period(Active& a);
+  /// The gait of the period starting at a.next_boundary (swim and drive steps): the solve's,
+  /// or a fallback when it missed its deadline; nullopt while the step's first gait may still
+  /// wait (the joints held one more control period).
+  std::optional<gait::GaitPlan> take_period_plan(Active& a, double t_sp);
+  /// Appends `plan` at a.next_boundary and reports the period: counters, the supervisor's
+  /// fallback streak, the observer's "period" event.
+  void play_period(Active& a, const gait::GaitPlan& plan, StepKind kind);
   void finish(Active& a, StepOutcome outcome, const std::string& reason);
   Pose2 estimate_pose() const;
   std::optional<Pose2> truth_pose() const;
@@ -285,11 +292,11 @@ class Executor {
   std::unique_ptr<SetpointTimeline> timeline_;
   std::unique_ptr<Active> active_;
   std::unique_ptr<Active> suspended_;  ///< a paused step a drive step took over from
-  Eigen::VectorXd z_nominal_;  ///< open loop: the planning model's own state
+  Eigen::VectorXd z_nominal_;          ///< open loop: the planning model's own state
   double t_nominal_ = 0.0;
   Eigen::VectorXd last_setpoint_, last_setpoint_velocity_;
   double last_setpoint_time_ = 0.0;  ///< run time the last setpoint was sampled for
-  Eigen::VectorXd r_previous_;  ///< measured joint angles of the previous cycle
+  Eigen::VectorXd r_previous_;       ///< measured joint angles of the previous cycle
   double t_previous_joints_ = 0.0;
   bool have_previous_joints_ = false;
   bool faulted_ = false;

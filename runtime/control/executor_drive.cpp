@@ -151,49 +151,11 @@ void Executor::advance_drive(Active& a) {
     }
   }
   if (a.ticket && t_sp >= a.next_boundary - 1e-9) {
-    std::optional<gait::GaitPlan> plan;
-    if (joints_.stepped()) {
-      plan = gaits_.take(*a.ticket);
-    } else {
-      plan = gaits_.poll(*a.ticket);
-      if (!plan && a.started == a.first_period && t_sp < a.first_deadline) {
-        timeline_->hold_at(t_sp);  // joints held until the first gait's solve is ready
-        a.next_boundary = t_sp + period_s_;
-        return;
-      }
-      if (!plan) {
-        gaits_.cancel(*a.ticket);
-        plan = gaits_.fallback(
-            a.query, fmt::format("the solve missed its deadline ({:.3f} s)", a.next_boundary));
-      }
-    }
-    a.ticket.reset();
+    const std::optional<gait::GaitPlan> plan = take_period_plan(a, t_sp);
+    if (!plan) return;  // the first gait may still come: the joints are held meanwhile
     a.target = a.period_target;
-    const bool fallback =
-        plan->source == gait::GaitSource::kFallback || plan->source == gait::GaitSource::kWave;
-    a.last_end = timeline_->append_gait(plan->gait, a.next_boundary);
-    a.period_ends.push_back(a.last_end);
-    a.energy += plan->j;
-    PeriodEvent e;
-    e.step = a.id;
-    e.kind = StepKind::kDrive;
-    e.period = a.started;
-    e.source = plan->source;
-    e.solve_ms = plan->solve_ms;
-    e.j = plan->j;
-    e.note = plan->note;
-    e.t = a.next_boundary;
-    e.estimate = estimate_pose();
-    e.truth = truth_pose();
-    e.target = a.period_target;
-    ++a.started;
+    play_period(a, *plan, StepKind::kDrive);
     a.periods = a.started;
-    {
-      std::lock_guard lock(mutex_);
-      ++counters_.periods;
-      if (fallback) ++counters_.fallbacks;
-    }
-    if (observer_.on_period) observer_.on_period(e);
     a.replan_at = a.next_boundary + options_.replan_fraction * gait_period_s_;
     a.next_boundary = a.last_end;
   }

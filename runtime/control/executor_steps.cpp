@@ -281,24 +281,8 @@ void Executor::advance(Active& a) {
   // The next period's gait is needed by the next setpoint: take the solve (stepped: wait for
   // it; real time: whatever is ready, else a fallback).
   if (a.ticket && t_sp >= a.next_boundary - 1e-9) {
-    std::optional<gait::GaitPlan> plan;
-    if (joints_.stepped()) {
-      plan = gaits_.take(*a.ticket);
-    } else {
-      plan = gaits_.poll(*a.ticket);
-      if (!plan && a.started == a.first_period && t_sp < a.first_deadline) {
-        // The step's first gait may wait for its solve (the joints are held, nothing is
-        // interrupted): push its start back by a control period.
-        timeline_->hold_at(t_sp);
-        a.next_boundary = t_sp + period_s_;
-        return;
-      }
-      if (!plan) {
-        gaits_.cancel(*a.ticket);
-        plan = gaits_.fallback(
-            a.query, fmt::format("the solve missed its deadline ({:.3f} s)", a.next_boundary));
-      }
-    }
+    const std::optional<gait::GaitPlan> plan = take_period_plan(a, t_sp);
+    if (!plan) return;  // the first gait may still come: the joints are held meanwhile
     a.ticket.reset();
     if (a.started > a.first_period && !options_.open_loop && options_.bias_gain > 0.0) {
       // The previous period ends now: its miss, in the body frame, feeds the next targets.
@@ -310,31 +294,7 @@ void Executor::advance(Active& a) {
       a.bias[2] += options_.bias_gain * gait::wrap_angle(now[2] - a.playing_target[2]);
     }
     a.playing_target = a.period_target;
-    const bool fallback =
-        plan->source == gait::GaitSource::kFallback || plan->source == gait::GaitSource::kWave;
-    a.last_end = timeline_->append_gait(plan->gait, a.next_boundary);
-    a.period_ends.push_back(a.last_end);
-    a.energy += plan->j;
-    PeriodEvent e;
-    e.step = a.id;
-    e.kind = a.request.kind;
-    e.period = a.started;
-    e.source = plan->source;
-    e.solve_ms = plan->solve_ms;
-    e.j = plan->j;
-    e.note = plan->note;
-    e.t = a.next_boundary;
-    e.estimate = estimate_pose();
-    e.truth = truth_pose();
-    e.target = a.period_target;
-    ++a.started;
-    {
-      std::lock_guard lock(mutex_);
-      ++counters_.periods;
-      if (fallback) ++counters_.fallbacks;
-    }
-    supervisor_.period_started(t_, fallback);
-    if (observer_.on_period) observer_.on_period(e);
+    play_period(a, *plan, a.request.kind);
     if (a.started < a.periods) {
       a.replan_at = a.next_boundary + options_.replan_fraction * gait_period_s_;
       a.next_boundary = a.last_end;
@@ -403,6 +363,57 @@ void Executor::finish(Active& a, StepOutcome outcome, const std::string& reason)
     active_ = std::move(suspended_);
     finish(*active_, outcome, reason);
   }
+}
+
+std::optional<gait::GaitPlan> Executor::take_period_plan(Active& a, double t_sp) {
+  std::optional<gait::GaitPlan> plan;
+  if (joints_.stepped()) {
+    plan = gaits_.take(*a.ticket);
+  } else {
+    plan = gaits_.poll(*a.ticket);
+    if (!plan && a.started == a.first_period && t_sp < a.first_deadline) {
+      // The step's first gait may wait for its solve (the joints are held, nothing is
+      // interrupted): push its start back by a control period.
+      timeline_->hold_at(t_sp);
+      a.next_boundary = t_sp + period_s_;
+      return std::nullopt;
+    }
+    if (!plan) {
+      gaits_.cancel(*a.ticket);
+      plan = gaits_.fallback(
+          a.query, fmt::format("the solve missed its deadline ({:.3f} s)", a.next_boundary));
+    }
+  }
+  a.ticket.reset();
+  return plan;
+}
+
+void Executor::play_period(Active& a, const gait::GaitPlan& plan, StepKind kind) {
+  const bool fallback =
+      plan.source == gait::GaitSource::kFallback || plan.source == gait::GaitSource::kWave;
+  a.last_end = timeline_->append_gait(plan.gait, a.next_boundary);
+  a.period_ends.push_back(a.last_end);
+  a.energy += plan.j;
+  PeriodEvent e;
+  e.step = a.id;
+  e.kind = kind;
+  e.period = a.started;
+  e.source = plan.source;
+  e.solve_ms = plan.solve_ms;
+  e.j = plan.j;
+  e.note = plan.note;
+  e.t = a.next_boundary;
+  e.estimate = estimate_pose();
+  e.truth = truth_pose();
+  e.target = a.period_target;
+  ++a.started;
+  {
+    std::lock_guard lock(mutex_);
+    ++counters_.periods;
+    if (fallback) ++counters_.fallbacks;
+  }
+  supervisor_.period_started(t_, fallback);
+  if (observer_.on_period) observer_.on_period(e);
 }
 
 void Executor::apply_command(Command command, const std::string& reason) {

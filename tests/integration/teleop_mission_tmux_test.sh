@@ -4,7 +4,8 @@
 # the paused mission step); P again hands the eel back (the drive step is stopped, the mission
 # goes on) and the mission completes; then teleop has control again. Real time (a mission's
 # waits run the stepped simulation themselves, so --mission excludes --fast): if the host
-# starves the real-time simulation (a drive silent for 10 SYNCs) the test is skipped (exit 77),
+# starves the real-time simulation (a drive silent for 0.5 s, 50 late cycles in a row) the test
+# is skipped (exit 77),
 # any other fault fails it. No DDS. Usage: teleop_mission_tmux_test.sh ANGUILLA
 set -euo pipefail
 ANGUILLA=${1:?usage: teleop_mission_tmux_test.sh ANGUILLA}
@@ -13,7 +14,7 @@ work=$(mktemp -d)
 sock="$work/tmux.sock"
 tm() { tmux -S "$sock" -f /dev/null "$@"; }
 trap 'tm kill-server 2>/dev/null || true; rm -rf "$work"' EXIT
-starved() { grep -q '"event":"fault".*silent: no feedback' "$work/log.jsonl" 2>/dev/null; }
+starved() { grep -Eq '"event":"fault".*(silent: no feedback|missed its deadline)' "$work/log.jsonl" 2>/dev/null; }
 fail() {
   if starved; then echo "SKIP: the host starved the real-time simulation: $(grep '"event":"fault"' "$work/log.jsonl")"; exit 77; fi
   echo "FAIL: $*" >&2
@@ -33,13 +34,15 @@ wait_pane() {
   done
   fail "the pane never showed /$1/ within $2 s"
 }
+# Supervision margins for a shared host: this tests the hand-over, not real-time performance.
+printf 'control:\n  feedback_timeout_s: 0.5\nsupervisor:\n  deadline_miss_streak: 50\n' >"$work/robot.yaml"
 cat >"$work/m.lua" <<'LUA'
 -- A long hold (the operator pauses it and drives), then a short forward.
 eel.hold{seconds = 20}
-eel.forward{distance = 0.5}
+eel.forward{distance = 0.5, periods = 2}  -- two: the second corrects the first's model error
 LUA
 tm new-session -d -s t -x 100 -y 30 \
-  "echo \$\$ >'$work/pid'; exec '$ANGUILLA' teleop --sim --no-dds --no-cache --mission '$work/m.lua' \
+  "echo \$\$ >'$work/pid'; exec '$ANGUILLA' teleop --sim --no-dds --no-cache --config '$work/robot.yaml' --mission '$work/m.lua' \
      --log '$work/log.jsonl' 2>'$work/err.txt'"
 wait_pane "MISSION RUNNING: teleop refused \(mission m.lua running; P pauses it\)" 90
 tm send-keys -t t w  # refused
