@@ -286,7 +286,6 @@ void Executor::fault(const std::string& reason) {
     ++counters_.faults;
     status_.state = ExecutorState::kFaulted;
     status_.last_error = reason;
-    status_.recovering = false;
   }
   report_safety();
   drop_queued(StepOutcome::kFailed, "stopped after a fault: " + reason);
@@ -324,7 +323,6 @@ void Executor::advance_recovery() {
       std::lock_guard lock(mutex_);
       status_.state = ExecutorState::kIdle;
       status_.last_error.clear();
-      status_.recovering = false;
     }
     report_safety();
     return;
@@ -349,7 +347,6 @@ void Executor::advance_recovery() {
   {
     std::lock_guard lock(mutex_);
     status_.last_error = reason;
-    status_.recovering = false;
   }
   report_safety();
 }

@@ -167,8 +167,7 @@ struct ExecutorStatus {
   double progress = 0.0;  ///< of the running step, [0, 1]
   std::string last_error;
   double t = 0.0;
-  SafetyStatus safety;      ///< the supervisor's (supervisor.h)
-  bool recovering = false;  ///< a recovery runs: faults reset, drives being re-enabled
+  SafetyStatus safety;  ///< the supervisor's (supervisor.h); safety.recovering: a recovery runs
 };
 
 struct ExecutorCounters {

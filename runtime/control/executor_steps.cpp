@@ -448,7 +448,6 @@ void Executor::apply_command(Command command, const std::string& reason) {
       supervisor_.recovery_started(t_);
       {
         std::lock_guard lock(mutex_);
-        status_.recovering = true;
         status_.last_error = "recovering: " + (reason.empty() ? std::string("operator") : reason);
       }
       report_safety();

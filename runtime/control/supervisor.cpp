@@ -39,6 +39,8 @@ void Supervisor::start(double t) {
   late_in_a_row_ = 0;
   last_fix_.reset();
   if (options_.expect_fixes) last_fix_ = t;
+  reported_streak_ = 0;
+  reported_no_fixes_ = false;
   changed_ = true;
 }
 
@@ -47,6 +49,8 @@ void Supervisor::stop(double t, const std::string& reason) {
   if (status_.state != SafetyState::kStopped) {
     status_.state = SafetyState::kStopped;
     status_.reasons.clear();
+    reported_streak_ = 0;
+    reported_no_fixes_ = false;
     status_.since = t;
     ++status_.stops;
   }
@@ -99,11 +103,21 @@ std::optional<std::string> Supervisor::cycle(double t, bool deadline_missed) {
 void Supervisor::reevaluate(double t) {
   now_ = std::max(now_, t);
   if (status_.state == SafetyState::kStopped) return;
+  // Called every control cycle: what holds is two flags and a count; the reasons (strings) are
+  // built only when those change, never while a degradation merely lasts.
+  const int streak = options_.fallback_streak > 0 && fallbacks_in_a_row_ >= options_.fallback_streak
+                         ? fallbacks_in_a_row_
+                         : 0;
+  const bool no_fixes =
+      options_.fix_timeout_s > 0.0 && last_fix_ && now_ - *last_fix_ > options_.fix_timeout_s;
+  if (streak == reported_streak_ && no_fixes == reported_no_fixes_) return;
+  reported_streak_ = streak;
+  reported_no_fixes_ = no_fixes;
   std::vector<std::string> reasons;
-  if (options_.fallback_streak > 0 && fallbacks_in_a_row_ >= options_.fallback_streak)
-    reasons.push_back(fmt::format("the solver fell back {} periods in a row (cached or wave gaits)",
-                                  fallbacks_in_a_row_));
-  if (options_.fix_timeout_s > 0.0 && last_fix_ && now_ - *last_fix_ > options_.fix_timeout_s)
+  if (streak > 0)
+    reasons.push_back(
+        fmt::format("the solver fell back {} periods in a row (cached or wave gaits)", streak));
+  if (no_fixes)
     reasons.push_back(fmt::format("no pose fix for over {:g} s: the estimate dead-reckons",
                                   options_.fix_timeout_s));
   const SafetyState state = reasons.empty() ? SafetyState::kOk : SafetyState::kDegraded;

@@ -88,6 +88,8 @@ class Supervisor {
   int fallbacks_in_a_row_ = 0;
   int late_in_a_row_ = 0;
   std::optional<double> last_fix_;  ///< or the watch's start when fixes are expected
+  int reported_streak_ = 0;         ///< the fallback streak status_.reasons names (0: none)
+  bool reported_no_fixes_ = false;  ///< status_.reasons names missing fixes
   double now_ = 0.0;
 };
 
