@@ -5,6 +5,7 @@
 #include <deque>
 #include <mutex>
 #include <random>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -68,30 +69,42 @@ class VirtualEndpoint final : public CanChannel {
     eps.erase(std::remove(eps.begin(), eps.end(), self_), eps.end());
   }
 
-  bool send(const CanFrame& frame) override {
-    try {
-      frame.validate();
-    } catch (const std::invalid_argument& e) {
-      last_error_ = e.what();
-      return false;
+  bool send(const CanFrame& frame) override { return send_batch(std::span(&frame, 1)) == 1; }
+
+  // One lock and one wake-up of the receivers per batch: a control cycle's frames (SYNC,
+  // RPDOs, heartbeat) cost one futex call instead of one each (measured: several us each on
+  // a real-time run, where the simulated driver's thread waits on the bus).
+  std::size_t send_batch(std::span<const CanFrame> frames) override {
+    std::size_t n = 0;
+    {
+      std::lock_guard lock(bus_->mutex);
+      for (; n < frames.size(); ++n) {
+        const CanFrame& frame = frames[n];
+        try {
+          frame.validate();
+        } catch (const std::invalid_argument& e) {
+          last_error_ = e.what();
+          break;
+        }
+        if (frame.is_error) {
+          last_error_ = "error frames are reported by controllers, not sent";
+          break;
+        }
+        ++bus_->sent;
+        if (bus_->options.loss_probability > 0.0 &&
+            std::uniform_real_distribution<double>(0.0, 1.0)(bus_->rng) <
+                bus_->options.loss_probability) {
+          ++bus_->lost;
+          continue;  // lost on the wire: the sender cannot tell
+        }
+        const Nanoseconds at = bus_->clock.now() + bus_->options.delay;
+        for (auto& ep : bus_->endpoints)
+          if (ep != self_ && ep->accepts(frame)) ep->queue.push_back({frame, at});
+      }
+      if (n == frames.size()) last_error_.clear();
     }
-    if (frame.is_error) {
-      last_error_ = "error frames are reported by controllers, not sent";
-      return false;
-    }
-    std::lock_guard lock(bus_->mutex);
-    ++bus_->sent;
-    if (bus_->options.loss_probability > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(
-                                                    bus_->rng) < bus_->options.loss_probability) {
-      ++bus_->lost;
-      return true;  // lost on the wire: the sender cannot tell
-    }
-    const Nanoseconds at = bus_->clock.now() + bus_->options.delay;
-    for (auto& ep : bus_->endpoints)
-      if (ep != self_ && ep->accepts(frame)) ep->queue.push_back({frame, at});
-    bus_->delivered.notify_all();
-    last_error_.clear();
-    return true;
+    if (n > 0) bus_->delivered.notify_all();
+    return n;
   }
 
   std::optional<CanFrame> receive(Nanoseconds timeout) override {

@@ -1,5 +1,6 @@
 #include "drivers/sim/drive_object_dictionary.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -112,31 +113,48 @@ bool DriveObjectDictionary::pdo_enabled(std::uint16_t communication_index) const
 void DriveObjectDictionary::add(std::uint16_t index, std::uint8_t sub, int size, bool writable,
                                 bool is_signed, std::uint32_t value, std::int64_t min,
                                 std::int64_t max) {
-  entries_[key(index, sub)] = Entry{size, writable, is_signed, min, max, value};
+  const std::uint32_t k = key(index, sub);
+  const auto it = std::lower_bound(entries_.begin(), entries_.end(), k,
+                                   [](const auto& e, std::uint32_t x) { return e.first < x; });
+  const Entry entry{size, writable, is_signed, min, max, value};
+  if (it != entries_.end() && it->first == k)
+    it->second = entry;
+  else
+    entries_.insert(it, {k, entry});
+}
+
+const DriveObjectDictionary::Entry* DriveObjectDictionary::find(const Entries& entries,
+                                                                std::uint32_t k) {
+  const auto it = std::lower_bound(entries.begin(), entries.end(), k,
+                                   [](const auto& e, std::uint32_t x) { return e.first < x; });
+  return it != entries.end() && it->first == k ? &it->second : nullptr;
 }
 
 std::uint32_t DriveObjectDictionary::read(can::canopen::OdAddress a, std::uint32_t* value,
                                           int* size) const {
-  const auto it = entries_.find(key(a.index, a.subindex));
-  if (it == entries_.end()) {
-    const auto any = entries_.lower_bound(key(a.index, 0));
+  const Entry* e = find(key(a.index, a.subindex));
+  if (e == nullptr) {
+    const std::uint32_t first = key(a.index, 0);
+    const auto any = std::lower_bound(
+        entries_.begin(), entries_.end(), first,
+        [](const auto& x, std::uint32_t k) { return x.first < k; });
     const bool index_exists = any != entries_.end() && (any->first >> 8) == a.index;
     return index_exists ? abort::kNoSubindex : abort::kNoObject;
   }
-  *value = it->second.value;
-  *size = it->second.size;
+  *value = e->value;
+  *size = e->size;
   return 0;
 }
 
 std::uint32_t DriveObjectDictionary::write(can::canopen::OdAddress a, std::uint32_t value,
                                            int size) {
-  const auto it = entries_.find(key(a.index, a.subindex));
-  if (it == entries_.end()) {
+  Entry* found = find(key(a.index, a.subindex));
+  if (found == nullptr) {
     std::uint32_t v = 0;
     int s = 0;
     return read(a, &v, &s);
   }
-  Entry& e = it->second;
+  Entry& e = *found;
   if (!e.writable) return abort::kReadOnly;
   if (size != e.size) return abort::kLengthMismatch;
   const std::int64_t n = as_number(value, size, e.is_signed);
@@ -146,25 +164,28 @@ std::uint32_t DriveObjectDictionary::write(can::canopen::OdAddress a, std::uint3
 }
 
 std::uint32_t DriveObjectDictionary::get(std::uint16_t index, std::uint8_t sub) const {
-  const auto it = entries_.find(key(index, sub));
-  if (it == entries_.end())
+  const Entry* e = find(key(index, sub));
+  if (e == nullptr)
     throw std::out_of_range(
         fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
-  return it->second.value;
+  return e->value;
 }
 
 void DriveObjectDictionary::set(std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
-  const auto it = entries_.find(key(index, sub));
-  if (it == entries_.end())
+  Entry* e = find(key(index, sub));
+  if (e == nullptr)
     throw std::out_of_range(
         fmt::format("object dictionary: no object 0x{:04X}:{:02X}", index, sub));
-  it->second.value = value;
+  e->value = value;
 }
 
 void DriveObjectDictionary::reset_communication() {
-  for (const auto& [k, e] : defaults_)
+  // Both tables hold the same keys in the same order (nothing adds entries after construction).
+  for (std::size_t i = 0; i < defaults_.size(); ++i) {
+    const std::uint32_t k = defaults_[i].first;
     if ((k >> 8) >= od::kFirstCommunicationObject && (k >> 8) <= od::kLastCommunicationObject)
-      entries_[k] = e;
+      entries_[i].second = defaults_[i].second;
+  }
 }
 
 }  // namespace anguilla::sim

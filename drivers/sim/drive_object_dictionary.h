@@ -32,7 +32,8 @@
 /// 0x06090011, read only 0x06010002, length mismatch 0x06070010, value range 0x06090030).
 
 #include <cstdint>
-#include <map>
+#include <utility>
+#include <vector>
 
 #include "drivers/can/sdo_frames.h"
 
@@ -76,8 +77,14 @@ class DriveObjectDictionary {
   }
   void add(std::uint16_t index, std::uint8_t sub, int size, bool writable, bool is_signed,
            std::uint32_t value, std::int64_t min, std::int64_t max);
-  std::map<std::uint32_t, Entry> entries_;
-  std::map<std::uint32_t, Entry> defaults_;
+  using Entries = std::vector<std::pair<std::uint32_t, Entry>>;  ///< sorted by key
+  /// The entry with key k, or nullptr (a binary search: a drive reads several objects every
+  /// servo period, and a flat table costs a fraction of a node-based map's lookups).
+  static const Entry* find(const Entries& entries, std::uint32_t k);
+  Entry* find(std::uint32_t k) { return const_cast<Entry*>(find(entries_, k)); }
+  const Entry* find(std::uint32_t k) const { return find(entries_, k); }
+  Entries entries_;
+  Entries defaults_;
   int node_;
 };
 

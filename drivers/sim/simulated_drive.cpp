@@ -247,7 +247,11 @@ double SimulatedDrive::interpolation_period() const {
       static_cast<std::uint8_t>(od_.get(od::kInterpolationTimePeriod, od::kInterpolationMantissa));
   const double exponent =
       static_cast<std::int8_t>(od_.get(od::kInterpolationTimePeriod, od::kInterpolationExponent));
-  return mantissa * std::pow(10.0, exponent);
+  // mantissa x 10^exponent without pow() (it ran every servo period): powers of ten up to
+  // 10^22 are exact doubles, so this is the correctly rounded value.
+  double ten_power = 1.0;
+  for (int k = 0; k < std::abs(static_cast<int>(exponent)); ++k) ten_power *= 10.0;
+  return exponent >= 0 ? mantissa * ten_power : mantissa / ten_power;
 }
 
 void SimulatedDrive::update_objects() {

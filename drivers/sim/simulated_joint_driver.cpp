@@ -28,6 +28,10 @@ void SimulatedJointDriverConfig::validate() const {
   }
   servo.validate();
   scaling.validate();
+  if (servo_steps_per_body_step < 1 || servo_steps_per_body_step > 1000)
+    throw std::invalid_argument(
+        fmt::format("simulated joint driver: servo_steps_per_body_step {} not in [1, 1000]",
+                    servo_steps_per_body_step));
   if (servo_period < Nanoseconds{10'000} || servo_period > Nanoseconds{100'000'000})
     throw std::invalid_argument(fmt::format(
         "simulated joint driver: servo period {} ns not in [10 us, 100 ms]", servo_period.count()));
@@ -80,8 +84,11 @@ void SimulatedJointDriver::step() {
 void SimulatedJointDriver::advance(Nanoseconds now) {
   const double dt = std::chrono::duration<double>(config_.servo_period).count();
   for (SimulatedDrive& d : drives_) d.step(now, dt, out_);
-  read_positions(positions_);  // reused buffer: no allocation per servo step
-  eel_.step(dt / config_.seconds_per_unit, positions_);
+  if (++servo_steps_since_body_ == config_.servo_steps_per_body_step) {
+    read_positions(positions_);  // reused buffer: no allocation per servo step
+    eel_.step(servo_steps_since_body_ * dt / config_.seconds_per_unit, positions_);
+    servo_steps_since_body_ = 0;
+  }
   flush();
   ++steps_;
 }

@@ -7,7 +7,8 @@
 /// (`anguilla sim --can vcan0`, run_realtime()).
 ///
 /// Every servo period (default 1 ms) step() handles the frames received so far (a SYNC is
-/// answered at once), advances the servos and the body, and sends what the drives produced.
+/// answered at once), advances the servos (and, every servo_steps_per_body_step periods, the
+/// body), and sends what the drives produced.
 ///
 /// Example (in-process):
 ///   SteppedClock clock;  VirtualCanBus bus(clock);
@@ -39,6 +40,11 @@ struct SimulatedJointDriverConfig {
   EncoderModel encoder;
   model::EelParameters body = default_plant_parameters();
   can::Nanoseconds servo_period{1'000'000};  ///< 1 ms
+  /// The body is integrated (one RK4 step, the joints moving linearly between the servo
+  /// positions at its ends) every `servo_steps_per_body_step` servo periods. 5 (a 200 Hz
+  /// control period) agrees with 1 to ~2e-6 m over a gait period at a fifth of the cost
+  /// (simulated_eel_test); the drives and their servos always run every servo period.
+  int servo_steps_per_body_step = 1;
   std::uint64_t seed = 1;                    ///< encoder noise draws (per drive: seed + k)
   /// Seconds per model time unit of `body` (runtime/model/units.h): the body is integrated in
   /// model time, dt / seconds_per_unit per servo period; its poses are in model lengths.
@@ -102,6 +108,7 @@ class SimulatedJointDriver {
   std::uint64_t send_failures_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t resyncs_ = 0;
+  int servo_steps_since_body_ = 0;  ///< servo periods the body has not been advanced over
 };
 
 }  // namespace anguilla::sim

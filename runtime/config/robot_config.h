@@ -118,6 +118,8 @@ struct SimSection {
   sim::ServoParameters servo;
   sim::EncoderModel encoder;
   double servo_period_s = 0.001;
+  /// The body's integration step: a whole multiple of servo_period_s.
+  double physics_period_s = 0.005;
   std::uint64_t seed = 1;
 };
 

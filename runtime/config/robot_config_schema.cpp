@@ -283,6 +283,7 @@ std::vector<KeySpec> robot_key_table(RobotConfig& c, ParseState& state) {
                       number("resolution", &c.sim.encoder.resolution, closed(0, 1, "rad")),
                   }),
               number("servo_period_s", &c.sim.servo_period_s, closed(1e-5, 0.1, "s")),
+              number("physics_period_s", &c.sim.physics_period_s, closed(1e-5, 0.1, "s")),
               KeySpec::leaf("seed",
                             [&c](const YamlValue& v) { c.sim.seed = v.unsigned_integer(); }),
           }),

@@ -147,11 +147,15 @@ void StateEstimator::advance(Belief& b, const Shape& u, double h, double interva
   // 1e-9 of slack: an interval of exactly n kMaxStep (up to rounding) takes n steps.
   const int substeps = std::max(1, static_cast<int>(std::ceil(h / kMaxStep - 1e-9)));
   const double dt = h / substeps;
-  const auto rhs = [&](double, const model::StateVector<double>& z,
-                       model::StateVector<double>& zdot) {
-    model::state_derivative(params_, z.data(), u.data(), zdot.data());
-  };
   model::StateVector<double> z(nz), zdot(nz);
+  // RK4 whose first stage is the derivative the Jacobian call below already computed.
+  const auto rhs = [&](int stage, const model::StateVector<double>& zs,
+                       model::StateVector<double>& k) {
+    if (stage == 0)
+      k = zdot;
+    else
+      model::state_derivative(params_, zs.data(), u.data(), k.data());
+  };
   for (int k = 0; k < substeps; ++k) {
     z.head<6>() = b.x;
     z.tail(s) = b.r;
@@ -164,7 +168,7 @@ void StateEstimator::advance(Belief& b, const Shape& u, double h, double interva
     }
     const Matrix6 a = f_z_.topLeftCorner<6, 6>() * dt;
     const Matrix6 phi = Matrix6::Identity() + a + 0.5 * a * a;
-    model::rk4_step(rhs, b.t, dt, z);
+    model::rk4_step_staged(rhs, dt, z);
     b.x = z.head<6>();
     b.r = z.tail(s);
     b.p = phi * b.p * phi.transpose() + q_ * dt;

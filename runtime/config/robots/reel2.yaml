@@ -136,7 +136,9 @@ sim:
   encoder:
     noise_std: 0.0       # white noise on reported positions [rad], [0, 1]; 0 = off
     resolution: 0.0      # quantisation of reported positions [rad], [0, 1]; 0 = counts only
-  servo_period_s: 0.001  # servo and physics step [s], [1e-5, 0.1]
+  servo_period_s: 0.001  # the drives' servo step [s], [1e-5, 0.1]
+  physics_period_s: 0.005  # the body's integration step [s], [1e-5, 0.1]: a whole multiple
+                         # of servo_period_s (5 ms agrees with 1 ms to ~2e-6 m per period)
   seed: 1                # encoder noise seed, 0..2^64-1 (drive k uses seed + k)
 
 # The DDS bus (Fast DDS).

@@ -156,6 +156,53 @@ TEST(SimulatedJointDriver, TheBodyIsIntegratedInModelTime) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+// The body step of the simulated driver (sim.physics_period_s): RK4 steps of h with the joints
+// moving linearly between their positions at the step's ends converge in h^2 (the input's
+// linear interpolation; RK4's own error is h^4), and 5 ms, the default, stays within 3e-6 of
+// 1 ms over a travelling-wave period.
+TEST(SimulatedEel, TheBodyStepConvergesInItsSquare) {
+  auto swim = [&](int ms) {  // to 6.28 s, a whole number of steps of every size
+    SimulatedEel eel(default_plant_parameters(), testing::travelling_wave_joint_angles(0.0));
+    const double h = ms * 1e-3;
+    const int steps = 6280 / ms;
+    for (int k = 1; k <= steps; ++k) eel.step(h, testing::travelling_wave_joint_angles(k * h));
+    return eel.pose();
+  };
+  const BodyPose fine = swim(1);
+  auto error = [&](int ms) {
+    const BodyPose p = swim(ms);
+    return std::hypot(p.x - fine.x, p.y - fine.y) + std::abs(p.theta - fine.theta);
+  };
+  const double e5 = error(5), e10 = error(10), e20 = error(20);
+  EXPECT_LT(e5, 3e-6);  // measured 1.8e-6 m (plus rad) in a 1.9 m swim
+  EXPECT_GT(e5, 0.0);
+  EXPECT_NEAR(e20 / e10, 4.0, 0.6) << e10 << " " << e20;
+  EXPECT_NEAR(e10 / e5, 4.0, 0.6) << e5 << " " << e10;
+}
+
+// The driver advances the body every servo_steps_per_body_step servo periods, by all of them.
+TEST(SimulatedJointDriver, TheBodyStepsEveryNthServoPeriod) {
+  using namespace std::chrono_literals;
+  SteppedClock clock;
+  can::VirtualCanBus bus(clock);
+  auto channel = bus.open("sim");
+  SimulatedJointDriverConfig c;
+  c.servo_steps_per_body_step = 5;
+  SimulatedJointDriver d(*channel, clock, c);
+  d.body().push(5.0, 0.0, 0.0);
+  SimulatedEel direct(c.body, std::vector<double>(4, 0.0));
+  direct.push(5.0, 0.0, 0.0);
+  d.run_for(clock, 4ms);
+  EXPECT_EQ(d.body_pose().x, 0.0) << "four servo periods: the body has not been stepped";
+  d.run_for(clock, 1ms);
+  direct.step(5e-3, std::vector<double>(4, 0.0));
+  EXPECT_GT(d.body_pose().x, 0.0);
+  EXPECT_DOUBLE_EQ(d.body_pose().x, direct.pose().x);
+  SimulatedJointDriverConfig bad;
+  bad.servo_steps_per_body_step = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(SimulatedEel, WrongJointCountIsRefused) {
   EXPECT_THROW(SimulatedEel(default_plant_parameters(), std::vector<double>{0.0}),
                std::invalid_argument);
