@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <condition_variable>
-#include <deque>
 #include <mutex>
 #include <random>
 #include <span>
@@ -10,6 +9,8 @@
 #include <vector>
 
 #include <fmt/format.h>
+
+#include "runtime/clock/ring_buffer.h"
 
 namespace anguilla::can {
 
@@ -23,7 +24,7 @@ struct PendingFrame {
 struct Endpoint {
   std::string name;
   std::vector<CanFilter> filters;
-  std::deque<PendingFrame> queue;
+  RingBuffer<PendingFrame> queue;  ///< no allocation once it has held its longest backlog
 
   bool accepts(const CanFrame& f) const {
     if (f.is_error || filters.empty()) return true;

@@ -64,12 +64,16 @@ void SimulatedTracker::observe(double t, const BodyPose& truth) {
   next_ = static_cast<std::uint64_t>(std::floor((t + kTimeSlack - first_) / period)) + 1;
 }
 
+std::optional<TrackedFix> SimulatedTracker::pop_due(double now) {
+  if (in_flight_.empty() || in_flight_.front().arrival > now + kTimeSlack) return std::nullopt;
+  const TrackedFix f = in_flight_.front();
+  in_flight_.pop_front();
+  return f;
+}
+
 std::vector<TrackedFix> SimulatedTracker::take_due(double now) {
   std::vector<TrackedFix> due;
-  while (!in_flight_.empty() && in_flight_.front().arrival <= now + kTimeSlack) {
-    due.push_back(in_flight_.front());
-    in_flight_.pop_front();
-  }
+  while (const auto f = pop_due(now)) due.push_back(*f);
   return due;
 }
 

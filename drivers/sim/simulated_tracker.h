@@ -22,11 +22,12 @@
 ///   for (const TrackedFix& f : tracker.take_due(t)) estimator.submit_fix(f.stamp, ...);
 
 #include <cstdint>
-#include <deque>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include "drivers/sim/simulated_eel.h"
+#include "runtime/clock/ring_buffer.h"
 
 namespace anguilla::sim {
 
@@ -58,6 +59,9 @@ class SimulatedTracker {
   /// The fixes that have arrived by `now` (arrival <= now), oldest first; each is returned
   /// once.
   std::vector<TrackedFix> take_due(double now);
+  /// The oldest fix that has arrived by `now`, if any (take_due one at a time, allocating
+  /// nothing: the control cycle's way).
+  std::optional<TrackedFix> pop_due(double now);
 
   /// Fixes captured so far (delivered or in flight).
   std::uint64_t captured() const { return captured_; }
@@ -67,7 +71,7 @@ class SimulatedTracker {
   TrackerOptions options_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  std::deque<TrackedFix> in_flight_;
+  RingBuffer<TrackedFix> in_flight_;
   bool started_ = false;
   double first_ = 0.0;      ///< stamp of the first fix
   std::uint64_t next_ = 0;  ///< index of the next due fix: due at first_ + next_ / rate

@@ -309,7 +309,11 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
     if (c.t - s.last_health >= 0.1) {  // the drives as the control thread sees them, 10 Hz
       s.last_health = c.t;
       const can::Cia402Master& m = s.joints->master();
-      std::vector<DriveHealth> drives(m.joint_count());
+      // Written in place (the strings keep their capacity): no allocation on the control
+      // thread once every state name has been seen; health() copies under the same lock.
+      std::lock_guard lock(s.health_mutex);
+      std::vector<DriveHealth>& drives = s.drives;
+      drives.resize(m.joint_count());
       for (std::size_t j = 0; j < drives.size(); ++j) {
         const can::JointFeedback& f = m.joint(j);
         drives[j].state =
@@ -320,8 +324,6 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
         drives[j].heartbeat_lost = f.heartbeat_lost;
         drives[j].missed_syncs = f.missed_syncs;
       }
-      std::lock_guard lock(s.health_mutex);
-      s.drives = std::move(drives);
     }
     if (s.hooks.on_cycle) s.hooks.on_cycle(c);
     for (Impl::Fault& f : s.faults) {

@@ -378,7 +378,8 @@ void Executor::cycle() {
   const int s = static_cast<int>(master_.joint_count());
 
   // Commands from other threads (pause, resume, abort, quick stop).
-  std::deque<std::pair<Command, std::string>> commands;
+  std::vector<std::pair<Command, std::string>>& commands = commands_taken_;
+  commands.clear();
   {
     std::lock_guard lock(mutex_);
     commands.swap(commands_);
@@ -391,7 +392,7 @@ void Executor::cycle() {
   if (auto why = supervisor_.cycle(t_, last_cycle_late_)) fault(*why);
   last_cycle_late_ = false;
   if (recovery_deadline_) advance_recovery();
-  Eigen::VectorXd r(s), u(s);
+  model::JointVector r(s), u(s);
   for (int j = 0; j < s; ++j) {
     const can::JointFeedback& f = master_.joint(j);
     r[j] = f.has_position ? f.position : last_setpoint_[j];
@@ -403,13 +404,14 @@ void Executor::cycle() {
   // change of the measured angles, which is what moved the body. (The drives' own velocity
   // actual, 0x606C, made the estimate drift 0.2 m in 10 s against the simulated body, measured;
   // with the mean it is under 0.01 m.)
-  Eigen::VectorXd u_mean = Eigen::VectorXd::Zero(s);
+  model::JointVector u_mean = model::JointVector::Zero(s);
   if (have_previous_joints_ && t_ > t_previous_joints_)
     u_mean = (r - r_previous_) / (t_ - t_previous_joints_);
   r_previous_ = r;
   t_previous_joints_ = t_;
   have_previous_joints_ = true;
-  estimator_.propagate(units.time_from_si(t_), r, u_mean * units.seconds_per_unit);
+  const model::JointVector u_model = u_mean * units.seconds_per_unit;
+  estimator_.propagate(units.time_from_si(t_), r, u_model);
   feed_tracker();
 
   // 3. Steps.
@@ -419,7 +421,7 @@ void Executor::cycle() {
   }
   const double t_sp = t_ + period_s_;
   const JointSetpoint sp = timeline_->sample(t_sp);
-  const Eigen::VectorXd dv = sp.velocity - last_setpoint_velocity_;
+  const model::JointVector dv = sp.velocity - last_setpoint_velocity_;
   const double change = dv.cwiseAbs().maxCoeff();
   const bool segment_started = timeline_->segment_start(t_sp) > t_sp - period_s_;
 
@@ -428,7 +430,7 @@ void Executor::cycle() {
     // Over the time since the last setpoint was sampled: after a late cycle (a real-time loop
     // starved for a few periods) the change spans several periods, not one.
     const double dt_sp = std::max(period_s_, t_sp - last_setpoint_time_);
-    const Eigen::VectorXd acc = dv / dt_sp;
+    const model::JointVector acc = dv / dt_sp;
     for (int j = 0; j < s && !faulted_; ++j)
       if (auto why = options_.limits.violation(j, t_sp, sp.position[j], sp.velocity[j], acc[j]))
         fault("setpoint outside the joint limits: " + *why);
@@ -442,19 +444,19 @@ void Executor::cycle() {
 
   CycleSample sample;
   sample.t = t_;
-  const Eigen::VectorXd z = estimator_.state();
+  const model::StateVectorXd z = estimator_.state();
+  const model::StateMatrixXd covariance = estimator_.covariance();
   sample.z_estimate = units.state_to_si(z);
-  sample.covariance = units.covariance_to_si(estimator_.covariance());
+  sample.covariance = units.covariance_to_si(covariance);
   const model::EelParameters& p = estimator_.parameters();
-  const Eigen::VectorXd um = u_mean * units.seconds_per_unit;
   const Eigen::Vector3d xi =
-      model::body_velocity(p, z.data() + si::kP, z.data() + si::kR, um.data());
+      model::body_velocity(p, z.data() + si::kP, z.data() + si::kR, u_model.data());
   sample.body_velocity =
       Eigen::Vector3d(units.speed_to_si(xi[0]), units.speed_to_si(xi[1]), units.rate_to_si(xi[2]));
   {
     const auto poses = model::link_poses_in_body_frame(p, z.data() + si::kR);
     const Eigen::Matrix3d inv = model::locked_inertia(p, poses).matrix().inverse();
-    const Eigen::Matrix3d cov_p = estimator_.covariance().block<3, 3>(si::kP, si::kP);
+    const Eigen::Matrix3d cov_p = covariance.block<3, 3>(si::kP, si::kP);
     const Eigen::Vector3d scale(units.speed_to_si(1.0), units.speed_to_si(1.0),
                                 units.rate_to_si(1.0));
     sample.body_velocity_covariance =
@@ -493,7 +495,7 @@ void Executor::cycle() {
 }
 
 Pose2 Executor::estimate_pose() const {
-  const Eigen::VectorXd z = estimator_.state();
+  const model::StateVectorXd z = estimator_.state();
   return {options_.units.length_to_si(z[si::kX]), options_.units.length_to_si(z[si::kY]),
           z[si::kTheta]};
 }

@@ -125,16 +125,17 @@ struct PeriodEvent {
 };
 
 /// Every cycle (the run log's "state" lines are decimated from these).
+/// Stored inline (model/inline_vectors.h): the cycle builds one without allocating.
 struct CycleSample {
   double t = 0.0;
-  Eigen::VectorXd z_estimate;     ///< SI
-  Eigen::MatrixXd covariance;     ///< SI
-  Eigen::Vector3d body_velocity;  ///< (vx, vy, omega) of the middle link, its body frame, SI
+  model::StateVectorXd z_estimate;  ///< SI
+  model::StateMatrixXd covariance;  ///< SI
+  Eigen::Vector3d body_velocity;    ///< (vx, vy, omega) of the middle link, its body frame, SI
   /// Its covariance, SI: I(r)^-1 P_p I(r)^-T from the momentum's (xi = I^-1 (p - I_A u); the
   /// joints' own velocity noise is left out).
   Eigen::Matrix3d body_velocity_covariance = Eigen::Matrix3d::Zero();
   std::optional<Pose2> truth;
-  Eigen::VectorXd joints, joint_velocities, setpoints, setpoint_velocities;
+  model::JointVector joints, joint_velocities, setpoints, setpoint_velocities;
 };
 
 /// What the app listens to; called on the control thread: must only queue.
@@ -293,9 +294,9 @@ class Executor {
   std::unique_ptr<Active> suspended_;  ///< a paused step a drive step took over from
   Eigen::VectorXd z_nominal_;          ///< open loop: the planning model's own state
   double t_nominal_ = 0.0;
-  Eigen::VectorXd last_setpoint_, last_setpoint_velocity_;
+  model::JointVector last_setpoint_, last_setpoint_velocity_;
   double last_setpoint_time_ = 0.0;  ///< run time the last setpoint was sampled for
-  Eigen::VectorXd r_previous_;       ///< measured joint angles of the previous cycle
+  model::JointVector r_previous_;    ///< measured joint angles of the previous cycle
   double t_previous_joints_ = 0.0;
   bool have_previous_joints_ = false;
   bool faulted_ = false;
@@ -314,7 +315,9 @@ class Executor {
   std::deque<std::pair<std::uint64_t, StepRequest>> requests_;
   std::map<std::uint64_t, StepResult> results_;
   std::uint64_t next_id_ = 1;
-  std::deque<std::pair<Command, std::string>> commands_;
+  std::vector<std::pair<Command, std::string>> commands_;
+  /// cycle()'s copy of commands_ (both keep their capacity: no allocation per cycle).
+  std::vector<std::pair<Command, std::string>> commands_taken_;
   ExecutorStatus status_;
   ExecutorCounters counters_;
   CycleSample latest_;

@@ -116,7 +116,8 @@ void Executor::feed_tracker() {
   const model::Units& u = options_.units;
   const double tm = u.time_from_si(t_);
   tracker_->observe(tm, *truth);
-  for (const sim::TrackedFix& f : tracker_->take_due(tm)) {
+  while (const auto due = tracker_->pop_due(tm)) {
+    const sim::TrackedFix& f = *due;
     const Eigen::Vector3d pose_si(u.length_to_si(f.pose.x), u.length_to_si(f.pose.y), f.pose.theta);
     if (options_.fix_sink) {
       options_.fix_sink(u.time_to_si(f.stamp), pose_si);

@@ -31,17 +31,17 @@ JointSetpoint SetpointTimeline::sample_segment(const Segment& s, double t, bool 
   switch (s.kind) {
     case Kind::kHold:
       out.position = s.r0;
-      out.velocity = Eigen::VectorXd::Zero(s.r0.size());
+      out.velocity = model::JointVector::Zero(s.r0.size());
       break;
     case Kind::kMove: {
       const double d = s.t1 - s.t0;
       const double x = std::min(1.0, tau / d);
-      const Eigen::VectorXd dr = s.r1 - s.r0;
+      const model::JointVector dr = s.r1 - s.r0;
       out.position = s.r0 + dr * (0.5 * (1.0 - std::cos(std::numbers::pi * x)));
-      out.velocity =
-          x >= 1.0
-              ? Eigen::VectorXd::Zero(dr.size())
-              : Eigen::VectorXd(dr * (0.5 * std::numbers::pi / d * std::sin(std::numbers::pi * x)));
+      if (x >= 1.0)
+        out.velocity = model::JointVector::Zero(dr.size());
+      else
+        out.velocity = dr * (0.5 * std::numbers::pi / d * std::sin(std::numbers::pi * x));
       break;
     }
     case Kind::kGait: {

@@ -36,9 +36,10 @@
 
 namespace anguilla::control {
 
+/// Inline storage: sample() allocates nothing (it runs every control cycle).
 struct JointSetpoint {
-  Eigen::VectorXd position;  ///< [rad]
-  Eigen::VectorXd velocity;  ///< [rad/s]
+  model::JointVector position;  ///< [rad]
+  model::JointVector velocity;  ///< [rad/s]
 };
 
 class SetpointTimeline {

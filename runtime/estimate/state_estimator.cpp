@@ -277,19 +277,26 @@ void StateEstimator::submit_fix(double t_fix, const Eigen::Vector3d& pose) {
 }
 
 void StateEstimator::drain_queue() {
-  std::vector<Fix> fixes;
+  std::vector<Fix>& fixes = draining_;
+  fixes.clear();
   {
     const std::lock_guard<std::mutex> lock(queue_mutex_);
-    fixes.swap(queue_);
+    fixes.swap(queue_);  // both keep their capacity over time: no allocation per cycle
   }
   // Oldest first: each later fix then rewinds less. NaN stamps sort last (counted anyway).
-  std::stable_sort(fixes.begin(), fixes.end(), [](const Fix& a, const Fix& b) {
+  // Insertion sort: stable like std::stable_sort, without its temporary buffer (a handful of
+  // fixes per cycle at most).
+  const auto before = [](const Fix& a, const Fix& b) {
     return a.t < b.t || (std::isnan(b.t) && !std::isnan(a.t));
-  });
+  };
+  for (std::size_t i = 1; i < fixes.size(); ++i)
+    for (std::size_t j = i; j > 0 && before(fixes[j], fixes[j - 1]); --j)
+      std::swap(fixes[j], fixes[j - 1]);
   for (const Fix& f : fixes) apply_fix(f.t, f.pose);
 }
 
-void StateEstimator::propagate(double t, const Eigen::VectorXd& r, const Eigen::VectorXd& u) {
+void StateEstimator::propagate(double t, const Eigen::Ref<const Eigen::VectorXd>& r,
+                               const Eigen::Ref<const Eigen::VectorXd>& u) {
   const int s = params_.shape_dim();
   if (!std::isfinite(t))
     throw std::invalid_argument(fmt::format("state estimator: propagate time {} is not finite", t));
@@ -333,17 +340,17 @@ void StateEstimator::prune() {
 
 double StateEstimator::time() const { return history_.back().after.t; }
 
-Eigen::VectorXd StateEstimator::state() const {
+model::StateVectorXd StateEstimator::state() const {
   const Belief& b = history_.back().after;
-  Eigen::VectorXd z(params_.state_dim());
+  model::StateVectorXd z(params_.state_dim());
   z.head<6>() = b.x;
   z.tail(params_.shape_dim()) = b.r;
   return z;
 }
 
-Eigen::MatrixXd StateEstimator::covariance() const {
+model::StateMatrixXd StateEstimator::covariance() const {
   const int nz = params_.state_dim();
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(nz, nz);
+  model::StateMatrixXd c = model::StateMatrixXd::Zero(nz, nz);
   c.topLeftCorner<6, 6>() = history_.back().after.p;
   const double var = options_.joint_angle_std * options_.joint_angle_std;
   for (int j = si::kR; j < nz; ++j) c(j, j) = var;

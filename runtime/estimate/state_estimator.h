@@ -56,13 +56,14 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <mutex>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "runtime/clock/ring_buffer.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/inline_vectors.h"
 
 namespace anguilla::estimate {
 
@@ -117,7 +118,9 @@ class StateEstimator {
   /// Applies queued fixes, then advances to time t >= time() with the measured joint angles r
   /// and velocities u (shape_dim each). Throws std::invalid_argument for wrong sizes, a
   /// non-finite value (naming it) or t < time().
-  void propagate(double t, const Eigen::VectorXd& r, const Eigen::VectorXd& u);
+  /// Allocates nothing once its history has filled (the control cycle calls it).
+  void propagate(double t, const Eigen::Ref<const Eigen::VectorXd>& r,
+                 const Eigen::Ref<const Eigen::VectorXd>& u);
 
   /// Applies a fix now (this thread); see the file comment. `pose` = (x [L], y [L],
   /// theta [rad], any branch) in the world frame, stamped t_fix [T]. A non-finite stamp or
@@ -129,9 +132,9 @@ class StateEstimator {
 
   double time() const;
   /// z = (g, p, r) at time().
-  Eigen::VectorXd state() const;
+  model::StateVectorXd state() const;
   /// state_dim x state_dim: the (g, p) block from the filter, the shape block diagonal.
-  Eigen::MatrixXd covariance() const;
+  model::StateMatrixXd covariance() const;
   /// A NaN in the state or covariance, or the covariance trace above divergence_trace.
   bool diverged() const;
   EstimatorCounts counts() const;
@@ -190,14 +193,15 @@ class StateEstimator {
   /// (angle, velocity) variances per joint, 2 s entries.
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * (model::kMaxLinks - 1), 1> joint_var_;
   Eigen::Matrix3d r_fix_;     ///< fix noise covariance
-  std::deque<Step> history_;  ///< oldest first; back() is now
-  std::deque<Fix> accepted_;  ///< accepted fixes still in the history, by stamp
+  RingBuffer<Step> history_;  ///< oldest first; back() is now
+  RingBuffer<Fix> accepted_;  ///< accepted fixes still in the history, by stamp
   EstimatorCounts counts_;
   Eigen::MatrixXd f_z_, f_u_;  ///< Jacobian scratch (sized once)
   /// [F_r F_u] restricted to the (g, p) rows: the joint noise's input matrix.
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 2 * (model::kMaxLinks - 1)> g_;
   mutable std::mutex queue_mutex_;  ///< guards queue_
   std::vector<Fix> queue_;          ///< submit_fix()'s fixes, for the next propagate()
+  std::vector<Fix> draining_;       ///< drain_queue()'s copy of queue_ (capacity kept)
 };
 
 }  // namespace anguilla::estimate

@@ -1,5 +1,7 @@
 #include "runtime/gait/fourier_basis.h"
 
+#include <array>
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -19,8 +21,8 @@ FourierBasis::FourierBasis(int harmonics, double period) : harmonics_(harmonics)
 
 void FourierBasis::values(double t, double* out) const {
   // sin(f x), cos(f x) by rotating (sin x, cos x) f - 1 times: one sin and one cos per call
-  // (the flow tabulates 2F values per stage of every step, once); the rounding grows like f eps, 1e-14 at
-  // F = 64.
+  // (the flow tabulates 2F values per stage of every step, once); the rounding grows like f eps,
+  // 1e-14 at F = 64.
   const double s1 = std::sin(omega_ * t), c1 = std::cos(omega_ * t);
   double s = s1, c = c1;
   for (int f = 1; f <= harmonics_; ++f) {
@@ -50,28 +52,32 @@ void FourierBasis::combine(const double* alpha, int joints, int per_joint, const
 }
 
 namespace {
-Eigen::VectorXd combine_checked(const Eigen::VectorXd& alpha, int joints, int per_joint,
-                                const std::vector<double>& phi) {
+model::JointVector combine_checked(const Eigen::VectorXd& alpha, int joints, int per_joint,
+                                   const double* phi) {
   if (alpha.size() != joints * per_joint)
     throw std::invalid_argument(fmt::format("alpha has {} entries, expected {} joints x {}",
                                             alpha.size(), joints, per_joint));
-  Eigen::VectorXd out(joints);
-  FourierBasis::combine(alpha.data(), joints, per_joint, phi.data(), out.data());
+  if (joints < 0 || joints > model::kMaxLinks - 1)
+    throw std::invalid_argument(
+        fmt::format("{} joints: a chain has at most {}", joints, model::kMaxLinks - 1));
+  model::JointVector out(joints);
+  FourierBasis::combine(alpha.data(), joints, per_joint, phi, out.data());
   return out;
 }
 }  // namespace
 
-Eigen::VectorXd FourierBasis::velocity(const Eigen::VectorXd& alpha, int joints, double t) const {
-  std::vector<double> phi(per_joint());
+model::JointVector FourierBasis::velocity(const Eigen::VectorXd& alpha, int joints,
+                                          double t) const {
+  std::array<double, 2 * kMaxHarmonics> phi;
   values(t, phi.data());
-  return combine_checked(alpha, joints, per_joint(), phi);
+  return combine_checked(alpha, joints, per_joint(), phi.data());
 }
 
-Eigen::VectorXd FourierBasis::displacement(const Eigen::VectorXd& alpha, int joints,
-                                           double t) const {
-  std::vector<double> phi(per_joint());
+model::JointVector FourierBasis::displacement(const Eigen::VectorXd& alpha, int joints,
+                                              double t) const {
+  std::array<double, 2 * kMaxHarmonics> phi;
   integrals(t, phi.data());
-  return combine_checked(alpha, joints, per_joint(), phi);
+  return combine_checked(alpha, joints, per_joint(), phi.data());
 }
 
 }  // namespace anguilla::gait

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "runtime/model/inline_vectors.h"
+
 namespace anguilla::gait {
 
 /// The paper's period, T = 2 pi (nondimensional time).
@@ -37,10 +39,11 @@ class FourierBasis {
   /// Their integrals from 0 to t (the shape displacement per unit coefficient).
   void integrals(double t, double* out) const;
 
-  /// Joint velocities u(t) (length `joints`) for alpha (length joints * 2F).
-  Eigen::VectorXd velocity(const Eigen::VectorXd& alpha, int joints, double t) const;
+  /// Joint velocities u(t) (length `joints`) for alpha (length joints * 2F). Allocates
+  /// nothing (gait playback samples it every control cycle).
+  model::JointVector velocity(const Eigen::VectorXd& alpha, int joints, double t) const;
   /// Shape displacement r(t) - r(0).
-  Eigen::VectorXd displacement(const Eigen::VectorXd& alpha, int joints, double t) const;
+  model::JointVector displacement(const Eigen::VectorXd& alpha, int joints, double t) const;
 
   /// out_j = sum_k alpha[j * per_joint + k] phi[k] for j < joints: a joint-major alpha applied
   /// to basis values (or their integrals) phi. No checks: the hot path of the solver.

@@ -21,9 +21,9 @@ struct Gait {
 
   /// Cost int_0^T |u|^2 dt = |alpha|^2 (energy spent by the joint actuators per period).
   double cost() const { return alpha.squaredNorm(); }
-  Eigen::VectorXd velocity(double t) const { return basis.velocity(alpha, joints, t); }
+  model::JointVector velocity(double t) const { return basis.velocity(alpha, joints, t); }
   /// Joint angles r(t) = r(0) + the closed-form displacement (fourier_basis.h).
-  Eigen::VectorXd shape(const Eigen::VectorXd& r0, double t) const {
+  model::JointVector shape(const Eigen::Ref<const Eigen::VectorXd>& r0, double t) const {
     return r0 + basis.displacement(alpha, joints, t);
   }
   /// Throws model::FieldError (`alpha`) if alpha's size does not match or an entry is not

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "runtime/model/inline_vectors.h"
+
 namespace anguilla::model {
 
 struct Units {
@@ -35,23 +37,24 @@ struct Units {
   double rate_from_si(double w) const { return w * seconds_per_unit; }
 
   /// Scale factor per state component (model -> SI), for z of dimension 6 + joints.
-  Eigen::VectorXd state_scale(int state_dim) const {
-    Eigen::VectorXd s = Eigen::VectorXd::Ones(state_dim);
+  StateVectorXd state_scale(int state_dim) const {
+    StateVectorXd s = StateVectorXd::Ones(state_dim);
     const double linear_momentum = kilograms_per_unit * metres_per_unit / seconds_per_unit;
     s[0] = s[1] = metres_per_unit;
     s[3] = s[4] = linear_momentum;
     s[5] = linear_momentum * metres_per_unit;
     return s;
   }
-  Eigen::VectorXd state_to_si(const Eigen::VectorXd& z) const {
+  /// (Inline storage: the control cycle converts every sample without allocating.)
+  StateVectorXd state_to_si(const Eigen::Ref<const Eigen::VectorXd>& z) const {
     return z.cwiseProduct(state_scale(static_cast<int>(z.size())));
   }
-  Eigen::VectorXd state_from_si(const Eigen::VectorXd& z) const {
+  StateVectorXd state_from_si(const Eigen::Ref<const Eigen::VectorXd>& z) const {
     return z.cwiseQuotient(state_scale(static_cast<int>(z.size())));
   }
   /// Covariance of z (model units) -> SI: S P S with S = diag(state_scale).
-  Eigen::MatrixXd covariance_to_si(const Eigen::MatrixXd& p) const {
-    const Eigen::VectorXd s = state_scale(static_cast<int>(p.rows()));
+  StateMatrixXd covariance_to_si(const Eigen::Ref<const Eigen::MatrixXd>& p) const {
+    const StateVectorXd s = state_scale(static_cast<int>(p.rows()));
     return s.asDiagonal() * p * s.asDiagonal();
   }
   /// Throws std::invalid_argument naming the field if a scale is not finite and > 0.

@@ -52,3 +52,9 @@ anguilla_add_test(teleop_mission_tmux_test
   SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/teleop_mission_tmux_test.sh ARGS $<TARGET_FILE:anguilla>
   LABELS integration TIMEOUT 400)
 set_tests_properties(teleop_mission_tmux_test PROPERTIES SKIP_RETURN_CODE 77)
+
+# The control cycle allocates nothing (malloc interposed, counted on the control thread).
+anguilla_add_test(cycle_allocation_test
+  SOURCES cycle_allocation_test.cpp
+  DEPS anguilla_app
+  LABELS integration)

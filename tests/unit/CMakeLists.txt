@@ -1,3 +1,4 @@
+add_subdirectory(clock)
 add_subdirectory(model)
 add_subdirectory(gait)
 add_subdirectory(can)
