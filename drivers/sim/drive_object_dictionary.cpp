@@ -135,9 +135,8 @@ std::uint32_t DriveObjectDictionary::read(can::canopen::OdAddress a, std::uint32
   const Entry* e = find(key(a.index, a.subindex));
   if (e == nullptr) {
     const std::uint32_t first = key(a.index, 0);
-    const auto any = std::lower_bound(
-        entries_.begin(), entries_.end(), first,
-        [](const auto& x, std::uint32_t k) { return x.first < k; });
+    const auto any = std::lower_bound(entries_.begin(), entries_.end(), first,
+                                      [](const auto& x, std::uint32_t k) { return x.first < k; });
     const bool index_exists = any != entries_.end() && (any->first >> 8) == a.index;
     return index_exists ? abort::kNoSubindex : abort::kNoObject;
   }

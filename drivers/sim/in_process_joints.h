@@ -12,9 +12,9 @@
 #include <memory>
 
 #include "drivers/can/cia402_master.h"
-#include "runtime/clock/clock.h"
 #include "drivers/can/virtual_can_bus.h"
 #include "drivers/sim/simulated_joint_driver.h"
+#include "runtime/clock/clock.h"
 
 namespace anguilla::sim {
 

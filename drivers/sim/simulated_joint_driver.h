@@ -45,7 +45,7 @@ struct SimulatedJointDriverConfig {
   /// control period) agrees with 1 to ~2e-6 m over a gait period at a fifth of the cost
   /// (simulated_eel_test); the drives and their servos always run every servo period.
   int servo_steps_per_body_step = 1;
-  std::uint64_t seed = 1;                    ///< encoder noise draws (per drive: seed + k)
+  std::uint64_t seed = 1;  ///< encoder noise draws (per drive: seed + k)
   /// Seconds per model time unit of `body` (runtime/model/units.h): the body is integrated in
   /// model time, dt / seconds_per_unit per servo period; its poses are in model lengths.
   double seconds_per_unit = 1.0;

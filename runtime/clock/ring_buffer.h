@@ -35,8 +35,7 @@ class RingBuffer {
     Iterator() = default;
     Iterator(Owner* owner, std::size_t i) : owner_(owner), i_(i) {}
     operator Iterator<true>() const  // NOLINT: implicit, like std iterators
-      requires(!Const)
-    {
+        requires(!Const) {
       return {owner_, i_};
     }
 
