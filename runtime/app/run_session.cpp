@@ -601,11 +601,11 @@ void RunSession::finish(const std::string& outcome, std::size_t steps, int succe
                   {"sim_s", x.now()},
                   {"max_velocity_jump", n.max_velocity_jump},
                   {"max_velocity_change", n.max_velocity_change}};
-  if (!n.cycle_cpu_us.empty()) {
-    std::vector<double> v = n.cycle_cpu_us;
-    std::sort(v.begin(), v.end());
-    summary["cycle_cpu_us_median"] = v[v.size() / 2];
-    summary["cycle_cpu_us_p99"] = v[std::min(v.size() - 1, v.size() * 99 / 100)];
+  const control::CycleHistogram cpu = s.executor->cycle_cpu();
+  if (cpu.count() > 0) {
+    summary["cycle_cpu_us_median"] = cpu.quantile(0.5);
+    summary["cycle_cpu_us_p99"] = cpu.quantile(0.99);
+    summary["cycle_cpu_us_max"] = cpu.max();
   }
   s.log_event(summary);
   if (!s.options.quiet || outcome != "succeeded")

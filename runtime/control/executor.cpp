@@ -139,7 +139,7 @@ void Executor::run_realtime() {
       const double cpu = thread_cpu_us() - cpu0;
       const Nanoseconds now = clock.now();
       std::lock_guard lock(mutex_);
-      counters_.cycle_cpu_us.push_back(cpu);
+      cycle_cpu_.add(cpu);
       last_cycle_late_ = now > next + period;  // the supervisor judges the streak
       if (now > next + period) {
         // The cycle ended after the next SYNC was due: a missed deadline. Far behind, skip
@@ -249,6 +249,10 @@ ExecutorStatus Executor::status() const {
 ExecutorCounters Executor::counters() const {
   std::lock_guard lock(mutex_);
   return counters_;
+}
+CycleHistogram Executor::cycle_cpu() const {
+  std::lock_guard lock(mutex_);
+  return cycle_cpu_;
 }
 CycleSample Executor::latest() const {
   std::lock_guard lock(mutex_);

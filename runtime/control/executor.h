@@ -62,6 +62,7 @@
 #include <Eigen/Core>
 
 #include "drivers/sim/simulated_tracker.h"
+#include "runtime/control/cycle_histogram.h"
 #include "runtime/control/joints.h"
 #include "runtime/control/setpoint_timeline.h"
 #include "runtime/control/step.h"
@@ -175,7 +176,6 @@ struct ExecutorCounters {
   std::uint64_t cycles = 0, deadline_misses = 0, periods = 0, fallbacks = 0, faults = 0;
   double max_velocity_jump = 0.0;    ///< [rad/s] largest setpoint velocity change at a gait change
   double max_velocity_change = 0.0;  ///< [rad/s] largest cycle-to-cycle change anywhere
-  std::vector<double> cycle_cpu_us;  ///< real-time loop only (kept for the summary)
 };
 
 class Executor {
@@ -229,6 +229,8 @@ class Executor {
 
   ExecutorStatus status() const;
   ExecutorCounters counters() const;
+  /// Real-time loop only: the CPU time per cycle [us] so far (a copy: call it rarely).
+  CycleHistogram cycle_cpu() const;
   /// The latest cycle's sample (SI).
   CycleSample latest() const;
   /// Run time [s] of the latest cycle.
@@ -320,6 +322,7 @@ class Executor {
   std::vector<std::pair<Command, std::string>> commands_taken_;
   ExecutorStatus status_;
   ExecutorCounters counters_;
+  CycleHistogram cycle_cpu_;
   CycleSample latest_;
   DriveCommand drive_command_;
   std::uint64_t drive_seq_ = 0;         ///< counts set_drive_command calls that changed it

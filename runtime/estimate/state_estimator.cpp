@@ -172,7 +172,11 @@ void StateEstimator::advance(Belief& b, const Shape& u, double h, double interva
     b.x = z.head<6>();
     b.r = z.tail(s);
     b.p = phi * b.p * phi.transpose() + q_ * dt;
-    if (k == 0) b.p += (h * interval) * (g_ * joint_var_.asDiagonal() * g_.transpose());
+    if (k == 0) {  // coefficient-wise (lazyProduct): a 6 x 6 result is no job for a GEMM
+      const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 2 * (model::kMaxLinks - 1)> gw =
+          g_ * joint_var_.asDiagonal();
+      b.p += (h * interval) * gw.lazyProduct(g_.transpose());
+    }
     b.p = 0.5 * (b.p + b.p.transpose()).eval();
     b.t += dt;
   }
