@@ -1,5 +1,6 @@
 #include "runtime/app/bus_cli.h"
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -17,6 +18,14 @@ namespace {
 constexpr int kMaxDomainId = 232;  // bus::Participant's range (legal DDS domain ids)
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_signal(int) { g_interrupted = true; }
+void catch_interrupts() {
+  static const bool installed = [] {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return true;
+  }();
+  (void)installed;
+}
 }  // namespace
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {
@@ -46,18 +55,24 @@ void add_participant_options(CLI::App* command, bus::ParticipantOptions& options
       ->check(CLI::ExistingFile);
 }
 
-CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& options) {
-  return command
-      ->add_option("--name", options.robot_name, "robot name: the topic namespace rt/NAME/...")
-      ->capture_default_str()
-      ->check([](const std::string& name) {
+CLI::Validator robot_name_check() {
+  return CLI::Validator(
+      [](const std::string& name) {
         try {
           bus::validate_robot_name(name);
           return std::string();
         } catch (const std::invalid_argument& e) {
           return std::string(e.what());
         }
-      });
+      },
+      "NAME");
+}
+
+CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& options) {
+  return command
+      ->add_option("--name", options.robot_name, "robot name: the topic namespace rt/NAME/...")
+      ->capture_default_str()
+      ->check(robot_name_check());
 }
 
 bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
@@ -72,8 +87,7 @@ bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
 }
 
 bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout) {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  catch_interrupts();
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(timeout);
   while (!done()) {
@@ -83,5 +97,18 @@ bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> t
   }
   return true;
 }
+
+bool sleep_until(std::chrono::steady_clock::time_point until) {
+  catch_interrupts();
+  constexpr auto kSlice = std::chrono::milliseconds(10);
+  while (!g_interrupted) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= until) return true;
+    std::this_thread::sleep_until(std::min(until, now + kSlice));
+  }
+  return false;
+}
+
+bool interrupted() { return g_interrupted; }
 
 }  // namespace anguilla::app

@@ -23,6 +23,9 @@ inline constexpr double kMaxWaitSeconds = 1e6;
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options);
 
+/// The check of a --name option: bus::validate_robot_name's message for a bad name.
+CLI::Validator robot_name_check();
+
 /// Adds --name NAME, setting options.robot_name (checked: [a-z][a-z0-9_]{0,31}). Returns the
 /// option, so a command can tell whether it was given (count() > 0).
 CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& options);
@@ -38,5 +41,12 @@ bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
 /// Waits until `done()` is true, `timeout` has passed (zero: no timeout) or SIGINT/SIGTERM
 /// arrives; polls every 10 ms. Returns true if done() became true.
 bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout);
+
+/// Sleeps until `until`, in slices of at most 10 ms so that SIGINT/SIGTERM (caught as by
+/// wait_for) ends it; false if interrupted. A long --rate period is no uninterruptible sleep.
+bool sleep_until(std::chrono::steady_clock::time_point until);
+
+/// True once SIGINT or SIGTERM arrived during wait_for or sleep_until.
+bool interrupted();
 
 }  // namespace anguilla::app

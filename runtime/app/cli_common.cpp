@@ -1,7 +1,7 @@
 #include "runtime/app/cli_common.h"
 
+#include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,7 +14,9 @@
 
 #include <fmt/format.h>
 
+#include "drivers/sim/fault_injection.h"
 #include "runtime/gait/gait_file.h"
+#include "runtime/model/number_text.h"
 
 namespace anguilla::app {
 
@@ -39,15 +41,6 @@ std::string named(std::string_view option, std::string_view text) {
                                           model::compact(lo), model::compact(hi)));
 }
 
-// from_chars on all of `text`, with one leading '+' allowed (from_chars takes only '-').
-template <typename T, typename... Format>
-std::from_chars_result parse_all(std::string_view text, T& value, Format... format) {
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-') text.remove_prefix(1);
-  auto r = std::from_chars(text.data(), text.data() + text.size(), value, format...);
-  if (r.ec == std::errc() && r.ptr != text.data() + text.size()) r.ec = std::errc::invalid_argument;
-  return r;
-}
-
 // "--count" for "--count,-n": how an option is named in messages.
 std::string display_name(const std::string& names) {
   std::string best;
@@ -69,9 +62,9 @@ std::string range_help(const std::string& help, double lo, double hi) {
 
 double parse_real(std::string_view option, std::string_view text, double lo, double hi) {
   double value = 0.0;
-  const auto r = parse_all(text, value, std::chars_format::general);
-  if (r.ec == std::errc::result_out_of_range) out_of_range(option, text, lo, hi);
-  if (r.ec != std::errc())
+  const model::NumberText r = model::parse_decimal(text, &value);
+  if (r == model::NumberText::kOutOfRange) out_of_range(option, text, lo, hi);
+  if (r != model::NumberText::kOk)
     throw std::invalid_argument(fmt::format("{} is not a number", named(option, text)));
   if (!std::isfinite(value))
     throw std::invalid_argument(fmt::format("{} is not a finite number", named(option, text)));
@@ -82,24 +75,37 @@ double parse_real(std::string_view option, std::string_view text, double lo, dou
 std::int64_t parse_integer(std::string_view option, std::string_view text, std::int64_t lo,
                            std::int64_t hi) {
   std::int64_t value = 0;
-  const auto r = parse_all(text, value);
-  if (r.ec == std::errc::result_out_of_range)
+  const model::NumberText r = model::parse_decimal(text, &value);
+  if (r == model::NumberText::kOutOfRange)
     out_of_range(option, text, static_cast<double>(lo), static_cast<double>(hi));
-  if (r.ec != std::errc())
+  if (r != model::NumberText::kOk)
     throw std::invalid_argument(fmt::format("{} is not an integer", named(option, text)));
   if (value < lo || value > hi)
     out_of_range(option, text, static_cast<double>(lo), static_cast<double>(hi));
   return value;
 }
 
+std::vector<int> parse_integer_list(std::string_view option, std::string_view text, int lo,
+                                    int hi) {
+  std::vector<int> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string entry =
+        fmt::format("{} {}: entry {}", option, as_typed(text), values.size() + 1);
+    values.push_back(
+        static_cast<int>(parse_integer(entry, text.substr(start, comma - start), lo, hi)));
+    if (comma == text.size()) return values;
+    start = comma + 1;
+  }
+}
+
 std::uint64_t parse_unsigned(std::string_view option, std::string_view text) {
   std::uint64_t value = 0;
-  const auto r = text.starts_with('-')
-                     ? std::from_chars_result{text.data(), std::errc::invalid_argument}
-                     : parse_all(text, value);
-  if (r.ec == std::errc::result_out_of_range)
+  const model::NumberText r = model::parse_decimal(text, &value);
+  if (r == model::NumberText::kOutOfRange)
     out_of_range(option, text, 0.0, static_cast<double>(std::numeric_limits<std::uint64_t>::max()));
-  if (r.ec != std::errc())
+  if (r != model::NumberText::kOk)
     throw std::invalid_argument(
         fmt::format("{} is not a non-negative integer", named(option, text)));
   return value;
@@ -143,6 +149,20 @@ CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* tar
       ->default_str(std::to_string(*target));
 }
 
+CLI::Option* add_integer_list_option(CLI::App* cmd, const std::string& name,
+                                     std::vector<int>* target, int lo, int hi,
+                                     const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name = display_name(name), target, lo, hi](const std::string& text) {
+            *target = parse_integer_list(name, text, lo, hi);
+          },
+          range_help(help, lo, hi))
+      ->type_name("INT,...")
+      ->default_str(fmt::format("{}", fmt::join(*target, ",")));
+}
+
 CLI::Option* add_unsigned_option(CLI::App* cmd, const std::string& name, std::uint64_t* target,
                                  const std::string& help) {
   return cmd
@@ -172,6 +192,33 @@ CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::stri
       ->default_str(*target);
 }
 
+FaultSpec parse_fault_spec(const std::string& spec, std::string_view target_name, int lo, int hi,
+                           double max_seconds) {
+  const std::string shown = "--fault '" + model::abbreviate(spec) + "'";
+  const auto colon = spec.find(':');
+  const auto at = spec.find('@');
+  if (colon == std::string::npos || at == std::string::npos || at < colon)
+    throw std::invalid_argument(
+        fmt::format("{}: expected KIND:{}@SECONDS", shown, fmt::format("{}", target_name)));
+  FaultSpec f;
+  f.kind = spec.substr(0, colon);
+  const auto kinds = sim::fault_kinds();
+  if (std::find(kinds.begin(), kinds.end(), f.kind) == kinds.end())
+    throw std::invalid_argument(fmt::format("{}: unknown kind '{}' (one of: {})", shown,
+                                            model::abbreviate(f.kind), sim::fault_kind_list()));
+  f.target = static_cast<int>(parse_integer(fmt::format("{}: {}", shown, target_name),
+                                            spec.substr(colon + 1, at - colon - 1), lo, hi));
+  f.seconds = parse_real(shown + ": time", spec.substr(at + 1), 0.0, max_seconds);
+  return f;
+}
+
+const CLI::Validator& not_empty() {
+  static const CLI::Validator check(
+      [](std::string& v) { return v.empty() ? std::string("the value is empty") : std::string(); },
+      "NOT EMPTY");
+  return check;
+}
+
 const OptionNames& model_option_names() {
   static const OptionNames names = {
       {"n_links", "--links"}, {"drag", "--drag"}, {"mu_perp", "--mu-perp"}, {"mu_par", "--mu-par"}};
@@ -199,7 +246,7 @@ Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& 
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // also a number beyond a double (1e400)
     throw std::invalid_argument(fmt::format("{} {} is not a JSON array of numbers: {}", option,
                                             as_typed(text), gait::json_error_text(e)));
   }
@@ -228,14 +275,22 @@ void check_output_path(std::string_view option, const std::string& path) {
                                             std::strerror(errno)));
 }
 
+namespace {
+[[noreturn]] void stdout_failed() {
+  const int error = errno;
+  std::clearerr(stdout);
+  throw std::runtime_error(
+      fmt::format("cannot write the results to stdout: {}", std::strerror(error)));
+}
+}  // namespace
+
 void write_stdout(std::string_view text) {
   const std::size_t written = std::fwrite(text.data(), 1, text.size(), stdout);
-  if (written != text.size() || std::fflush(stdout) != 0) {
-    const int error = errno;
-    std::clearerr(stdout);
-    throw std::runtime_error(
-        fmt::format("cannot write the results to stdout: {}", std::strerror(error)));
-  }
+  if (written != text.size() || std::fflush(stdout) != 0) stdout_failed();
+}
+
+void flush_stdout() {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) stdout_failed();
 }
 
 void print_json(const nlohmann::json& j) { write_stdout(j.dump(2) + "\n"); }

@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
@@ -36,6 +37,9 @@ double parse_real(std::string_view option, std::string_view text, double lo, dou
 /// is not an integer", "--steps -1 is out of range [8, 1e+06]".
 std::int64_t parse_integer(std::string_view option, std::string_view text, std::int64_t lo,
                            std::int64_t hi);
+/// A comma-separated list of integers in [lo, hi], every entry parsed by parse_integer: an
+/// empty entry is an error too ("--nodes '1,,3': entry 2 '' is not an integer").
+std::vector<int> parse_integer_list(std::string_view option, std::string_view text, int lo, int hi);
 /// The same for unsigned 64-bit values (seeds): "-1" is refused, not wrapped around.
 std::uint64_t parse_unsigned(std::string_view option, std::string_view text);
 
@@ -47,12 +51,33 @@ CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, std::option
                              double lo, double hi, const std::string& help);
 CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* target, int lo, int hi,
                                 const std::string& help);
+/// An option read with parse_integer_list into `target` (left as it is when absent).
+CLI::Option* add_integer_list_option(CLI::App* cmd, const std::string& name,
+                                     std::vector<int>* target, int lo, int hi,
+                                     const std::string& help);
 CLI::Option* add_unsigned_option(CLI::App* cmd, const std::string& name, std::uint64_t* target,
                                  const std::string& help);
 /// A string option that must be one of `choices`: "--drag 'cubic' is not one of: linear,
 /// quadratic".
 CLI::Option* add_choice_option(CLI::App* cmd, const std::string& name, std::string* target,
                                std::vector<std::string> choices, const std::string& help);
+
+/// A simulated fault given on the command line, "KIND:TARGET@SECONDS" (--fault stuck:2@1.5).
+struct FaultSpec {
+  std::string kind;      ///< one of sim::fault_kinds()
+  int target = 0;        ///< a joint (anguilla run) or a node id (anguilla sim)
+  double seconds = 0.0;  ///< when, after the start
+};
+/// Parses `spec` strictly, every part with parse_integer / parse_real (no blanks, hex or
+/// trailing characters): a known kind, `target_name` ("joint", "node") in [lo, hi], seconds in
+/// [0, max_seconds]. Errors quote the spec: "--fault 'stuck:2@1:3': time 1:3 is not a number".
+FaultSpec parse_fault_spec(const std::string& spec, std::string_view target_name, int lo, int hi,
+                           double max_seconds);
+
+/// The check of a string option whose value names something (a file, a mission, a robot
+/// config): an empty value is an error ("--config: the value is empty"), never "left out",
+/// which would fall back to a default silently (the -o "" class, issue 10).
+const CLI::Validator& not_empty();
 
 /// Library field name -> the option that sets it ("steps_per_period" -> "--steps").
 using OptionNames = std::map<std::string, std::string, std::less<>>;
@@ -90,6 +115,9 @@ void check_output_path(std::string_view option, const std::string& path);
 /// Writes `text` to stdout and flushes; throws std::runtime_error if that fails (a full disk,
 /// /dev/full, a closed pipe): results that were not written are an error, not a success.
 void write_stdout(std::string_view text);
+/// Flushes stdout; throws the same error as write_stdout if anything printed to it (printf
+/// included) did not reach it.
+void flush_stdout();
 /// Prints one JSON document (pretty) to stdout with write_stdout.
 void print_json(const nlohmann::json& j);
 /// "[a, b, c]" with `precision` significant digits.

@@ -67,6 +67,9 @@ void run_echo(const EchoOptions& options) {
   }
   if (!done && options.count > 0) {
     std::lock_guard lock(mutex);
+    if (interrupted())
+      throw std::runtime_error(fmt::format("{}: interrupted after receiving {} of {} samples",
+                                           topic.name, received, options.count));
     throw std::runtime_error(fmt::format("{}: received {} of {} samples within {} s", topic.name,
                                          received, options.count, options.timeout_s));
   }

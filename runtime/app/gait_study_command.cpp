@@ -1,13 +1,7 @@
 // `anguilla gait paper | plot | bench`.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -30,8 +24,6 @@
 #include "runtime/gait/plain_paper_method.h"
 #include "runtime/gait/primitive.h"
 #include "runtime/model/link_kinematics.h"
-
-extern char** environ;
 
 namespace anguilla::app {
 
@@ -147,65 +139,6 @@ struct PlotArgs {
   bool json = false;
 };
 
-// A private folder under $TMPDIR (mkdtemp, mode 0700), removed with its contents when the
-// object goes: the plot's data and the image are made there, never next to the user's files.
-class TemporaryFolder {
- public:
-  TemporaryFolder() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "anguilla-plot-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr)
-      throw std::runtime_error(
-          fmt::format("cannot make a temporary folder {}: {}", pattern, std::strerror(errno)));
-    path_ = pattern;
-  }
-  ~TemporaryFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-// The last non-empty line of a file (a Python error's own line, not its traceback).
-std::string last_line(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return model::abbreviate(last, 200);
-}
-
-// Runs `args` (args[0] is the program) with stdout and stderr going to `log`; the exit status.
-int run_program(std::vector<std::string> args, const std::filesystem::path& log,
-                const std::vector<std::string>& extra_env) {
-  std::vector<char*> argv;
-  for (auto& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_strings(extra_env);
-  for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_strings) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  const int spawn_error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawn_error != 0)
-    throw std::runtime_error(fmt::format("cannot run {}: {}", args[0], std::strerror(spawn_error)));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return status;
-}
-
 void run_plot(const PlotArgs& a) {
   check_output_path("--output", a.output);
   const gait::GaitFile file = gait::read_gait_file(a.path);
@@ -222,11 +155,8 @@ void run_plot(const PlotArgs& a) {
   } catch (const model::FieldError& e) {
     throw e.prefixed(a.path + ": ");
   }
-  const std::filesystem::path script = find_script("plot_gait.py");
-  const TemporaryFolder folder;
+  const PrivateTempDir folder;  // the plot's data, never beside the user's files
   const std::filesystem::path data_path = folder.path() / "plot.json";
-  const std::filesystem::path image_path = folder.path() / "plot.png";
-  const std::filesystem::path log_path = folder.path() / "python.log";
   {
     std::ofstream out(data_path);
     out << data.dump();
@@ -234,24 +164,7 @@ void run_plot(const PlotArgs& a) {
       throw std::runtime_error(fmt::format("cannot write the plot data in {}: {}",
                                            folder.path().string(), std::strerror(errno)));
   }
-  // Debian's python3 (with matplotlib), not whatever python3 is first on PATH. Matplotlib's
-  // cache and Python's bytecode stay in the private folder too.
-  const std::string python = "/usr/bin/python3";
-  const int status =
-      run_program({python, script.string(), data_path.string(), image_path.string()}, log_path,
-                  {"MPLCONFIGDIR=" + folder.path().string(), "PYTHONDONTWRITEBYTECODE=1"});
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string why = last_line(log_path);
-    throw std::runtime_error(
-        fmt::format("plotting failed: {} {} {}{}", python, script.string(),
-                    WIFEXITED(status) ? fmt::format("exited with code {}", WEXITSTATUS(status))
-                                      : fmt::format("died of signal {}", WTERMSIG(status)),
-                    why.empty() ? "" : ": " + why));
-  }
-  std::error_code ec;
-  std::filesystem::copy_file(image_path, a.output,
-                             std::filesystem::copy_options::overwrite_existing, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot write {}: {}", a.output, ec.message()));
+  plot_with_script("plot_gait.py", {data_path.string()}, "--output", a.output);
   if (a.json) {
     print_json({{"gait", a.path}, {"output", a.output}, {"series", data["series"].size()}});
   } else {

@@ -50,7 +50,13 @@ std::map<std::string, std::string> parse_params(const std::vector<std::string>& 
 
 mission::MissionOptions mission_options(const std::string& path,
                                         const std::vector<std::string>& params, bool test_api) {
-  if (!std::filesystem::is_regular_file(path))
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::invalid_argument(fmt::format("{}: is a folder, not a mission file", path));
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(
+        fmt::format("{}: is not a regular file (a mission is a .lua file)", path));
+  if (!std::filesystem::is_regular_file(path, ec))
     throw std::invalid_argument(fmt::format("{}: no such mission file", path));
   mission::MissionOptions o;
   o.path = path;
@@ -153,6 +159,11 @@ bus::MissionStatusSample mission_status_sample(const mission::EngineStatus& e, d
   return m;
 }
 
+void check_transcript(const mission::Transcript* transcript) {
+  if (transcript != nullptr && !transcript->error().empty())
+    throw std::runtime_error("--transcript " + transcript->error());
+}
+
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options) {
   mission::MissionOptions mo = mission_options(path, params, false);
@@ -219,11 +230,11 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
                             : outcome.status == mission::OutcomeStatus::kAborted ? "aborted"
                                                                                  : "failed";
   sb.session.finish(label, static_cast<std::size_t>(outcome.motions), ok ? outcome.motions : 0);
-  if (!ok) {
+  if (!ok)
     std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(),
                  describe(outcome).c_str());
-    return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
-  }
+  check_transcript(transcript.get());
+  if (!ok) return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
   std::fprintf(stderr, "anguilla run: mission %s completed (%d motions)\n", path.c_str(),
                outcome.motions);
   return 0;
@@ -290,8 +301,7 @@ int run_check(const CheckArgs& a) {
     std::printf("final pose (%.3f, %.3f, %.3f) after %.1f s of mission time (checked in %.1f s)\n",
                 end.x, end.y, end.theta, end.t, wall);
   }
-  if (std::fflush(stdout) != 0 || std::ferror(stdout))
-    throw std::runtime_error("cannot write the check's output");
+  flush_stdout();
   if (!ok) {
     std::fprintf(stderr, "anguilla check: %s: %s\n", a.path.c_str(),
                  outcome.status == mission::OutcomeStatus::kCompleted ? "a motion failed"
@@ -363,9 +373,14 @@ int run_tests(const TestArgs& a) {
     results.push_back(std::move(r));
   }
   std::printf("%d passed, %d failed\n", passed, failed);
-  if (!a.junit.empty()) mission::write_junit_file(a.junit, results);
-  if (std::fflush(stdout) != 0 || std::ferror(stdout))
-    throw std::runtime_error("cannot write the test report");
+  flush_stdout();
+  if (!a.junit.empty()) {
+    try {
+      mission::write_junit_file(a.junit, results);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("--junit {}", e.what()));
+    }
+  }
   return failed == 0 && passed > 0 ? 0 : 1;
 }
 
@@ -379,7 +394,8 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("mission", a->path, "The mission file (.lua)")->required();
   cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
   cmd->add_flag("--json", a->json, "Machine-readable output");
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
+      ->check(not_empty());
   cmd->add_option_function<std::string>(
       "--seed", [a](const std::string& text) { a->session.seed = parse_unsigned("--seed", text); },
       "Seed of the simulated noise, 0..2^64-1");
@@ -394,8 +410,9 @@ void add_test_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "test", "Run mission tests (Lua files with test(\"name\", fn)) against the simulated driver");
   cmd->add_option("files", a->files, "Test files (.lua)")->required();
-  cmd->add_option("--junit", a->junit, "Write a JUnit XML report here");
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->add_option("--junit", a->junit, "Write a JUnit XML report here")->check(not_empty());
+  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
+      ->check(not_empty());
   cmd->footer(
       "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
       "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated "

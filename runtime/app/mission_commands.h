@@ -9,6 +9,7 @@
 #include "runtime/app/run_session.h"
 #include "runtime/bus/samples.h"
 #include "runtime/mission/mission_types.h"
+#include "runtime/mission/transcript.h"
 
 namespace anguilla::app {
 
@@ -16,6 +17,11 @@ namespace anguilla::app {
 /// when the mission completed).
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options);
+
+/// Throws std::runtime_error ("--transcript run.jsonl: No space left on device") if a line
+/// of `transcript` (may be null) could not be written: a transcript with holes is no record,
+/// and a run that lost it did not succeed.
+void check_transcript(const mission::Transcript* transcript);
 
 /// The options of mission file `path` with `-p name=value` items (checked: the file exists,
 /// each item once and well formed); require() reads scripts/missions/lib.

@@ -64,7 +64,7 @@ void run_publish(const PublishOptions& options) {
   nlohmann::ordered_json sample;
   try {
     sample = nlohmann::ordered_json::parse(options.json);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // also a number beyond a double (1e400)
     throw std::invalid_argument(fmt::format("the sample (JSON argument) '{}' is not JSON: {}",
                                             model::abbreviate(options.json), json_error_text(e)));
   }
@@ -89,9 +89,11 @@ void run_publish(const PublishOptions& options) {
   }
   // The writer learns of a reader before the reader learns of the writer; a volatile reader
   // can miss what is written in between (Fast DDS issues #2641, #3009). Let it settle.
-  if (options.wait_readers > 0 && options.settle_s > 0) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
-  }
+  if (options.wait_readers > 0 && options.settle_s > 0 &&
+      !sleep_until(std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(options.settle_s))))
+    throw std::runtime_error(fmt::format("{}: interrupted before writing", topic.name));
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < options.count; ++i) {
@@ -101,7 +103,9 @@ void run_publish(const PublishOptions& options) {
       write_stdout(writer.canonical(sample).dump() + "\n");
     }
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    if (i + 1 < options.count) std::this_thread::sleep_until(next);
+    if (i + 1 < options.count && !sleep_until(next))
+      throw std::runtime_error(fmt::format("{}: interrupted after writing {} of {} samples",
+                                           topic.name, i + 1, options.count));
   }
   // Reliable samples in flight need the writer alive until the matched readers have them.
   if (!writer.wait_for_acknowledgments(options.timeout_s)) {

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "runtime/app/bus_cli.h"
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 #include "runtime/app/mission_commands.h"
 #include "runtime/app/run_log.h"
@@ -68,11 +69,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("-p,--param", args->params, "A mission parameter name=value (repeat)");
   cmd->add_option("--transcript", args->transcript,
                   "Write the mission transcript (JSON lines: every API call, log line, error)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.empty() ? std::string("the value is empty") : std::string();
-          },
-          "NOT EMPTY"));
+      ->check(not_empty());
   cmd->callback([args] {
     const int code = run(*args);
     if (code != 0) throw CLI::RuntimeError(code);

@@ -45,33 +45,27 @@ json vec_json(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-namespace {
-// An option given with an empty value is an error, not "left out" (-o "" class, issue 10).
-const CLI::Validator kNotEmpty(
-    [](std::string& v) { return v.empty() ? std::string("the value is empty") : std::string(); },
-    "NOT EMPTY");
-}  // namespace
-
 void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
   cmd->add_flag("--sim", o.sim, "The simulated eel in-process (the default)");
   cmd->add_flag("--fast", o.fast,
                 "With --sim: stepped simulated time, as fast as the CPU allows (deterministic)");
   cmd->add_option("--can", o.can_interface, "The robot's drives on this SocketCAN interface")
-      ->check(kNotEmpty);
+      ->check(not_empty());
   cmd->add_option("--config", o.config_path, "The robot's YAML file (default: REEL II's)")
-      ->check(kNotEmpty);
+      ->check(not_empty());
+  // Checked with or without DDS: a name the bus would refuse is refused with --no-dds too.
   cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...")
-      ->check(kNotEmpty);
+      ->check(robot_name_check());
   cmd->add_flag("--open-loop", o.open_loop,
                 "Solve every gait from the nominal state, without the estimator (baseline)");
   cmd->add_flag("--no-cache", o.no_cache, "Solve every gait afresh (no gait cache)");
   add_real_option(cmd, "--fixes", &o.fixes_hz, 0.0, 100.0,
                   "Simulated pose-fix rate [Hz] (0: none; default: the config's)");
-  cmd->add_option("--log", o.log_path, "Write the run log (JSON lines) here")->check(kNotEmpty);
+  cmd->add_option("--log", o.log_path, "Write the run log (JSON lines) here")->check(not_empty());
   add_real_option(cmd, "--log-rate", &o.log_rate_hz, 0.1, 1000.0,
                   "Rate of the log's state lines [Hz]");
   cmd->add_option("--plot", o.plot_path, "Plot the path and the estimate's error to FILE.png")
-      ->check(kNotEmpty);
+      ->check(not_empty());
   cmd->add_option_function<std::string>(
       "--seed", [&o](const std::string& text) { o.seed = parse_unsigned("--seed", text); },
       "Seed of the simulated noise (encoders, tracker), 0..2^64-1");
@@ -146,28 +140,12 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
   const config::RobotConfig& c = s.config;
   const model::Units& units = c.units;
   for (const std::string& spec : options.faults) {
-    // KIND:JOINT@SECONDS, strictly: a known kind, a joint 1..joints, a finite time >= 0.
-    const auto colon = spec.find(':'), at = spec.find('@');
+    // KIND:JOINT@SECONDS, strictly: a known kind, a joint 1..joints, a time in [0, 1e6] s.
+    const FaultSpec parsed = parse_fault_spec(spec, "joint", 1, c.model.shape_dim(), 1e6);
     Impl::Fault f;
-    char* end = nullptr;
-    if (colon == std::string::npos || at == std::string::npos || at < colon)
-      throw std::invalid_argument(fmt::format("--fault '{}': expected KIND:JOINT@SECONDS", spec));
-    f.kind = spec.substr(0, colon);
-    bool known = false;
-    for (std::string_view k : sim::fault_kinds()) known = known || k == f.kind;
-    if (!known)
-      throw std::invalid_argument(fmt::format("--fault '{}': unknown kind '{}' (one of: {})", spec,
-                                              f.kind, sim::fault_kind_list()));
-    const std::string joint = spec.substr(colon + 1, at - colon - 1), time = spec.substr(at + 1);
-    const long j = std::strtol(joint.c_str(), &end, 10);
-    if (joint.empty() || *end != '\0' || j < 1 || j > c.model.shape_dim())
-      throw std::invalid_argument(fmt::format("--fault '{}': joint '{}' is not one of 1..{}", spec,
-                                              joint, c.model.shape_dim()));
-    f.joint = static_cast<std::size_t>(j - 1);
-    f.at = std::strtod(time.c_str(), &end);
-    if (time.empty() || *end != '\0' || !std::isfinite(f.at) || f.at < 0.0 || f.at > 1e6)
-      throw std::invalid_argument(fmt::format(
-          "--fault '{}': time '{}' must be a number of seconds in [0, 1e6]", spec, time));
+    f.kind = parsed.kind;
+    f.joint = static_cast<std::size_t>(parsed.target - 1);
+    f.at = parsed.seconds;
     if (!options.can_interface.empty())
       throw std::invalid_argument("--fault needs the simulated driver (--sim)");
     s.faults.push_back(f);
@@ -614,7 +592,7 @@ void RunSession::finish(const std::string& outcome, std::size_t steps, int succe
                  static_cast<unsigned long long>(n.fallbacks), x.now(), wall);
   if (s.log) s.log->close();
   if (!s.options.plot_path.empty()) {
-    run_python_script(find_script("plot_run.py"), {s.options.log_path, s.options.plot_path});
+    plot_with_script("plot_run.py", {s.options.log_path}, "--plot", s.options.plot_path);
     std::fprintf(stderr, "wrote %s\n", s.options.plot_path.c_str());
   }
 }

@@ -73,20 +73,12 @@ constexpr double kMaxSeconds = 1e6;
 
 // "<kind>:<node>@<seconds>", every part parsed strictly (no trailing characters).
 ScheduledFault parse_fault(const std::string& spec) {
-  const std::string shown = "--fault '" + model::abbreviate(spec) + "'";
-  const auto colon = spec.find(':');
-  const auto at = spec.find('@');
-  if (colon == std::string::npos || at == std::string::npos || at < colon)
-    throw std::invalid_argument(fmt::format("{}: expected <kind>:<node>@<seconds>", shown));
+  const FaultSpec parsed = parse_fault_spec(spec, "node", can::canopen::kMinNodeId,
+                                            can::canopen::kMaxNodeId, kMaxSeconds);
   ScheduledFault f;
-  f.kind = spec.substr(0, colon);
-  const auto kinds = sim::fault_kinds();
-  if (std::find(kinds.begin(), kinds.end(), f.kind) == kinds.end())
-    throw std::invalid_argument(fmt::format("{}: unknown kind '{}' (one of: {})", shown,
-                                            model::abbreviate(f.kind), fault_kinds()));
-  f.node = static_cast<int>(parse_integer(shown + ": node", spec.substr(colon + 1, at - colon - 1),
-                                          can::canopen::kMinNodeId, can::canopen::kMaxNodeId));
-  f.at = parse_real(shown + ": time", spec.substr(at + 1), 0.0, kMaxSeconds);
+  f.kind = parsed.kind;
+  f.node = parsed.target;
+  f.at = parsed.seconds;
   return f;
 }
 
@@ -252,13 +244,14 @@ void add_sim_command(CLI::App& app) {
       "drop-heartbeat:2@3\n"
       "Defaults come from the robot configuration (--config FILE, else REEL II's built-in "
       "file; the defaults shown are REEL II's); a flag given overrides it.\n");
-  cmd->add_option("--config", o->config, "robot configuration file (YAML); default: REEL II's");
+  cmd->add_option("--config", o->config, "robot configuration file (YAML); default: REEL II's")
+      ->check(not_empty());
   cmd->add_option("--can", o->interface,
                   "CAN interface (SocketCAN), e.g. vcan0 or can0; default: the config's "
                   "can.interface");
-  cmd->add_option("--nodes", o->nodes, "node ids of the joints' drives, in joint order")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_integer_list_option(cmd, "--nodes", &o->nodes, can::canopen::kMinNodeId,
+                          can::canopen::kMaxNodeId,
+                          "node ids of the joints' drives, in joint order (e.g. 1,2,3,4)");
   add_real_option(cmd, "--counts-per-radian", &o->counts_per_radian, -1e9, 1e9,
                   "drive position units per radian (not 0)");
   add_real_option(cmd, "--servo-period-us", &o->servo_period_us, 10.0, 100000.0,

@@ -1,13 +1,14 @@
 #include "runtime/app/step_syntax.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>
+
+#include "runtime/model/number_text.h"
 
 namespace anguilla::app {
 
@@ -37,14 +38,8 @@ double number(const std::string& step, const std::string& text,
       break;
     }
   }
-  const char* begin = digits.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(begin, &end);
-  // Decimal only: strtod alone would also take leading blanks, hex ("0x10") and "inf".
-  const bool decimal = digits.find_first_not_of("0123456789+-.eE") == std::string::npos;
-  if (digits.empty() || !decimal || end == begin || *end != '\0' || errno == ERANGE ||
-      !std::isfinite(v))
+  double v = 0.0;
+  if (model::parse_decimal(digits, &v) != model::NumberText::kOk || !std::isfinite(v))
     throw std::invalid_argument(
         fmt::format("--do {}: {} '{}' is not a finite number", step, what, text));
   return v * factor;
@@ -111,12 +106,10 @@ control::StepRequest parse_step(const std::string& text) {
       n.resize(n.size() - 7);
     else if (n.ends_with("period"))
       n.resize(n.size() - 6);
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(n.c_str(), &end, 10);
-    // Digits only: strtol alone would also take leading blanks and a sign.
-    if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || *end != '\0' ||
-        errno == ERANGE || v < 1 || v > 1000)
+    std::int64_t v = 0;
+    // Digits only: no sign either.
+    if (n.find_first_not_of("0123456789") != std::string::npos ||
+        model::parse_decimal(n, &v) != model::NumberText::kOk || v < 1 || v > 1000)
       throw std::invalid_argument(
           fmt::format("--do {}: periods '{}' must be a whole number in 1..1000", text, parts[2]));
     r.periods = static_cast<int>(v);

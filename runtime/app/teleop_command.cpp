@@ -482,6 +482,7 @@ int run_teleop(const TeleopArgs& args) {
                quit_reason.c_str(), static_cast<unsigned long long>(ts.accepted),
                static_cast<unsigned long long>(ts.stops),
                static_cast<unsigned long long>(ts.deadman_stops));
+  check_transcript(transcript.get());
   return faulted ? 1 : lost ? 129 : 0;
 }
 
@@ -517,18 +518,10 @@ void add_teleop_command(CLI::App& app) {
   cmd->add_option("--mission", args->mission,
                   "Run this Lua mission first: teleop is refused while it runs and takes over "
                   "while it is paused (P) or after it ended (real time only)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.empty() ? std::string("the value is empty") : std::string();
-          },
-          "NOT EMPTY"));
+      ->check(not_empty());
   cmd->add_option("-p,--param", args->params, "A mission parameter name=value (repeat)");
   cmd->add_option("--transcript", args->transcript, "Write the mission transcript (JSON lines)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.empty() ? std::string("the value is empty") : std::string();
-          },
-          "NOT EMPTY"));
+      ->check(not_empty());
   cmd->callback([args] {
     const int code = run_teleop(*args);
     if (code != 0) throw CLI::RuntimeError(code);

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <sstream>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -205,10 +204,16 @@ RobotConfig load_robot_config(const std::string& path) {
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) file_error(path, errno != 0 ? std::strerror(errno) : "cannot open it");
-  std::ostringstream text;
-  text << in.rdbuf();
+  // At most 1 MiB (REEL II's file has a few KiB): /dev/zero, /dev/urandom or a runaway file
+  // would otherwise be read for ever (issue 10: no hangs).
+  constexpr std::size_t kMaxConfigBytes = 1 << 20;
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) file_error(path, "read error");
-  return parse_robot_config(text.str(), path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes)
+    file_error(path, "it is larger than 1 MiB, not a robot config file");
+  return parse_robot_config(text, path);
 }
 
 RobotConfig load_robot_config_or_default(const std::string& path) {

@@ -273,7 +273,7 @@ GaitFile read_gait_file(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range: a number beyond a double
     throw std::invalid_argument(fmt::format("{}: not valid JSON: {}", path, json_error_text(e)));
   }
   try {

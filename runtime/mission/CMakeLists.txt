@@ -8,4 +8,4 @@ anguilla_add_library(mission
     eel_api.cpp wait_until.cpp mission_api.cpp test_api.cpp mission_types.cpp engine_steps.cpp engine.cpp
     engine_end.cpp test_runner.cpp test_report.cpp
     dry_run_backend.cpp executor_backend.cpp
-  DEPS anguilla_control anguilla_sim PkgConfig::LUA nlohmann_json::nlohmann_json fmt::fmt)
+  DEPS anguilla_model anguilla_control anguilla_sim PkgConfig::LUA nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,12 +1,13 @@
 #include "runtime/mission/params.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "runtime/model/number_text.h"
 
 namespace anguilla::mission {
 
@@ -85,19 +86,22 @@ ParamValue parse_as(const std::string& name, const std::string& text, const Para
     case ParamValue::Type::kString:
       return ParamValue::string_value(text);
     case ParamValue::Type::kInteger: {
-      errno = 0;
-      char* end = nullptr;
-      const long long v = std::strtoll(text.c_str(), &end, 10);
-      if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
+      // Decimal digits only (model/number_text.h): strtoll took " 5", "0x10" would be hex
+      // with another base.
+      std::int64_t v = 0;
+      if (model::parse_decimal(text, &v) != model::NumberText::kOk) {
         throw std::invalid_argument(
             bad + fmt::format(" is not an integer (the default is {})", like.to_string()));
       }
       return ParamValue::integer_value(v);
     }
     case ParamValue::Type::kNumber: {
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      if (text.empty() || end != text.c_str() + text.size()) {
+      // Decimal only: strtod took " 1", "0x1" and "1e-400" (as 0).
+      double v = 0.0;
+      const model::NumberText r = model::parse_decimal(text, &v);
+      if (r == model::NumberText::kOutOfRange)
+        throw std::invalid_argument(bad + " is outside the range of a double");
+      if (r != model::NumberText::kOk) {
         throw std::invalid_argument(bad + " is not a number");
       }
       if (!std::isfinite(v)) throw std::invalid_argument(bad + " is not a finite number");

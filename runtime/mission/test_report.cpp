@@ -108,10 +108,10 @@ void write_junit(std::ostream& out, const std::vector<TestFileResult>& files) {
 
 void write_junit_file(const std::string& path, const std::vector<TestFileResult>& files) {
   std::ofstream out(path, std::ios::trunc);
-  if (!out) throw std::runtime_error("--junit " + path + ": " + std::strerror(errno));
+  if (!out) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
   write_junit(out, files);
   out.close();
-  if (!out) throw std::runtime_error("--junit " + path + ": write failed");
+  if (!out) throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
 }
 
 }  // namespace anguilla::mission

@@ -125,6 +125,8 @@ variant links2.json "g['model']['n_links'] = 2"
 variant model_typo.json "g['model']['mu_prep'] = 3"
 variant wave_short.json "g['wave']['alpha'] = [0.0]"
 printf '{"alpha": [1, 2\n' >"$work/broken.json"
+sed 's/"period": [^,]*/"period": 1e400/' "$work/g.json" >"$work/period_1e400.json"
+grep -q '"period": 1e400' "$work/period_1e400.json" || { echo "FAIL: cannot make period_1e400.json" >&2; exit 1; }
 mkdir -p "$work/folder"
 
 echo "== 1. data loss: gait plot and solve -o write exactly the file named"
@@ -224,6 +226,14 @@ bad "model.n_links = 2" -- gait simulate links2.json
 bad "model.mu_perp = \"x\" is not a number" -- gait simulate mu_text.json
 bad "wave.alpha has 1 entries" -- gait simulate wave_short.json
 bad "broken.json: not valid JSON: parse error at line 2" -- gait simulate broken.json
+# A JSON number beyond a double is nlohmann's out_of_range, not a parse_error: named too.
+avoid='json.exception' bad "period_1e400.json: not valid JSON: number overflow parsing '1e400'" -- \
+  gait simulate period_1e400.json
+avoid='json.exception' bad "--z0 [1e400,0,0,0,0,0,0,0,0,0] is not a JSON array of numbers" -- \
+  gait solve --distance 1 --z0 '[1e400,0,0,0,0,0,0,0,0,0]'
+avoid='json.exception' bad "--weights [1,1e999] is not a JSON array" -- \
+  gait solve --distance 1 --weights '[1,1e999]'
+
 bad "missing.json" -- gait simulate missing.json
 
 echo "== 4. false success: arithmetic that loses the target is refused"
@@ -272,6 +282,32 @@ cases=$((cases + 1))
 [[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 9 ]] ||
   fail_case "> /dev/full" "not every command said so: $(cat "$top/err")"
 bad "/dev/full" -- gait solve --distance 1 -o /dev/full
+# The runtime's outputs: a run that lost its transcript, plot or report did not succeed.
+# (Their runs print progress on stderr first: the error is the last line.)
+last_line_error() {  # last_line_error TEXT ARGS...: exit != 0, the last stderr line names TEXT
+  cases=$((cases + 1))
+  local want=$1
+  shift
+  run -- "$@"
+  [[ $rc -ne 0 && $rc -ne 124 ]] || fail_case "${*: -4}" "exit $rc"
+  [[ "$(tail -n 1 <<<"$err")" == *"$want"* ]] || fail_case "${*: -4}" "last line: $err"
+  check_clean "${*: -4}"
+}
+printf 'eel.hold{seconds = 0.2}\n' >"$top/hold.lua"
+printf 'test("holds", function() eel.hold{seconds = 0.2} end)\n' >"$top/hold_test.lua"
+last_line_error "--plot /dev/full: cannot write the plot: No space left on device" \
+  run --sim --fast --no-dds --quiet --do hold:0.2 --plot /dev/full
+last_line_error "--transcript /dev/full: No space left on device" \
+  run --sim --fast --no-dds --quiet "$top/hold.lua" --transcript /dev/full
+last_line_error "--junit /dev/full: write failed: No space left on device" \
+  test "$top/hold_test.lua" --junit /dev/full
+last_line_error "--output /dev/full: cannot write the plot: No space left on device" \
+  gait plot g.json -o /dev/full
+cases=$((cases + 1))
+"$anguilla" check "$top/hold.lua" >/dev/full 2>"$top/err" && fail_case "check > /dev/full" "exit 0"
+"$anguilla" test "$top/hold_test.lua" >/dev/full 2>>"$top/err" && fail_case "test > /dev/full" "exit 0"
+[[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 2 ]] ||
+  fail_case "check/test > /dev/full" "$(cat "$top/err")"
 
 echo "== 7. anguilla sim checks everything before it opens the CAN socket"
 sim() { bad "$1" -- sim --can vcan0 "${@:2}"; }
@@ -284,6 +320,8 @@ sim "--report-period -1" --report-period -1
 sim "--fault 'stuck:2@1:3': time 1:3" --fault stuck:2@1:3
 sim "--fault 'stuck:2@inf': time inf" --fault stuck:2@inf
 sim "--fault 'stuck:2@-1': time -1" --fault stuck:2@-1
+sim "--fault 'stuck:2@0x1': time 0x1 is not a number" --fault stuck:2@0x1
+sim "--fault 'stuck: 2@1': node ' 2' is not an integer" --fault "stuck: 2@1"
 sim "--fault 'stuck:x@1': node x" --fault stuck:x@1
 sim "--fault 'stuck:2': expected" --fault stuck:2
 sim "unknown kind 'bogus'" --fault bogus:2@1
@@ -300,6 +338,12 @@ sim "--max-velocity 0" --max-velocity 0
 sim "--encoder-noise -1" --encoder-noise -1
 sim "--nodes 1,2,3 names 3 drives" --nodes 1,2,3
 sim "node id 1 used twice" --nodes 1,1,2,3
+sim "--nodes 0x1,2,3,4: entry 1 0x1 is not an integer" --nodes 0x1,2,3,4
+sim "--nodes ' 1,2,3,4': entry 1 ' 1' is not an integer" --nodes " 1,2,3,4"
+sim "--nodes 1,,2,3,4: entry 2 '' is not an integer" --nodes 1,,2,3,4
+sim "--nodes 1,2,3,4,: entry 5 '' is not an integer" --nodes 1,2,3,4,
+sim "--nodes '': entry 1 '' is not an integer" --nodes ""
+sim "--nodes 1,2,3,200: entry 4 200 is out of range [1, 127]" --nodes 1,2,3,200
 sim "--links 2" --links 2
 sim "--mu-perp 1e308" --mu-perp 1e308
 bad "--can '' is not a network interface name" -- sim --can ""
@@ -346,6 +390,33 @@ bad "--stamp-now: rt/eel/cmd_vel has no header" -- publish eel/cmd_vel '{}' --st
 bad "unknown topic 'eel/posse'" -- echo eel/posse -n 1 --timeout 1
 printf '<?xml version="1.0"?>\n<dds><profiles><participant profile_name="x"><oops/>\n' >"$top/bad.xml"
 bad "cannot load DDS XML profiles from $top/bad.xml" -- topics --wait 0 --dds-profile "$top/bad.xml"
+avoid='json.exception' bad "the sample (JSON argument) '{\"linear\":{\"x\":1e400}}' is not JSON: number overflow" -- \
+  publish eel/cmd_vel '{"linear":{"x":1e400}}'
+# Ctrl-C ends a long wait between samples (publish) or for samples (echo), and says so.
+interrupt_case() {  # interrupt_case TEXT ARGS...: SIGINT after 1 s ends it within 3 s
+  cases=$((cases + 1))
+  local want=$1
+  shift
+  "$anguilla" "$@" >/dev/null 2>"$top/err" &
+  local pid=$!
+  sleep 1
+  kill -INT "$pid"
+  local waited=0
+  while kill -0 "$pid" 2>/dev/null && [[ $waited -lt 30 ]]; do sleep 0.1; waited=$((waited + 1)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    fail_case "$*" "still running 3 s after Ctrl-C"
+    kill -KILL "$pid"
+  fi
+  wait "$pid"
+  local status=$?
+  [[ $status -ne 0 ]] || fail_case "$*" "exit 0 after Ctrl-C"
+  grep -q -- "$want" "$top/err" || fail_case "$*" "$(cat "$top/err")"
+}
+interrupt_case "rt/eel/cmd_vel: interrupted after writing 1 of 3 samples" \
+  publish eel/cmd_vel '{}' --count 3 --rate 0.01
+interrupt_case "rt/eel/cmd_vel: interrupted after writing 1 of 2 samples" \
+  publish eel/cmd_vel '{}' --count 2 --rate 0.001 --timeout 1
+interrupt_case "rt/eel/state: interrupted after receiving 0 of 1 samples" echo eel/state -n 1
 # echo's samples that cannot be written end it with an error.
 "$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 20 >/dev/null 2>&1 &
 publisher=$!
@@ -370,7 +441,14 @@ rn "--log: the value is empty" --log ''
 rn "--plot: the value is empty" --plot ''
 rn "--log $top is a folder" --log "$top"
 rn "--plot $top/no/x.png: there is no folder" --plot "$top/no/x.png"
-rn "--fault 'fault:9@1': joint '9'" --fault fault:9@1
+rn "--fault 'fault:9@1': joint 9 is out of range [1, 4]" --fault fault:9@1
+rn "--fault 'fault:0x2@1': joint 0x2 is not an integer" --fault fault:0x2@1
+rn "--fault 'fault: 2@1': joint ' 2' is not an integer" --fault "fault: 2@1"
+rn "--fault 'fault:+-2@1': joint +-2" --fault fault:+-2@1
+rn "--fault 'fault:2@0x1': time 0x1 is not a number" --fault fault:2@0x1
+rn "--fault 'fault:2@ 1': time ' 1' is not a number" --fault "fault:2@ 1"
+rn "--fault 'fault:2@1s': time 1s is not a number" --fault fault:2@1s
+rn "--fault 'fault:2@1e7': time 1e7 is out of range [0, 1e+06]" --fault fault:2@1e7
 rn "--fault 'fault:2@nan'" --fault fault:2@nan
 rn "--fault 'bogus:2@1': unknown kind" --fault bogus:2@1
 bad "--do forward:nan" -- run --sim --fast --no-dds --do forward:nan
@@ -382,7 +460,25 @@ bad "no such mission file" -- run --sim --fast --no-dds "$top/none.lua"
 bad "--transcript: the value is empty" -- run --sim --fast --no-dds "$top/none.lua" --transcript ''
 bad "--junit $top is a folder" -- test "$top/none.lua" --junit "$top"
 bad "no such mission file" -- check "$top/none.lua"
+# Mission parameters (-p) are read as strictly as options: decimal only.
+printf 'local side = mission.param("side", 1.0, {min = 0, max = 5})\nlocal laps = mission.param("laps", 2, {min = 1, max = 9})\n' >"$top/params.lua"
+for p in side=0x1 "side= 1" "side=1 " side=1e400 side=1,5 laps=0x2 "laps= 2" laps=2.0 laps=1e1; do
+  keep_stdout=1 bad "-p $p is " -- check "$top/params.lua" -p "$p"
+done
+keep_stdout=1 good -- check "$top/params.lua" -p side=+2.5e-1 -p laps=+3
+rn "--name: robot name 'a b' is not valid" --name "a b"
+rn "--name: robot name 'Eel-2' is not valid" --name Eel-2
+bad "--name: robot name 'x/y' is not valid" -- teleop --headless --no-dds --name x/y
 bad "--seed nan" -- check "$top/none.lua" --seed nan
+bad "$top: is a folder, not a mission file" -- check "$top"
+bad "/dev/zero: is not a regular file" -- check /dev/zero
+limit=20 bad "/dev/zero:0: (file): cannot read: it is larger than 1 MiB" -- check "$top/hold.lua" --config /dev/zero
+# An empty value is an error, never "left out" (which would mean REEL II's file, no report).
+bad "--config: the value is empty" -- check "$top/none.lua" --config ''
+bad "--config: the value is empty" -- test "$top/none.lua" --config ''
+bad "--junit: the value is empty" -- test "$top/none.lua" --junit ''
+bad "--config: the value is empty" -- sim --config ''
+bad "--transcript: the value is empty" -- teleop --headless --mission "$top/none.lua" --transcript ''
 
 echo "== 10. anguilla teleop: options, the terminal, the robot file's teleop section"
 bad "needs a terminal on stdin and stdout" -- teleop --sim --fast --no-dds

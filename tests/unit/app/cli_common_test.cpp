@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -96,6 +97,52 @@ TEST(OutputPath, FoldersEmptyNamesAndMissingFoldersAreRefused) {
   EXPECT_EQ(error_of([&] { check_output_path("-o", (dir / "x.png").string()); }), "(accepted)");
   EXPECT_FALSE(fs::exists(dir / "x.png"));  // checking writes nothing
   fs::remove_all(dir);
+}
+
+TEST(IntegerList, EveryEntryIsStrictAndInRange) {
+  EXPECT_EQ(parse_integer_list("--nodes", "1,2,3,4", 1, 127), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(parse_integer_list("--nodes", "127", 1, 127), (std::vector<int>{127}));
+  const auto nodes = [](const std::string& text) {
+    return error_of([&] { parse_integer_list("--nodes", text, 1, 127); });
+  };
+  EXPECT_EQ(nodes("0x1,2"), "--nodes 0x1,2: entry 1 0x1 is not an integer");
+  EXPECT_EQ(nodes("1,,3"), "--nodes 1,,3: entry 2 '' is not an integer");
+  EXPECT_EQ(nodes("1,2,"), "--nodes 1,2,: entry 3 '' is not an integer");
+  EXPECT_EQ(nodes(""), "--nodes '': entry 1 '' is not an integer");
+  EXPECT_EQ(nodes("1, 2"), "--nodes '1, 2': entry 2 ' 2' is not an integer");
+  EXPECT_EQ(nodes("1,200"), "--nodes 1,200: entry 2 200 is out of range [1, 127]");
+}
+
+TEST(FaultSpec, PartsAreParsedStrictly) {
+  const FaultSpec f = parse_fault_spec("stuck:2@1.5", "joint", 1, 4, 1e6);
+  EXPECT_EQ(f.kind, "stuck");
+  EXPECT_EQ(f.target, 2);
+  EXPECT_EQ(f.seconds, 1.5);
+  const auto fault = [](const std::string& spec) {
+    return error_of([&] { parse_fault_spec(spec, "joint", 1, 4, 1e6); });
+  };
+  EXPECT_EQ(fault("stuck:2@1:3"), "--fault 'stuck:2@1:3': time 1:3 is not a number");
+  EXPECT_EQ(fault("stuck:2@0x1"), "--fault 'stuck:2@0x1': time 0x1 is not a number");
+  EXPECT_EQ(fault("stuck:2@ 1"), "--fault 'stuck:2@ 1': time ' 1' is not a number");
+  EXPECT_EQ(fault("stuck:2@inf"), "--fault 'stuck:2@inf': time inf is not a finite number");
+  EXPECT_EQ(fault("stuck:2@-1"), "--fault 'stuck:2@-1': time -1 is out of range [0, 1e+06]");
+  EXPECT_EQ(fault("stuck: 2@1"), "--fault 'stuck: 2@1': joint ' 2' is not an integer");
+  EXPECT_EQ(fault("stuck:0x2@1"), "--fault 'stuck:0x2@1': joint 0x2 is not an integer");
+  EXPECT_EQ(fault("stuck:5@1"), "--fault 'stuck:5@1': joint 5 is out of range [1, 4]");
+  EXPECT_EQ(fault("stuck:2"), "--fault 'stuck:2': expected KIND:joint@SECONDS");
+  EXPECT_EQ(fault("stuck@1:2"), "--fault 'stuck@1:2': expected KIND:joint@SECONDS");
+  EXPECT_NE(fault("bogus:2@1").find("--fault 'bogus:2@1': unknown kind 'bogus' (one of: "),
+            std::string::npos);
+}
+
+TEST(NotEmpty, AnEmptyValueIsAnErrorNotLeftOut) {
+  std::string config = "default";
+  CLI::App app;
+  app.add_option("--config", config)->check(not_empty());
+  EXPECT_THROW(app.parse(std::vector<std::string>{"", "--config"}), CLI::ValidationError);
+  EXPECT_EQ(config, "default");
+  app.parse(std::vector<std::string>{"r.yaml", "--config"});  // CLI11: reversed argv
+  EXPECT_EQ(config, "r.yaml");
 }
 
 }  // namespace

@@ -384,6 +384,31 @@ TEST_F(ConfigFile, MissingFileOrFolderNamesThePath) {
   }
 }
 
+// A file without end (/dev/zero) or far too large is refused after 1 MiB, not read for ever.
+TEST_F(ConfigFile, EndlessOrHugeFilesAreRefusedNotReadForEver) {
+  const std::string big = (dir_ / "big.yaml").string();
+  {
+    std::ofstream out(big);
+    out << "name: eel\n" << std::string((1 << 20) + 10, '#') << "\n";
+  }
+  for (const std::string& path : {std::string("/dev/zero"), big}) {
+    try {
+      load_robot_config(path);
+      FAIL() << "accepted " << path;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(
+          std::string(e.what()).find(path + ":0: (file): cannot read: it is larger than 1 MiB"), 0u)
+          << e.what();
+    }
+  }
+  // Just under the cap: read and parsed (a comment line of 1 MiB - 100 bytes).
+  {
+    std::ofstream out(big, std::ios::trunc);
+    out << "name: eel2\n#" << std::string((1 << 20) - 100, 'x') << "\n";
+  }
+  EXPECT_EQ(load_robot_config(big).name, "eel2");
+}
+
 // --- the CAN master and the simulated driver ------------------------------------------------
 
 TEST(MasterConfigFromRobot, DefaultsValidateAndCarryTheLimits) {

@@ -2,6 +2,7 @@
 // error before anything moves.
 #include "runtime/mission/params.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "tests/support/mission_runs.h"
@@ -54,6 +55,17 @@ TEST(ParamSet, RejectsBadValuesNamingThem) {
             "parameter 'side': -p side=2.5 is not an integer (the default is 2)");
   EXPECT_EQ(message({{"side", "yes"}}, ParamValue::boolean_value(true), {}),
             "parameter 'side': -p side=yes is not a boolean (true or false)");
+  // Decimal text only (issue 10): strtod/strtoll took hex, blanks and junk after a sign.
+  for (const char* text : {"0x1", " 1", "1 ", "+ 1", "1e400", "2,5", ""}) {
+    const std::string m = message({{"side", text}}, num, {});
+    EXPECT_TRUE(m.starts_with(fmt::format("parameter 'side': -p side={} is ", text))) << m;
+    EXPECT_NE(m, "no error") << text;
+  }
+  for (const char* text : {"0x10", " 3", "3 ", "1e2", "99999999999999999999"}) {
+    EXPECT_EQ(
+        message({{"side", text}}, ParamValue::integer_value(2), {}),
+        fmt::format("parameter 'side': -p side={} is not an integer (the default is 2)", text));
+  }
   EXPECT_EQ(message({}, ParamValue::number_value(5.0), {0.2, 3.0}),
             "parameter 'side': the default 5 is out of range [0.2, 3]");
   EXPECT_EQ(message({}, num, {3.0, 0.2}), "parameter 'side': min 3 is greater than max 0.2");
