@@ -66,10 +66,15 @@ endfunction()
 #                     [LABELS ...] [TIMEOUT s])
 #     a script (bash, or /usr/bin/python3 for .py) run with ARGS; NETNS runs it inside
 #     tests/dds/in_netns.sh, a private network namespace with only loopback (every test that
-#     makes a DDS participant).
+#     makes a DDS participant);
+#   anguilla_add_test(<name> COMMAND <program> [args ...] [LABELS ...] [TIMEOUT s])
+#     any other program, e.g. `anguilla test FILE.lua` ($<TARGET_FILE:anguilla>).
 function(anguilla_add_test name)
-  cmake_parse_arguments(ARG "NETNS" "SCRIPT;TIMEOUT" "SOURCES;DEPS;LABELS;ARGS;ENVIRONMENT" ${ARGN})
-  if(ARG_SCRIPT)
+  cmake_parse_arguments(ARG "NETNS" "SCRIPT;TIMEOUT" "SOURCES;DEPS;LABELS;ARGS;ENVIRONMENT;COMMAND"
+                        ${ARGN})
+  if(ARG_COMMAND)
+    add_test(NAME ${name} COMMAND ${ARG_COMMAND})
+  elseif(ARG_SCRIPT)
     if(ARG_SCRIPT MATCHES "[.]py$")
       set(command /usr/bin/python3 ${ARG_SCRIPT} ${ARG_ARGS})
     else()

@@ -1,15 +1,17 @@
 # Mission tests against the simulated driver: Lua test files run by `anguilla test`, and a
 # mission that meets a drive fault run by `anguilla run`. (tests/missions/bad/ is driven by
 # tests/unit/mission/bad_missions_test.cpp.)
-add_test(NAME missions_examples_test
-         COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.lua
-                 --junit ${CMAKE_CURRENT_BINARY_DIR}/examples_test.xml)
-add_test(NAME missions_fault_test
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_mission_test.sh $<TARGET_FILE:anguilla>)
-add_test(NAME missions_disturb_test
-         COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/disturb_test.lua)
-add_test(NAME missions_examples_swim_test
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_swim_test.sh $<TARGET_FILE:anguilla>
-                 ${CMAKE_SOURCE_DIR}/scripts/missions)
-set_tests_properties(missions_examples_test missions_fault_test missions_disturb_test
-                     missions_examples_swim_test PROPERTIES LABELS "integration")
+anguilla_add_test(missions_examples_test
+  COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.lua
+          --junit ${CMAKE_CURRENT_BINARY_DIR}/examples_test.xml
+  LABELS integration)
+anguilla_add_test(missions_fault_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/fault_mission_test.sh ARGS $<TARGET_FILE:anguilla>
+  LABELS integration)
+anguilla_add_test(missions_disturb_test
+  COMMAND $<TARGET_FILE:anguilla> test ${CMAKE_CURRENT_SOURCE_DIR}/disturb_test.lua
+  LABELS integration)
+anguilla_add_test(missions_examples_swim_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/examples_swim_test.sh
+  ARGS $<TARGET_FILE:anguilla> ${CMAKE_SOURCE_DIR}/scripts/missions
+  LABELS integration)

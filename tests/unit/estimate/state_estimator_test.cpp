@@ -22,6 +22,11 @@
 namespace anguilla::estimate {
 namespace {
 
+// "quadratic", "linear": readable names of the parameterised tests.
+std::string drag_law_name(const ::testing::TestParamInfo<model::DragLaw>& info) {
+  return std::string(model::to_string(info.param));
+}
+
 using testing::run_estimator;
 using testing::SwimScenario;
 using testing::SwimScenarioOptions;
@@ -64,7 +69,8 @@ TEST_P(ConsistencyLaw, FollowsThePlantWithTheSameDrag) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothDragLaws, ConsistencyLaw,
-                         ::testing::Values(model::DragLaw::kQuadratic, model::DragLaw::kLinear));
+                         ::testing::Values(model::DragLaw::kQuadratic, model::DragLaw::kLinear),
+                         drag_law_name);
 
 // One RK4 step per control period: against the adaptive integrator (1e-12) over the same held
 // inputs (u_hold = mean of the two velocity samples, the shape reset to the measured one after
@@ -271,7 +277,8 @@ TEST_P(Transition, MatchesFiniteDifferencesOfTheStep) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothDragLaws, Transition,
-                         ::testing::Values(model::DragLaw::kQuadratic, model::DragLaw::kLinear));
+                         ::testing::Values(model::DragLaw::kQuadratic, model::DragLaw::kLinear),
+                         drag_law_name);
 
 // A stalled loop: one propagate over 0.5 T is split into RK4 steps of at most kMaxStep; with
 // a constant joint velocity it equals 25 propagate() calls of 0.02 T (both integrate the
