@@ -275,6 +275,26 @@ void check_output_path(std::string_view option, const std::string& path) {
                                             std::strerror(errno)));
 }
 
+std::string error_line(std::string_view message) {
+  constexpr std::size_t kLongestWord = 200;
+  std::string line;
+  std::size_t start = 0;
+  while (start < message.size()) {
+    const std::size_t end = std::min(message.find_first_of(" \t\r\n", start), message.size());
+    std::string_view word = message.substr(start, end - start);
+    if (word.size() <= kLongestWord) {
+      line += word;
+    } else {  // the punctuation that ends the word stays: "'xxx...' (5002 characters);"
+      const std::size_t kept = word.find_last_not_of(",;:.") + 1;
+      line += model::abbreviate(word.substr(0, kept));
+      line += word.substr(kept);
+    }
+    if (end < message.size()) line += ' ';
+    start = end + 1;
+  }
+  return line;
+}
+
 namespace {
 [[noreturn]] void stdout_failed() {
   const int error = errno;

@@ -112,6 +112,13 @@ Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& 
 /// ("-o /tmp is a folder: name the file to write"). The write itself is checked again.
 void check_output_path(std::string_view option, const std::string& path);
 
+/// An error message as the one stderr line a command prints: line breaks and tabs become
+/// spaces, and any word (a run without spaces) longer than 200 characters, a value or name
+/// the user typed or a file held, is cut to its first 60 characters and its length, whichever
+/// message it came through (a 5 KB --do, -p, --name or topic is not echoed back whole):
+///   error_line("unknown topic 'xxx...x'")   "unknown topic 'xxx...x... (5002 characters)"
+std::string error_line(std::string_view message);
+
 /// Writes `text` to stdout and flushes; throws std::runtime_error if that fails (a full disk,
 /// /dev/full, a closed pipe): results that were not written are an error, not a success.
 void write_stdout(std::string_view text);

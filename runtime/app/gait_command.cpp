@@ -212,7 +212,7 @@ int run_solve(const SolveArgs& a) {
     write_stdout(out);
   }
   if (!report.success) {
-    std::fprintf(stderr, "anguilla gait solve: error: %s\n", report.message.c_str());
+    std::fprintf(stderr, "anguilla gait solve: error: %s\n", error_line(report.message).c_str());
     return 3;
   }
   return 0;

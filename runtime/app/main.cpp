@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <iostream>
 #include <string>
 #include <string_view>
 
@@ -12,6 +13,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "runtime/app/cli_common.h"
 #include "runtime/app/commands.h"
 
 namespace {
@@ -89,32 +91,39 @@ int main(int argc, char** argv) {
   anguilla::app::add_recover_command(app);
   anguilla::app::add_teleop_command(app);
   std::string path;
+  // Output a command printed but that never reached its destination is a failure: results,
+  // and --help and --version text as well.
+  const auto stdout_lost = [&path, &app] {
+    std::cout.flush();
+    if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good()) return 0;
+    deepest_command(app, &path);
+    std::fprintf(stderr, "%s: error: cannot write the results to stdout: %s\n", path.c_str(),
+                 std::strerror(errno));
+    return 1;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    const int code = app.exit(e);
+    return stdout_lost() != 0 ? 1 : code;
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    const int code = app.exit(e);
+    return stdout_lost() != 0 ? 1 : code;
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    const int code = app.exit(e);
+    return stdout_lost() != 0 ? 1 : code;
   } catch (const CLI::RuntimeError& e) {  // a command's own exit code (gait solve: 3)
     return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     const CLI::App* command = deepest_command(app, &path);
     std::fprintf(stderr, "%s: error: %s (see %s --help)\n", path.c_str(),
-                 usage_error_text(*command, e).c_str(), path.c_str());
+                 anguilla::app::error_line(usage_error_text(*command, e)).c_str(), path.c_str());
     return 2;
   } catch (const std::exception& e) {
     deepest_command(app, &path);
-    std::fprintf(stderr, "%s: error: %s\n", path.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", path.c_str(),
+                 anguilla::app::error_line(e.what()).c_str());
     return 1;
   }
-  // Output a command printed but that never reached its destination is a failure.
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    deepest_command(app, &path);
-    std::fprintf(stderr, "%s: error: cannot write the results to stdout: %s\n", path.c_str(),
-                 std::strerror(errno));
-    return 1;
-  }
-  return 0;
+  return stdout_lost();
 }

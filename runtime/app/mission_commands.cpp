@@ -232,7 +232,7 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
   sb.session.finish(label, static_cast<std::size_t>(outcome.motions), ok ? outcome.motions : 0);
   if (!ok)
     std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(),
-                 describe(outcome).c_str());
+                 error_line(describe(outcome)).c_str());
   check_transcript(transcript.get());
   if (!ok) return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
   std::fprintf(stderr, "anguilla run: mission %s completed (%d motions)\n", path.c_str(),
@@ -303,9 +303,12 @@ int run_check(const CheckArgs& a) {
   }
   flush_stdout();
   if (!ok) {
-    std::fprintf(stderr, "anguilla check: %s: %s\n", a.path.c_str(),
-                 outcome.status == mission::OutcomeStatus::kCompleted ? "a motion failed"
-                                                                      : describe(outcome).c_str());
+    std::fprintf(stderr, "anguilla check: %s\n",
+                 error_line(fmt::format("{}: {}", a.path,
+                                        outcome.status == mission::OutcomeStatus::kCompleted
+                                            ? "a motion failed"
+                                            : describe(outcome)))
+                     .c_str());
     return 1;
   }
   return 0;

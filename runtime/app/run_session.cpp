@@ -545,7 +545,8 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
                               : aborted                                 ? "aborted"
                                                                         : "failed";
   finish(outcome, ids.size(), succeeded);
-  if (!first_failure.empty()) std::fprintf(stderr, "anguilla run: %s\n", first_failure.c_str());
+  if (!first_failure.empty())
+    std::fprintf(stderr, "anguilla run: %s\n", error_line(first_failure).c_str());
   return outcome == "succeeded" ? 0 : (aborted ? 130 : 1);
 }
 

@@ -267,6 +267,18 @@ bad "unknown command 'bar'" -- gait bar --json
 long=$(printf '1,%.0s' $(seq 20000))
 bad "--z0 '[${long:0:20}" -- gait solve --distance 1 --z0 "[$long"
 bad "--weights" -- gait solve --distance 1 --weights "{\"a\": [$long 1]}"
+# A long value is not echoed back whole, whichever message names it (bad: at most 400 characters).
+huge=$(printf 'x%.0s' $(seq 5000))
+bad "unknown command 'fooxxxxx" -- gait "foo$huge"
+bad "was not expected: --xxxxx" -- gait wave "--$huge"
+bad "File does not exist: xxxxx" -- gait simulate "$huge"
+bad "--do xxxxx" -- run --sim --fast --no-dds --do "$huge"
+bad "--do forward:xxxxx" -- run --sim --fast --no-dds --do "forward:$huge"
+bad "--name: robot name 'xxxxx" -- run --sim --fast --no-dds --do hold:1 --name "$huge"
+bad "characters): (file): cannot read: File name too long" -- run --sim --fast --no-dds --do hold:1 --config "$huge"
+bad "--log /tmp/xxxxx" -- run --sim --fast --no-dds --do hold:1 --log "/tmp/$huge"
+bad "unknown topic 'xxxxx" -- echo "$huge"
+bad "unknown field 'xxxxx" -- publish eel/cmd_vel "{\"$huge\": 1}"
 
 echo "== 6. output errors are errors"
 cases=$((cases + 1))
@@ -279,7 +291,9 @@ cases=$((cases + 1))
 "$anguilla" gait bench --repeats 1 --json >/dev/full 2>>"$top/err" && fail_case "bench > /dev/full" "exit 0"
 "$anguilla" gait plot g.json -o "$top/p.png" --json >/dev/full 2>>"$top/err" && fail_case "plot > /dev/full" "exit 0"
 "$anguilla" topics --wait 0 >/dev/full 2>>"$top/err" && fail_case "topics > /dev/full" "exit 0"
-[[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 9 ]] ||
+"$anguilla" gait solve --help >/dev/full 2>>"$top/err" && fail_case "--help > /dev/full" "exit 0"
+"$anguilla" --version >/dev/full 2>>"$top/err" && fail_case "--version > /dev/full" "exit 0"
+[[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 11 ]] ||
   fail_case "> /dev/full" "not every command said so: $(cat "$top/err")"
 bad "/dev/full" -- gait solve --distance 1 -o /dev/full
 # The runtime's outputs: a run that lost its transcript, plot or report did not succeed.
@@ -466,6 +480,8 @@ for p in side=0x1 "side= 1" "side=1 " side=1e400 side=1,5 laps=0x2 "laps= 2" lap
   keep_stdout=1 bad "-p $p is " -- check "$top/params.lua" -p "$p"
 done
 keep_stdout=1 good -- check "$top/params.lua" -p side=+2.5e-1 -p laps=+3
+keep_stdout=1 bad "-p side=xxxxx" -- check "$top/params.lua" -p "side=$(printf 'x%.0s' $(seq 5000))"
+keep_stdout=1 bad "unknown parameter -p xxxxx" -- check "$top/params.lua" -p "$(printf 'x%.0s' $(seq 5000))=1"
 rn "--name: robot name 'a b' is not valid" --name "a b"
 rn "--name: robot name 'Eel-2' is not valid" --name Eel-2
 bad "--name: robot name 'x/y' is not valid" -- teleop --headless --no-dds --name x/y

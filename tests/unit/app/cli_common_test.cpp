@@ -135,6 +135,17 @@ TEST(FaultSpec, PartsAreParsedStrictly) {
             std::string::npos);
 }
 
+TEST(ErrorLine, OneLineWithLongWordsCut) {
+  EXPECT_EQ(error_line("--period 1e300 is out of range [0.1, 1000]"),
+            "--period 1e300 is out of range [0.1, 1000]");
+  EXPECT_EQ(error_line("a\nb\tc\r\nd"), "a b c  d");
+  const std::string path = "/" + std::string(198, 'p');  // with ':' 200 characters: kept whole
+  EXPECT_EQ(error_line(path + ": no such mission file"), path + ": no such mission file");
+  const std::string value = "'" + std::string(5000, 'x') + "'";
+  EXPECT_EQ(error_line("unknown topic " + value + "; known topics: pose"),
+            "unknown topic '" + std::string(59, 'x') + "... (5002 characters); known topics: pose");
+}
+
 TEST(NotEmpty, AnEmptyValueIsAnErrorNotLeftOut) {
   std::string config = "default";
   CLI::App app;
