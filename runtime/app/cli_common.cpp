@@ -304,6 +304,37 @@ namespace {
 }
 }  // namespace
 
+namespace {
+// Whether a and b are one regular file (or would be: the same path, once made absolute).
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status sa = fs::status(a, ec), sb = fs::status(b, ec);
+  if (fs::exists(sa) && fs::exists(sb)) {
+    if (!fs::is_regular_file(sa) || !fs::is_regular_file(sb)) return false;  // /dev/null twice
+    return fs::equivalent(a, b, ec) && !ec;
+  }
+  const fs::path ca = fs::weakly_canonical(a, ec), cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+}  // namespace
+
+void check_files_apart(const std::vector<NamedFile>& inputs,
+                       const std::vector<NamedFile>& outputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const NamedFile& out = outputs[i];
+    if (out.path.empty()) continue;
+    const auto clash = [&](const NamedFile& other) {
+      if (other.path.empty() || !same_file(out.path, other.path)) return;
+      throw std::invalid_argument(
+          fmt::format("{} {} is {} {}: it would be overwritten; name another file", out.name,
+                      as_typed(out.path), other.name, as_typed(other.path)));
+    };
+    for (const NamedFile& in : inputs) clash(in);
+    for (std::size_t j = 0; j < i; ++j) clash(outputs[j]);
+  }
+}
+
 void write_stdout(std::string_view text) {
   const std::size_t written = std::fwrite(text.data(), 1, text.size(), stdout);
   if (written != text.size() || std::fflush(stdout) != 0) stdout_failed();

@@ -119,6 +119,20 @@ void check_output_path(std::string_view option, const std::string& path);
 ///   error_line("unknown topic 'xxx...x'")   "unknown topic 'xxx...x... (5002 characters)"
 std::string error_line(std::string_view message);
 
+/// A file a command reads or writes, and how a message names it: an option ("--log") or a
+/// role ("the mission").
+struct NamedFile {
+  std::string name;
+  std::string path;
+};
+/// Throws std::invalid_argument if an output is the same file as an input or as another
+/// output (by path, or by inode when it exists: links and "./x" count), before anything is
+/// written: `run m.lua --transcript m.lua` truncated the mission, `gait plot g.json -o g.json`
+/// overwrote the gait, `--log x --plot x` lost the log. Devices (/dev/null) may be shared.
+///   "--transcript m.lua is the mission m.lua: it would be overwritten; name another file"
+/// Empty paths are skipped (options not given).
+void check_files_apart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
+
 /// Writes `text` to stdout and flushes; throws std::runtime_error if that fails (a full disk,
 /// /dev/full, a closed pipe): results that were not written are an error, not a success.
 void write_stdout(std::string_view text);

@@ -141,6 +141,7 @@ struct PlotArgs {
 
 void run_plot(const PlotArgs& a) {
   check_output_path("--output", a.output);
+  check_files_apart({{"the gait file", a.path}}, {{"--output", a.output}});
   const gait::GaitFile file = gait::read_gait_file(a.path);
   json data = {
       {"title", fmt::format("{} gait, J = {:.3f}", file.primitive.empty() ? "a" : file.primitive,

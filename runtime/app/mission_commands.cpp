@@ -167,8 +167,7 @@ void check_transcript(const mission::Transcript* transcript) {
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options) {
   mission::MissionOptions mo = mission_options(path, params, false);
-  if (!transcript_path.empty()) check_output_path("--transcript", transcript_path);
-  check_session_outputs(options);
+  check_session_outputs(options, {{"the mission", path}}, {{"--transcript", transcript_path}});
   std::unique_ptr<mission::Transcript> transcript;
   if (!transcript_path.empty()) transcript = std::make_unique<mission::Transcript>(transcript_path);
   // DDS mission commands act on the mission engine (its state, its on_abort), not only on the
@@ -322,6 +321,9 @@ struct TestArgs {
 
 int run_tests(const TestArgs& a) {
   if (!a.junit.empty()) check_output_path("--junit", a.junit);
+  std::vector<NamedFile> inputs = {{"--config", a.session.config_path}};
+  for (const std::string& file : a.files) inputs.push_back({"the test file", file});
+  check_files_apart(inputs, {{"--junit", a.junit}});
   std::vector<mission::TestFileResult> results;
   int passed = 0, failed = 0;
   for (const std::string& file : a.files) {

@@ -117,9 +117,15 @@ struct RunSession::Impl {
   }
 };
 
-void check_session_outputs(const RunSessionOptions& o) {
-  if (!o.log_path.empty()) check_output_path("--log", o.log_path);
-  if (!o.plot_path.empty()) check_output_path("--plot", o.plot_path);
+void check_session_outputs(const RunSessionOptions& o, const std::vector<NamedFile>& inputs,
+                           const std::vector<NamedFile>& outputs) {
+  std::vector<NamedFile> all_inputs = {{"--config", o.config_path}};
+  all_inputs.insert(all_inputs.end(), inputs.begin(), inputs.end());
+  std::vector<NamedFile> all_outputs = {{"--log", o.log_path}, {"--plot", o.plot_path}};
+  all_outputs.insert(all_outputs.end(), outputs.begin(), outputs.end());
+  for (const NamedFile& f : all_outputs)
+    if (!f.path.empty()) check_output_path(f.name, f.path);
+  check_files_apart(all_inputs, all_outputs);
 }
 
 RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)

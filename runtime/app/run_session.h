@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "runtime/app/cli_common.h"
 #include "runtime/bus/command_subscriber.h"
 #include "runtime/bus/participant.h"
 #include "runtime/bus/samples.h"
@@ -85,9 +86,13 @@ struct SessionHealth {
 /// Adds the shared options of `anguilla run` (and friends) to `cmd`; numbers are parsed
 /// strictly (cli_common.h: NaN, inf, trailing junk and out-of-range values are refused).
 void add_session_options(CLI::App* cmd, RunSessionOptions& options);
-/// Checks the output files (--log, --plot) up front (cli_common.h check_output_path), before
-/// any work: a run must not end in an error about a file it could have refused at once.
-void check_session_outputs(const RunSessionOptions& options);
+/// Checks the output files (--log, --plot and the command's own `outputs`) up front
+/// (cli_common.h check_output_path), before any work: a run must not end in an error about a
+/// file it could have refused at once; and that none of them is --config, one of the
+/// command's `inputs` (the mission) or another output (check_files_apart).
+void check_session_outputs(const RunSessionOptions& options,
+                           const std::vector<NamedFile>& inputs = {},
+                           const std::vector<NamedFile>& outputs = {});
 
 class RunSession {
  public:

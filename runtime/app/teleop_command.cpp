@@ -132,14 +132,13 @@ int run_teleop(const TeleopArgs& args) {
   o.quiet = true;
   if (args.headless && o.no_dds)
     throw std::invalid_argument("--headless takes its commands from DDS: it excludes --no-dds");
-  check_session_outputs(o);
+  check_session_outputs(o, {{"the mission", args.mission}}, {{"--transcript", args.transcript}});
   std::optional<mission::MissionOptions> mission_options;
   if (!args.mission.empty()) {
     // The mission's waits run the stepped simulation in its own thread; the screen's would
     // race them.
     if (o.fast) throw std::invalid_argument("--mission runs in real time: it excludes --fast");
     mission_options = mission_file_options(args.mission, args.params);
-    if (!args.transcript.empty()) check_output_path("--transcript", args.transcript);
   } else if (!args.params.empty() || !args.transcript.empty()) {
     throw std::invalid_argument("-p and --transcript need --mission FILE.lua");
   }

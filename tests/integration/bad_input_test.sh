@@ -154,6 +154,21 @@ bad "/proc/anguilla.json" -- gait solve --distance 1 --time-limit 0.5 -o /proc/a
 changes=new.json good -- gait solve --distance 1 -o new.json
 [[ $out == *"wrote new.json"* ]] || fail_case "solve -o new.json" "message: $out"
 
+# An output that is an input or another output would destroy it: refused before any write.
+cp "$work/g.json" "$work/g_copy.json"
+ln -s g_copy.json "$work/g_link.json"
+bad "--output g_copy.json is the gait file g_copy.json: it would be overwritten" -- gait plot g_copy.json -o g_copy.json
+bad "--output ./g_copy.json is the gait file g_link.json" -- gait plot g_link.json -o ./g_copy.json
+printf 'eel.hold{seconds = 0.2}\n' >"$work/m.lua"
+bad "--transcript m.lua is the mission m.lua" -- run --sim --fast --no-dds m.lua --transcript m.lua
+bad "--log m.lua is the mission m.lua" -- run --sim --fast --no-dds m.lua --log m.lua
+bad "--plot same.x is --log same.x" -- run --sim --fast --no-dds --do hold:0.1 --log same.x --plot same.x
+bad "--transcript t.x is --log t.x" -- run --sim --fast --no-dds m.lua --log t.x --transcript t.x
+bad "--log m.lua is --config m.lua" -- run --sim --fast --no-dds --do hold:0.1 --config m.lua --log m.lua
+bad "--junit m.lua is the test file m.lua" -- test m.lua --junit m.lua
+bad "--transcript m.lua is the mission m.lua" -- teleop --headless --mission m.lua --transcript m.lua
+good -- run --sim --fast --no-dds --quiet m.lua --log /dev/null --transcript /dev/null
+
 echo "== 2. hangs and time limits"
 limit=20
 bad "--periods 1000000000" -- gait solve --distance 1 --periods 1000000000

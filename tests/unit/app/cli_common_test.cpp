@@ -135,6 +135,33 @@ TEST(FaultSpec, PartsAreParsedStrictly) {
             std::string::npos);
 }
 
+TEST(FilesApart, AnOutputMustNotBeAnInputOrAnotherOutput) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "anguilla_files_apart_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string mission = (dir / "m.lua").string(), link = (dir / "link.lua").string();
+  std::ofstream(mission) << "eel.hold{seconds = 1}\n";
+  fs::create_symlink(mission, link);
+  const auto apart = [&](std::vector<NamedFile> in, std::vector<NamedFile> out) {
+    return error_of([&] { check_files_apart(in, out); });
+  };
+  EXPECT_EQ(apart({{"the mission", mission}}, {{"--transcript", mission}}),
+            "--transcript " + mission + " is the mission " + mission +
+                ": it would be overwritten; name another file");
+  EXPECT_NE(apart({{"the mission", link}}, {{"--log", (dir / "." / "m.lua").string()}}),
+            "(accepted)");  // a link and another spelling are the same file
+  const std::string fresh = (dir / "new.jsonl").string();  // not there yet: by path
+  EXPECT_NE(apart({}, {{"--log", fresh}, {"--plot", (dir / "x" / ".." / "new.jsonl").string()}}),
+            "(accepted)");
+  EXPECT_EQ(apart({{"--config", ""}, {"the mission", mission}}, {{"--log", fresh},
+                                                                 {"--plot", ""},
+                                                                 {"--transcript", "/dev/null"},
+                                                                 {"--junit", "/dev/null"}}),
+            "(accepted)");  // not given, different files, a device twice
+  fs::remove_all(dir);
+}
+
 TEST(ErrorLine, OneLineWithLongWordsCut) {
   EXPECT_EQ(error_line("--period 1e300 is out of range [0.1, 1000]"),
             "--period 1e300 is out of range [0.1, 1000]");
