@@ -60,7 +60,8 @@ nlohmann::json to_json(const GaitFile& file);
 GaitFile gait_file_from_json(const nlohmann::json& j);
 
 /// File I/O; errors name the path (and the JSON parser's line and column). A file that would
-/// not read back (gait_file_from_json) is not written.
+/// not read back (gait_file_from_json) is not written. An existing regular file is replaced
+/// whole (a temporary file beside it renamed over it): a failed write leaves it as it was.
 GaitFile read_gait_file(const std::string& path);
 void write_gait_file(const std::string& path, const GaitFile& file);
 

@@ -1,8 +1,13 @@
 #include "runtime/gait/gait_file.h"
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -44,6 +49,44 @@ TEST(GaitFile, RoundTripsEveryField) {
   EXPECT_EQ(g.primitive, "turn");
   EXPECT_EQ(g.periods, 2);
   EXPECT_EQ(g.terminal_error, 3e-7);
+}
+
+// A write that fails half way (here: the file size limit, as a full disk would) leaves the
+// earlier file as it was and no temporary file behind; the mode of the file is kept.
+TEST(GaitFile, AFailedWriteLeavesTheEarlierFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "anguilla_gait_file_replace_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path path = dir / "g.json";
+  std::ofstream(path) << "keep";
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+  rlimit small = saved;
+  small.rlim_cur = 100;  // a gait file has a few KB
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string error;
+  try {
+    write_gait_file(path.string(), sample());
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(error, path.string() + ": write failed: File too large (the file is as it was)");
+  std::ifstream in(path);
+  std::string kept;
+  in >> kept;
+  EXPECT_EQ(kept, "keep");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+  write_gait_file(path.string(), sample());  // without the limit: replaced, mode kept
+  EXPECT_EQ(read_gait_file(path.string()).primitive, "turn");
+  EXPECT_EQ(fs::status(path).permissions(),
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+  fs::remove_all(dir);
 }
 
 TEST(GaitFile, HasTheContractFieldNames) {
