@@ -111,4 +111,8 @@ bool sleep_until(std::chrono::steady_clock::time_point until) {
 
 bool interrupted() { return g_interrupted; }
 
+void throw_if_interrupted(std::string_view doing) {
+  if (g_interrupted) throw std::runtime_error(fmt::format("interrupted while {}", doing));
+}
+
 }  // namespace anguilla::app

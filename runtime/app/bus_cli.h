@@ -10,6 +10,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -48,5 +49,8 @@ bool sleep_until(std::chrono::steady_clock::time_point until);
 
 /// True once SIGINT or SIGTERM arrived during wait_for or sleep_until.
 bool interrupted();
+/// After a wait that gave up: throws std::runtime_error("interrupted while `doing`") if it was
+/// Ctrl-C, so that the error says so instead of "... within 10 s".
+void throw_if_interrupted(std::string_view doing);
 
 }  // namespace anguilla::app

@@ -77,12 +77,14 @@ void run_publish(const PublishOptions& options) {
     writer.canonical(stamped);
   } catch (const std::invalid_argument& e) {
     if (options.stamp_now && !writer_has_header(writer))
-      throw std::invalid_argument(fmt::format("--stamp-now: {} has no header to stamp", topic.name));
+      throw std::invalid_argument(
+          fmt::format("--stamp-now: {} has no header to stamp", topic.name));
     throw;
   }
   if (options.wait_readers > 0 &&
       !wait_for([&] { return writer.matched_readers() >= options.wait_readers; },
                 std::chrono::duration<double>(options.timeout_s))) {
+    throw_if_interrupted(fmt::format("waiting for readers of {}", topic.name));
     throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s", topic.name,
                                          writer.matched_readers(), options.wait_readers,
                                          options.timeout_s));

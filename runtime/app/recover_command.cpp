@@ -84,11 +84,13 @@ int run_recover(const RecoverOptions& options) {
   // Progress for a person at a terminal; a script gets the outcome only.
   const bool tty = ::isatty(2) != 0;
   if (tty) std::fprintf(stderr, "anguilla recover: waiting for %s ...\n", safety_topic.c_str());
-  if (!wait_for([&] { return current().has_value(); }, timeout))
+  if (!wait_for([&] { return current().has_value(); }, timeout)) {
+    throw_if_interrupted("waiting for " + safety_topic);
     throw std::runtime_error(fmt::format(
         "no safety status on {} within {:g} s: is the robot '{}' running (anguilla run, anguilla "
         "teleop) on this DDS domain?",
         safety_topic, options.timeout_s, po.robot_name));
+  }
   const Safety before = *current();
   if (before.state != 2) {
     std::printf("nothing to recover: %s is %s%s\n", po.robot_name.c_str(), state_name(before.state),
@@ -99,11 +101,13 @@ int run_recover(const RecoverOptions& options) {
     std::fprintf(stderr, "anguilla recover: %s is STOPPED: %s\n", po.robot_name.c_str(),
                  before.reasons.c_str());
   bus::JsonTopicWriter writer(participant, bus::find_topic(bus::kMissionCommandTopic));
-  if (!wait_for([&] { return writer.matched_readers() > 0; }, timeout))
+  if (!wait_for([&] { return writer.matched_readers() > 0; }, timeout)) {
+    throw_if_interrupted("waiting for the robot's command reader");
     throw std::runtime_error(
         fmt::format("{} takes no commands: no reader on {} within {:g} s", po.robot_name,
                     bus::topic_name(bus::find_topic(bus::kMissionCommandTopic), po.robot_name),
                     options.timeout_s));
+  }
   const bus::TimeMsg now = bus::to_time_msg(bus::now_ns());
   writer.write({{"header", {{"stamp", {{"sec", now.sec()}, {"nanosec", now.nanosec()}}}}},
                 {"command", 4},  // MissionCommand_Constants::RECOVER
@@ -128,6 +132,7 @@ int run_recover(const RecoverOptions& options) {
                 after.reasons.empty() ? "" : (": " + after.reasons).c_str());
     return 0;
   }
+  if (!ended) throw_if_interrupted("waiting for the recovery's outcome");
   if (!ended)
     throw std::runtime_error(
         fmt::format("{} did not report the recovery's outcome within {:g} s "

@@ -446,6 +446,9 @@ interrupt_case "rt/eel/cmd_vel: interrupted after writing 1 of 3 samples" \
 interrupt_case "rt/eel/cmd_vel: interrupted after writing 1 of 2 samples" \
   publish eel/cmd_vel '{}' --count 2 --rate 0.001 --timeout 1
 interrupt_case "rt/eel/state: interrupted after receiving 0 of 1 samples" echo eel/state -n 1
+interrupt_case "interrupted while waiting for readers of rt/eel/cmd_vel" \
+  publish eel/cmd_vel '{}' --wait-readers 1 --timeout 60
+interrupt_case "interrupted while waiting for rt/eel/safety" recover --timeout 60
 # echo's samples that cannot be written end it with an error.
 "$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 20 >/dev/null 2>&1 &
 publisher=$!
