@@ -10,6 +10,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -22,6 +23,9 @@ namespace anguilla::app {
 inline constexpr double kMaxWaitSeconds = 1e6;
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options);
+
+/// The check of a --name option: bus::validate_robot_name's message for a bad name.
+CLI::Validator robot_name_check();
 
 /// Adds --name NAME, setting options.robot_name (checked: [a-z][a-z0-9_]{0,31}). Returns the
 /// option, so a command can tell whether it was given (count() > 0).
@@ -38,5 +42,15 @@ bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
 /// Waits until `done()` is true, `timeout` has passed (zero: no timeout) or SIGINT/SIGTERM
 /// arrives; polls every 10 ms. Returns true if done() became true.
 bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout);
+
+/// Sleeps until `until`, in slices of at most 10 ms so that SIGINT/SIGTERM (caught as by
+/// wait_for) ends it; false if interrupted. A long --rate period is no uninterruptible sleep.
+bool sleep_until(std::chrono::steady_clock::time_point until);
+
+/// True once SIGINT or SIGTERM arrived during wait_for or sleep_until.
+bool interrupted();
+/// After a wait that gave up: throws std::runtime_error("interrupted while `doing`") if it was
+/// Ctrl-C, so that the error says so instead of "... within 10 s".
+void throw_if_interrupted(std::string_view doing);
 
 }  // namespace anguilla::app

@@ -50,7 +50,13 @@ std::map<std::string, std::string> parse_params(const std::vector<std::string>& 
 
 mission::MissionOptions mission_options(const std::string& path,
                                         const std::vector<std::string>& params, bool test_api) {
-  if (!std::filesystem::is_regular_file(path))
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::invalid_argument(fmt::format("{}: is a folder, not a mission file", path));
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(
+        fmt::format("{}: is not a regular file (a mission is a .lua file)", path));
+  if (!std::filesystem::is_regular_file(path, ec))
     throw std::invalid_argument(fmt::format("{}: no such mission file", path));
   mission::MissionOptions o;
   o.path = path;
@@ -153,11 +159,15 @@ bus::MissionStatusSample mission_status_sample(const mission::EngineStatus& e, d
   return m;
 }
 
+void check_transcript(const mission::Transcript* transcript) {
+  if (transcript != nullptr && !transcript->error().empty())
+    throw std::runtime_error("--transcript " + transcript->error());
+}
+
 int run_mission_file(const std::string& path, const std::vector<std::string>& params,
                      const std::string& transcript_path, const RunSessionOptions& options) {
   mission::MissionOptions mo = mission_options(path, params, false);
-  if (!transcript_path.empty()) check_output_path("--transcript", transcript_path);
-  check_session_outputs(options);
+  check_session_outputs(options, {{"the mission", path}}, {{"--transcript", transcript_path}});
   std::unique_ptr<mission::Transcript> transcript;
   if (!transcript_path.empty()) transcript = std::make_unique<mission::Transcript>(transcript_path);
   // DDS mission commands act on the mission engine (its state, its on_abort), not only on the
@@ -219,11 +229,11 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
                             : outcome.status == mission::OutcomeStatus::kAborted ? "aborted"
                                                                                  : "failed";
   sb.session.finish(label, static_cast<std::size_t>(outcome.motions), ok ? outcome.motions : 0);
-  if (!ok) {
+  if (!ok)
     std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(),
-                 describe(outcome).c_str());
-    return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
-  }
+                 error_line(describe(outcome)).c_str());
+  check_transcript(transcript.get());
+  if (!ok) return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
   std::fprintf(stderr, "anguilla run: mission %s completed (%d motions)\n", path.c_str(),
                outcome.motions);
   return 0;
@@ -290,12 +300,14 @@ int run_check(const CheckArgs& a) {
     std::printf("final pose (%.3f, %.3f, %.3f) after %.1f s of mission time (checked in %.1f s)\n",
                 end.x, end.y, end.theta, end.t, wall);
   }
-  if (std::fflush(stdout) != 0 || std::ferror(stdout))
-    throw std::runtime_error("cannot write the check's output");
+  flush_stdout();
   if (!ok) {
-    std::fprintf(stderr, "anguilla check: %s: %s\n", a.path.c_str(),
-                 outcome.status == mission::OutcomeStatus::kCompleted ? "a motion failed"
-                                                                      : describe(outcome).c_str());
+    std::fprintf(stderr, "anguilla check: %s\n",
+                 error_line(fmt::format("{}: {}", a.path,
+                                        outcome.status == mission::OutcomeStatus::kCompleted
+                                            ? "a motion failed"
+                                            : describe(outcome)))
+                     .c_str());
     return 1;
   }
   return 0;
@@ -309,6 +321,9 @@ struct TestArgs {
 
 int run_tests(const TestArgs& a) {
   if (!a.junit.empty()) check_output_path("--junit", a.junit);
+  std::vector<NamedFile> inputs = {{"--config", a.session.config_path}};
+  for (const std::string& file : a.files) inputs.push_back({"the test file", file});
+  check_files_apart(inputs, {{"--junit", a.junit}});
   std::vector<mission::TestFileResult> results;
   int passed = 0, failed = 0;
   for (const std::string& file : a.files) {
@@ -363,9 +378,14 @@ int run_tests(const TestArgs& a) {
     results.push_back(std::move(r));
   }
   std::printf("%d passed, %d failed\n", passed, failed);
-  if (!a.junit.empty()) mission::write_junit_file(a.junit, results);
-  if (std::fflush(stdout) != 0 || std::ferror(stdout))
-    throw std::runtime_error("cannot write the test report");
+  flush_stdout();
+  if (!a.junit.empty()) {
+    try {
+      mission::write_junit_file(a.junit, results);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("--junit {}", e.what()));
+    }
+  }
   return failed == 0 && passed > 0 ? 0 : 1;
 }
 
@@ -379,7 +399,8 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("mission", a->path, "The mission file (.lua)")->required();
   cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
   cmd->add_flag("--json", a->json, "Machine-readable output");
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
+      ->check(not_empty());
   cmd->add_option_function<std::string>(
       "--seed", [a](const std::string& text) { a->session.seed = parse_unsigned("--seed", text); },
       "Seed of the simulated noise, 0..2^64-1");
@@ -394,8 +415,9 @@ void add_test_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "test", "Run mission tests (Lua files with test(\"name\", fn)) against the simulated driver");
   cmd->add_option("files", a->files, "Test files (.lua)")->required();
-  cmd->add_option("--junit", a->junit, "Write a JUnit XML report here");
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)");
+  cmd->add_option("--junit", a->junit, "Write a JUnit XML report here")->check(not_empty());
+  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
+      ->check(not_empty());
   cmd->footer(
       "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
       "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated "

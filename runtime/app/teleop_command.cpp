@@ -132,14 +132,13 @@ int run_teleop(const TeleopArgs& args) {
   o.quiet = true;
   if (args.headless && o.no_dds)
     throw std::invalid_argument("--headless takes its commands from DDS: it excludes --no-dds");
-  check_session_outputs(o);
+  check_session_outputs(o, {{"the mission", args.mission}}, {{"--transcript", args.transcript}});
   std::optional<mission::MissionOptions> mission_options;
   if (!args.mission.empty()) {
     // The mission's waits run the stepped simulation in its own thread; the screen's would
     // race them.
     if (o.fast) throw std::invalid_argument("--mission runs in real time: it excludes --fast");
     mission_options = mission_file_options(args.mission, args.params);
-    if (!args.transcript.empty()) check_output_path("--transcript", args.transcript);
   } else if (!args.params.empty() || !args.transcript.empty()) {
     throw std::invalid_argument("-p and --transcript need --mission FILE.lua");
   }
@@ -482,6 +481,7 @@ int run_teleop(const TeleopArgs& args) {
                quit_reason.c_str(), static_cast<unsigned long long>(ts.accepted),
                static_cast<unsigned long long>(ts.stops),
                static_cast<unsigned long long>(ts.deadman_stops));
+  check_transcript(transcript.get());
   return faulted ? 1 : lost ? 129 : 0;
 }
 
@@ -517,18 +517,10 @@ void add_teleop_command(CLI::App& app) {
   cmd->add_option("--mission", args->mission,
                   "Run this Lua mission first: teleop is refused while it runs and takes over "
                   "while it is paused (P) or after it ended (real time only)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.empty() ? std::string("the value is empty") : std::string();
-          },
-          "NOT EMPTY"));
+      ->check(not_empty());
   cmd->add_option("-p,--param", args->params, "A mission parameter name=value (repeat)");
   cmd->add_option("--transcript", args->transcript, "Write the mission transcript (JSON lines)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.empty() ? std::string("the value is empty") : std::string();
-          },
-          "NOT EMPTY"));
+      ->check(not_empty());
   cmd->callback([args] {
     const int code = run_teleop(*args);
     if (code != 0) throw CLI::RuntimeError(code);
