@@ -278,8 +278,11 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
     const DeadlineScope coarse_deadline(coarse_flow_, deadline_of(start, options_.time_limit_s));
     result = gait::sqp_finish(
         flow_, options_.sqp_coarse_jacobian ? coarse_flow_ : flow_,
-        {z0, z_target, options_.weights, options_.tolerance, &report->end_state}, history_,
-        report->alpha, options_.sqp, [&] { return seconds_since(start) >= options_.time_limit_s; },
+        {z0, z_target, options_.weights, options_.tolerance, &report->end_state,
+         dense_rows_.empty() ? nullptr : &dense_rows_, &basis_, basis_.per_joint(),
+         dense_samples_per_harmonic_ * basis_.harmonics()},
+        history_, report->alpha, options_.sqp,
+        [&] { return seconds_since(start) >= options_.time_limit_s; },
         [&](const Eigen::VectorXd& alpha, double constraint_error) {
           ++report->iterations;
           if (progress)
@@ -290,8 +293,9 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
   if (result.converged || result.steps > 0)
     evaluate(result.alpha, z0, z_target, report,
              result.model_end.size() > 0 ? &result.model_end : nullptr);
-  // The SQP keeps no joint limits: a result outside them is not accepted, and the penalty
-  // stages (with their hinge rows) go on from the start point.
+  // The SQP keeps the joint limits as an active set of the dense samples; a result still
+  // outside them (out of rounds or iterations) is not accepted, and the penalty stages (with
+  // their hinge rows) go on from the start point.
   const bool reached = result.converged && report->terminal_error <= options_.tolerance &&
                        report->limit_excess <= 0.0;
   if (!reached) {
@@ -417,6 +421,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     // harmonic): the SQP's active rows and the success test use 64 (0.1 %).
     ShapeLimits dense = options_.limits;
     dense.samples_per_harmonic = std::max(64, options_.limits.samples_per_harmonic);
+    dense_samples_per_harmonic_ = dense.samples_per_harmonic;
     dense_rows_ = limit_rows(basis_, z0.tail(s), dense);
   }
   SolveReport report;

@@ -194,8 +194,9 @@ class BasisSolver {
 
   GaitFlow flow_;
   GaitFlow coarse_flow_;
-  std::vector<LimitRow> limit_rows_;     ///< of the current solve's start shape (penalty stages)
-  std::vector<LimitRow> dense_rows_;     ///< the same at 64 samples per harmonic (SQP, success)
+  std::vector<LimitRow> limit_rows_;  ///< of the current solve's start shape (penalty stages)
+  std::vector<LimitRow> dense_rows_;  ///< the same at 64 samples per harmonic (SQP, success)
+  int dense_samples_per_harmonic_ = 64;
   std::vector<JacobianSample> history_;  ///< the coarse stages' Jacobians (the finish's BFGS)
 };
 

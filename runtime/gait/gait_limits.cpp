@@ -42,4 +42,13 @@ std::optional<std::string> gait_limit_violation(const Gait& gait, const Eigen::V
   return std::nullopt;
 }
 
+ShapeLimits shape_limits_from(const model::JointLimits& limits, const model::Units& units) {
+  ShapeLimits s;
+  s.min_angle = Eigen::Map<const Eigen::VectorXd>(limits.min_angle.data(), limits.joints());
+  s.max_angle = Eigen::Map<const Eigen::VectorXd>(limits.max_angle.data(), limits.joints());
+  s.max_velocity = limits.max_velocity * units.seconds_per_unit;
+  s.max_acceleration = limits.max_acceleration * units.seconds_per_unit * units.seconds_per_unit;
+  return s;
+}
+
 }  // namespace anguilla::gait

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "runtime/gait/gait.h"
+#include "runtime/gait/shape_limits.h"
 #include "runtime/model/joint_limits.h"
 #include "runtime/model/units.h"
 
@@ -33,5 +34,8 @@ JointMotion joint_motion(const Gait& gait, const Eigen::VectorXd& r0, double t);
 std::optional<std::string> gait_limit_violation(const Gait& gait, const Eigen::VectorXd& r0,
                                                 const model::JointLimits& limits,
                                                 const model::Units& units, int samples = 0);
+
+/// The SI limits in model units, as the solver keeps them (shape_limits.h).
+ShapeLimits shape_limits_from(const model::JointLimits& limits, const model::Units& units);
 
 }  // namespace anguilla::gait

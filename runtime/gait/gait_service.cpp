@@ -8,6 +8,7 @@
 
 #include "runtime/gait/gait_file.h"
 #include "runtime/gait/gait_limits.h"
+#include "runtime/gait/nominal_gaits.h"
 
 namespace anguilla::gait {
 
@@ -16,7 +17,8 @@ namespace si = model::state_index;
 namespace {
 
 // Version 2: rk8 flows exact to ~1e-8, the forward wave's lag pi/3, the two-model SQP finish.
-constexpr int kNumericsVersion = 2;
+// Version 3: warm starts from the nominal table (nominal_gaits.h).
+constexpr int kNumericsVersion = 3;
 
 std::string cache_context(const model::EelParameters& params, const FourierBasis& basis,
                           const SolveOptions& options, const model::JointLimits& limits,
@@ -193,21 +195,22 @@ GaitPlan GaitService::solve(const Job& job) {
   const bool reverse = reversed_for(q.primitive, q.z_target);
   const TravellingWave wave =
       travelling_wave(params_, q.primitive, basis_.harmonics(), basis_.period(), reverse);
-  // Always from the wave: the problem is not convex, and a warm start from another cached gait
-  // would make the result depend on what the cache holds (a cached gait must be the gait a
-  // fresh solve of its key gives, so that runs are the same with a cold, warm or no cache).
-  const Eigen::VectorXd alpha0 = wave.gait.alpha;
+  // From the nominal table (nominal_gaits.h) where it applies, else the wave; never from
+  // another cached gait: the problem is not convex, and such a warm start would make the result
+  // depend on what the cache holds (a cached gait must be the gait a fresh solve of its key
+  // gives, so that runs are the same with a cold, warm or no cache).
+  const std::optional<Eigen::VectorXd> nominal =
+      nominal_warm_start(params_, basis_, options_.periods, q.primitive, q.z0, q.z_target);
+  const Eigen::VectorXd alpha0 = nominal.value_or(wave.gait.alpha);
 
-  SolveOptions options = options_;
+  SolveOptions options = nominal ? nominal_solve_options(options_) : options_;
   options.weights = q.weights;
   // The joint limits in model units (gait_limits.h checks the result in SI afterwards).
-  options.limits.min_angle =
-      Eigen::Map<const Eigen::VectorXd>(limits_.min_angle.data(), limits_.joints());
-  options.limits.max_angle =
-      Eigen::Map<const Eigen::VectorXd>(limits_.max_angle.data(), limits_.joints());
-  options.limits.max_velocity = limits_.max_velocity * units_.seconds_per_unit;
-  options.limits.max_acceleration =
-      limits_.max_acceleration * units_.seconds_per_unit * units_.seconds_per_unit;
+  const ShapeLimits limits = shape_limits_from(limits_, units_);
+  options.limits.min_angle = limits.min_angle;
+  options.limits.max_angle = limits.max_angle;
+  options.limits.max_velocity = limits.max_velocity;
+  options.limits.max_acceleration = limits.max_acceleration;
   const auto start = std::chrono::steady_clock::now();
   SolveReport report;
   std::string failure;

@@ -42,6 +42,8 @@ struct LimitRow {
   double offset = 0.0;
   double lo = 0.0, hi = 0.0;
   double slack = 0.0;
+  int kind = 0;    ///< 0 angle, 1 velocity, 2 acceleration
+  int sample = 0;  ///< sample index within the period (of `samples` per period)
   double value(const Eigen::VectorXd& alpha, int per_joint) const {
     return offset + g.dot(alpha.segment(joint * per_joint, per_joint));
   }
@@ -55,6 +57,15 @@ struct LimitRow {
     return std::max(0.0, std::abs(excess(alpha, per_joint)) - slack);
   }
 };
+
+/// The gradient g of a limit row of `kind` (LimitRow::kind) at model time t: I(t), V(t) or
+/// D(t) of the header comment.
+Eigen::VectorXd limit_gradient(const FourierBasis& basis, int kind, double t);
+
+/// The time of sample `sample` of `samples` per period (mid-interval).
+inline double limit_sample_time(double period, int sample, int samples) {
+  return period * (sample + 0.5) / samples;
+}
 
 /// Every sampled inequality of `limits` for a gait starting at shape r0 (margins applied).
 std::vector<LimitRow> limit_rows(const FourierBasis& basis, const Eigen::VectorXd& r0,

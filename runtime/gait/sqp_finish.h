@@ -4,6 +4,8 @@
 /// over the weighted pose and momentum rows (the shape rows vanish: the shape returns by
 /// itself).
 ///
+/// Joint limits (SqpProblem::limits) join as an active set of linear equality rows.
+///
 /// Each iteration solves the KKT system [H A^T; A 0] [d; lambda] = [-2 alpha; -c] with
 /// A = dc/dalpha and H a damped BFGS model (Powell) of the Lagrangian's Hessian
 /// 2I + sum lambda_i d2c_i, started at 2I: the curvature term the penalty's Gauss-Newton
@@ -31,6 +33,7 @@
 #include <Eigen/Core>
 
 #include "runtime/gait/gait_flow.h"
+#include "runtime/gait/shape_limits.h"
 
 namespace anguilla::gait {
 
@@ -56,6 +59,9 @@ struct SqpOptions {
   /// Pre-train the BFGS model with the penalty stages' steps (JacobianSample history):
   /// y = 2 s + (A_k+1 - A_k)^T lambda_0, lambda_0 the multipliers of the first KKT solve.
   bool warm_bfgs = true;
+  /// Joint limits (SqpProblem::limits): rounds of the active set at most (each adds, moves or
+  /// drops active samples, then the iteration goes on from where it stopped).
+  int max_limit_rounds = 8;
 };
 
 /// The constrained problem: reach z_target from z0 with weights W to `tolerance`.
@@ -66,6 +72,20 @@ struct SqpProblem {
   double tolerance;
   /// The model's z(nT) at the start alpha when the caller has it (saves an integration).
   const Eigen::VectorXd* start_end = nullptr;
+  /// Joint limits to keep (shape_limits.h; null: none), as an active set of peaks held at
+  /// their aimed bound: once converged, the most violated sample (beyond the true limit) of
+  /// each joint, quantity and side not yet near an active peak becomes one, active peaks
+  /// whose multiplier has the wrong sign are dropped, and the iteration goes on. An active
+  /// peak follows alpha: the extreme sample within an eighth of the top harmonic's period of
+  /// where it was, refined by a parabola through it and its neighbours, gives the peak time
+  /// t*, and the constraint is the limit's value at t* with gradient I, V or D(t*) (exact to
+  /// first order at a maximum: the envelope theorem). Fixed samples instead leave the KKT
+  /// residual at the jump of the gradient between samples (~10 % of the multiplier at 64 per
+  /// harmonic), and the finish never converged on a tight acceleration limit.
+  const std::vector<LimitRow>* limits = nullptr;
+  const FourierBasis* basis = nullptr;  ///< with `limits`
+  int per_joint = 0;                    ///< coefficients per joint (2F), with `limits`
+  int samples = 0;                      ///< samples per period of `limits`
 };
 
 /// A Jacobian dz(nT)/dalpha (state_dim x alpha_dim, unweighted) the penalty stages computed

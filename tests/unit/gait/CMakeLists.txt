@@ -10,3 +10,4 @@ anguilla_add_test(gait_basis_solver_limits_test SOURCES basis_solver_limits_test
 anguilla_add_test(gait_service_test SOURCES gait_service_test.cpp DEPS anguilla_gait Threads::Threads)
 anguilla_add_test(gait_ranges_test SOURCES gait_ranges_test.cpp DEPS anguilla_gait)
 anguilla_add_test(gait_exactness_test SOURCES exactness_test.cpp DEPS anguilla_gait)
+anguilla_add_test(gait_nominal_gaits_test SOURCES nominal_gaits_test.cpp DEPS anguilla_gait)

@@ -24,14 +24,13 @@ struct Problem {
   Eigen::VectorXd r0;
 };
 
-// A step of `amount` from rest in shape r0 (default straight). The cases were designed with
-// the forward wave's earlier lag pi/2 as warm start, and the limits' penalty stages depend on
-// it: with pi/3 the acceleration-limited forward step ends 0.004 outside its limits (README
-// "What is left").
-Problem step(Primitive p, double amount, Eigen::VectorXd r0 = Eigen::VectorXd::Zero(4)) {
+// A step of `amount` from rest in shape r0 (default straight), warm-started from the
+// primitive's wave with the forward wave's lag `phase_lag` (default pi/3).
+Problem step(Primitive p, double amount, Eigen::VectorXd r0 = Eigen::VectorXd::Zero(4),
+             double phase_lag = kForwardPhaseLag) {
   PrimitiveRequest request;
   request.primitive = p;
-  request.phase_lag = kQuarterPhaseLag;
+  request.phase_lag = phase_lag;
   if (p == Primitive::kTurn) {
     request.angle = amount;
   } else {
@@ -94,6 +93,11 @@ struct LimitCase {
   double amount;
   double max_angle, max_velocity, max_acceleration;
   int binding;  ///< 0 angle, 1 velocity, 2 acceleration
+  /// The forward wave's lag of the warm start. The acceleration-limited forward step still
+  /// ends 0.004 outside its limits from pi/3 (the SQP finish's active set does not converge
+  /// there and the penalty stages trade the limit against the terminal error: README "What is
+  /// left"), so it starts from the earlier pi/2.
+  double phase_lag = kForwardPhaseLag;
 };
 
 void PrintTo(const LimitCase& c, std::ostream* os) { *os << c.name; }
@@ -102,7 +106,7 @@ class SolverLimits : public ::testing::TestWithParam<LimitCase> {};
 
 TEST_P(SolverLimits, SolvedGaitKeepsTheLimitsDenselyAndReachesTheTarget) {
   const LimitCase& c = GetParam();
-  const Problem p = step(c.primitive, c.amount);
+  const Problem p = step(c.primitive, c.amount, Eigen::VectorXd::Zero(4), c.phase_lag);
   const model::JointLimits limits = si_limits(c.max_angle, c.max_velocity, c.max_acceleration);
   const double limit[3] = {c.max_angle, c.max_velocity, c.max_acceleration};
 
@@ -142,7 +146,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Forward 1.0: the free optimum's joint velocity peaks at 0.38 rad/s.
         LimitCase{"velocity 0.35", Primitive::kForward, 1.0, kLoose, 0.35, kLoose, 1},
         LimitCase{"velocity 0.3", Primitive::kForward, 1.0, kLoose, 0.3, kLoose, 1},
-        LimitCase{"acceleration 0.5", Primitive::kForward, 1.0, kLoose, kLoose, 0.5, 2},
+        LimitCase{"acceleration 0.5", Primitive::kForward, 1.0, kLoose, kLoose, 0.5, 2,
+                  kQuarterPhaseLag},
         // Turn -0.5: angle and velocity together.
         LimitCase{"turn angle 0.8", Primitive::kTurn, -0.5, 0.8, kLoose, kLoose, 0}),
     [](const ::testing::TestParamInfo<LimitCase>& info) {

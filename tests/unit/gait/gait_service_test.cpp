@@ -144,9 +144,12 @@ TEST(GaitService, RepeatedAndMovedQueriesAreCacheHitsWithTheSameGait) {
 
 TEST(GaitService, StarvedSolverFallsBackToTheWaveAndSaysWhy) {
   SolveOptions o;
-  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h); a solve takes ~100 ms
+  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h)
   auto s = service(o);
-  const GaitQuery q = forward(start(0, 0, 0), 1.0);
+  // A bent start: the nominal table (nominal_gaits.h) does not apply, and a solve from the
+  // wave takes ~100 ms (from the table, forward 1.0 from straight takes a few).
+  const Eigen::Vector4d bent(0.3, -0.3, 0.3, -0.3);
+  const GaitQuery q = forward(start(0, 0, 0, Eigen::Vector3d::Zero(), bent), 1.0);
   const GaitPlan p = s->take(s->submit(q));
   EXPECT_EQ(p.source, GaitSource::kWave);
   EXPECT_TRUE(contains(p.note, "solve failed")) << p.note;
@@ -156,7 +159,8 @@ TEST(GaitService, StarvedSolverFallsBackToTheWaveAndSaysWhy) {
   EXPECT_EQ(p.gait.alpha, wave.gait.alpha);
   EXPECT_NEAR(p.j, wave.gait.cost(), 1e-12);
   // Tail first: the reversed wave.
-  const GaitPlan back = s->take(s->submit(forward(start(0, 0, 0), -1.0)));
+  const GaitPlan back =
+      s->take(s->submit(forward(start(0, 0, 0, Eigen::Vector3d::Zero(), bent), -1.0)));
   EXPECT_EQ(back.gait.alpha,
             travelling_wave(kReel, Primitive::kForward, 5, kPaperPeriod, true).gait.alpha);
   EXPECT_EQ(s->cache().size(), 0u) << "a failed solve is not cached";
@@ -218,7 +222,7 @@ TEST(GaitService, CacheFilesFromAnEarlierSolverAreNotReused) {
   ASSERT_EQ(files.size(), 1u);
   nlohmann::json j = nlohmann::json::parse(std::ifstream(files[0]));
   std::string key = j.at("cache_key").get<std::string>();
-  ASSERT_EQ(key.rfind("num2|", 0), 0u) << key;
+  ASSERT_EQ(key.rfind("num3|", 0), 0u) << key;
   EXPECT_TRUE(contains(key, "|s96rk8|")) << key;
   {
     auto s = service({}, reel_limits(), {}, cache);  // the same numerics: a hit

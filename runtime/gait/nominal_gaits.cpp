@@ -1,0 +1,164 @@
+#include "runtime/gait/nominal_gaits.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "runtime/gait/gait.h"
+#include "runtime/gait/gait_file.h"
+#include "runtime/gait/primitive.h"
+#include "runtime/model/angles.h"
+
+namespace anguilla::gait {
+
+namespace {
+
+namespace si = model::state_index;
+
+struct TableRow {
+  Primitive primitive;
+  double amount;
+  double j;
+  double alpha[40];
+};
+
+// The shipped data: REEL II's planning model (linear drag, defaults of eel_parameters.h),
+// F = 5, T = 2 pi, one period, REEL II's joint limits (reel2.yaml), tolerance 1e-6.
+constexpr TableRow kTable[] = {
+#include "runtime/gait/nominal_gaits_table.inc"
+};
+constexpr int kTableHarmonics = 5;
+
+}  // namespace
+
+std::vector<double> nominal_amounts(Primitive primitive) {
+  std::vector<double> grid;
+  switch (primitive) {
+    case Primitive::kForward:
+      grid = {0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0};
+      break;
+    case Primitive::kTurn:
+      grid = {0.05, 0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, std::numbers::pi};
+      break;
+    case Primitive::kParallel:
+      grid = {0.05, 0.1, 0.25, 0.4, 0.55, 0.7, 0.85, 1.0};
+      break;
+  }
+  std::vector<double> both = grid;
+  for (double a : grid) both.push_back(-a);
+  return both;
+}
+
+const std::vector<NominalGait>& nominal_table() {
+  static const std::vector<NominalGait> table = [] {
+    std::vector<NominalGait> t;
+    for (const TableRow& row : kTable)
+      t.push_back(
+          {row.primitive, row.amount, Eigen::Map<const Eigen::VectorXd>(row.alpha, 40), row.j});
+    return t;
+  }();
+  return table;
+}
+
+bool nominal_table_applies(const model::EelParameters& params, const FourierBasis& basis,
+                           int periods) {
+  return periods == 1 && basis.harmonics() == kTableHarmonics &&
+         std::abs(basis.period() - kPaperPeriod) < 1e-12 &&
+         model_to_json(params) == model_to_json(model::EelParameters{});
+}
+
+double target_amount(Primitive primitive, const Eigen::VectorXd& z0,
+                     const Eigen::VectorXd& z_target) {
+  const double th = z0[si::kTheta];
+  const double dx = z_target[si::kX] - z0[si::kX], dy = z_target[si::kY] - z0[si::kY];
+  switch (primitive) {
+    case Primitive::kForward:  // towards the head: -x of the body frame
+      return -(std::cos(th) * dx + std::sin(th) * dy);
+    case Primitive::kParallel:  // +y of the body frame
+      return -std::sin(th) * dx + std::cos(th) * dy;
+    case Primitive::kTurn:
+      return model::wrap_angle(z_target[si::kTheta] - th);
+  }
+  return 0.0;
+}
+
+SolveOptions nominal_solve_options(SolveOptions options) {
+  options.steer_max_iterations = kNominalSteerIterations;
+  options.steer_error = 1e6;  // the largest the solver accepts (basis_solver.cpp)
+  return options;
+}
+
+std::optional<Eigen::VectorXd> nominal_warm_start(const model::EelParameters& params,
+                                                  const FourierBasis& basis, int periods,
+                                                  Primitive primitive, const Eigen::VectorXd& z0,
+                                                  const Eigen::VectorXd& z_target) {
+  if (!nominal_table_applies(params, basis, periods)) return std::nullopt;
+  if (z0.tail(params.shape_dim()).cwiseAbs().maxCoeff() > kNominalStraightShape)
+    return std::nullopt;
+  const double amount = target_amount(primitive, z0, z_target);
+  // The entries of the target's direction around |amount| (a zero amount: the positive side).
+  const NominalGait* below = nullptr;
+  const NominalGait* above = nullptr;
+  for (const NominalGait& e : nominal_table()) {
+    if (e.primitive != primitive || (e.amount < 0.0) != (amount < 0.0)) continue;
+    const double size = std::abs(e.amount);
+    if (size <= std::abs(amount) && (!below || size > std::abs(below->amount))) below = &e;
+    if (size >= std::abs(amount) && (!above || size < std::abs(above->amount))) above = &e;
+  }
+  if (!below && !above) return std::nullopt;
+  if (!below || below == above) return above->alpha;
+  if (!above) return below->alpha;
+  const double t = (amount - below->amount) / (above->amount - below->amount);
+  return Eigen::VectorXd((1.0 - t) * below->alpha + t * above->alpha);
+}
+
+std::vector<NominalGait> solve_nominal_table(
+    const model::EelParameters& params, const FourierBasis& basis, const SolveOptions& options,
+    const std::function<void(const NominalGait&, const SolveReport&)>& progress) {
+  std::vector<NominalGait> table;
+  auto solve = [&](Primitive primitive, double amount, const Eigen::VectorXd* from) {
+    PrimitiveRequest request;
+    request.primitive = primitive;
+    if (primitive == Primitive::kTurn)
+      request.angle = amount;
+    else
+      request.distance = amount;
+    request.harmonics = basis.harmonics();
+    request.period = basis.period();
+    request.z0 = rest_state(params, Eigen::VectorXd::Zero(params.shape_dim()));
+    const PrimitiveProblem p = make_primitive_problem(params, request);
+    SolveOptions o = options;
+    o.periods = 1;
+    o.weights = p.weights;
+    const SolveReport report =
+        BasisSolver(params, basis, o).solve(p.z0, p.z_target, from ? *from : p.wave.gait.alpha);
+    if (progress) progress({primitive, amount, report.alpha, report.j}, report);
+    return report;
+  };
+  for (Primitive primitive : {Primitive::kForward, Primitive::kTurn, Primitive::kParallel}) {
+    const std::vector<double> amounts = nominal_amounts(primitive);
+    for (const bool negative : {false, true}) {
+      // Each direction outwards from its smallest amount; an entry whose solve from the wave
+      // fails is solved from its smaller neighbour's gait, or (the smallest) its larger one's.
+      std::vector<double> grid;
+      for (double a : amounts)
+        if ((a < 0.0) == negative) grid.push_back(a);
+      std::vector<std::optional<NominalGait>> solved(grid.size());
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        SolveReport r = solve(primitive, grid[i], nullptr);
+        if (!r.success && i > 0 && solved[i - 1])
+          r = solve(primitive, grid[i], &solved[i - 1]->alpha);
+        if (r.success) solved[i] = NominalGait{primitive, grid[i], r.alpha, r.j};
+      }
+      for (std::size_t i = grid.size() - 1; i-- > 0;) {
+        if (solved[i] || !solved[i + 1]) continue;
+        const SolveReport r = solve(primitive, grid[i], &solved[i + 1]->alpha);
+        if (r.success) solved[i] = NominalGait{primitive, grid[i], r.alpha, r.j};
+      }
+      for (const auto& e : solved)
+        if (e) table.push_back(*e);
+    }
+  }
+  return table;
+}
+
+}  // namespace anguilla::gait
