@@ -59,8 +59,12 @@ bool nominal_table_applies(const model::EelParameters& params, const FourierBasi
 double target_amount(Primitive primitive, const Eigen::VectorXd& z0,
                      const Eigen::VectorXd& z_target);
 
-/// Largest |joint angle| of the start shape [rad] for which the table is used.
-inline constexpr double kNominalStraightShape = 0.1;
+/// Largest |joint angle| of the start shape [rad] for which the table is used. Measured: a
+/// figure-eight period starting bent by 0.16 rad failed from the wave (terminal error 1.1e-6
+/// after 415 iterations, 1.4 s) and took 27 ms from the table; from the waves' own shapes
+/// (0.45 rad forward: mostly faster from the table; 0.79 rad turn: turns of 3 rad took 0.9 s
+/// from the table against 0.17 s from the wave) the wave is the better start.
+inline constexpr double kNominalStraightShape = 0.3;
 
 /// Steering iterations of a solve from the table (SolveOptions::steer_max_iterations). The
 /// table's start is already in the optimum's basin, where the steering stage only overshoots:

@@ -7,6 +7,8 @@
 
 #include "runtime/gait/basis_solver.h"
 #include "runtime/gait/gait_flow_autodiff.h"
+#include "runtime/gait/gait_limits.h"
+#include "runtime/gait/nominal_gaits.h"
 #include "runtime/gait/plain_paper_method.h"
 #include "runtime/gait/primitive.h"
 
@@ -105,6 +107,31 @@ void BM_RunTimeForwardSolve(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RunTimeForwardSolve)->Unit(benchmark::kMillisecond);
+
+// The runtime's first period of a step from a straight body at rest (forward 1.5, REEL II's
+// joint limits): warm-started from the nominal table (arg 1, what the gait service does) or
+// from the wave (arg 0, the loser: the steering stage needs its full 100 iterations).
+void BM_RunTimeForwardFromStraightRest(benchmark::State& state) {
+  PrimitiveRequest request;
+  request.distance = 1.5;
+  request.z0 = rest_state(kReel, Eigen::VectorXd::Zero(4));
+  const auto p = make_primitive_problem(kReel, request);
+  const bool table = state.range(0) != 0;
+  SolveOptions options = table ? nominal_solve_options(SolveOptions{}) : SolveOptions{};
+  options.weights = p.weights;
+  options.limits =
+      shape_limits_from(model::JointLimits::uniform(4, 1.4, 2.5, 20.0), model::Units{});
+  const Eigen::VectorXd alpha0 = table ? *nominal_warm_start(kReel, p.wave.gait.basis, 1,
+                                                             Primitive::kForward, p.z0, p.z_target)
+                                       : p.wave.gait.alpha;
+  int iterations = 0;
+  for (auto _ : state) {
+    BasisSolver solver(kReel, p.wave.gait.basis, options);
+    iterations = solver.solve(p.z0, p.z_target, alpha0).iterations;
+  }
+  state.counters["iterations"] = iterations;
+}
+BENCHMARK(BM_RunTimeForwardFromStraightRest)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace anguilla::gait

@@ -149,7 +149,11 @@ TEST_F(RuntimeCore, SetpointsStayContinuousAcrossEveryGaitChange) {
 
 TEST_F(RuntimeCore, ASolverStarvedOfTimeStillSwimsAndReportsEveryFallback) {
   app::RunSessionOptions o = options("starved.jsonl");
-  o.config_path = write_config("robot.yaml", "solver:\n  time_limit_s: 0.01\n");
+  // Six harmonics: the nominal table (solved for five) does not apply, so each solve starts
+  // from the wave and takes ~100 ms (from the table, forward 1.5 from straight takes a few ms,
+  // within even the smallest time limit).
+  o.config_path =
+      write_config("robot.yaml", "solver:\n  time_limit_s: 0.01\ngait:\n  harmonics: 6\n");
   const RunRecord r = run(o, {"forward:3.0"});
   const auto periods = r.of("period");
   ASSERT_FALSE(periods.empty());

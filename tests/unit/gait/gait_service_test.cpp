@@ -148,7 +148,7 @@ TEST(GaitService, StarvedSolverFallsBackToTheWaveAndSaysWhy) {
   auto s = service(o);
   // A bent start: the nominal table (nominal_gaits.h) does not apply, and a solve from the
   // wave takes ~100 ms (from the table, forward 1.0 from straight takes a few).
-  const Eigen::Vector4d bent(0.3, -0.3, 0.3, -0.3);
+  const Eigen::Vector4d bent(0.4, -0.4, 0.4, -0.4);
   const GaitQuery q = forward(start(0, 0, 0, Eigen::Vector3d::Zero(), bent), 1.0);
   const GaitPlan p = s->take(s->submit(q));
   EXPECT_EQ(p.source, GaitSource::kWave);

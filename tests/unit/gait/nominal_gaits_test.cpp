@@ -136,9 +136,9 @@ TEST(NominalGaits, TableAppliesOnlyWhereItWasSolved) {
   EXPECT_TRUE(nominal_warm_start(kReel, kBasis, 1, Primitive::kForward, z0, t));
   // A bent start shape.
   Eigen::VectorXd bent = z0;
-  bent[si::kR + 1] = 0.2;
+  bent[si::kR + 1] = 0.4;
   Eigen::VectorXd bent_target = t;
-  bent_target[si::kR + 1] = 0.2;
+  bent_target[si::kR + 1] = 0.4;
   EXPECT_FALSE(nominal_warm_start(kReel, kBasis, 1, Primitive::kForward, bent, bent_target));
   // Another model, basis, period or number of periods.
   model::EelParameters other = kReel;
