@@ -418,6 +418,14 @@ void run_bench(bool as_json, int repeats) {
 // configuration (planning model, period, harmonics, joint limits, tolerance) and prints each
 // entry; with --cpp writes the table's source (runtime/gait/nominal_gaits_table.inc).
 void run_nominal(const std::string& cpp_path) {
+  // The file is opened first: a path that cannot be written fails before seconds of solving.
+  std::ofstream file;
+  if (!cpp_path.empty()) {
+    file.open(cpp_path);
+    if (!file)
+      throw std::runtime_error(
+          fmt::format("--cpp {}: cannot write: {}", cpp_path, std::strerror(errno)));
+  }
   const config::RobotConfig c = config::default_robot_config();
   model::EelParameters planning = c.model;
   planning.drag = model::DragLaw::kLinear;
@@ -448,10 +456,9 @@ void run_nominal(const std::string& cpp_path) {
       src += fmt::format("{}{:.17g}", i == 0 ? "" : (i % 4 == 0 ? ",\n  " : ", "), e.alpha[i]);
     src += "}},\n";
   }
-  std::ofstream file(cpp_path);
-  if (!file) throw std::runtime_error(fmt::format("gait nominal: cannot write {}", cpp_path));
   file << src;
-  if (!file) throw std::runtime_error(fmt::format("gait nominal: writing {} failed", cpp_path));
+  file.flush();
+  if (!file) throw std::runtime_error(fmt::format("--cpp {}: writing failed", cpp_path));
 }
 
 }  // namespace

@@ -95,6 +95,12 @@ set -e
 [[ $rc_broken -ne 0 ]] && grep -q "broken.json" "$tmp/broken.err" && grep -q "line" "$tmp/broken.err" \
   || fail "broken gait file: $(cat "$tmp/broken.err")"
 
+# gait nominal: a --cpp path that cannot be written fails at once, naming the option and path.
+rc_nominal=0
+"$anguilla" gait nominal --cpp "$tmp/no/such/dir/table.inc" > /dev/null 2> "$tmp/nominal.err" || rc_nominal=$?
+[[ $rc_nominal -ne 0 ]] && grep -q -- "--cpp $tmp/no/such/dir/table.inc" "$tmp/nominal.err" \
+  || fail "gait nominal, unwritable --cpp: $(cat "$tmp/nominal.err")"
+
 # gait paper and gait bench: their JSON contracts.
 "$anguilla" gait paper --json > "$tmp/paper.json" 2> /dev/null
 "$anguilla" gait bench --json --repeats 1 > "$tmp/bench.json"
