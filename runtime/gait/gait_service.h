@@ -8,7 +8,8 @@
 /// A query is one gait (one period, `SolveOptions::periods`) from a start state z0 to a pose
 /// target, in model units and the world frame (primitive.h conventions). The service solves
 /// its canonical, quantised form (gait_cache.h) with the BasisSolver, warm-started from the
-/// primitive's wave (never from another cached gait: see solve()), and checks the result against
+/// nominal table where it applies (nominal_gaits.h), else from the primitive's wave (never from
+/// another cached gait: see solve()), and checks the result against
 /// the joint limits (gait_limits.h) before handing it out.
 ///
 /// Threads: submit(), poll(), take() and fallback() may be called from any thread (the control
