@@ -11,6 +11,7 @@
 ///   q.push_back(1); q.push_back(2); q.pop_front();   // q.front() == 2, q[0] == 2
 ///   auto it = std::lower_bound(q.begin(), q.end(), 2);  // random-access iterators
 
+#include <algorithm>
 #include <cstddef>
 #include <iterator>
 #include <stdexcept>
@@ -101,11 +102,16 @@ class RingBuffer {
     return {this, at};
   }
   void clear() { head_ = size_ = 0; }
+  /// Room for at least n elements without growing (growing moves every element into a new
+  /// block: a millisecond for the estimator's 2 s history, so it reserves it up front).
+  void reserve(std::size_t n) {
+    if (n > slots_.size()) grow(n);
+  }
 
  private:
   std::size_t wrap(std::size_t i) const { return i < slots_.size() ? i : i - slots_.size(); }
-  void grow() {
-    std::vector<T> bigger(slots_.empty() ? 16 : 2 * slots_.size());
+  void grow(std::size_t at_least = 0) {
+    std::vector<T> bigger(std::max(at_least, slots_.empty() ? std::size_t{16} : 2 * slots_.size()));
     for (std::size_t i = 0; i < size_; ++i) bigger[i] = std::move((*this)[i]);
     slots_ = std::move(bigger);
     head_ = 0;

@@ -101,6 +101,8 @@ void Executor::bring_up() {
   Eigen::VectorXd z0 = Eigen::VectorXd::Zero(6 + s);
   z0.tail(s) = r;
   estimator_.reset(0.0, z0);
+  // Its whole history now, not by doubling while the loop runs (a 1.2 ms cycle, measured).
+  estimator_.reserve_history(options_.units.time_from_si(period_s_));
   z_nominal_ = z0;
   t_nominal_ = 0.0;
   timeline_ = std::make_unique<SetpointTimeline>(r, 0.0, options_.units);
@@ -145,6 +147,9 @@ void Executor::run_realtime() {
         // The cycle ended after the next SYNC was due: a missed deadline. Far behind, skip
         // the SYNCs that are past instead of bursting them.
         const auto behind = (now - next) / period;
+        if (std::getenv("ANGUILLA_DEBUG_MISSES"))
+          std::fprintf(stderr, "miss at t=%.3f: %.3f ms late, cycle cpu %.0f us\n", t_,
+                       (now - next).count() * 1e-6, cpu);
         counters_.deadline_misses += static_cast<std::uint64_t>(behind);
         next += behind * period;
       }

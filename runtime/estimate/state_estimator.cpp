@@ -342,6 +342,15 @@ void StateEstimator::prune() {
   while (!accepted_.empty() && accepted_.front().t <= base) accepted_.pop_front();
 }
 
+void StateEstimator::reserve_history(double interval) {
+  if (!(interval > 0.0) || !std::isfinite(interval))
+    throw std::invalid_argument(
+        fmt::format("state estimator: history interval {} must be finite and > 0", interval));
+  // The history spans `history` plus the step before it; a quarter more for late cycles.
+  const double steps = std::min(1e6, 1.25 * options_.history / interval + 16.0);
+  history_.reserve(static_cast<std::size_t>(steps));
+}
+
 double StateEstimator::time() const { return history_.back().after.t; }
 
 model::StateVectorXd StateEstimator::state() const {

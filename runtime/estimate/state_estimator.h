@@ -130,6 +130,10 @@ class StateEstimator {
   /// oldest stamp first.
   void submit_fix(double t_fix, const Eigen::Vector3d& pose);
 
+  /// Makes room for the history of propagate() calls `interval` [T] apart, so that the
+  /// history never grows (and moves) while the control loop runs. Throws for interval <= 0.
+  void reserve_history(double interval);
+
   double time() const;
   /// z = (g, p, r) at time().
   model::StateVectorXd state() const;

@@ -71,5 +71,21 @@ TEST(RingBuffer, ABoundedQueueStopsGrowing) {
   EXPECT_THROW(RingBuffer<int>().pop_front(), std::logic_error);
 }
 
+TEST(RingBuffer, ReserveKeepsTheContentsAndStopsGrowth) {
+  RingBuffer<int> ring;
+  for (int k = 0; k < 16; ++k) ring.push_back(k);
+  for (int k = 0; k < 10; ++k) ring.pop_front();
+  for (int k = 16; k < 24; ++k) ring.push_back(k);  // wrapped: 10..23
+  ring.reserve(1000);
+  EXPECT_GE(ring.capacity(), 1000u);
+  ASSERT_EQ(ring.size(), 14u);
+  for (std::size_t i = 0; i < ring.size(); ++i) EXPECT_EQ(ring[i], static_cast<int>(10 + i));
+  const std::size_t capacity = ring.capacity();
+  for (int k = 0; k < 900; ++k) ring.push_back(k);
+  EXPECT_EQ(ring.capacity(), capacity);
+  ring.reserve(10);  // never shrinks
+  EXPECT_EQ(ring.capacity(), capacity);
+}
+
 }  // namespace
 }  // namespace anguilla
