@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "runtime/model/field_error.h"
+#include "runtime/model/replace_file.h"
 
 extern char** environ;
 
@@ -115,12 +116,9 @@ void plot_with_script(const std::string& script_name, const std::vector<std::str
   const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (!in.good() && !in.eof())
     throw std::runtime_error(fmt::format("{} did not write its image", script_name));
-  std::ofstream out(output, std::ios::binary | std::ios::trunc);
-  if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (out) out.close();
-  if (!out)
-    throw std::runtime_error(
-        fmt::format("{} {}: cannot write the plot: {}", option, output, std::strerror(errno)));
+  // Replaced whole (model/replace_file.h): a failed copy leaves an earlier image as it was.
+  if (const std::string why = model::try_replace_file(output, bytes); !why.empty())
+    throw std::runtime_error(fmt::format("{} {}: cannot write the plot: {}", option, output, why));
 }
 
 }  // namespace anguilla::app

@@ -1,8 +1,5 @@
 #include "runtime/gait/gait_file.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -16,6 +13,7 @@
 
 #include "runtime/gait/gait_ranges.h"
 #include "runtime/model/field_error.h"
+#include "runtime/model/replace_file.h"
 
 namespace anguilla::gait {
 
@@ -299,47 +297,7 @@ void write_gait_file(const std::string& path, const GaitFile& file) {
         fmt::format("{}: not written, the gait would not read back: {}", path, e.what()));
   }
   const std::string text = j.dump(2) + "\n";
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (fs::exists(status) && !fs::is_regular_file(status)) {  // /dev/stdout, a pipe: directly
-    std::ofstream out(path);
-    if (out) out << text;
-    if (out) out.flush();
-    if (!out)
-      throw std::runtime_error(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
-    return;
-  }
-  // A regular file is replaced whole: written beside it under a hidden temporary name, then
-  // renamed over it (same folder, same file system: atomic), so a write that fails (a full
-  // disk) leaves the user's earlier file as it was, and the temporary one is removed.
-  const fs::path target(path);
-  std::string temporary =
-      (target.parent_path() / fmt::format(".{}.XXXXXX", target.filename().string())).string();
-  const int fd = ::mkstemp(temporary.data());
-  if (fd < 0)
-    throw std::runtime_error(
-        fmt::format("{}: cannot write the gait file: {}", path, std::strerror(errno)));
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, fs::exists(status) ? static_cast<mode_t>(status.permissions()) : (0666 & ~mask));
-  std::size_t done = 0;
-  int error = 0;
-  while (done < text.size() && error == 0) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      error = n < 0 ? errno : ENOSPC;
-    else
-      done += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0 && error == 0) error = errno;
-  if (error == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
-  if (error != 0) {
-    ::unlink(temporary.c_str());
-    throw std::runtime_error(
-        fmt::format("{}: write failed: {} (the file is as it was)", path, std::strerror(error)));
-  }
+  model::replace_file(path, text);  // a failed write leaves an earlier file as it was
 }
 
 }  // namespace anguilla::gait

@@ -5,9 +5,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "runtime/model/replace_file.h"
 
 namespace anguilla::mission {
 
@@ -107,11 +110,9 @@ void write_junit(std::ostream& out, const std::vector<TestFileResult>& files) {
 }
 
 void write_junit_file(const std::string& path, const std::vector<TestFileResult>& files) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  write_junit(out, files);
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
+  std::ostringstream text;
+  write_junit(text, files);
+  model::replace_file(path, text.str());  // a failed write leaves an earlier report as it was
 }
 
 }  // namespace anguilla::mission

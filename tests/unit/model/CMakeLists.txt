@@ -5,3 +5,4 @@ anguilla_add_test(model_reduced_dynamics_jacobian_test SOURCES reduced_dynamics_
 anguilla_add_test(model_field_error_test SOURCES field_error_test.cpp DEPS anguilla_model)
 anguilla_add_test(model_runge_kutta_test SOURCES runge_kutta_test.cpp DEPS anguilla_model)
 anguilla_add_test(model_number_text_test SOURCES number_text_test.cpp DEPS anguilla_model)
+anguilla_add_test(model_replace_file_test SOURCES replace_file_test.cpp DEPS anguilla_model)

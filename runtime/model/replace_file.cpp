@@ -1,0 +1,64 @@
+#include "runtime/model/replace_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace anguilla::model {
+
+namespace {
+// Writes all of `bytes` to fd; 0 or the errno of the failure (ENOSPC for a short write).
+int write_all(int fd, std::string_view bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : ENOSPC;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+}  // namespace
+
+std::string try_replace_file(const std::string& path, std::string_view bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {  // /dev/stdout, a pipe: directly
+    std::ofstream out(path, std::ios::binary);
+    if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (out) out.flush();
+    return out ? "" : std::strerror(errno);
+  }
+  const fs::path target(path);
+  std::string temporary =
+      (target.parent_path() / fmt::format(".{}.XXXXXX", target.filename().string())).string();
+  const int fd = ::mkstemp(temporary.data());
+  if (fd < 0) return std::strerror(errno);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, fs::exists(status) ? static_cast<mode_t>(status.permissions()) : (0666 & ~mask));
+  int error = write_all(fd, bytes);
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
+  if (error == 0) return "";
+  ::unlink(temporary.c_str());
+  return fmt::format("{}{}", std::strerror(error),
+                     fs::exists(status) ? " (the file is as it was)" : "");
+}
+
+void replace_file(const std::string& path, std::string_view bytes) {
+  const std::string why = try_replace_file(path, bytes);
+  if (!why.empty()) throw std::runtime_error(fmt::format("{}: write failed: {}", path, why));
+}
+
+}  // namespace anguilla::model
