@@ -111,55 +111,56 @@ std::uint64_t parse_unsigned(std::string_view option, std::string_view text) {
   return value;
 }
 
-CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double* target, double lo,
-                             double hi, const std::string& help) {
+namespace {
+// An option whose text goes through parse(option name, text) into *target, with its range in
+// the help: the one shape of every numeric option.
+template <typename T, typename Parse>
+CLI::Option* add_parsed_option(CLI::App* cmd, const std::string& name, T* target, Parse parse,
+                               double lo, double hi, const std::string& help, const char* type) {
   return cmd
       ->add_option_function<std::string>(
           name,
-          [name = display_name(name), target, lo, hi](const std::string& text) {
-            *target = parse_real(name, text, lo, hi);
+          [name = display_name(name), target, parse](const std::string& text) {
+            *target = parse(name, text);
           },
           range_help(help, lo, hi))
-      ->type_name("FLOAT")
+      ->type_name(type);
+}
+}  // namespace
+
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double* target, double lo,
+                             double hi, const std::string& help) {
+  const auto parse = [lo, hi](const std::string& n, const std::string& t) {
+    return parse_real(n, t, lo, hi);
+  };
+  return add_parsed_option(cmd, name, target, parse, lo, hi, help, "FLOAT")
       ->default_str(model::compact(*target));
 }
 
 CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, std::optional<double>* target,
                              double lo, double hi, const std::string& help) {
-  return cmd
-      ->add_option_function<std::string>(
-          name,
-          [name = display_name(name), target, lo, hi](const std::string& text) {
-            *target = parse_real(name, text, lo, hi);
-          },
-          range_help(help, lo, hi))
-      ->type_name("FLOAT");
+  const auto parse = [lo, hi](const std::string& n, const std::string& t) {
+    return parse_real(n, t, lo, hi);
+  };
+  return add_parsed_option(cmd, name, target, parse, lo, hi, help, "FLOAT");
 }
 
 CLI::Option* add_integer_option(CLI::App* cmd, const std::string& name, int* target, int lo, int hi,
                                 const std::string& help) {
-  return cmd
-      ->add_option_function<std::string>(
-          name,
-          [name = display_name(name), target, lo, hi](const std::string& text) {
-            *target = static_cast<int>(parse_integer(name, text, lo, hi));
-          },
-          range_help(help, lo, hi))
-      ->type_name("INT")
+  const auto parse = [lo, hi](const std::string& n, const std::string& t) {
+    return static_cast<int>(parse_integer(n, t, lo, hi));
+  };
+  return add_parsed_option(cmd, name, target, parse, lo, hi, help, "INT")
       ->default_str(std::to_string(*target));
 }
 
 CLI::Option* add_integer_list_option(CLI::App* cmd, const std::string& name,
                                      std::vector<int>* target, int lo, int hi,
                                      const std::string& help) {
-  return cmd
-      ->add_option_function<std::string>(
-          name,
-          [name = display_name(name), target, lo, hi](const std::string& text) {
-            *target = parse_integer_list(name, text, lo, hi);
-          },
-          range_help(help, lo, hi))
-      ->type_name("INT,...")
+  const auto parse = [lo, hi](const std::string& n, const std::string& t) {
+    return parse_integer_list(n, t, lo, hi);
+  };
+  return add_parsed_option(cmd, name, target, parse, lo, hi, help, "INT,...")
       ->default_str(fmt::format("{}", fmt::join(*target, ",")));
 }
 

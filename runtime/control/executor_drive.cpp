@@ -165,14 +165,8 @@ void Executor::advance_drive(Active& a) {
   if (!a.ticket && a.started > a.first_period && t_ >= a.replan_at && !command.zero() &&
       (joints_.stepped() || planning_time || a.next_boundary - t_ > options_.drive_resubmit_lead))
     schedule_drive_period(a, command, seq);
-  a.completed = static_cast<int>(
-      std::count_if(a.period_ends.begin(), a.period_ends.end(), [&](double e) { return e <= t_; }));
   {
-    const double in_period =
-        a.started > a.completed
-            ? std::clamp((t_ - (a.period_ends[a.completed] - gait_period_s_)) / gait_period_s_, 0.0,
-                         1.0)
-            : 0.0;
+    const double in_period = count_completed_periods(a);
     std::lock_guard lock(mutex_);
     status_.progress = in_period;
   }

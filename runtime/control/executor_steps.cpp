@@ -127,6 +127,14 @@ void Executor::feed_tracker() {
   }
 }
 
+double Executor::count_completed_periods(Active& a) const {
+  a.completed = static_cast<int>(
+      std::count_if(a.period_ends.begin(), a.period_ends.end(), [&](double e) { return e <= t_; }));
+  if (a.started <= a.completed) return 0.0;
+  return std::clamp((t_ - (a.period_ends[a.completed] - gait_period_s_)) / gait_period_s_, 0.0,
+                    1.0);
+}
+
 void Executor::take_requests() {
   std::pair<std::uint64_t, StepRequest> next;
   {
@@ -303,14 +311,8 @@ void Executor::advance(Active& a) {
   }
   if (!a.ticket && a.started < a.periods && a.started > a.completed && t_ >= a.replan_at)
     schedule_period(a);
-  a.completed = static_cast<int>(
-      std::count_if(a.period_ends.begin(), a.period_ends.end(), [&](double e) { return e <= t_; }));
   {
-    const double in_period =
-        a.started > a.completed
-            ? std::clamp((t_ - (a.period_ends[a.completed] - gait_period_s_)) / gait_period_s_, 0.0,
-                         1.0)
-            : 0.0;
+    const double in_period = count_completed_periods(a);
     std::lock_guard lock(mutex_);
     status_.progress = std::clamp((a.completed + in_period) / a.periods, 0.0, 1.0);
   }

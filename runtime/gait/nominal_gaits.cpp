@@ -111,21 +111,33 @@ std::optional<Eigen::VectorXd> nominal_warm_start(const model::EelParameters& pa
   return Eigen::VectorXd((1.0 - t) * below->alpha + t * above->alpha);
 }
 
+const NominalGait* nominal_entry(Primitive primitive, double amount) {
+  for (const NominalGait& e : nominal_table())
+    if (e.primitive == primitive && e.amount == amount) return &e;
+  return nullptr;
+}
+
+PrimitiveRequest nominal_request(const model::EelParameters& params, const FourierBasis& basis,
+                                 Primitive primitive, double amount) {
+  PrimitiveRequest request;
+  request.primitive = primitive;
+  if (primitive == Primitive::kTurn)
+    request.angle = amount;
+  else
+    request.distance = amount;
+  request.harmonics = basis.harmonics();
+  request.period = basis.period();
+  request.z0 = rest_state(params, Eigen::VectorXd::Zero(params.shape_dim()));
+  return request;
+}
+
 std::vector<NominalGait> solve_nominal_table(
     const model::EelParameters& params, const FourierBasis& basis, const SolveOptions& options,
     const std::function<void(const NominalGait&, const SolveReport&)>& progress) {
   std::vector<NominalGait> table;
   auto solve = [&](Primitive primitive, double amount, const Eigen::VectorXd* from) {
-    PrimitiveRequest request;
-    request.primitive = primitive;
-    if (primitive == Primitive::kTurn)
-      request.angle = amount;
-    else
-      request.distance = amount;
-    request.harmonics = basis.harmonics();
-    request.period = basis.period();
-    request.z0 = rest_state(params, Eigen::VectorXd::Zero(params.shape_dim()));
-    const PrimitiveProblem p = make_primitive_problem(params, request);
+    const PrimitiveProblem p =
+        make_primitive_problem(params, nominal_request(params, basis, primitive, amount));
     SolveOptions o = options;
     o.periods = 1;
     o.weights = p.weights;

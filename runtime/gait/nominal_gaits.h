@@ -31,6 +31,7 @@
 
 #include "runtime/gait/basis_solver.h"
 #include "runtime/gait/fourier_basis.h"
+#include "runtime/gait/primitive.h"
 #include "runtime/gait/travelling_wave.h"
 #include "runtime/model/eel_parameters.h"
 
@@ -49,6 +50,12 @@ std::vector<double> nominal_amounts(Primitive primitive);
 
 /// The shipped table (nominal_gaits_table.inc).
 const std::vector<NominalGait>& nominal_table();
+/// Its entry for (primitive, amount), or nullptr.
+const NominalGait* nominal_entry(Primitive primitive, double amount);
+/// The request a table entry is solved for: `amount` of `primitive` in one period of `basis`
+/// from a straight body at rest.
+PrimitiveRequest nominal_request(const model::EelParameters& params, const FourierBasis& basis,
+                                 Primitive primitive, double amount);
 
 /// True if the shipped table was solved for this model, basis and number of periods.
 bool nominal_table_applies(const model::EelParameters& params, const FourierBasis& basis,

@@ -68,18 +68,11 @@ TEST(NominalGaits, ShippedEntriesAreTheSolversOwn) {
   for (const auto& [primitive, amount] :
        {std::pair{Primitive::kForward, 1.0}, std::pair{Primitive::kTurn, -0.5},
         std::pair{Primitive::kParallel, 0.25}}) {
-    const NominalGait* shipped = nullptr;
-    for (const NominalGait& e : nominal_table())
-      if (e.primitive == primitive && e.amount == amount) shipped = &e;
+    const NominalGait* shipped = nominal_entry(primitive, amount);
     ASSERT_NE(shipped, nullptr);
-    PrimitiveRequest request;
-    request.primitive = primitive;
-    if (primitive == Primitive::kTurn)
-      request.angle = amount;
-    else
-      request.distance = amount;
-    request.z0 = straight_rest();
-    const PrimitiveProblem p = make_primitive_problem(kReel, request);
+    const PrimitiveProblem p =
+        make_primitive_problem(kReel, nominal_request(kReel, kBasis, primitive, amount));
+    ASSERT_LT((p.z0 - straight_rest()).norm(), 1e-15) << "from a straight body at rest";
     SolveOptions o = options;
     o.weights = p.weights;
     const SolveReport r = BasisSolver(kReel, kBasis, o).solve(p.z0, p.z_target, p.wave.gait.alpha);
@@ -102,8 +95,7 @@ TEST(NominalGaits, WarmStartInterpolatesBetweenTheEntriesAroundTheTarget) {
     return t;
   };
   auto entry = [](Primitive p, double amount) {
-    for (const NominalGait& e : nominal_table())
-      if (e.primitive == p && e.amount == amount) return e.alpha;
+    if (const NominalGait* e = nominal_entry(p, amount)) return e->alpha;
     ADD_FAILURE() << "no entry " << amount;
     return Eigen::VectorXd();
   };
