@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/file_size_limit.h"
+
 namespace anguilla::gait {
 namespace {
 
@@ -61,20 +63,14 @@ TEST(GaitFile, AFailedWriteLeavesTheEarlierFile) {
   const fs::path path = dir / "g.json";
   std::ofstream(path) << "keep";
   fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
-  rlimit saved{};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
-  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
-  rlimit small = saved;
-  small.rlim_cur = 100;  // a gait file has a few KB
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
   std::string error;
-  try {
-    write_gait_file(path.string(), sample());
-  } catch (const std::runtime_error& e) {
-    error = e.what();
-  }
-  setrlimit(RLIMIT_FSIZE, &saved);
-  std::signal(SIGXFSZ, old_handler);
+  testing::with_file_size_limit(100, [&] {  // a gait file has a few KB
+    try {
+      write_gait_file(path.string(), sample());
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+  });
   EXPECT_EQ(error, path.string() + ": write failed: File too large (the file is as it was)");
   std::ifstream in(path);
   std::string kept;

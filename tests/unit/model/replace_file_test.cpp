@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/file_size_limit.h"
+
 namespace anguilla::model {
 namespace {
 
@@ -45,15 +47,9 @@ TEST_F(ReplaceFile, AFailedWriteKeepsTheEarlierFile) {
   const fs::path path = dir_ / "report.xml";
   std::ofstream(path) << "earlier";
   fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
-  rlimit saved{};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
-  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
-  rlimit small = saved;
-  small.rlim_cur = 100;
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
-  const std::string why = try_replace_file(path.string(), std::string(1000, 'x'));
-  setrlimit(RLIMIT_FSIZE, &saved);
-  std::signal(SIGXFSZ, old_handler);
+  std::string why;
+  testing::with_file_size_limit(
+      100, [&] { why = try_replace_file(path.string(), std::string(1000, 'x')); });
   EXPECT_EQ(why, "File too large (the file is as it was)");
   EXPECT_EQ(read(path), "earlier");
   EXPECT_EQ(entries(), 1u) << "no temporary file left";
