@@ -123,10 +123,11 @@ void check_consistency(RobotConfig& c, const ParseState& s) {
                            "servo (lower the bandwidth or the servo period)",
                            w_dt));
   const double body_steps = c.sim.physics_period_s / c.sim.servo_period_s;
-  if (!(std::abs(body_steps - std::round(body_steps)) <= 1e-9 * body_steps && body_steps >= 0.5))
+  if (!(std::abs(body_steps - std::round(body_steps)) <= 1e-9 * body_steps && body_steps >= 0.5 &&
+        body_steps <= 1000.5))
     check.fail({"sim.physics_period_s", "sim.servo_period_s"},
-               fmt::format("physics period {:g} s must be a whole multiple of the servo period "
-                           "{:g} s",
+               fmt::format("physics period {:g} s must be a whole multiple (1 to 1000 times) of "
+                           "the servo period {:g} s",
                            c.sim.physics_period_s, c.sim.servo_period_s));
   if (!(c.dds.state_rate_hz <= c.control_rate_hz))
     check.fail({"dds.state_rate_hz", "control.rate_hz"},

@@ -147,9 +147,6 @@ void Executor::run_realtime() {
         // The cycle ended after the next SYNC was due: a missed deadline. Far behind, skip
         // the SYNCs that are past instead of bursting them.
         const auto behind = (now - next) / period;
-        if (std::getenv("ANGUILLA_DEBUG_MISSES"))
-          std::fprintf(stderr, "miss at t=%.3f: %.3f ms late, cycle cpu %.0f us\n", t_,
-                       (now - next).count() * 1e-6, cpu);
         counters_.deadline_misses += static_cast<std::uint64_t>(behind);
         next += behind * period;
       }
