@@ -47,7 +47,9 @@ only_x "$work/eel2_pose.recv" -2.5 || fail "echo --name eel2 pose saw another ro
 only_x "$work/eel_state.recv" 1.5 || fail "echo state (default name eel) saw eel2's samples"
 echo "ok: eel2/state, /eel2/state, rt/eel2/state name eel2's topic; the default name is eel's"
 
-"$ANGUILLA" echo tf --json --count 60 --timeout 10 >"$work/tf.recv" || fail "echo tf received too little"
+# 600 samples (3 s of both robots at 100 Hz each): longer than the two writers' discovery
+# can lag one another on a loaded host (60, 0.3 s, once held only the first robot's).
+"$ANGUILLA" echo tf --json --count 600 --timeout 10 >"$work/tf.recv" || fail "echo tf received too little"
 "$PY" - "$work/tf.recv" <<'PYEOF' || fail "rt/tf does not carry both robots' transforms"
 import json, sys
 seen = {}
