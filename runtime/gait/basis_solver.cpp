@@ -26,16 +26,25 @@ double seconds_since(Clock::time_point start) {
 }
 
 // Residuals [alpha; sqrt(gamma) W (z(nT) - z_f)], one parameter block alpha.
+//
+// With refresh_every > 1 the end state's Jacobian is integrated only every refresh_every-th
+// time Ceres asks for it, and after a rejected step (two or more trial evaluations since the
+// last request: the model predicted badly); in between it is Broyden's rank-one update
+// J += (dz - J s) s^T / s^T s from the accepted step s and the end state's change dz, which
+// the trial evaluation has already integrated (SolveOptions::steer_jacobian_refresh).
 class PenaltyCost final : public ceres::CostFunction {
  public:
-  /// `history` (optional) receives every Jacobian evaluated (the SQP finish's BFGS warm start).
+  /// `history` (optional) receives every Jacobian integrated (the SQP finish's BFGS warm
+  /// start; Broyden's updates carry no curvature across the step, so they are left out).
   PenaltyCost(GaitFlow* flow, const Eigen::VectorXd& z0, const Eigen::VectorXd& target,
-              const Eigen::VectorXd& weights, double gamma, std::vector<JacobianSample>* history)
+              const Eigen::VectorXd& weights, double gamma, std::vector<JacobianSample>* history,
+              int refresh_every)
       : flow_(flow),
         z0_(z0),
         target_(target),
         scaled_weights_(std::sqrt(gamma) * weights),
-        history_(history) {
+        history_(history),
+        refresh_every_(refresh_every) {
     set_num_residuals(flow->alpha_dim() + flow->state_dim());
     mutable_parameter_block_sizes()->push_back(flow->alpha_dim());
   }
@@ -49,10 +58,30 @@ class PenaltyCost final : public ceres::CostFunction {
     const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
     try {
       if (want_jacobian) {
-        flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
-        if (history_ && end.allFinite()) history_->push_back({alpha, jacobian_});
+        const bool fresh = refresh_every_ <= 1 || last_alpha_.size() == 0 ||
+                           since_fresh_ + 1 >= refresh_every_ || candidates_ > 1;
+        candidates_ = 0;
+        if (fresh) {
+          flow_->end_state_and_jacobian(alpha, z0_, &end, &jacobian_);
+          if (history_ && end.allFinite()) history_->push_back({alpha, jacobian_});
+          since_fresh_ = 0;
+        } else {
+          end = candidate_alpha_.size() == na && candidate_alpha_ == alpha
+                    ? candidate_end_
+                    : flow_->end_state(alpha, z0_);
+          const Eigen::VectorXd s = alpha - last_alpha_;
+          const double ss = s.squaredNorm();
+          if (ss > 0.0 && end.allFinite())
+            jacobian_ += ((end - last_end_) - jacobian_ * s) * (s.transpose() / ss);
+          ++since_fresh_;
+        }
+        last_alpha_ = alpha;
+        last_end_ = end;
       } else {
         end = flow_->end_state(alpha, z0_);
+        ++candidates_;
+        candidate_alpha_ = alpha;
+        candidate_end_ = end;
       }
     } catch (const TimeLimitReached&) {
       return false;  // the iteration callback ends the stage
@@ -76,6 +105,10 @@ class PenaltyCost final : public ceres::CostFunction {
   Eigen::VectorXd z0_, target_, scaled_weights_;
   std::vector<JacobianSample>* history_;
   mutable Eigen::MatrixXd jacobian_;
+  mutable Eigen::VectorXd last_alpha_, last_end_;
+  mutable Eigen::VectorXd candidate_alpha_, candidate_end_;
+  mutable int since_fresh_ = 0, candidates_ = 0;
+  int refresh_every_;
 };
 
 // Hinge residuals sqrt(w) max(0, excess) of the sampled joint limits (shape_limits.h): linear
@@ -218,6 +251,7 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
   check_range("gamma_factor", options_.gamma_factor, 1.0 + 1e-9, 1e6);
   check_range("steer_function_tolerance", options_.steer_function_tolerance, 1e-16, 1.0);
   check_range("steer_max_iterations", options_.steer_max_iterations, 0, 10'000);
+  check_range("steer_jacobian_refresh", options_.steer_jacobian_refresh, 1, 1'000);
   check_range("steer_error", options_.steer_error, 0.0, 1e6);
   if (options_.sqp_finish_gamma > options_.gamma_max)
     throw FieldError("sqp_finish_gamma",
@@ -225,7 +259,7 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
                                  options_.sqp_finish_gamma, options_.gamma_max));
 }
 
-void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
+void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer, int jacobian_refresh,
                                     const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                                     Clock::time_point start, const ProgressFn& progress,
                                     SolveReport* report) {
@@ -235,7 +269,8 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   problem.AddResidualBlock(new PenaltyCost(&flow, z0, z_target, options_.weights, gamma,
-                                           &flow == &coarse_flow_ ? &history_ : nullptr),
+                                           &flow == &coarse_flow_ ? &history_ : nullptr,
+                                           jacobian_refresh),
                            nullptr, alpha.data());
   if (!limit_rows_.empty())
     problem.AddResidualBlock(
@@ -249,6 +284,7 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer,
   so.parameter_tolerance = 1e-12;
   so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
   so.logging_type = ceres::SILENT;
+
   so.update_state_every_iteration = true;
   int stage_iterations = 0;
   ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start,
@@ -378,6 +414,7 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
                                const Eigen::VectorXd& alpha0,
                                const std::function<void(const SolveProgress&)>& progress) {
   const auto start = options_.clock_start.value_or(Clock::now());
+  const GaitFlow::Counts model_before = flow_.counts(), coarse_before = coarse_flow_.counts();
   const int n = params_.state_dim();
   const int na = flow_.alpha_dim();
   const int s = params_.shape_dim();
@@ -452,14 +489,29 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
        gamma *= options_.gamma_factor) {
     if (gamma > options_.gamma_initial) add_violated_rows();
     const bool coarse = sqp && !tried_sqp;
-    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse, z0, z_target, start, progress,
-                      &report);
+    const int refresh = coarse ? options_.steer_jacobian_refresh : 1;
+    const SolveReport before_steering = report;
+    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse, refresh, z0, z_target, start,
+                      progress, &report);
+    // Broyden's Jacobians did not steer (the stage ended far from the target or outside the
+    // joint limits): again from the start, with integrated ones, as if they had never been
+    // tried (SolveOptions::steer_jacobian_refresh).
+    if (coarse && refresh > 1 && !out_of_time() &&
+        (report.terminal_error > options_.steer_error || report.limit_excess > 0.0)) {
+      const int iterations = report.iterations;
+      std::vector<SolveStage> stages = report.stages;
+      report = before_steering;
+      report.iterations = iterations;
+      report.stages = std::move(stages);
+      history_.clear();
+      run_penalty_stage(coarse_flow_, gamma, coarse, 1, z0, z_target, start, progress, &report);
+    }
     // A short steering stage that ends far from the target (the SQP finish may then fall into
     // a poor basin: turns from a moving start did) or outside the joint limits (which the
     // finish keeps no rows for) goes on to a full stage.
     if (coarse && !out_of_time() &&
         (report.terminal_error > options_.steer_error || report.limit_excess > 0.0))
-      run_penalty_stage(coarse_flow_, gamma, false, z0, z_target, start, progress, &report);
+      run_penalty_stage(coarse_flow_, gamma, false, 1, z0, z_target, start, progress, &report);
     if ((report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0) ||
         out_of_time())
       break;
@@ -469,6 +521,11 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     }
   }
   report.time_s = seconds_since(start);
+  auto work_since = [](const GaitFlow::Counts& now, const GaitFlow::Counts& before) {
+    return GaitFlow::Counts{now.end_states - before.end_states, now.jacobians - before.jacobians};
+  };
+  report.model_work = work_since(flow_.counts(), model_before);
+  report.coarse_work = work_since(coarse_flow_.counts(), coarse_before);
   // The model's own error at the gait (SolveReport::model_error): a gait fast enough to outrun
   // the steps (the integration then leaves the exact solution, and a solver may exploit
   // that) is caught here, not reported as reached.

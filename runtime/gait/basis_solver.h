@@ -80,6 +80,17 @@ struct SolveOptions {
   double steer_function_tolerance = 1e-3;
   int steer_max_iterations = 15;
   double steer_error = 1e-2;
+  /// In that steering stage, the end state's Jacobian is integrated afresh only every
+  /// `steer_jacobian_refresh`-th Levenberg-Marquardt step and after a rejected one; the steps
+  /// in between update it by Broyden's rank-one formula from the step and the end state's
+  /// change (one integration, not a Jacobian's). 1: every Jacobian integrated. A stage that
+  /// ends further than `steer_error` from the target or outside the joint limits did not
+  /// steer, and runs again from its start with integrated Jacobians (so the solve then goes
+  /// the way it went without Broyden: the hard, path-dependent ones, such as the limited
+  /// solves of tests/unit/gait/basis_solver_limits_test, lost their way otherwise). Measured
+  /// (tests/benchmarks/gait_benchmark.cpp, README "Speed"): the paper forward solve needs 12
+  /// Jacobians instead of 19.
+  int steer_jacobian_refresh = 4;
   /// Ceres' relative cost-change stop per stage. Gauss-Newton converges only linearly here
   /// (it ignores the end state's curvature times the multipliers), so a tight value costs many
   /// iterations for J digits nobody uses; 1e-6 leaves J within ~2e-6 relative of 1e-12's.
@@ -141,6 +152,10 @@ struct SolveReport {
   /// rad/T^2; only with SolveOptions::limits).
   double limit_excess = 0.0;
   std::vector<SolveStage> stages;
+  /// The work done, in integrations and Jacobians of the model and of the coarse model
+  /// (SolveOptions::coarse_steps_per_period): a solve's cost that a loaded machine does not
+  /// blur. model_error's one integration at half (or twice) the steps is not counted.
+  GaitFlow::Counts model_work, coarse_work;
 };
 
 class BasisSolver {
@@ -168,9 +183,11 @@ class BasisSolver {
   static Eigen::VectorXd state_error(const Eigen::VectorXd& z, const Eigen::VectorXd& z_target);
 
  private:
-  void run_penalty_stage(GaitFlow& flow, double gamma, bool steer, const Eigen::VectorXd& z0,
-                         const Eigen::VectorXd& z_target, Clock::time_point start,
-                         const ProgressFn& progress, SolveReport* report);
+  /// `jacobian_refresh`: PenaltyCost's (1: every Jacobian integrated).
+  void run_penalty_stage(GaitFlow& flow, double gamma, bool steer, int jacobian_refresh,
+                         const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
+                         Clock::time_point start, const ProgressFn& progress,
+                         SolveReport* report);
   bool sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
                   Clock::time_point start, const ProgressFn& progress, SolveReport* report);
   /// Sets report's alpha-dependent fields (end state, errors, J) for alpha on the fine model

@@ -46,6 +46,7 @@ void GaitFlow::check_sizes(const Eigen::VectorXd& alpha, const Eigen::VectorXd& 
 
 Eigen::VectorXd GaitFlow::end_state(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0) const {
   check_sizes(alpha, z0);
+  end_states_.add();
   const int m = basis_.per_joint();
   Vec z = z0;
   std::array<Vec, model::kMaxRkStages> k;
@@ -70,6 +71,7 @@ Eigen::VectorXd GaitFlow::end_state(const Eigen::VectorXd& alpha, const Eigen::V
 void GaitFlow::end_state_and_jacobian(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0,
                                       Eigen::VectorXd* end, Eigen::MatrixXd* jacobian) {
   check_sizes(alpha, z0);
+  jacobians_.add();
   const int n = state_dim();
   const int na = alpha_dim();
   const int m = basis_.per_joint();

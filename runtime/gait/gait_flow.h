@@ -15,6 +15,7 @@
 /// nothing.
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <stdexcept>
@@ -57,6 +58,17 @@ class GaitFlow {
   int steps_per_period() const { return steps_; }
   model::Integrator integrator() const { return method_.integrator; }
 
+  /// Evaluations since construction: end_state calls and end_state_and_jacobian calls (a
+  /// solve's cost in units that a loaded machine does not blur; SolveReport reports them).
+  struct Counts {
+    long end_states = 0;
+    long jacobians = 0;
+  };
+  Counts counts() const {
+    return {end_states_.value.load(std::memory_order_relaxed),
+            jacobians_.value.load(std::memory_order_relaxed)};
+  }
+
   /// z(n T) from z0 under alpha.
   Eigen::VectorXd end_state(const Eigen::VectorXd& alpha, const Eigen::VectorXd& z0) const;
 
@@ -82,6 +94,18 @@ class GaitFlow {
   double h_;
   std::vector<double> basis_table_;
   std::optional<std::chrono::steady_clock::time_point> deadline_;
+  // A counter that copies (end_state is const and may run on several threads at once).
+  struct Counter {
+    std::atomic<long> value{0};
+    Counter() = default;
+    Counter(const Counter& other) : value(other.value.load(std::memory_order_relaxed)) {}
+    Counter& operator=(const Counter& other) {
+      value.store(other.value.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      return *this;
+    }
+    void add() { value.fetch_add(1, std::memory_order_relaxed); }
+  };
+  mutable Counter end_states_, jacobians_;
   // Work buffers of end_state_and_jacobian (states are fixed-capacity: on the stack).
   using PoseMomentumRows = Eigen::Matrix<double, 6, Eigen::Dynamic>;  // rows of g and p
   Eigen::MatrixXd jz_, ju_;

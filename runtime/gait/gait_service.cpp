@@ -17,8 +17,9 @@ namespace si = model::state_index;
 namespace {
 
 // Version 2: rk8 flows exact to ~1e-8, the forward wave's lag pi/3, the two-model SQP finish.
-// Version 3: warm starts from the nominal table (nominal_gaits.h).
-constexpr int kNumericsVersion = 3;
+// Version 3: warm starts from the nominal table (nominal_gaits.h). Version 4: the steering
+// stage's Broyden Jacobians, the faster model Jacobian.
+constexpr int kNumericsVersion = 4;
 
 std::string cache_context(const model::EelParameters& params, const FourierBasis& basis,
                           const SolveOptions& options, const model::JointLimits& limits,

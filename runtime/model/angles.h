@@ -7,6 +7,7 @@
 ///
 /// Example:
 ///   double e = wrap_angle(theta_fix - theta_est);   // in (-pi, pi]
+///   double s, c; sin_cos(theta, &s, &c);            // one call for both
 
 #include <cmath>
 #include <numbers>
@@ -21,5 +22,17 @@ inline double wrap_angle(double a) {
   if (a > std::numbers::pi) a -= kTwoPi;
   return a;
 }
+
+/// sin x and cos x. Generic scalars (ceres::Jet) take the two functions; doubles one
+/// sincos call, which the compiler does not make of sin and cos by itself (they may set
+/// errno): the model's link trigonometry was a quarter of a solve's time.
+template <typename T>
+void sin_cos(const T& x, T* s, T* c) {
+  using std::cos;
+  using std::sin;
+  *s = sin(x);
+  *c = cos(x);
+}
+inline void sin_cos(double x, double* s, double* c) { __builtin_sincos(x, s, c); }
 
 }  // namespace anguilla::model

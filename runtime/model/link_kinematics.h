@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "runtime/model/angles.h"
 #include "runtime/model/eel_parameters.h"
 
 namespace anguilla::model {
@@ -46,8 +47,6 @@ struct LinkShapeVelocities {
 /// Link poses in the body frame for joint angles r (length n - 1).
 template <typename T>
 LinkPoses<T> link_poses_in_body_frame(const EelParameters& params, const T* r) {
-  using std::cos;
-  using std::sin;
   const int n = params.n_links;
   const int b = params.body();
   const double d = params.half_length;
@@ -60,15 +59,13 @@ LinkPoses<T> link_poses_in_body_frame(const EelParameters& params, const T* r) {
   p.cy[b] = T(0.0);
   for (int i = b + 1; i < n; ++i) {
     p.beta[i] = p.beta[i - 1] + r[joint_of_link(i, b)];
-    p.cos_beta[i] = cos(p.beta[i]);
-    p.sin_beta[i] = sin(p.beta[i]);
+    sin_cos(p.beta[i], &p.sin_beta[i], &p.cos_beta[i]);
     p.cx[i] = p.cx[i - 1] + d * (p.cos_beta[i - 1] + p.cos_beta[i]);
     p.cy[i] = p.cy[i - 1] + d * (p.sin_beta[i - 1] + p.sin_beta[i]);
   }
   for (int i = b - 1; i >= 0; --i) {
     p.beta[i] = p.beta[i + 1] + r[joint_of_link(i, b)];
-    p.cos_beta[i] = cos(p.beta[i]);
-    p.sin_beta[i] = sin(p.beta[i]);
+    sin_cos(p.beta[i], &p.sin_beta[i], &p.cos_beta[i]);
     p.cx[i] = p.cx[i + 1] - d * (p.cos_beta[i + 1] + p.cos_beta[i]);
     p.cy[i] = p.cy[i + 1] - d * (p.sin_beta[i + 1] + p.sin_beta[i]);
   }

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "runtime/model/angles.h"
 #include "runtime/model/eel_parameters.h"
 #include "runtime/model/link_kinematics.h"
 
@@ -198,11 +199,9 @@ template <typename T>
 void assemble_state_derivative(int shape_dim, const T& theta, const Eigen::Matrix<T, 3, 1>& xi,
                                const Eigen::Matrix<T, 3, 1>& p,
                                const Eigen::Matrix<T, 3, 1>& wrench, const T* u, T* zdot) {
-  using std::cos;
-  using std::sin;
   namespace si = state_index;
-  const T ct = cos(theta);
-  const T st = sin(theta);
+  T ct, st;
+  sin_cos(theta, &st, &ct);
   zdot[si::kX] = ct * xi[0] - st * xi[1];
   zdot[si::kY] = st * xi[0] + ct * xi[1];
   zdot[si::kTheta] = xi[2];
@@ -252,11 +251,9 @@ Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLinks + 5, kMaxLinks - 1
 /// about the world origin. Conserved when there is no drag.
 template <typename T>
 Eigen::Matrix<T, 3, 1> world_momentum(const T* z) {
-  using std::cos;
-  using std::sin;
   namespace si = state_index;
-  const T ct = cos(z[si::kTheta]);
-  const T st = sin(z[si::kTheta]);
+  T ct, st;
+  sin_cos(z[si::kTheta], &st, &ct);
   const T px = ct * z[si::kP] - st * z[si::kP + 1];
   const T py = st * z[si::kP] + ct * z[si::kP + 1];
   Eigen::Matrix<T, 3, 1> w;

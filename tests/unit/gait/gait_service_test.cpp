@@ -192,9 +192,14 @@ TEST(GaitService, FallbackPrefersTheNearestCachedGait) {
     EXPECT_EQ(turn.source, GaitSource::kWave);
     EXPECT_TRUE(contains(turn.note, "turn wave")) << turn.note;
   }
-  // A starved service over the same folder (the time limit is not part of the context).
+  // A starved service over the same folder (neither the time limit nor the iteration caps are
+  // part of the context). Starved by iterations, not only by time: a solve from the nominal
+  // table can finish inside the smallest time limit on a fast, idle machine.
   SolveOptions o;
-  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h); a solve takes ~100 ms
+  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h)
+  o.steer_max_iterations = 0;
+  o.max_iterations_per_stage = 0;
+  o.sqp.max_iterations = 0;
   auto s = service(o, reel_limits(), {}, cache);
   EXPECT_EQ(s->cache().size(), 1u);
   const GaitPlan p = s->take(s->submit(forward(start(0, 0, 0), 0.9)));
@@ -222,7 +227,7 @@ TEST(GaitService, CacheFilesFromAnEarlierSolverAreNotReused) {
   ASSERT_EQ(files.size(), 1u);
   nlohmann::json j = nlohmann::json::parse(std::ifstream(files[0]));
   std::string key = j.at("cache_key").get<std::string>();
-  ASSERT_EQ(key.rfind("num3|", 0), 0u) << key;
+  ASSERT_EQ(key.rfind("num4|", 0), 0u) << key;
   EXPECT_TRUE(contains(key, "|s96rk8|")) << key;
   {
     auto s = service({}, reel_limits(), {}, cache);  // the same numerics: a hit
