@@ -268,6 +268,10 @@ void run_bench(bool as_json, int repeats) {
     return v[v.size() / 2];
   };
   const double solve = median(ours_us) / 1e3, baseline = median(plain_us) / 1e3;
+  // The speed-up of each pair run back to back: its spread is the machine's noise.
+  std::vector<double> ratios;
+  for (int i = 0; i < repeats; ++i) ratios.push_back(plain_us[i] / ours_us[i]);
+  const auto [ratio_min, ratio_max] = std::minmax_element(ratios.begin(), ratios.end());
   auto exact_error = [&](const Eigen::VectorXd& alpha) {
     const gait::Gait g{wave.basis, params.shape_dim(), alpha};
     return gait::BasisSolver::state_error(reference_end(params, g, problem.z0), wave_exact).norm();
@@ -306,6 +310,12 @@ void run_bench(bool as_json, int repeats) {
                 {"baseline_exact_error", plain_exact},
                 {"baseline_j", plain.j},
                 {"speedup", baseline / solve},
+                {"speedup_min", *ratio_min},
+                {"speedup_max", *ratio_max},
+                {"forward_jacobians", ours.coarse_work.jacobians + ours.model_work.jacobians},
+                {"forward_integrations", ours.coarse_work.end_states},
+                {"forward_model_integrations", ours.model_work.end_states},
+                {"baseline_iterations", plain.iterations},
                 {"runtime_solve_ms", run_solve},
                 {"runtime_terminal_error", run_report.terminal_error},
                 {"integrators", integrators},
@@ -320,12 +330,17 @@ void run_bench(bool as_json, int repeats) {
       "paper forward solve (exact error: the optimum's true end state from the wave's)\n"
       "  Anguilla (rk4 64 steering, SQP to rk8 96)  {:8.2f} ms  J {:.4f}, error {:.2g}, "
       "exact {:.2g}\n"
+      "    work: {} Jacobians and {} integrations (rk4 64), {} integrations (rk8 96)\n"
       "  plain paper method (LM gamma 1e4, rk4 128) {:8.2f} ms  J {:.4f}, error {:.2g}, "
       "exact {:.2g}\n"
-      "  speed-up {:.1f}x\n"
+      "    work: {} iterations (a Jacobian, rk4 128, per accepted step)\n"
+      "  speed-up {:.1f}x (medians; pairs run back to back: {:.1f}x - {:.1f}x)\n"
       "run-time solve, forward 3 from a moving start    {:8.2f} ms  terminal error {:.2g}\n",
-      table, jac_table, solve, ours.j, ours.terminal_error, ours_exact, baseline, plain.j,
-      plain.terminal_error, plain_exact, baseline / solve, run_solve, run_report.terminal_error));
+      table, jac_table, solve, ours.j, ours.terminal_error, ours_exact,
+      ours.coarse_work.jacobians + ours.model_work.jacobians, ours.coarse_work.end_states,
+      ours.model_work.end_states, baseline, plain.j, plain.terminal_error, plain_exact,
+      plain.iterations, baseline / solve, *ratio_min, *ratio_max, run_solve,
+      run_report.terminal_error));
 }
 
 // `gait nominal`: solves the nominal table (nominal_gaits.h) with REEL II's built-in

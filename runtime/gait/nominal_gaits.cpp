@@ -131,6 +131,10 @@ PrimitiveRequest nominal_request(const model::EelParameters& params, const Fouri
   return request;
 }
 
+bool mirror_symmetric(const ShapeLimits& limits) {
+  return limits.empty() || (limits.min_angle + limits.max_angle).cwiseAbs().maxCoeff() == 0.0;
+}
+
 std::vector<NominalGait> solve_nominal_table(
     const model::EelParameters& params, const FourierBasis& basis, const SolveOptions& options,
     const std::function<void(const NominalGait&, const SolveReport&)>& progress) {
@@ -165,6 +169,20 @@ std::vector<NominalGait> solve_nominal_table(
         if (solved[i] || !solved[i + 1]) continue;
         const SolveReport r = solve(primitive, grid[i], &solved[i + 1]->alpha);
         if (r.success) solved[i] = NominalGait{primitive, grid[i], r.alpha, r.j};
+      }
+      // A forward step from a straight body at rest has two optima of equal J, mirror images
+      // (y -> -y, theta -> -theta: the joint angles and alpha change sign; the target and
+      // symmetric limits are unchanged), and the solver may land on either. The table keeps
+      // each entry on its smaller neighbour's side, so that interpolating between neighbours
+      // (nominal_warm_start) stays between optima of one family: with mixed sides, forward
+      // 1.5 took 8 iterations from the table instead of 3.
+      if (primitive == Primitive::kForward && mirror_symmetric(options.limits)) {
+        for (std::size_t i = 1; i < grid.size(); ++i) {
+          if (!solved[i] || !solved[i - 1]) continue;
+          const Eigen::VectorXd& previous = solved[i - 1]->alpha;
+          Eigen::VectorXd& alpha = solved[i]->alpha;
+          if ((alpha + previous).norm() < (alpha - previous).norm()) alpha = -alpha;
+        }
       }
       for (const auto& e : solved)
         if (e) table.push_back(*e);

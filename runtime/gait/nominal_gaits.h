@@ -92,10 +92,16 @@ std::optional<Eigen::VectorXd> nominal_warm_start(const model::EelParameters& pa
                                                   Primitive primitive, const Eigen::VectorXd& z0,
                                                   const Eigen::VectorXd& z_target);
 
+/// True when the limits (empty: none) are the same for r and -r, so that a gait's mirror
+/// image -alpha keeps them whenever alpha does.
+bool mirror_symmetric(const ShapeLimits& limits);
+
 /// Solves the table afresh (`gait nominal`): each entry from a straight body at rest with
 /// `options` (their weights are replaced by the pose-only ones of primitive.h), warm-started
 /// from the primitive's wave, or from the previous entry of the same direction where that
-/// solve fails. `progress` (optional) sees each entry as it is solved.
+/// solve fails. A forward entry is turned into its mirror image (-alpha: the same J, target
+/// and symmetric limits) when that lies nearer its smaller neighbour, so that neighbours are
+/// optima of one family. `progress` (optional) sees each entry as it is solved (before that).
 std::vector<NominalGait> solve_nominal_table(
     const model::EelParameters& params, const FourierBasis& basis, const SolveOptions& options,
     const std::function<void(const NominalGait&, const SolveReport&)>& progress = {});

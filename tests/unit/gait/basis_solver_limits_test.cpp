@@ -157,6 +157,31 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
+// A steering stage on Broyden's Jacobians that does not steer (here: it ends 0.08 from the
+// target; SolveOptions::steer_jacobian_refresh) runs again with integrated ones, so the solve
+// goes exactly the way it goes without Broyden (this one otherwise ended outside its limits).
+TEST(SolverLimits, SteeringThatBroydenCannotDoGoesTheIntegratedWay) {
+  const Problem p = step(Primitive::kForward, 1.0);
+  const model::JointLimits limits = si_limits(kLoose, 0.3, kLoose);
+  auto solve_with = [&](int refresh) {
+    SolveOptions o;
+    o.weights = p.primitive.weights;
+    o.limits = model_limits(limits);
+    o.steer_jacobian_refresh = refresh;
+    return BasisSolver(kReel, p.primitive.wave.gait.basis, o)
+        .solve(p.primitive.z0, p.primitive.z_target, p.primitive.wave.gait.alpha);
+  };
+  const SolveReport integrated = solve_with(1);
+  const SolveReport broyden = solve_with(4);
+  ASSERT_TRUE(integrated.success) << integrated.message;
+  ASSERT_TRUE(broyden.success) << broyden.message;
+  // One stage more: the Broyden steering that was set aside, reported.
+  ASSERT_EQ(broyden.stages.size(), integrated.stages.size() + 1);
+  EXPECT_GT(broyden.stages[0].terminal_error, SolveOptions{}.steer_error);
+  EXPECT_EQ((broyden.alpha - integrated.alpha).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(broyden.j, integrated.j);
+}
+
 TEST(SolverLimits, LimitsNoGaitCanKeepAreReportedNotPassedOff) {
   // Forward 1.0 with joints allowed 0.05 rad/s: a fifth of what the target needs.
   const Problem p = step(Primitive::kForward, 1.0);

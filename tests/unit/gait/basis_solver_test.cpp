@@ -77,6 +77,38 @@ INSTANTIATE_TEST_SUITE_P(Primitives, PaperProblem,
                            return std::string(to_string(info.param));  // "forward", ...
                          });
 
+// The steering stage's Broyden Jacobians (SolveOptions::steer_jacobian_refresh) against the
+// loser they replaced, every Jacobian integrated: the same optimum, fewer Jacobians. Counted,
+// not timed (a loaded machine blurs times, not counts).
+TEST_P(PaperProblem, BroydenSteeringReachesTheSameOptimumWithFewerJacobians) {
+  const PrimitiveProblem problem = paper(GetParam());
+  SolveOptions integrated;
+  integrated.steer_jacobian_refresh = 1;
+  const SolveReport plain = solve(problem, integrated);
+  const SolveReport broyden = solve(problem);  // the default
+  ASSERT_TRUE(plain.success) << plain.message;
+  ASSERT_TRUE(broyden.success) << broyden.message;
+  EXPECT_NEAR(broyden.j, plain.j, 1e-4 * plain.j);
+  EXPECT_LE(broyden.terminal_error, 1e-6);
+  // The counts are the solve's own: both models' integrations and Jacobians.
+  EXPECT_GT(plain.coarse_work.jacobians, 0);
+  EXPECT_GT(broyden.model_work.end_states, 0);
+  EXPECT_EQ(broyden.model_work.jacobians, 0);  // the SQP finish takes the coarse model's
+  EXPECT_LT(broyden.coarse_work.jacobians, plain.coarse_work.jacobians);
+  // A Broyden step costs one integration where a Jacobian would have been integrated.
+  EXPECT_GT(broyden.coarse_work.end_states, 0);
+  // Counted per solve, not per solver: a second solve on the same solver counts the same.
+  SolveOptions o;
+  o.weights = problem.weights;
+  BasisSolver solver(kReel, problem.wave.gait.basis, o);
+  const SolveReport first = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+  const SolveReport second = solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+  EXPECT_EQ(first.coarse_work.jacobians, second.coarse_work.jacobians);
+  EXPECT_EQ(first.coarse_work.end_states, second.coarse_work.end_states);
+  EXPECT_EQ(first.model_work.end_states, second.model_work.end_states);
+  EXPECT_EQ(first.coarse_work.jacobians, broyden.coarse_work.jacobians);
+}
+
 // Theorem 4.1's penalty: as gamma grows, J_gamma rises to J* and the terminal error falls ~1/gamma.
 TEST(BasisSolver, PenaltyErrorFallsAsOneOverGamma) {
   const PrimitiveProblem problem = paper(Primitive::kForward);

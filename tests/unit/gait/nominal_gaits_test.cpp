@@ -3,7 +3,9 @@
 // solver's flow) within REEL II's joint limits; the table is what the solver gives today
 // (re-solved entries match); the warm start interpolates it and applies only where it was
 // solved for.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -79,8 +81,36 @@ TEST(NominalGaits, ShippedEntriesAreTheSolversOwn) {
     ASSERT_TRUE(r.success) << r.message;
     EXPECT_NEAR(r.j, shipped->j, 1e-6 * shipped->j)
         << to_string(primitive) << ": regenerate with `gait nominal --cpp`";
-    EXPECT_LT((r.alpha - shipped->alpha).norm(), 1e-4) << to_string(primitive);
+    // A forward entry may be the solve's mirror image (-alpha, the same J: solve_nominal_table
+    // keeps neighbours on one side).
+    const double mirrored = primitive == Primitive::kForward
+                                ? (r.alpha + shipped->alpha).norm()
+                                : std::numeric_limits<double>::infinity();
+    EXPECT_LT(std::min((r.alpha - shipped->alpha).norm(), mirrored), 1e-4) << to_string(primitive);
   }
+}
+
+TEST(NominalGaits, ForwardNeighboursAreOptimaOfOneFamily) {
+  // The two mirror-image optima of a forward step lie ~2 |alpha| apart; interpolating between
+  // neighbours of different sides gave warm starts far from both. Each entry is nearer its
+  // neighbour than the neighbour's mirror image is, by a wide margin.
+  for (const double sign : {1.0, -1.0}) {
+    const NominalGait* previous = nullptr;
+    for (const NominalGait& e : nominal_table()) {
+      if (e.primitive != Primitive::kForward || e.amount * sign <= 0.0) continue;
+      if (previous) {
+        const double same = (e.alpha - previous->alpha).norm();
+        const double mirror = (e.alpha + previous->alpha).norm();
+        EXPECT_LT(same, 0.5 * mirror) << "forward " << previous->amount << " -> " << e.amount;
+      }
+      previous = &e;
+    }
+    ASSERT_NE(previous, nullptr);
+  }
+  EXPECT_TRUE(mirror_symmetric(shape_limits_from(kLimits, model::Units{})));
+  ShapeLimits lopsided = shape_limits_from(kLimits, model::Units{});
+  lopsided.max_angle[2] += 0.1;
+  EXPECT_FALSE(mirror_symmetric(lopsided));
 }
 
 TEST(NominalGaits, WarmStartInterpolatesBetweenTheEntriesAroundTheTarget) {
