@@ -251,7 +251,9 @@ void run_bench(bool as_json, int repeats) {
   gait::SolveReport ours;
   gait::PlainResult plain;
   std::vector<double> ours_us, plain_us;
-  for (int i = 0; i < repeats; ++i) {
+  // One untimed pair first: the first solve of a process pays for its first allocations
+  // and cold caches (measured: a first pair of 3.9x among pairs of 5.5x).
+  for (int i = -1; i < repeats; ++i) {
     ours_us.push_back(median_us(1, [&] {
       gait::SolveOptions options;
       options.weights = problem.weights;
@@ -262,6 +264,10 @@ void run_bench(bool as_json, int repeats) {
       plain = gait::solve_plain_paper_method(params, wave.basis, problem.z0, problem.z_target,
                                              wave.alpha);
     }));
+    if (i < 0) {
+      ours_us.clear();
+      plain_us.clear();
+    }
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());

@@ -129,6 +129,11 @@ for k in ("simulate_period_us", "jacobian_us", "forward_solve_ms", "baseline_sol
           "runtime_solve_ms"):
     assert b[k] > 0, k
 assert b["forward_exact_error"] <= 1e-6 and b["baseline_exact_error"] > 1e-6, b
+# The work counts: the solver integrates fewer Jacobians than the plain method iterates, and
+# the pairs' speed-ups bracket nothing wider than themselves.
+assert 0 < b["forward_jacobians"] < b["baseline_iterations"], b
+assert b["forward_integrations"] > 0 and b["forward_model_integrations"] > 0, b
+assert 0 < b["speedup_min"] <= b["speedup_max"], b
 assert {(m["integrator"], m["steps"]) for m in b["integrators"]} >= {("rk4", 128), ("rk8", 96)}
 for m in b["integrators"] + b["jacobians"]:
     assert m["time_us"] > 0, m
