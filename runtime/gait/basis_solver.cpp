@@ -284,7 +284,6 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer, in
   so.parameter_tolerance = 1e-12;
   so.max_solver_time_in_seconds = std::max(0.0, options_.time_limit_s - seconds_since(start));
   so.logging_type = ceres::SILENT;
-
   so.update_state_every_iteration = true;
   int stage_iterations = 0;
   ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start,
@@ -489,28 +488,32 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
        gamma *= options_.gamma_factor) {
     if (gamma > options_.gamma_initial) add_violated_rows();
     const bool coarse = sqp && !tried_sqp;
-    const int refresh = coarse ? options_.steer_jacobian_refresh : 1;
-    const SolveReport before_steering = report;
-    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse, refresh, z0, z_target, start,
-                      progress, &report);
-    // Broyden's Jacobians did not steer (the stage ended far from the target or outside the
-    // joint limits): again from the start, with integrated ones, as if they had never been
-    // tried (SolveOptions::steer_jacobian_refresh).
-    if (coarse && refresh > 1 && !out_of_time() &&
-        (report.terminal_error > options_.steer_error || report.limit_excess > 0.0)) {
-      const int iterations = report.iterations;
-      std::vector<SolveStage> stages = report.stages;
-      report = before_steering;
-      report.iterations = iterations;
-      report.stages = std::move(stages);
+    // The steering stage did not steer: it ended far from the target or outside the joint
+    // limits.
+    auto did_not_steer = [&] {
+      return !out_of_time() &&
+             (report.terminal_error > options_.steer_error || report.limit_excess > 0.0);
+    };
+    const bool broyden = coarse && options_.steer_jacobian_refresh > 1;
+    std::optional<SolveReport> before_steering;
+    if (broyden) before_steering = report;
+    run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse,
+                      broyden ? options_.steer_jacobian_refresh : 1, z0, z_target, start, progress,
+                      &report);
+    // On Broyden's Jacobians: again from the start with integrated ones, as if Broyden had
+    // never been tried (SolveOptions::steer_jacobian_refresh); the set-aside stage stays in
+    // the report's stages and iterations.
+    if (broyden && did_not_steer()) {
+      before_steering->iterations = report.iterations;
+      before_steering->stages = std::move(report.stages);
+      report = std::move(*before_steering);
       history_.clear();
-      run_penalty_stage(coarse_flow_, gamma, coarse, 1, z0, z_target, start, progress, &report);
+      run_penalty_stage(coarse_flow_, gamma, true, 1, z0, z_target, start, progress, &report);
     }
-    // A short steering stage that ends far from the target (the SQP finish may then fall into
-    // a poor basin: turns from a moving start did) or outside the joint limits (which the
-    // finish keeps no rows for) goes on to a full stage.
-    if (coarse && !out_of_time() &&
-        (report.terminal_error > options_.steer_error || report.limit_excess > 0.0))
+    // A short steering stage that did not steer (the SQP finish may then fall into a poor
+    // basin: turns from a moving start did; and it keeps no rows for limits the gait already
+    // leaves) goes on to a full stage.
+    if (coarse && did_not_steer())
       run_penalty_stage(coarse_flow_, gamma, false, 1, z0, z_target, start, progress, &report);
     if ((report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0) ||
         out_of_time())

@@ -40,37 +40,26 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
   const Eigen::Vector3d& xi = motion.xi;
   std::array<LinkDrag<double>, kMaxLinks> link;
   const Eigen::Vector3d wrench = drag_wrench(params, motion, link.data());
-  std::array<double, kMaxLinks> slope_par{}, slope_perp{};  // d f / d v per link and direction
-  for (int i = 0; i < n; ++i) {
-    slope_par[i] = drag_slope(params.drag, params.mu_par, link[i].v_par);
-    slope_perp[i] = drag_slope(params.drag, params.mu_perp, link[i].v_perp);
-  }
 
   // dc[i][k] = d c_i / d r_k (also d c_dot_i / d u_k); dcd[i][k] = d c_dot_i / d r_k. Joint k
-  // moves only the links beyond it (away from the body link): links first_moved[k] ..
-  // last_moved[k]; every other link's entries are zero and never read.
+  // lies between link i and the body link (d beta_i / d r_k = 1) for the links beyond it
+  // only, first_moved[k] .. last_moved[k]; the others' entries are zero.
   std::array<std::array<double, kMaxJoints>, kMaxLinks> dcx, dcy, dcdx, dcdy;
   std::array<int, kMaxJoints> first_moved{}, last_moved{};
   for (int k = 0; k < s; ++k) {
     const int outer = link_of_joint(k, b);
     first_moved[k] = outer > b ? outer : 0;
     last_moved[k] = outer > b ? n - 1 : outer;
-  }
-  for (int k = 0; k < s; ++k) {
     dcx[b][k] = dcy[b][k] = dcdx[b][k] = dcdy[b][k] = 0.0;
   }
-  // Joint k lies between link i and the body link (d beta_i / d r_k = 1).
-  auto on_path = [&](int i, int k) {
-    return i > b ? k >= b && k <= i - 1 : i < b && k >= i && k <= b - 1;
-  };
+  auto moves = [&](int i, int k) { return first_moved[k] <= i && i <= last_moved[k]; };
   auto walk = [&](int i, int inner, double sign) {
     for (int k = 0; k < s; ++k) {
-      const bool moved_inner = on_path(inner, k);
-      if (!on_path(i, k)) {
+      if (!moves(i, k)) {
         dcx[i][k] = dcy[i][k] = dcdx[i][k] = dcdy[i][k] = 0.0;
         continue;
       }
-      const double mi = moved_inner ? 1.0 : 0.0;
+      const double mi = moves(inner, k) ? 1.0 : 0.0;
       // c_i = c_inner + sign d (e_inner + e_i); d e / d beta = (-sin, cos).
       dcx[i][k] = dcx[inner][k] - sign * d * (mi * poses.sin_beta[inner] + poses.sin_beta[i]);
       dcy[i][k] = dcy[inner][k] + sign * d * (mi * poses.cos_beta[inner] + poses.cos_beta[i]);
@@ -104,7 +93,9 @@ void state_derivative_and_jacobians(const EelParameters& params, const double* z
   for (int i = 0; i < n; ++i) {
     const LinkDrag<double>& l = link[i];
     const double cb = poses.cos_beta[i], sb = poses.sin_beta[i];
-    const double sp = slope_par[i], sq = slope_perp[i];
+    // d f / d v along and across the link.
+    const double sp = drag_slope(params.drag, params.mu_par, l.v_par);
+    const double sq = drag_slope(params.drag, params.mu_perp, l.v_perp);
     LinkTerms& t = terms[i];
     t.kxx = sp * cb * cb + sq * sb * sb;
     t.kxy = (sp - sq) * cb * sb;

@@ -3,6 +3,9 @@
 // paper method (runtime/gait/plain_paper_method.h), and a run-time solve (forward 3 from a
 // moving start). Run: build/bin/gait_benchmark (or `anguilla gait bench` for the medians and
 // each integrator's error against the adaptive reference).
+#include <algorithm>
+#include <iterator>
+
 #include <benchmark/benchmark.h>
 
 #include "runtime/gait/basis_solver.h"
@@ -10,6 +13,9 @@
 #include "runtime/gait/gait_limits.h"
 #include "runtime/gait/nominal_gaits.h"
 #include "runtime/gait/plain_paper_method.h"
+#include "runtime/gait/primitive.h"
+#include "runtime/model/reduced_dynamics.h"
+#include "runtime/model/reduced_dynamics_jacobian.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::gait {
@@ -132,6 +138,100 @@ void BM_RunTimeForwardFromStraightRest(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 BENCHMARK(BM_RunTimeForwardFromStraightRest)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// One model derivative zdot = F(z, u), alone and with F_z, F_u (the Jacobian's every stage),
+// at a bent, moving state.
+constexpr double kBentState[10] = {0.1, 0.2, 0.3, -0.5, 0.1, 0.2, 0.4, 0.3, -0.2, 0.5};
+constexpr double kJointVelocity[4] = {0.3, -0.2, 0.1, 0.4};
+
+// The inputs go through DoNotOptimize every time: constant inputs let the compiler hoist the
+// whole evaluation out of the loop.
+void BM_ModelDerivative(benchmark::State& state) {
+  double z[10], u[4], zdot[10];
+  std::copy(std::begin(kBentState), std::end(kBentState), z);
+  std::copy(std::begin(kJointVelocity), std::end(kJointVelocity), u);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(z);
+    benchmark::DoNotOptimize(u);
+    model::state_derivative(kReel, z, u, zdot);
+    benchmark::DoNotOptimize(zdot);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ModelDerivative)->Unit(benchmark::kNanosecond);
+
+void BM_ModelDerivativeAndJacobians(benchmark::State& state) {
+  double z[10], u[4], zdot[10];
+  std::copy(std::begin(kBentState), std::end(kBentState), z);
+  std::copy(std::begin(kJointVelocity), std::end(kJointVelocity), u);
+  Eigen::MatrixXd f_z, f_u;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(z);
+    benchmark::DoNotOptimize(u);
+    model::state_derivative_and_jacobians(kReel, z, u, zdot, &f_z, &f_u);
+    benchmark::DoNotOptimize(f_z.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ModelDerivativeAndJacobians)->Unit(benchmark::kNanosecond);
+
+// The work of the 16 run-time targets of tests/unit/gait/exactness_test.cpp (forward, turn,
+// parallel; from rest and from a moving start), with the steering stage's Broyden Jacobians
+// (arg 4, the default) and with every Jacobian integrated (arg 1, the loser): counted, in
+// Jacobians and integrations of the coarse model, and the sum of the optima's J.
+void BM_RunTimeTargetsWork(benchmark::State& state) {
+  struct Target {
+    Primitive primitive;
+    double amount;
+    bool moving;
+  };
+  constexpr double kPi = 3.14159265358979323846;
+  const Target targets[] = {
+      {Primitive::kForward, 0.5, false},   {Primitive::kForward, 1.5, false},
+      {Primitive::kForward, 3.0, false},   {Primitive::kForward, 0.5, true},
+      {Primitive::kForward, 3.0, true},    {Primitive::kForward, -1.0, true},
+      {Primitive::kTurn, 0.5, false},      {Primitive::kTurn, -kPi / 2, false},
+      {Primitive::kTurn, 3.0, false},      {Primitive::kTurn, 3.14, false},
+      {Primitive::kTurn, kPi / 2, true},   {Primitive::kTurn, -2.5, true},
+      {Primitive::kParallel, 0.3, false},  {Primitive::kParallel, 1.0, false},
+      {Primitive::kParallel, -1.0, true},  {Primitive::kParallel, 0.6, true}};
+  long jacobians = 0, integrations = 0, failures = 0;
+  double j_sum = 0.0;
+  for (auto _ : state) {
+    jacobians = integrations = failures = 0;
+    j_sum = 0.0;
+    for (const Target& t : targets) {
+      PrimitiveRequest request;
+      request.primitive = t.primitive;
+      if (t.primitive == Primitive::kTurn)
+        request.angle = t.amount;
+      else
+        request.distance = t.amount;
+      if (t.moving) {
+        Eigen::VectorXd z = rest_state(
+            kReel, travelling_wave(kReel, t.primitive, 5, request.period).shape0);
+        z.head<3>() << 1.5, -2.0, 0.7;
+        z.segment<3>(model::state_index::kP) << -0.8, 0.1, 0.05;
+        request.z0 = z;
+      }
+      const auto p = make_primitive_problem(kReel, request);
+      SolveOptions options;
+      options.weights = p.weights;
+      options.steer_jacobian_refresh = static_cast<int>(state.range(0));
+      const SolveReport r =
+          BasisSolver(kReel, p.wave.gait.basis, options).solve(p.z0, p.z_target, p.wave.gait.alpha);
+      jacobians += r.coarse_work.jacobians + r.model_work.jacobians;
+      integrations += r.coarse_work.end_states;
+      failures += r.success ? 0 : 1;
+      j_sum += r.j;
+    }
+  }
+  state.counters["jacobians"] = static_cast<double>(jacobians);
+  state.counters["integrations"] = static_cast<double>(integrations);
+  state.counters["failures"] = static_cast<double>(failures);
+  state.counters["j_sum"] = j_sum;
+}
+BENCHMARK(BM_RunTimeTargetsWork)->Arg(1)->Arg(4)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace anguilla::gait

@@ -213,6 +213,17 @@ TEST(BasisSolver, RejectsMalformedInputNamingIt) {
   SolveOptions never_finishes;
   never_finishes.sqp_finish_gamma = 1e12;  // above gamma_max: every stage would stay coarse
   EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, never_finishes), std::invalid_argument);
+  for (const int refresh : {0, -3, 1'001}) {
+    SolveOptions o;
+    o.steer_jacobian_refresh = refresh;
+    try {
+      BasisSolver(kReel, problem.wave.gait.basis, o);
+      FAIL() << "steer_jacobian_refresh " << refresh << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("steer_jacobian_refresh"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 // An evaluation still running at the flow's deadline stops (the clock is read inside it), and
