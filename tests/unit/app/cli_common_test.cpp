@@ -2,8 +2,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <initializer_list>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,6 +23,12 @@ std::string error_of(const std::function<void()>& f) {
   return "(accepted)";
 }
 
+// Each input's error message from `error`, as a table: {input, expected message}.
+void expect_errors(const std::function<std::string(const std::string&)>& error,
+                   std::initializer_list<std::pair<std::string, std::string>> cases) {
+  for (const auto& [input, expected] : cases) EXPECT_EQ(error(input), expected) << input;
+}
+
 TEST(ParseReal, TakesWholeFiniteNumbersInRange) {
   EXPECT_EQ(parse_real("--period", "6.5", 0.1, 1000.0), 6.5);
   EXPECT_EQ(parse_real("--period", "1e3", 0.1, 1000.0), 1000.0);
@@ -31,15 +40,15 @@ TEST(ParseReal, RefusesEverythingElseNamingOptionAndValue) {
   const auto period = [](const std::string& text) {
     return error_of([&] { parse_real("--period", text, 0.1, 1000.0); });
   };
-  EXPECT_EQ(period("1e300"), "--period 1e300 is out of range [0.1, 1000]");
-  EXPECT_EQ(period("1e999"), "--period 1e999 is out of range [0.1, 1000]");
-  EXPECT_EQ(period("nan"), "--period nan is not a finite number");
-  EXPECT_EQ(period("inf"), "--period inf is not a finite number");
-  EXPECT_EQ(period("6.28x"), "--period 6.28x is not a number");  // trailing characters
-  EXPECT_EQ(period("0x10"), "--period 0x10 is not a number");
-  EXPECT_EQ(period(" 5"), "--period ' 5' is not a number");
-  EXPECT_EQ(period(""), "--period '' is not a number");
-  EXPECT_EQ(period("--1"), "--period --1 is not a number");
+  expect_errors(period, {{"1e300", "--period 1e300 is out of range [0.1, 1000]"},
+                         {"1e999", "--period 1e999 is out of range [0.1, 1000]"},
+                         {"nan", "--period nan is not a finite number"},
+                         {"inf", "--period inf is not a finite number"},
+                         {"6.28x", "--period 6.28x is not a number"},  // trailing characters
+                         {"0x10", "--period 0x10 is not a number"},
+                         {" 5", "--period ' 5' is not a number"},
+                         {"", "--period '' is not a number"},
+                         {"--1", "--period --1 is not a number"}});
   EXPECT_EQ(error_of([] { parse_real("--x", "1", 0.0, std::numeric_limits<double>::max() / 2); }),
             "(accepted)");
   EXPECT_EQ(error_of([] { parse_real("--x", "-1", 0.0, std::numeric_limits<double>::max()); }),
@@ -105,12 +114,12 @@ TEST(IntegerList, EveryEntryIsStrictAndInRange) {
   const auto nodes = [](const std::string& text) {
     return error_of([&] { parse_integer_list("--nodes", text, 1, 127); });
   };
-  EXPECT_EQ(nodes("0x1,2"), "--nodes 0x1,2: entry 1 0x1 is not an integer");
-  EXPECT_EQ(nodes("1,,3"), "--nodes 1,,3: entry 2 '' is not an integer");
-  EXPECT_EQ(nodes("1,2,"), "--nodes 1,2,: entry 3 '' is not an integer");
-  EXPECT_EQ(nodes(""), "--nodes '': entry 1 '' is not an integer");
-  EXPECT_EQ(nodes("1, 2"), "--nodes '1, 2': entry 2 ' 2' is not an integer");
-  EXPECT_EQ(nodes("1,200"), "--nodes 1,200: entry 2 200 is out of range [1, 127]");
+  expect_errors(nodes, {{"0x1,2", "--nodes 0x1,2: entry 1 0x1 is not an integer"},
+                        {"1,,3", "--nodes 1,,3: entry 2 '' is not an integer"},
+                        {"1,2,", "--nodes 1,2,: entry 3 '' is not an integer"},
+                        {"", "--nodes '': entry 1 '' is not an integer"},
+                        {"1, 2", "--nodes '1, 2': entry 2 ' 2' is not an integer"},
+                        {"1,200", "--nodes 1,200: entry 2 200 is out of range [1, 127]"}});
 }
 
 TEST(FaultSpec, PartsAreParsedStrictly) {
@@ -121,16 +130,18 @@ TEST(FaultSpec, PartsAreParsedStrictly) {
   const auto fault = [](const std::string& spec) {
     return error_of([&] { parse_fault_spec(spec, "joint", 1, 4, 1e6); });
   };
-  EXPECT_EQ(fault("stuck:2@1:3"), "--fault 'stuck:2@1:3': time 1:3 is not a number");
-  EXPECT_EQ(fault("stuck:2@0x1"), "--fault 'stuck:2@0x1': time 0x1 is not a number");
-  EXPECT_EQ(fault("stuck:2@ 1"), "--fault 'stuck:2@ 1': time ' 1' is not a number");
-  EXPECT_EQ(fault("stuck:2@inf"), "--fault 'stuck:2@inf': time inf is not a finite number");
-  EXPECT_EQ(fault("stuck:2@-1"), "--fault 'stuck:2@-1': time -1 is out of range [0, 1e+06]");
-  EXPECT_EQ(fault("stuck: 2@1"), "--fault 'stuck: 2@1': joint ' 2' is not an integer");
-  EXPECT_EQ(fault("stuck:0x2@1"), "--fault 'stuck:0x2@1': joint 0x2 is not an integer");
-  EXPECT_EQ(fault("stuck:5@1"), "--fault 'stuck:5@1': joint 5 is out of range [1, 4]");
-  EXPECT_EQ(fault("stuck:2"), "--fault 'stuck:2': expected KIND:joint@SECONDS");
-  EXPECT_EQ(fault("stuck@1:2"), "--fault 'stuck@1:2': expected KIND:joint@SECONDS");
+  expect_errors(
+      fault,
+      {{"stuck:2@1:3", "--fault 'stuck:2@1:3': time 1:3 is not a number"},
+       {"stuck:2@0x1", "--fault 'stuck:2@0x1': time 0x1 is not a number"},
+       {"stuck:2@ 1", "--fault 'stuck:2@ 1': time ' 1' is not a number"},
+       {"stuck:2@inf", "--fault 'stuck:2@inf': time inf is not a finite number"},
+       {"stuck:2@-1", "--fault 'stuck:2@-1': time -1 is out of range [0, 1e+06]"},
+       {"stuck: 2@1", "--fault 'stuck: 2@1': joint ' 2' is not an integer"},
+       {"stuck:0x2@1", "--fault 'stuck:0x2@1': joint 0x2 is not an integer"},
+       {"stuck:5@1", "--fault 'stuck:5@1': joint 5 is out of range [1, 4]"},
+       {"stuck:2", "--fault 'stuck:2': expected KIND:joint@SECONDS"},
+       {"stuck@1:2", "--fault 'stuck@1:2': expected KIND:joint@SECONDS"}});
   EXPECT_NE(fault("bogus:2@1").find("--fault 'bogus:2@1': unknown kind 'bogus' (one of: "),
             std::string::npos);
 }
