@@ -16,6 +16,7 @@
 #include "runtime/gait/primitive.h"
 #include "runtime/model/reduced_dynamics.h"
 #include "runtime/model/reduced_dynamics_jacobian.h"
+#include "tests/support/run_time_targets.h"
 #include "runtime/gait/primitive.h"
 
 namespace anguilla::gait {
@@ -180,40 +181,13 @@ BENCHMARK(BM_ModelDerivativeAndJacobians)->Unit(benchmark::kNanosecond);
 // (arg 4, the default) and with every Jacobian integrated (arg 1, the loser): counted, in
 // Jacobians and integrations of the coarse model, and the sum of the optima's J.
 void BM_RunTimeTargetsWork(benchmark::State& state) {
-  struct Target {
-    Primitive primitive;
-    double amount;
-    bool moving;
-  };
-  constexpr double kPi = 3.14159265358979323846;
-  const Target targets[] = {
-      {Primitive::kForward, 0.5, false},   {Primitive::kForward, 1.5, false},
-      {Primitive::kForward, 3.0, false},   {Primitive::kForward, 0.5, true},
-      {Primitive::kForward, 3.0, true},    {Primitive::kForward, -1.0, true},
-      {Primitive::kTurn, 0.5, false},      {Primitive::kTurn, -kPi / 2, false},
-      {Primitive::kTurn, 3.0, false},      {Primitive::kTurn, 3.14, false},
-      {Primitive::kTurn, kPi / 2, true},   {Primitive::kTurn, -2.5, true},
-      {Primitive::kParallel, 0.3, false},  {Primitive::kParallel, 1.0, false},
-      {Primitive::kParallel, -1.0, true},  {Primitive::kParallel, 0.6, true}};
   long jacobians = 0, integrations = 0, failures = 0;
   double j_sum = 0.0;
   for (auto _ : state) {
     jacobians = integrations = failures = 0;
     j_sum = 0.0;
-    for (const Target& t : targets) {
-      PrimitiveRequest request;
-      request.primitive = t.primitive;
-      if (t.primitive == Primitive::kTurn)
-        request.angle = t.amount;
-      else
-        request.distance = t.amount;
-      if (t.moving) {
-        Eigen::VectorXd z = rest_state(
-            kReel, travelling_wave(kReel, t.primitive, 5, request.period).shape0);
-        z.head<3>() << 1.5, -2.0, 0.7;
-        z.segment<3>(model::state_index::kP) << -0.8, 0.1, 0.05;
-        request.z0 = z;
-      }
+    for (const testing::RunTimeTarget& t : testing::kRunTimeTargets) {
+      const PrimitiveRequest request = testing::request_for(kReel, t);
       const auto p = make_primitive_problem(kReel, request);
       SolveOptions options;
       options.weights = p.weights;

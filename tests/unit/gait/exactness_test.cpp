@@ -15,11 +15,11 @@
 #include "runtime/gait/gait_flow.h"
 #include "runtime/gait/plain_paper_method.h"
 #include "runtime/gait/primitive.h"
+#include "tests/support/run_time_targets.h"
 
 namespace anguilla::gait {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 const model::EelParameters kReel;
 
 // The exact end state: the adaptive reference at abs/rel 1e-12 (its own error ~1e-11 here).
@@ -34,20 +34,9 @@ double max_abs(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return BasisSolver::state_error(a, b).cwiseAbs().maxCoeff();
 }
 
-// A state in motion: pose away from the origin, the body sliding and turning.
-Eigen::VectorXd moving_start(Primitive primitive) {
-  const TravellingWave wave = travelling_wave(kReel, primitive, 5, kPaperPeriod);
-  Eigen::VectorXd z = rest_state(kReel, wave.shape0);
-  z.head<3>() << 1.5, -2.0, 0.7;
-  z.segment<3>(model::state_index::kP) << -0.8, 0.1, 0.05;
-  return z;
-}
+using Target = testing::RunTimeTarget;
 
-struct Target {
-  Primitive primitive;
-  double amount;  // distance, or angle [rad]
-  bool moving;
-};
+Eigen::VectorXd moving_start(Primitive primitive) { return testing::moving_start(kReel, primitive); }
 
 std::string name_of(const Target& t) {
   return fmt::format("{} {} {}", to_string(t.primitive), t.amount, t.moving ? "moving" : "rest");
@@ -57,13 +46,7 @@ class Exactness : public ::testing::TestWithParam<Target> {};
 
 TEST_P(Exactness, SolvedGaitMeetsItsTargetOnTheExactDynamics) {
   const Target& t = GetParam();
-  PrimitiveRequest request;
-  request.primitive = t.primitive;
-  if (t.primitive == Primitive::kTurn)
-    request.angle = t.amount;
-  else
-    request.distance = t.amount;
-  if (t.moving) request.z0 = moving_start(t.primitive);
+  const PrimitiveRequest request = testing::request_for(kReel, t);
   const PrimitiveProblem problem = make_primitive_problem(kReel, request);
   SolveOptions options;
   options.weights = problem.weights;
@@ -85,15 +68,7 @@ TEST_P(Exactness, SolvedGaitMeetsItsTargetOnTheExactDynamics) {
 
 INSTANTIATE_TEST_SUITE_P(
     RunTimeTargets, Exactness,
-    ::testing::Values(
-        Target{Primitive::kForward, 0.5, false}, Target{Primitive::kForward, 1.5, false},
-        Target{Primitive::kForward, 3.0, false}, Target{Primitive::kForward, 0.5, true},
-        Target{Primitive::kForward, 3.0, true}, Target{Primitive::kForward, -1.0, true},
-        Target{Primitive::kTurn, 0.5, false}, Target{Primitive::kTurn, -kPi / 2, false},
-        Target{Primitive::kTurn, 3.0, false}, Target{Primitive::kTurn, 3.14, false},
-        Target{Primitive::kTurn, kPi / 2, true}, Target{Primitive::kTurn, -2.5, true},
-        Target{Primitive::kParallel, 0.3, false}, Target{Primitive::kParallel, 1.0, false},
-        Target{Primitive::kParallel, -1.0, true}, Target{Primitive::kParallel, 0.6, true}),
+    ::testing::ValuesIn(testing::kRunTimeTargets),
     [](const ::testing::TestParamInfo<Target>& info) {
       std::string s = name_of(info.param);
       for (char& c : s)
