@@ -37,8 +37,11 @@ std::string cache_context(const model::EelParameters& params, const FourierBasis
     lim += fmt::format(",{:g}:{:g}", limits.min_angle[j], limits.max_angle[j]);
   // kNumericsVersion: bumped whenever the solver's numerics change (integrators, waves, the
   // solve's stages), so that files solved by an earlier version are never reused.
+  // The nominal table's fingerprint: a regenerated table (new warm starts) retires the gaits
+  // solved from the old one.
   return fmt::format(
-      "num{}|{}|F{}|T{:.12g}|n{}|s{}{}|tol{:g}|lim{}|u{:g}", kNumericsVersion,
+      "num{}t{:016x}|{}|F{}|T{:.12g}|n{}|s{}{}|tol{:g}|lim{}|u{:g}", kNumericsVersion,
+      nominal_table_fingerprint(),
       model_to_json(params).dump(), basis.harmonics(), basis.period(), options.periods,
       options.steps_per_period > 0 ? options.steps_per_period
                                    : default_steps_per_period(basis.period(), options.integrator),

@@ -1,6 +1,7 @@
 #include "runtime/gait/nominal_gaits.h"
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "runtime/gait/gait.h"
@@ -18,7 +19,7 @@ struct TableRow {
   Primitive primitive;
   double amount;
   double j;
-  double alpha[40];
+  double alpha[kNominalTableAlpha];
 };
 
 // The shipped data: REEL II's planning model (linear drag, defaults of eel_parameters.h),
@@ -26,7 +27,6 @@ struct TableRow {
 constexpr TableRow kTable[] = {
 #include "runtime/gait/nominal_gaits_table.inc"
 };
-constexpr int kTableHarmonics = 5;
 
 }  // namespace
 
@@ -53,15 +53,34 @@ const std::vector<NominalGait>& nominal_table() {
     std::vector<NominalGait> t;
     for (const TableRow& row : kTable)
       t.push_back(
-          {row.primitive, row.amount, Eigen::Map<const Eigen::VectorXd>(row.alpha, 40), row.j});
+          {row.primitive, row.amount, Eigen::Map<const Eigen::VectorXd>(row.alpha, kNominalTableAlpha), row.j});
     return t;
   }();
   return table;
 }
 
+std::uint64_t nominal_table_fingerprint() {
+  static const std::uint64_t hash = [] {
+    std::uint64_t h = 14695981039346656037ULL;
+    auto add = [&](double x) {
+      unsigned char bytes[sizeof x];
+      std::memcpy(bytes, &x, sizeof x);
+      for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+    };
+    for (const TableRow& row : kTable) {
+      add(static_cast<double>(row.primitive));
+      add(row.amount);
+      add(row.j);
+      for (double a : row.alpha) add(a);
+    }
+    return h;
+  }();
+  return hash;
+}
+
 bool nominal_table_applies(const model::EelParameters& params, const FourierBasis& basis,
                            int periods) {
-  return periods == 1 && basis.harmonics() == kTableHarmonics &&
+  return periods == 1 && basis.harmonics() == kNominalTableHarmonics &&
          std::abs(basis.period() - kPaperPeriod) < 1e-12 &&
          model_to_json(params) == model_to_json(model::EelParameters{});
 }
@@ -92,7 +111,9 @@ std::optional<Eigen::VectorXd> nominal_warm_start(const model::EelParameters& pa
                                                   Primitive primitive, const Eigen::VectorXd& z0,
                                                   const Eigen::VectorXd& z_target) {
   if (!nominal_table_applies(params, basis, periods)) return std::nullopt;
-  if (z0.tail(params.shape_dim()).cwiseAbs().maxCoeff() > kNominalStraightShape)
+  // Written so that a NaN (which maxCoeff passes over) fails it too.
+  if (!(z0.tail(params.shape_dim()).cwiseAbs().maxCoeff() <= kNominalStraightShape) ||
+      !z0.allFinite())
     return std::nullopt;
   const double amount = target_amount(primitive, z0, z_target);
   // The entries of the target's direction around |amount| (a zero amount: the positive side).
@@ -174,8 +195,8 @@ std::vector<NominalGait> solve_nominal_table(
       // (y -> -y, theta -> -theta: the joint angles and alpha change sign; the target and
       // symmetric limits are unchanged), and the solver may land on either. The table keeps
       // each entry on its smaller neighbour's side, so that interpolating between neighbours
-      // (nominal_warm_start) stays between optima of one family: with mixed sides, forward
-      // 1.5 took 8 iterations from the table instead of 3.
+      // (nominal_warm_start) stays between optima of one family (neighbours of mixed sides
+      // interpolate to a start near neither).
       if (primitive == Primitive::kForward && mirror_symmetric(options.limits)) {
         for (std::size_t i = 1; i < grid.size(); ++i) {
           if (!solved[i] || !solved[i - 1]) continue;

@@ -5,8 +5,8 @@
 /// A run-time query starts from a nearly straight body (every gait returns the shape, and the
 /// first step starts straight), where a primitive's travelling wave is a poor warm start: it
 /// was designed for its own initial shape. From the wave, a forward 1.5 from a straight body
-/// at rest took 125 iterations (the steering stage its full 100); from the optimum of a nearby
-/// target it takes 3. So the table holds, per primitive and direction, the solver's optima for
+/// at rest took 125 iterations (the steering stage its full 100); from the table it takes 8
+/// (tests/benchmarks/gait_benchmark.cpp, BM_RunTimeForwardFromStraightRest). So the table holds, per primitive and direction, the solver's optima for
 /// a grid of amounts (forward and parallel distance, turn angle; model units, body frame at the
 /// start, primitive.h conventions) from a straight body at rest under REEL II's joint limits,
 /// and a query's warm start is the linear interpolation between the two entries around its
@@ -24,6 +24,7 @@
 ///   Eigen::VectorXd alpha0 = nominal_warm_start(params, basis, 1, primitive, z0, z_target)
 ///                                .value_or(wave.gait.alpha);
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -50,6 +51,15 @@ std::vector<double> nominal_amounts(Primitive primitive);
 
 /// The shipped table (nominal_gaits_table.inc).
 const std::vector<NominalGait>& nominal_table();
+
+/// The shipped table's basis and size: F = 5 harmonics, 4 joints, 2F coefficients per joint.
+inline constexpr int kNominalTableHarmonics = 5;
+inline constexpr int kNominalTableAlpha = 2 * kNominalTableHarmonics * 4;
+
+/// A hash of the shipped table's numbers (FNV-1a over every amount, J and coefficient): part
+/// of the gait cache's context, so that regenerating the table retires the gaits solved from
+/// the old one.
+std::uint64_t nominal_table_fingerprint();
 /// Its entry for (primitive, amount), or nullptr.
 const NominalGait* nominal_entry(Primitive primitive, double amount);
 /// The request a table entry is solved for: `amount` of `primitive` in one period of `basis`

@@ -100,6 +100,17 @@ rc_nominal=0
 "$anguilla" gait nominal --cpp "$tmp/no/such/dir/table.inc" > /dev/null 2> "$tmp/nominal.err" || rc_nominal=$?
 [[ $rc_nominal -ne 0 ]] && grep -q -- "--cpp $tmp/no/such/dir/table.inc" "$tmp/nominal.err" \
   || fail "gait nominal, unwritable --cpp: $(cat "$tmp/nominal.err")"
+# An empty --cpp is refused; a run that fails after its solves (here: its report cannot be
+# written) leaves the table it would have replaced as it was.
+rc_nominal=0
+"$anguilla" gait nominal --cpp '' > /dev/null 2> "$tmp/nominal_empty.err" || rc_nominal=$?
+[[ $rc_nominal -ne 0 ]] && grep -q -- "--cpp" "$tmp/nominal_empty.err" \
+  || fail "gait nominal --cpp '': $(cat "$tmp/nominal_empty.err")"
+printf 'the old table\n' > "$tmp/keep.inc"
+rc_nominal=0
+"$anguilla" gait nominal --cpp "$tmp/keep.inc" > /dev/full 2> "$tmp/nominal_full.err" || rc_nominal=$?
+[[ $rc_nominal -ne 0 && "$(cat "$tmp/keep.inc")" == "the old table" ]] \
+  || fail "gait nominal, failed run: rc $rc_nominal, table now '$(head -c 80 "$tmp/keep.inc")'"
 
 # gait paper and gait bench: their JSON contracts.
 "$anguilla" gait paper --json > "$tmp/paper.json" 2> /dev/null

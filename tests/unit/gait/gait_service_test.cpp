@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "runtime/gait/gait_limits.h"
+#include "runtime/gait/nominal_gaits.h"
 
 namespace anguilla::gait {
 namespace {
@@ -227,7 +229,8 @@ TEST(GaitService, CacheFilesFromAnEarlierSolverAreNotReused) {
   ASSERT_EQ(files.size(), 1u);
   nlohmann::json j = nlohmann::json::parse(std::ifstream(files[0]));
   std::string key = j.at("cache_key").get<std::string>();
-  ASSERT_EQ(key.rfind("num4|", 0), 0u) << key;
+  ASSERT_EQ(key.rfind("num4t", 0), 0u) << key;
+  EXPECT_TRUE(contains(key, fmt::format("t{:016x}|", nominal_table_fingerprint()))) << key;
   EXPECT_TRUE(contains(key, "|s96rk8|")) << key;
   {
     auto s = service({}, reel_limits(), {}, cache);  // the same numerics: a hit
@@ -257,7 +260,10 @@ TEST(GaitService, SolvedPlansKeepTightLimitsAndTheWaveIsNamedWhenItLeavesThem) {
   expect_reaches(p, q, {-1.0, 0.0, 0.0});
   // Starved, the fallback is the wave, and the note says it leaves the limits too.
   SolveOptions o;
-  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h); a solve takes ~100 ms
+  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h)
+  o.steer_max_iterations = 0;  // and no iterations: starved on a fast, idle machine too
+  o.max_iterations_per_stage = 0;
+  o.sqp.max_iterations = 0;
   auto starved = service(o, tight);
   const GaitPlan w = starved->take(starved->submit(forward(start(0, 0, 0), 1.1)));
   EXPECT_EQ(w.source, GaitSource::kWave);
