@@ -95,15 +95,28 @@ SqpResult sqp_finish(GaitFlow& flow, GaitFlow& jacobian_flow, const SqpProblem& 
     return c;
   };
   // c (and A when `a` is given) at alpha.
+  // Where `jac` (and `jac_end`) were integrated: asked again at the same alpha (an active set
+  // that changed after convergence), the constraint rows are rebuilt without integrating.
+  Eigen::VectorXd jac_alpha, jac_end;
   auto constraints = [&](const Eigen::VectorXd& alpha, Eigen::VectorXd* c, Eigen::MatrixXd* a) {
-    if (a) {
+    if (a && jac_alpha.size() == alpha.size() && jac_alpha == alpha) {
+      end = jac_end;
+    } else if (a) {
       jacobian_flow.end_state_and_jacobian(alpha, problem.z0, &end, &jac);
+      jac_alpha = alpha;
+      jac_end = end;
     } else {
       end = jacobian_flow.end_state(alpha, problem.z0);
     }
     c->resize(k + m());
     c->head(k) = weighted(end) + defect;
-    for (int i = 0; i < m(); ++i) (*c)[k + i] = follow_peak(alpha, &active[i]) - active[i].bound;
+    // The active peaks move with alpha only where a Jacobian is taken (the accepted points):
+    // a trial point, which may be rejected, follows them on copies.
+    for (int i = 0; i < m(); ++i) {
+      ActiveLimit trial = active[i];
+      ActiveLimit& act = a ? active[i] : trial;
+      (*c)[k + i] = follow_peak(alpha, &act) - act.bound;
+    }
     if (a) {
       a->setZero(k + m(), na);
       for (int r = 0; r < k; ++r) a->row(r) = w[rows[r]] * jac.row(rows[r]);

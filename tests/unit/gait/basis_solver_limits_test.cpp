@@ -157,6 +157,30 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
+// The SQP finish's active set of peaks (sqp_finish.h) keeps binding limits by itself: these
+// two solves end in the finish (its stage, gamma 0, is the last), not in penalty stages, with
+// the limit used up to its margin.
+TEST(SolverLimits, TheSqpFinishKeepsBindingLimitsByItself) {
+  struct Case {
+    Primitive primitive;
+    double amount, max_angle, max_velocity;
+    int binding;
+  };
+  for (const Case& c : {Case{Primitive::kParallel, 0.5, 1.0, kLoose, 0},
+                        Case{Primitive::kForward, 1.0, kLoose, 0.35, 1}}) {
+    const Problem p = step(c.primitive, c.amount);
+    const model::JointLimits limits = si_limits(c.max_angle, c.max_velocity, kLoose);
+    const SolveReport r = solve(p, model_limits(limits));
+    ASSERT_TRUE(r.success) << r.message;
+    ASSERT_FALSE(r.stages.empty());
+    EXPECT_EQ(r.stages.back().gamma, 0.0) << "ended in a penalty stage";
+    const double limit = c.binding == 0 ? c.max_angle : c.max_velocity;
+    const double peak = peaks(gait_of(r), p.r0)[c.binding];
+    EXPECT_LE(peak, limit);
+    EXPECT_GT(peak, 0.97 * limit - 0.01);
+  }
+}
+
 // A steering stage on Broyden's Jacobians that does not steer (here: it ends 0.08 from the
 // target; SolveOptions::steer_jacobian_refresh) runs again with integrated ones, so the solve
 // goes exactly the way it goes without Broyden (this one otherwise ended outside its limits).
