@@ -22,7 +22,8 @@ class CycleHistogram {
 
   void add(double us) {
     if (!(us >= 0.0)) us = 0.0;  // NaN or a clock step backwards: counted as 0
-    const int bin = std::min(kBins - 1, static_cast<int>(us / kBinUs));
+    // Clamped before the conversion: a huge or infinite time cast to int is undefined.
+    const int bin = static_cast<int>(std::min(us / kBinUs, kBins - 1.0));
     ++bins_[static_cast<std::size_t>(bin)];
     ++count_;
     max_ = std::max(max_, us);

@@ -1,8 +1,5 @@
 #include "runtime/gait/gait_cache.h"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +11,7 @@
 
 #include "runtime/gait/basis_solver.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/replace_file.h"
 
 namespace anguilla::gait {
 
@@ -134,32 +132,16 @@ void GaitCache::store(const CachedGait& gait) {
   if (options_.directory.empty()) return;
   const fs::path dir(options_.directory);
   const fs::path final_path = dir / fmt::format("{:016x}.json", fnv1a(k));
-  // A temporary name of this write's own (process and sequence number): two caches of one
-  // process storing the same key must not write into the same file.
-  static std::atomic<std::uint64_t> writes{0};
-  const fs::path tmp =
-      dir / fmt::format(".{:016x}.{}.{}.tmp", fnv1a(k), ::getpid(), writes.fetch_add(1));
   nlohmann::json j = to_json(gait.file);
   j["primitive"] = to_string(gait.query.primitive);
   j["cache_key"] = k;
-  {
-    std::ofstream out(tmp);
-    out << j.dump(1) << "\n";
-    if (!out) {
-      std::lock_guard lock(mutex_);
-      ++disk_errors_;
-      spdlog::warn("gait cache: cannot write {}", tmp.string());
-      return;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) {
+  // Written beside and renamed (model/replace_file.h): a reader never sees half a file, and
+  // two caches storing the same key do not write into one temporary.
+  const std::string why = model::try_replace_file(final_path.string(), j.dump(1) + "\n");
+  if (!why.empty()) {
     std::lock_guard lock(mutex_);
     ++disk_errors_;
-    spdlog::warn("gait cache: cannot rename {} to {}: {}", tmp.string(), final_path.string(),
-                 ec.message());
-    fs::remove(tmp, ec);
+    spdlog::warn("gait cache: cannot write {}: {}", final_path.string(), why);
   }
 }
 

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -39,14 +41,21 @@ std::string try_replace_file(const std::string& path, std::string_view bytes) {
     if (out) out.flush();
     return out ? "" : std::strerror(errno);
   }
+  // The temporary beside the target, a name of this write's own (process and sequence
+  // number), created 0666 so that the kernel applies the umask to a new file (reading the
+  // umask would set it, for every thread of the process); a replaced file keeps its mode.
   const fs::path target(path);
-  std::string temporary =
-      (target.parent_path() / fmt::format(".{}.XXXXXX", target.filename().string())).string();
-  const int fd = ::mkstemp(temporary.data());
-  if (fd < 0) return std::strerror(errno);
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, fs::exists(status) ? static_cast<mode_t>(status.permissions()) : (0666 & ~mask));
+  static std::atomic<std::uint64_t> sequence{0};
+  std::string temporary;
+  int fd = -1;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    temporary = (target.parent_path() / fmt::format(".{}.{}.{}.tmp", target.filename().string(),
+                                                    ::getpid(), sequence.fetch_add(1)))
+                    .string();
+    fd = ::open(temporary.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
+    if (fd < 0 && (errno != EEXIST || attempt == 100)) return std::strerror(errno);
+  }
+  if (fs::exists(status)) ::fchmod(fd, static_cast<mode_t>(status.permissions()));
   int error = write_all(fd, bytes);
   if (::close(fd) != 0 && error == 0) error = errno;
   if (error == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) error = errno;

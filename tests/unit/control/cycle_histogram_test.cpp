@@ -42,6 +42,12 @@ TEST(CycleHistogram, EdgesAndEmpty) {
   EXPECT_DOUBLE_EQ(h.quantile(1.0), 5000.0);
   EXPECT_DOUBLE_EQ(h.max(), 50000.0);
   EXPECT_DOUBLE_EQ(h.quantile(0.5), CycleHistogram::kBinUs);
+  // Times no int holds go to the top bin too.
+  h.add(INFINITY);
+  h.add(1e300);
+  EXPECT_EQ(h.count(), 4u);
+  EXPECT_DOUBLE_EQ(h.quantile(1.0), 5000.0);
+  EXPECT_EQ(h.max(), INFINITY);
 }
 
 }  // namespace
