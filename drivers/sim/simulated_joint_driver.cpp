@@ -12,6 +12,12 @@ namespace anguilla::sim {
 
 using can::Nanoseconds;
 
+int SimulatedJointDriverConfig::servo_steps_for(double physics_period_s, double servo_period_s) {
+  const double steps = std::round(physics_period_s / servo_period_s);
+  if (!(steps >= 1.0)) return 1;  // also NaN
+  return static_cast<int>(std::min(steps, static_cast<double>(kMaxServoStepsPerBodyStep)));
+}
+
 void SimulatedJointDriverConfig::validate() const {
   body.validate();
   if (!(std::isfinite(seconds_per_unit) && seconds_per_unit > 0.0))
@@ -28,10 +34,10 @@ void SimulatedJointDriverConfig::validate() const {
   }
   servo.validate();
   scaling.validate();
-  if (servo_steps_per_body_step < 1 || servo_steps_per_body_step > 1000)
+  if (servo_steps_per_body_step < 1 || servo_steps_per_body_step > kMaxServoStepsPerBodyStep)
     throw std::invalid_argument(
-        fmt::format("simulated joint driver: servo_steps_per_body_step {} not in [1, 1000]",
-                    servo_steps_per_body_step));
+        fmt::format("simulated joint driver: servo_steps_per_body_step {} not in [1, {}]",
+                    servo_steps_per_body_step, kMaxServoStepsPerBodyStep));
   if (servo_period < Nanoseconds{10'000} || servo_period > Nanoseconds{100'000'000})
     throw std::invalid_argument(fmt::format(
         "simulated joint driver: servo period {} ns not in [10 us, 100 ms]", servo_period.count()));

@@ -45,6 +45,12 @@ struct SimulatedJointDriverConfig {
   /// control period) agrees with 1 to ~2e-6 m over a gait period at a fifth of the cost
   /// (simulated_eel_test); the drives and their servos always run every servo period.
   int servo_steps_per_body_step = 1;
+  /// The servo_steps_per_body_step of a physics period: the nearest whole number of servo
+  /// periods, 1 to kMaxServoStepsPerBodyStep (a physics period shorter than the servo period
+  /// integrates every servo step). The robot file's sim.physics_period_s and `anguilla sim
+  /// --servo-period-us` both go through it.
+  static int servo_steps_for(double physics_period_s, double servo_period_s);
+  static constexpr int kMaxServoStepsPerBodyStep = 1000;
   std::uint64_t seed = 1;  ///< encoder noise draws (per drive: seed + k)
   /// Seconds per model time unit of `body` (runtime/model/units.h): the body is integrated in
   /// model time, dt / seconds_per_unit per servo period; its poses are in model lengths.

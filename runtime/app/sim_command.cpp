@@ -155,9 +155,11 @@ void run_sim(const SimOptions& o) {
   config.body = body;
   config.seed = o.seed;
   config.servo_period = can::Nanoseconds{std::llround(o.servo_period_us * 1000.0)};
-  // The robot file's physics period is a multiple of its servo period; another servo period
-  // (--servo-period-us) advances the body every servo step.
-  if (config.servo_period != o.base.servo_period) config.servo_steps_per_body_step = 1;
+  // The robot file's physics period, in whole servo periods of --servo-period-us.
+  const double physics_period_s =
+      1e-9 * static_cast<double>(o.base.servo_period.count()) * o.base.servo_steps_per_body_step;
+  config.servo_steps_per_body_step = sim::SimulatedJointDriverConfig::servo_steps_for(
+      physics_period_s, o.servo_period_us * 1e-6);
   config.validate();
   std::vector<ScheduledFault> faults;
   for (const std::string& spec : o.faults) {

@@ -122,13 +122,16 @@ void check_consistency(RobotConfig& c, const ParseState& s) {
                fmt::format("2 pi bandwidth x servo period = {:.3g} must be below 1 for a stable "
                            "servo (lower the bandwidth or the servo period)",
                            w_dt));
-  const double body_steps = c.sim.physics_period_s / c.sim.servo_period_s;
-  if (!(std::abs(body_steps - std::round(body_steps)) <= 1e-9 * body_steps && body_steps >= 0.5 &&
-        body_steps <= 1000.5))
+  const int body_steps = sim::SimulatedJointDriverConfig::servo_steps_for(c.sim.physics_period_s,
+                                                                          c.sim.servo_period_s);
+  const double ratio = c.sim.physics_period_s / c.sim.servo_period_s;
+  if (!(std::abs(ratio - body_steps) <= 1e-9 * ratio))
     check.fail({"sim.physics_period_s", "sim.servo_period_s"},
-               fmt::format("physics period {:g} s must be a whole multiple (1 to 1000 times) of "
+               fmt::format("physics period {:g} s must be a whole multiple (1 to {} times) of "
                            "the servo period {:g} s",
-                           c.sim.physics_period_s, c.sim.servo_period_s));
+                           c.sim.physics_period_s,
+                           sim::SimulatedJointDriverConfig::kMaxServoStepsPerBodyStep,
+                           c.sim.servo_period_s));
   if (!(c.dds.state_rate_hz <= c.control_rate_hz))
     check.fail({"dds.state_rate_hz", "control.rate_hz"},
                fmt::format("state rate {:g} Hz must not exceed control.rate_hz = {:g} Hz",
@@ -280,8 +283,8 @@ sim::SimulatedJointDriverConfig sim_driver_config(const RobotConfig& config) {
   s.body.mu_perp = config.sim.mu_perp;
   s.body.mu_par = config.sim.mu_par;
   s.servo_period = ns(config.sim.servo_period_s);
-  s.servo_steps_per_body_step =
-      static_cast<int>(std::lround(config.sim.physics_period_s / config.sim.servo_period_s));
+  s.servo_steps_per_body_step = sim::SimulatedJointDriverConfig::servo_steps_for(
+      config.sim.physics_period_s, config.sim.servo_period_s);
   s.seed = config.sim.seed;
   s.seconds_per_unit = config.units.seconds_per_unit;
   s.validate();

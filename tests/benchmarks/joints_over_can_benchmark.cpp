@@ -20,8 +20,12 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// Arg: servo periods per body step (1: the body integrated every 1 ms servo step; 5: every
+// 5 ms, the robot file's sim.physics_period_s).
 void BM_ControlCycleStepped(benchmark::State& state) {
-  sim::InProcessJoints joints;
+  sim::InProcessJointsConfig config;
+  config.sim.servo_steps_per_body_step = static_cast<int>(state.range(0));
+  sim::InProcessJoints joints(config);
   if (!joints.bring_up()) {
     state.SkipWithError("bring-up failed");
     return;
@@ -42,7 +46,7 @@ void BM_ControlCycleStepped(benchmark::State& state) {
   state.counters["master_us"] = master_ns / cycles * 1e-3;
   if (!joints.master.all_operation_enabled()) state.SkipWithError("drives left operation enabled");
 }
-BENCHMARK(BM_ControlCycleStepped)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlCycleStepped)->Arg(1)->Arg(5)->Unit(benchmark::kMicrosecond);
 
 void BM_RealTime200Hz(benchmark::State& state) {
   for (auto _ : state) {

@@ -208,5 +208,17 @@ TEST(SimulatedEel, WrongJointCountIsRefused) {
                std::invalid_argument);
 }
 
+// The servo steps per body step of a physics period (the robot file's sim.physics_period_s,
+// `anguilla sim --servo-period-us`): the nearest whole number, 1 to the driver's limit.
+TEST(SimulatedJointDriverConfig, ServoStepsOfAPhysicsPeriod) {
+  using C = SimulatedJointDriverConfig;
+  EXPECT_EQ(C::servo_steps_for(0.005, 0.001), 5);
+  EXPECT_EQ(C::servo_steps_for(0.005, 10e-6), 500);
+  EXPECT_EQ(C::servo_steps_for(0.005, 0.0010005), 5);  // rounded to the nearest
+  EXPECT_EQ(C::servo_steps_for(0.0005, 0.001), 1);     // shorter than a servo period
+  EXPECT_EQ(C::servo_steps_for(1.0, 10e-6), C::kMaxServoStepsPerBodyStep);
+  EXPECT_EQ(C::servo_steps_for(std::nan(""), 0.001), 1);
+}
+
 }  // namespace
 }  // namespace anguilla::sim
