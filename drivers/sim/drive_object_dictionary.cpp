@@ -114,8 +114,7 @@ void DriveObjectDictionary::add(std::uint16_t index, std::uint8_t sub, int size,
                                 bool is_signed, std::uint32_t value, std::int64_t min,
                                 std::int64_t max) {
   const std::uint32_t k = key(index, sub);
-  const auto it = std::lower_bound(entries_.begin(), entries_.end(), k,
-                                   [](const auto& e, std::uint32_t x) { return e.first < x; });
+  const auto it = entries_.begin() + (lower(entries_, k) - entries_.cbegin());
   const Entry entry{size, writable, is_signed, min, max, value};
   if (it != entries_.end() && it->first == k)
     it->second = entry;
@@ -123,10 +122,15 @@ void DriveObjectDictionary::add(std::uint16_t index, std::uint8_t sub, int size,
     entries_.insert(it, {k, entry});
 }
 
+DriveObjectDictionary::Entries::const_iterator DriveObjectDictionary::lower(
+    const Entries& entries, std::uint32_t k) {
+  return std::lower_bound(entries.begin(), entries.end(), k,
+                          [](const auto& e, std::uint32_t x) { return e.first < x; });
+}
+
 const DriveObjectDictionary::Entry* DriveObjectDictionary::find(const Entries& entries,
                                                                 std::uint32_t k) {
-  const auto it = std::lower_bound(entries.begin(), entries.end(), k,
-                                   [](const auto& e, std::uint32_t x) { return e.first < x; });
+  const auto it = lower(entries, k);
   return it != entries.end() && it->first == k ? &it->second : nullptr;
 }
 
@@ -134,9 +138,7 @@ std::uint32_t DriveObjectDictionary::read(can::canopen::OdAddress a, std::uint32
                                           int* size) const {
   const Entry* e = find(key(a.index, a.subindex));
   if (e == nullptr) {
-    const std::uint32_t first = key(a.index, 0);
-    const auto any = std::lower_bound(entries_.begin(), entries_.end(), first,
-                                      [](const auto& x, std::uint32_t k) { return x.first < k; });
+    const auto any = lower(entries_, key(a.index, 0));
     const bool index_exists = any != entries_.end() && (any->first >> 8) == a.index;
     return index_exists ? abort::kNoSubindex : abort::kNoObject;
   }

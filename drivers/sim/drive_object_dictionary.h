@@ -80,6 +80,8 @@ class DriveObjectDictionary {
   using Entries = std::vector<std::pair<std::uint32_t, Entry>>;  ///< sorted by key
   /// The entry with key k, or nullptr (a binary search: a drive reads several objects every
   /// servo period, and a flat table costs a fraction of a node-based map's lookups).
+  /// The first entry whose key is not below k (the one place the sorted order is searched).
+  static Entries::const_iterator lower(const Entries& entries, std::uint32_t k);
   static const Entry* find(const Entries& entries, std::uint32_t k);
   Entry* find(std::uint32_t k) { return const_cast<Entry*>(find(entries_, k)); }
   const Entry* find(std::uint32_t k) const { return find(entries_, k); }

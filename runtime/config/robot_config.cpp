@@ -209,18 +209,25 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
 }
 
 RobotConfig load_robot_config(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) file_error(path, "it is a folder, not a file");
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status)) file_error(path, "it is a folder, not a file");
+  // A pipe or socket would be waited on for ever (issue 10: no hangs); a character device
+  // (/dev/stdin, /dev/zero) is read up to the cap below.
+  if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_character_file(status))
+    file_error(path, "it is not a regular file (a pipe or socket would be waited on)");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) file_error(path, errno != 0 ? std::strerror(errno) : "cannot open it");
   // At most 1 MiB (REEL II's file has a few KiB): /dev/zero, /dev/urandom or a runaway file
-  // would otherwise be read for ever (issue 10: no hangs).
+  // would otherwise be read for ever. Read in pieces, so a small file costs a small buffer.
   constexpr std::size_t kMaxConfigBytes = 1 << 20;
-  std::string text(kMaxConfigBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  std::string text;
+  char piece[1 << 16];
+  while (text.size() <= kMaxConfigBytes && in.read(piece, sizeof piece).gcount() > 0)
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) file_error(path, "read error");
-  text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxConfigBytes)
     file_error(path, "it is larger than 1 MiB, not a robot config file");
   return parse_robot_config(text, path);

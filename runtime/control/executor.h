@@ -275,9 +275,13 @@ class Executor {
   /// fallback streak, the observer's "period" event.
   void play_period(Active& a, const gait::GaitPlan& plan, StepKind kind);
   void finish(Active& a, StepOutcome outcome, const std::string& reason);
-  /// Sets a.completed to the periods of `a` ended by now; returns how far the playing one is
-  /// (0..1; 0 when none plays). Swim and drive steps report their progress from it.
-  double count_completed_periods(Active& a) const;
+  /// The periods of `a` ended by now, and how far the playing one is (0..1; 0 when none
+  /// plays). Swim and drive steps report their progress from it.
+  struct PeriodProgress {
+    int completed;
+    double in_period;
+  };
+  PeriodProgress period_progress(const Active& a) const;
   Pose2 estimate_pose() const;
   std::optional<Pose2> truth_pose() const;
   Eigen::VectorXd predicted_start(const Active& a, double t_start);

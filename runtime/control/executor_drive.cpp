@@ -166,7 +166,9 @@ void Executor::advance_drive(Active& a) {
       (joints_.stepped() || planning_time || a.next_boundary - t_ > options_.drive_resubmit_lead))
     schedule_drive_period(a, command, seq);
   {
-    const double in_period = count_completed_periods(a);
+    const PeriodProgress progress = period_progress(a);
+    a.completed = progress.completed;
+    const double in_period = progress.in_period;
     std::lock_guard lock(mutex_);
     status_.progress = in_period;
   }

@@ -127,12 +127,12 @@ void Executor::feed_tracker() {
   }
 }
 
-double Executor::count_completed_periods(Active& a) const {
-  a.completed = static_cast<int>(
+Executor::PeriodProgress Executor::period_progress(const Active& a) const {
+  const int completed = static_cast<int>(
       std::count_if(a.period_ends.begin(), a.period_ends.end(), [&](double e) { return e <= t_; }));
-  if (a.started <= a.completed) return 0.0;
-  return std::clamp((t_ - (a.period_ends[a.completed] - gait_period_s_)) / gait_period_s_, 0.0,
-                    1.0);
+  if (a.started <= completed) return {completed, 0.0};
+  return {completed,
+          std::clamp((t_ - (a.period_ends[completed] - gait_period_s_)) / gait_period_s_, 0.0, 1.0)};
 }
 
 void Executor::take_requests() {
@@ -312,7 +312,9 @@ void Executor::advance(Active& a) {
   if (!a.ticket && a.started < a.periods && a.started > a.completed && t_ >= a.replan_at)
     schedule_period(a);
   {
-    const double in_period = count_completed_periods(a);
+    const PeriodProgress progress = period_progress(a);
+    a.completed = progress.completed;
+    const double in_period = progress.in_period;
     std::lock_guard lock(mutex_);
     status_.progress = std::clamp((a.completed + in_period) / a.periods, 0.0, 1.0);
   }

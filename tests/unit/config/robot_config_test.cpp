@@ -3,6 +3,8 @@
 // the CAN master's and the simulated driver's configurations follow from it.
 #include "runtime/config/robot_config.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -415,6 +417,15 @@ TEST_F(ConfigFile, EndlessOrHugeFilesAreRefusedNotReadForEver) {
     out << "name: eel2\n#" << std::string((1 << 20) - 100, 'x') << "\n";
   }
   EXPECT_EQ(load_robot_config(big).name, "eel2");
+  // A pipe nobody writes to is refused at once, not waited on.
+  const std::string fifo = (dir_ / "robot.fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    load_robot_config(fifo);
+    FAIL() << "accepted " << fifo;
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 // --- the CAN master and the simulated driver ------------------------------------------------
