@@ -1,26 +1,14 @@
 #include "runtime/gait/gait_limits.h"
 
-#include <algorithm>
-#include <cmath>
-#include <numbers>
 
 namespace anguilla::gait {
 
 JointMotion joint_motion(const Gait& gait, const Eigen::VectorXd& r0, double t) {
-  const FourierBasis& b = gait.basis;
-  const int per = b.per_joint(), nf = b.harmonics();
-  const double w = 2.0 * std::numbers::pi / b.period();
-  const double c = std::sqrt(2.0 / b.period());
+  const int per = gait.basis.per_joint();
   JointMotion m{gait.shape(r0, t), gait.velocity(t), Eigen::VectorXd::Zero(gait.joints)};
-  for (int j = 0; j < gait.joints; ++j) {
-    double acc = 0.0;
-    for (int f = 1; f <= nf; ++f) {
-      const double fw = f * w;
-      acc += gait.alpha[j * per + f - 1] * c * fw * std::cos(fw * t) -
-             gait.alpha[j * per + nf + f - 1] * c * fw * std::sin(fw * t);
-    }
-    m.acceleration[j] = acc;
-  }
+  // The acceleration's basis row, the same for every joint (shape_limits.h, kind 2).
+  const Eigen::VectorXd d = limit_gradient(gait.basis, 2, t);
+  for (int j = 0; j < gait.joints; ++j) m.acceleration[j] = d.dot(gait.alpha.segment(j * per, per));
   return m;
 }
 

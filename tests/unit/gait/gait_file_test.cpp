@@ -1,8 +1,5 @@
 #include "runtime/gait/gait_file.h"
 
-#include <sys/resource.h>
-
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
