@@ -86,33 +86,34 @@ bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
   return topic;
 }
 
-bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout) {
+bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout,
+              const std::string& interrupted) {
   catch_interrupts();
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(timeout);
   while (!done()) {
-    if (g_interrupted) return false;
+    if (g_interrupted) throw Interrupted(interrupted);
     if (timeout.count() > 0 && std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
 }
 
-bool sleep_until(std::chrono::steady_clock::time_point until) {
+void wait_out(std::chrono::duration<double> duration, const std::string& interrupted) {
+  sleep_until(std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(duration),
+              interrupted);
+}
+
+void sleep_until(std::chrono::steady_clock::time_point until, const std::string& interrupted) {
   catch_interrupts();
   constexpr auto kSlice = std::chrono::milliseconds(10);
   while (!g_interrupted) {
     const auto now = std::chrono::steady_clock::now();
-    if (now >= until) return true;
+    if (now >= until) return;
     std::this_thread::sleep_until(std::min(until, now + kSlice));
   }
-  return false;
-}
-
-bool interrupted() { return g_interrupted; }
-
-void throw_if_interrupted(std::string_view doing) {
-  if (g_interrupted) throw std::runtime_error(fmt::format("interrupted while {}", doing));
+  throw Interrupted(interrupted);
 }
 
 }  // namespace anguilla::app

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -39,18 +40,31 @@ CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& o
 bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
                                           bus::ParticipantOptions& options, bool name_given);
 
-/// Waits until `done()` is true, `timeout` has passed (zero: no timeout) or SIGINT/SIGTERM
-/// arrives; polls every 10 ms. Returns true if done() became true.
-bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> timeout);
+/// Thrown by wait_for, wait_out and sleep_until when SIGINT or SIGTERM (Ctrl-C) arrives, with
+/// the caller's message (`interrupted`: "interrupted while waiting for readers of rt/eel/pose"). A
+/// wait cannot end in an interruption that its caller mistakes for a timeout or for success, so
+/// every wait of the bus tools ends the command on Ctrl-C. The handlers are installed by the first
+/// wait (before it, Ctrl-C ends the process).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
-/// Sleeps until `until`, in slices of at most 10 ms so that SIGINT/SIGTERM (caught as by
-/// wait_for) ends it; false if interrupted. A long --rate period is no uninterruptible sleep.
-bool sleep_until(std::chrono::steady_clock::time_point until);
+/// Waits until `done()` is true (true) or `timeout` has passed (false; zero: no timeout);
+/// polls every 10 ms, so `done` may itself block for a short slice (a Fast DDS wait of
+/// 50 ms). Throws Interrupted(interrupted) on SIGINT/SIGTERM, unless done() is true by then.
+///   if (!wait_for([&] { return writer.matched_readers() > 0; }, 10s,
+///                 "interrupted while waiting for a reader"))
+///     throw std::runtime_error("no reader within 10 s");
+[[nodiscard]] bool wait_for(const std::function<bool()>& done,
+                            std::chrono::duration<double> timeout, const std::string& interrupted);
 
-/// True once SIGINT or SIGTERM arrived during wait_for or sleep_until.
-bool interrupted();
-/// After a wait that gave up: throws std::runtime_error("interrupted while `doing`") if it was
-/// Ctrl-C, so that the error says so instead of "... within 10 s".
-void throw_if_interrupted(std::string_view doing);
+/// Waits the whole of `duration` (--linger, topics --wait); throws Interrupted(interrupted) as
+/// wait_for.
+void wait_out(std::chrono::duration<double> duration, const std::string& interrupted);
+
+/// Sleeps until `until`, in slices of at most 10 ms so that SIGINT/SIGTERM ends it: throws
+/// Interrupted(interrupted) as wait_for. A long --rate period is no uninterruptible sleep.
+void sleep_until(std::chrono::steady_clock::time_point until, const std::string& interrupted);
 
 }  // namespace anguilla::app

@@ -55,21 +55,25 @@ void run_echo(const EchoOptions& options) {
         }
         ++received;
       });
-  const bool done = wait_for(
-      [&] {
-        std::lock_guard lock(mutex);
-        return (options.count > 0 && received >= options.count) || !output_error.empty();
-      },
-      std::chrono::duration<double>(options.timeout_s));
-  {
+  bool done = false;
+  try {
+    done = wait_for(
+        [&] {
+          std::lock_guard lock(mutex);
+          return (options.count > 0 && received >= options.count) || !output_error.empty();
+        },
+        std::chrono::duration<double>(options.timeout_s), "interrupted");
+  } catch (const Interrupted&) {
     std::lock_guard lock(mutex);
     if (!output_error.empty()) throw std::runtime_error(output_error);
+    // Without --count, Ctrl-C is how echo is meant to end.
+    if (options.count == 0) return;
+    throw Interrupted(fmt::format("{}: interrupted after receiving {} of {} samples", topic.name,
+                                  received, options.count));
   }
+  std::lock_guard lock(mutex);
+  if (!output_error.empty()) throw std::runtime_error(output_error);
   if (!done && options.count > 0) {
-    std::lock_guard lock(mutex);
-    if (interrupted())
-      throw std::runtime_error(fmt::format("{}: interrupted after receiving {} of {} samples",
-                                           topic.name, received, options.count));
     throw std::runtime_error(fmt::format("{}: received {} of {} samples within {} s", topic.name,
                                          received, options.count, options.timeout_s));
   }

@@ -56,6 +56,9 @@ bool writer_has_header(const bus::JsonTopicWriter& writer) {
   return writer.canonical(nlohmann::ordered_json::object()).contains("header");
 }
 
+// Fast DDS's wait for acknowledgments blocks; it is asked in slices this long [s].
+constexpr double kAcknowledgmentSlice_s = 0.05;
+
 void run_publish(const PublishOptions& options) {
   bus::ParticipantOptions participant_options = options.participant;
   const bus::ResolvedTopic topic =
@@ -83,19 +86,17 @@ void run_publish(const PublishOptions& options) {
   }
   if (options.wait_readers > 0 &&
       !wait_for([&] { return writer.matched_readers() >= options.wait_readers; },
-                std::chrono::duration<double>(options.timeout_s))) {
-    throw_if_interrupted(fmt::format("waiting for readers of {}", topic.name));
+                std::chrono::duration<double>(options.timeout_s),
+                fmt::format("interrupted while waiting for readers of {}", topic.name))) {
     throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s", topic.name,
                                          writer.matched_readers(), options.wait_readers,
                                          options.timeout_s));
   }
   // The writer learns of a reader before the reader learns of the writer; a volatile reader
   // can miss what is written in between (Fast DDS issues #2641, #3009). Let it settle.
-  if (options.wait_readers > 0 && options.settle_s > 0 &&
-      !sleep_until(std::chrono::steady_clock::now() +
-                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                       std::chrono::duration<double>(options.settle_s))))
-    throw std::runtime_error(fmt::format("{}: interrupted before writing", topic.name));
+  if (options.wait_readers > 0 && options.settle_s > 0)
+    wait_out(std::chrono::duration<double>(options.settle_s),
+             fmt::format("{}: interrupted before writing", topic.name));
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < options.count; ++i) {
@@ -105,19 +106,23 @@ void run_publish(const PublishOptions& options) {
       write_stdout(writer.canonical(sample).dump() + "\n");
     }
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    if (i + 1 < options.count && !sleep_until(next))
-      throw std::runtime_error(fmt::format("{}: interrupted after writing {} of {} samples",
-                                           topic.name, i + 1, options.count));
+    if (i + 1 < options.count)
+      sleep_until(next, fmt::format("{}: interrupted after writing {} of {} samples", topic.name,
+                                    i + 1, options.count));
   }
   // Reliable samples in flight need the writer alive until the matched readers have them.
-  if (!writer.wait_for_acknowledgments(options.timeout_s)) {
+  // Fast DDS's wait blocks: asked in slices of 50 ms, so that Ctrl-C ends it.
+  if (!wait_for(
+          [&] { return writer.wait_for_acknowledgments(kAcknowledgmentSlice_s); },
+          std::chrono::duration<double>(options.timeout_s),
+          fmt::format("{}: interrupted while waiting for the readers to acknowledge the samples",
+                      topic.name))) {
     throw std::runtime_error(fmt::format("{}: samples not acknowledged by every reader within {} s",
                                          topic.name, options.timeout_s));
   }
   // Transient-local late joiners need the writer alive.
-  if (options.linger_s > 0) {
-    wait_for([] { return false; }, std::chrono::duration<double>(options.linger_s));
-  }
+  wait_out(std::chrono::duration<double>(options.linger_s),
+           fmt::format("{}: interrupted during --linger {}", topic.name, options.linger_s));
 }
 
 }  // namespace

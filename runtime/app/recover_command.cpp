@@ -84,8 +84,8 @@ int run_recover(const RecoverOptions& options) {
   // Progress for a person at a terminal; a script gets the outcome only.
   const bool tty = ::isatty(2) != 0;
   if (tty) std::fprintf(stderr, "anguilla recover: waiting for %s ...\n", safety_topic.c_str());
-  if (!wait_for([&] { return current().has_value(); }, timeout)) {
-    throw_if_interrupted("waiting for " + safety_topic);
+  if (!wait_for([&] { return current().has_value(); }, timeout,
+                "interrupted while waiting for " + safety_topic)) {
     throw std::runtime_error(fmt::format(
         "no safety status on {} within {:g} s: is the robot '{}' running (anguilla run, anguilla "
         "teleop) on this DDS domain?",
@@ -101,8 +101,8 @@ int run_recover(const RecoverOptions& options) {
     std::fprintf(stderr, "anguilla recover: %s is STOPPED: %s\n", po.robot_name.c_str(),
                  before.reasons.c_str());
   bus::JsonTopicWriter writer(participant, bus::find_topic(bus::kMissionCommandTopic));
-  if (!wait_for([&] { return writer.matched_readers() > 0; }, timeout)) {
-    throw_if_interrupted("waiting for the robot's command reader");
+  if (!wait_for([&] { return writer.matched_readers() > 0; }, timeout,
+                "interrupted while waiting for the robot's command reader")) {
     throw std::runtime_error(
         fmt::format("{} takes no commands: no reader on {} within {:g} s", po.robot_name,
                     bus::topic_name(bus::find_topic(bus::kMissionCommandTopic), po.robot_name),
@@ -112,7 +112,10 @@ int run_recover(const RecoverOptions& options) {
   writer.write({{"header", {{"stamp", {{"sec", now.sec()}, {"nanosec", now.nanosec()}}}}},
                 {"command", 4},  // MissionCommand_Constants::RECOVER
                 {"reason", options.reason}});
-  writer.wait_for_acknowledgments(options.timeout_s);
+  // Not acknowledged in time: the outcome's wait below says what became of it. Fast DDS's
+  // wait blocks: asked in slices, so that Ctrl-C ends it.
+  (void)wait_for([&] { return writer.wait_for_acknowledgments(0.05); }, timeout,
+                 "interrupted while waiting for the robot to acknowledge RECOVER");
   if (tty)
     std::fprintf(stderr,
                  "anguilla recover: RECOVER sent; resetting faults, re-enabling drives ...\n");
@@ -125,14 +128,13 @@ int run_recover(const RecoverOptions& options) {
         if (s.recovering) started = true;
         return started && !s.recovering;
       },
-      timeout);
+      timeout, "interrupted while waiting for the recovery's outcome");
   const Safety after = *current();
   if (after.recoveries > before.recoveries && after.state != 2) {
     std::printf("recovered: %s is %s%s\n", po.robot_name.c_str(), state_name(after.state),
                 after.reasons.empty() ? "" : (": " + after.reasons).c_str());
     return 0;
   }
-  if (!ended) throw_if_interrupted("waiting for the recovery's outcome");
   if (!ended)
     throw std::runtime_error(
         fmt::format("{} did not report the recovery's outcome within {:g} s "

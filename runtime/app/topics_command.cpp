@@ -49,8 +49,8 @@ void run_topics(const TopicsOptions& options) {
   bus::ParticipantOptions participant_options = options.participant;
   participant_options.name = "anguilla topics";
   bus::Participant participant(participant_options);
-  if (options.wait_s > 0)
-    wait_for([] { return false; }, std::chrono::duration<double>(options.wait_s));
+  wait_out(std::chrono::duration<double>(options.wait_s),
+           fmt::format("interrupted while waiting {} s for discovery (--wait)", options.wait_s));
   // Keyed by (topic, type): two types on one topic name are two rows (a type mismatch).
   std::map<std::pair<std::string, std::string>, TopicRow> rows;
   const bool filter = options.name->count() > 0;

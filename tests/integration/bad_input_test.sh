@@ -422,13 +422,13 @@ bad "cannot load DDS XML profiles from $top/bad.xml" -- topics --wait 0 --dds-pr
 avoid='json.exception' bad "the sample (JSON argument) '{\"linear\":{\"x\":1e400}}' is not JSON: number overflow" -- \
   publish eel/cmd_vel '{"linear":{"x":1e400}}'
 # Ctrl-C ends a long wait between samples (publish) or for samples (echo), and says so.
-interrupt_case() {  # interrupt_case TEXT ARGS...: SIGINT after 1 s ends it within 3 s
+interrupt_case() {  # [after=S] interrupt_case TEXT ARGS...: SIGINT after S (1) s ends it within 3 s
   cases=$((cases + 1))
   local want=$1
   shift
   "$anguilla" "$@" >/dev/null 2>"$top/err" &
   local pid=$!
-  sleep 1
+  sleep "${after:-1}"
   kill -INT "$pid"
   local waited=0
   while kill -0 "$pid" 2>/dev/null && [[ $waited -lt 30 ]]; do sleep 0.1; waited=$((waited + 1)); done
@@ -449,6 +449,18 @@ interrupt_case "rt/eel/state: interrupted after receiving 0 of 1 samples" echo e
 interrupt_case "interrupted while waiting for readers of rt/eel/cmd_vel" \
   publish eel/cmd_vel '{}' --wait-readers 1 --timeout 60
 interrupt_case "interrupted while waiting for rt/eel/safety" recover --timeout 60
+interrupt_case "rt/eel/cmd_vel: interrupted during --linger 60" publish eel/cmd_vel '{}' --linger 60
+interrupt_case "interrupted while waiting 60 s for discovery (--wait)" topics --wait 60
+# Fast DDS's blocking wait for acknowledgments: a reader stopped (SIGSTOP) once matched never
+# acknowledges (its lease, 20 s, outlasts the case), so publish waits for it until Ctrl-C.
+"$anguilla" echo eel/cmd_vel >/dev/null 2>&1 &
+stopped_reader=$!
+(sleep 3 && kill -STOP "$stopped_reader") &
+after=8 interrupt_case "rt/eel/cmd_vel: interrupted while waiting for the readers to acknowledge" \
+  publish eel/cmd_vel '{}' --wait-readers 1 --settle 4 --timeout 60
+kill -CONT "$stopped_reader" 2>/dev/null
+kill "$stopped_reader" 2>/dev/null
+wait "$stopped_reader" 2>/dev/null
 # echo's samples that cannot be written end it with an error.
 "$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 20 >/dev/null 2>&1 &
 publisher=$!
