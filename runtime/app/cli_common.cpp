@@ -63,6 +63,8 @@ std::string range_help(const std::string& help, double lo, double hi) {
 double parse_real(std::string_view option, std::string_view text, double lo, double hi) {
   double value = 0.0;
   const model::NumberText r = model::parse_decimal(text, &value);
+  if (r == model::NumberText::kTooSmall)
+    throw std::invalid_argument(fmt::format("{} {}", named(option, text), model::kTooSmallText));
   if (r == model::NumberText::kOutOfRange) out_of_range(option, text, lo, hi);
   if (r != model::NumberText::kOk)
     throw std::invalid_argument(fmt::format("{} is not a number", named(option, text)));

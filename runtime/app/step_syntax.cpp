@@ -39,7 +39,11 @@ double number(const std::string& step, const std::string& text,
     }
   }
   double v = 0.0;
-  if (model::parse_decimal(digits, &v) != model::NumberText::kOk || !std::isfinite(v))
+  const model::NumberText r = model::parse_decimal(digits, &v);
+  if (r == model::NumberText::kTooSmall)
+    throw std::invalid_argument(
+        fmt::format("--do {}: {} '{}' {}", step, what, text, model::kTooSmallText));
+  if (r != model::NumberText::kOk || !std::isfinite(v))
     throw std::invalid_argument(
         fmt::format("--do {}: {} '{}' is not a finite number", step, what, text));
   return v * factor;

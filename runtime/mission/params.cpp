@@ -96,9 +96,11 @@ ParamValue parse_as(const std::string& name, const std::string& text, const Para
       return ParamValue::integer_value(v);
     }
     case ParamValue::Type::kNumber: {
-      // Decimal only: strtod took " 1", "0x1" and "1e-400" (as 0).
+      // Decimal only: strtod took " 1", "0x1" and "1e-400" (as 0, here kTooSmall).
       double v = 0.0;
       const model::NumberText r = model::parse_decimal(text, &v);
+      if (r == model::NumberText::kTooSmall)
+        throw std::invalid_argument(fmt::format("{} {}", bad, model::kTooSmallText));
       if (r == model::NumberText::kOutOfRange)
         throw std::invalid_argument(bad + " is outside the range of a double");
       if (r != model::NumberText::kOk) {

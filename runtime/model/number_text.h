@@ -10,9 +10,12 @@
 ///   parse_decimal("1e-3", &v)     NumberText::kOk (v = 0.001)
 ///   parse_decimal("0x10", &v)     NumberText::kMalformed
 ///   parse_decimal("1e400", &v)    NumberText::kOutOfRange
+///   parse_decimal("1e-400", &v)   NumberText::kTooSmall: nonzero, but would round to 0
 ///   parse_decimal("inf", &v)      NumberText::kOk (v = inf): the caller checks finiteness
 ///
-/// Callers turn the result into a message naming the value and where it came from.
+/// Callers turn the result into a message naming the value and where it came from; a
+/// kTooSmall is told with kTooSmallText, the same words for every caller:
+///   "--fixes 1e-400 is too small for a double (it would round to 0)".
 
 #include <cstdint>
 #include <string_view>
@@ -23,7 +26,11 @@ enum class NumberText {
   kOk,
   kMalformed,   ///< not a decimal number in all of the text
   kOutOfRange,  ///< a number, but beyond the type (1e400 for a double, 2^63 for an int64)
+  kTooSmall,    ///< a nonzero double too close to 0 to represent (1e-400): it would round to 0
 };
+
+/// How a kTooSmall value is reported, after the value and where it came from.
+inline constexpr std::string_view kTooSmallText = "is too small for a double (it would round to 0)";
 
 /// A double in decimal or scientific notation (std::chars_format::general); "inf" and "nan"
 /// parse (kOk): callers that want a finite value check std::isfinite.

@@ -477,6 +477,10 @@ rn() { bad "$1" -- run --sim --fast --no-dds --quiet --do forward:1 "${@:2}"; }
 rn "--fixes nan" --fixes nan
 rn "--fixes -1" --fixes -1
 rn "--fixes 1x" --fixes 1x
+# Underflow: one message wherever a number is read (options, --do steps, -p parameters).
+tiny="is too small for a double (it would round to 0)"
+rn "--fixes 1e-400 $tiny" --fixes 1e-400
+bad "--do hold:1e-400: duration '1e-400' $tiny" -- run --sim --fast --no-dds --do hold:1e-400
 rn "--log-rate inf" --log-rate inf
 rn "--log-rate 0" --log-rate 0
 rn "--seed -1" --seed -1
@@ -510,6 +514,7 @@ for p in side=0x1 "side= 1" "side=1 " side=1e400 side=1,5 laps=0x2 "laps= 2" lap
   keep_stdout=1 bad "-p $p is " -- check "$top/params.lua" -p "$p"
 done
 keep_stdout=1 good -- check "$top/params.lua" -p side=+2.5e-1 -p laps=+3
+keep_stdout=1 bad "-p side=1e-400 $tiny" -- check "$top/params.lua" -p side=1e-400
 keep_stdout=1 bad "-p side=xxxxx" -- check "$top/params.lua" -p "side=$(printf 'x%.0s' $(seq 5000))"
 keep_stdout=1 bad "unknown parameter -p xxxxx" -- check "$top/params.lua" -p "$(printf 'x%.0s' $(seq 5000))=1"
 rn "--name: robot name 'a b' is not valid" --name "a b"

@@ -40,15 +40,18 @@ TEST(ParseReal, RefusesEverythingElseNamingOptionAndValue) {
   const auto period = [](const std::string& text) {
     return error_of([&] { parse_real("--period", text, 0.1, 1000.0); });
   };
-  expect_errors(period, {{"1e300", "--period 1e300 is out of range [0.1, 1000]"},
-                         {"1e999", "--period 1e999 is out of range [0.1, 1000]"},
-                         {"nan", "--period nan is not a finite number"},
-                         {"inf", "--period inf is not a finite number"},
-                         {"6.28x", "--period 6.28x is not a number"},  // trailing characters
-                         {"0x10", "--period 0x10 is not a number"},
-                         {" 5", "--period ' 5' is not a number"},
-                         {"", "--period '' is not a number"},
-                         {"--1", "--period --1 is not a number"}});
+  expect_errors(period,
+                {{"1e300", "--period 1e300 is out of range [0.1, 1000]"},
+                 {"1e999", "--period 1e999 is out of range [0.1, 1000]"},
+                 // Underflow: no double below 0.1 is 1e-400; say what it is.
+                 {"1e-400", "--period 1e-400 is too small for a double (it would round to 0)"},
+                 {"nan", "--period nan is not a finite number"},
+                 {"inf", "--period inf is not a finite number"},
+                 {"6.28x", "--period 6.28x is not a number"},  // trailing characters
+                 {"0x10", "--period 0x10 is not a number"},
+                 {" 5", "--period ' 5' is not a number"},
+                 {"", "--period '' is not a number"},
+                 {"--1", "--period --1 is not a number"}});
   EXPECT_EQ(error_of([] { parse_real("--x", "1", 0.0, std::numeric_limits<double>::max() / 2); }),
             "(accepted)");
   EXPECT_EQ(error_of([] { parse_real("--x", "-1", 0.0, std::numeric_limits<double>::max()); }),

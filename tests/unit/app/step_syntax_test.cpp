@@ -108,6 +108,8 @@ TEST(StepSyntax, BadStepsAreErrorsNamingTheText) {
       {"hold:-1", "outside [0, 86400]"},
       {"hold:86401", "outside [0, 86400]"},
       {"hold:2m", "duration '2m'"},
+      {"hold:1e-400", "duration '1e-400' is too small for a double (it would round to 0)"},
+      {"forward:-1e-400m", "distance '-1e-400m' is too small for a double (it would round to 0)"},
       {"hold:nan", "duration 'nan'"},
       {"hold:2:3", "too many ':' fields"},
       {"stop:1", "too many ':' fields"},

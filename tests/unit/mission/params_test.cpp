@@ -56,11 +56,15 @@ TEST(ParamSet, RejectsBadValuesNamingThem) {
   EXPECT_EQ(message({{"side", "yes"}}, ParamValue::boolean_value(true), {}),
             "parameter 'side': -p side=yes is not a boolean (true or false)");
   // Decimal text only (issue 10): strtod/strtoll took hex, blanks and junk after a sign.
-  for (const char* text : {"0x1", " 1", "1 ", "+ 1", "1e400", "2,5", ""}) {
-    const std::string m = message({{"side", text}}, num, {});
-    EXPECT_TRUE(m.starts_with(fmt::format("parameter 'side': -p side={} is ", text))) << m;
-    EXPECT_NE(m, "no error") << text;
+  for (const char* text : {"0x1", " 1", "1 ", "+ 1", "2,5", ""}) {
+    EXPECT_EQ(message({{"side", text}}, num, {}),
+              fmt::format("parameter 'side': -p side={} is not a number", text));
   }
+  EXPECT_EQ(message({{"side", "1e400"}}, num, {}),
+            "parameter 'side': -p side=1e400 is outside the range of a double");
+  // Underflow in the words of every number the command line reads (model/number_text.h).
+  EXPECT_EQ(message({{"side", "1e-400"}}, num, {}),
+            "parameter 'side': -p side=1e-400 is too small for a double (it would round to 0)");
   for (const char* text : {"0x10", " 3", "3 ", "1e2", "99999999999999999999"}) {
     EXPECT_EQ(
         message({{"side", text}}, ParamValue::integer_value(2), {}),

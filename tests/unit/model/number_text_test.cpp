@@ -1,7 +1,9 @@
 #include "runtime/model/number_text.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -51,6 +53,38 @@ TEST(NumberText, BeyondTheTypeIsOutOfRange) {
   EXPECT_EQ(parse_decimal("18446744073709551616", &u), NumberText::kOutOfRange);
   ASSERT_EQ(parse_decimal("18446744073709551615", &u), NumberText::kOk);
   EXPECT_EQ(u, std::numeric_limits<std::uint64_t>::max());
+}
+
+// A nonzero double too close to 0 is its own result, not "out of range" (which callers told
+// as "beyond [lo, hi]" or "not a finite number"): the law is strtod's, which rounds each to 0
+// (or a subnormal it cannot keep) with ERANGE; the beyond-the-largest ones stay kOutOfRange.
+TEST(NumberText, BelowTheSmallestDoubleIsTooSmallAndAboveTheLargestOutOfRange) {
+  const std::string tiny_digits = "0." + std::string(400, '0') + "1";
+  const std::string huge_digits = "1" + std::string(400, '0');
+  for (const std::string& text :
+       {std::string("1e-400"), std::string("-1e-400"), std::string("+1e-400"),
+        std::string("2.4e-324"), std::string("1000e-330"), std::string("1E-99999999999999999999"),
+        tiny_digits}) {
+    errno = 0;
+    const double by_strtod = std::strtod(text.c_str(), nullptr);
+    ASSERT_EQ(errno, ERANGE) << text;
+    ASSERT_LT(std::fabs(by_strtod), std::numeric_limits<double>::min()) << text;
+    double v = 0.0;
+    EXPECT_EQ(parse_decimal(text, &v), NumberText::kTooSmall) << text;
+  }
+  for (const std::string& text : {std::string("1e400"), std::string("-0.0001e400"),
+                                  std::string("1e99999999999999999999"), huge_digits}) {
+    errno = 0;
+    ASSERT_TRUE(std::isinf(std::strtod(text.c_str(), nullptr))) << text;
+    double v = 0.0;
+    EXPECT_EQ(parse_decimal(text, &v), NumberText::kOutOfRange) << text;
+  }
+  // Subnormals and zeros written small are representable.
+  double v = 1.0;
+  EXPECT_EQ(parse_decimal("1e-310", &v), NumberText::kOk);
+  EXPECT_EQ(v, std::strtod("1e-310", nullptr));
+  EXPECT_EQ(parse_decimal("0e-400", &v), NumberText::kOk);
+  EXPECT_EQ(v, 0.0);
 }
 
 TEST(NumberText, IntegersTakeDigitsOnly) {
