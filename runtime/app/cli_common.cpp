@@ -258,6 +258,30 @@ Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& 
   return v;
 }
 
+namespace {
+// "a FIFO": what a file that exists but is neither regular, a folder nor a character device is.
+std::string_view kind_of(std::filesystem::file_status status) {
+  switch (status.type()) {
+    case std::filesystem::file_type::fifo:
+      return "a FIFO (named pipe)";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    default:
+      return "a special file";
+  }
+}
+
+// A word too long to echo whole: its head, its tail (the file name of a path) and its length.
+std::string abbreviate_word(std::string_view word) {
+  constexpr std::size_t kHead = 30, kTail = 60;
+  if (word.size() <= kHead + kTail + 3) return std::string(word);  // "..." would save nothing
+  return fmt::format("{}...{} ({} characters)", word.substr(0, kHead),
+                     word.substr(word.size() - kTail), word.size());
+}
+}  // namespace
+
 void check_output_path(std::string_view option, const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty())
@@ -271,7 +295,14 @@ void check_output_path(std::string_view option, const std::string& path) {
   if (!fs::is_directory(folder, ec))
     throw std::invalid_argument(fmt::format("{} {}: there is no folder {}", option, as_typed(path),
                                             as_typed(folder.string())));
-  const bool exists = fs::exists(path, ec);
+  // A FIFO, socket or block device would block or be no file at all; a character device
+  // (/dev/null, /dev/stdout on a terminal) takes the output.
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_character_file(status))
+    throw std::invalid_argument(
+        fmt::format("{} {} is {}, not a regular file: name the file to write", option,
+                    as_typed(path), kind_of(status)));
+  const bool exists = fs::exists(status);
   if (::access(exists ? path.c_str() : folder.c_str(), W_OK) != 0)
     throw std::invalid_argument(fmt::format("{} {}: cannot write {}: {}", option, as_typed(path),
                                             exists ? "the file" : "in " + as_typed(folder.string()),
@@ -289,7 +320,7 @@ std::string error_line(std::string_view message) {
       line += word;
     } else {  // the punctuation that ends the word stays: "'xxx...' (5002 characters);"
       const std::size_t kept = word.find_last_not_of(",;:.") + 1;
-      line += model::abbreviate(word.substr(0, kept));
+      line += abbreviate_word(word.substr(0, kept));
       line += word.substr(kept);
     }
     if (end < message.size()) line += ' ';

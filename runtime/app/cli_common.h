@@ -108,15 +108,18 @@ using gait::json_error_text;
 Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& option);
 
 /// Checks up front that `path` (given with `option`) names a file that can be written: not
-/// empty, not a folder, in a folder that exists and is writable. Throws std::invalid_argument
-/// ("-o /tmp is a folder: name the file to write"). The write itself is checked again.
+/// empty, not a folder, in a folder that exists and is writable, and if it exists a regular
+/// file or a character device (/dev/null), not a FIFO that would block the command for ever.
+/// Throws std::invalid_argument ("-o /tmp is a folder: name the file to write"). The write
+/// itself is checked again.
 void check_output_path(std::string_view option, const std::string& path);
 
 /// An error message as the one stderr line a command prints: line breaks and tabs become
 /// spaces, and any word (a run without spaces) longer than 200 characters, a value or name
-/// the user typed or a file held, is cut to its first 60 characters and its length, whichever
-/// message it came through (a 5 KB --do, -p, --name or topic is not echoed back whole):
-///   error_line("unknown topic 'xxx...x'")   "unknown topic 'xxx...x... (5002 characters)"
+/// the user typed or a file held, is cut to its first 30 and last 60 characters and its length
+/// (a path keeps its file name), whichever message it came through (a 5 KB --do, -p, --name or
+/// topic is not echoed back whole):
+///   error_line("unknown topic 'xxx...x'")   "unknown topic 'xxx...xxx...x' (5002 characters)"
 std::string error_line(std::string_view message);
 
 /// A file a command reads or writes, and how a message names it: an option ("--log") or a

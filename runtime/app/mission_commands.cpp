@@ -50,14 +50,21 @@ std::map<std::string, std::string> parse_params(const std::vector<std::string>& 
 
 mission::MissionOptions mission_options(const std::string& path,
                                         const std::vector<std::string>& params, bool test_api) {
+  // One stat: its error says why a path that is not "not there" cannot be reached (a folder
+  // without permission, a loop of links), instead of "no such mission file".
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found)
+    throw std::invalid_argument(fmt::format("{}: no such mission file", path));
+  if (ec)
+    throw std::invalid_argument(
+        fmt::format("{}: cannot read the mission file: {}", path, ec.message()));
+  if (fs::is_directory(status))
     throw std::invalid_argument(fmt::format("{}: is a folder, not a mission file", path));
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+  if (!fs::is_regular_file(status))
     throw std::invalid_argument(
         fmt::format("{}: is not a regular file (a mission is a .lua file)", path));
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument(fmt::format("{}: no such mission file", path));
   mission::MissionOptions o;
   o.path = path;
   o.params = parse_params(params);

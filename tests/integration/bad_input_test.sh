@@ -508,6 +508,19 @@ bad "no such mission file" -- run --sim --fast --no-dds "$top/none.lua"
 bad "--transcript: the value is empty" -- run --sim --fast --no-dds "$top/none.lua" --transcript ''
 bad "--junit $top is a folder" -- test "$top/none.lua" --junit "$top"
 bad "no such mission file" -- check "$top/none.lua"
+# A long path keeps its head and its file name (the error line cuts only the middle).
+deep="$top/$(printf 'd%.0s' $(seq 250))/survey_north.lua"
+bad "/survey_north.lua (" -- check "$deep"
+# A path that cannot be reached is not "no such mission file": the system's reason is told.
+ln -s loop.lua "$top/loop.lua"
+bad "$top/loop.lua: cannot read the mission file: Too many levels of symbolic links" -- check "$top/loop.lua"
+# An output that is a FIFO would block for ever (no reader): refused before the run.
+mkfifo "$top/ff"
+limit=20 bad "--transcript $top/ff is a FIFO (named pipe), not a regular file" -- \
+  run --sim --fast --no-dds "$top/hold.lua" --transcript "$top/ff"
+limit=20 bad "--junit $top/ff is a FIFO (named pipe), not a regular file" -- \
+  test "$top/hold.lua" --junit "$top/ff"
+good -- run --sim --fast --no-dds --quiet "$top/hold.lua" --transcript /dev/null
 # Mission parameters (-p) are read as strictly as options: decimal only.
 printf 'local side = mission.param("side", 1.0, {min = 0, max = 5})\nlocal laps = mission.param("laps", 2, {min = 1, max = 9})\n' >"$top/params.lua"
 for p in side=0x1 "side= 1" "side=1 " side=1e400 side=1,5 laps=0x2 "laps= 2" laps=2.0 laps=1e1; do

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 namespace anguilla::app {
 namespace {
@@ -111,6 +112,22 @@ TEST(OutputPath, FoldersEmptyNamesAndMissingFoldersAreRefused) {
   fs::remove_all(dir);
 }
 
+// An output that exists must take a write and return: a FIFO would block the command for
+// ever (no reader), so it is refused; character devices (/dev/null) take output.
+TEST(OutputPath, FifosAreRefusedCharacterDevicesTaken) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "anguilla_cli_output_fifo_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "ff").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of([&] { check_output_path("--transcript", fifo); }),
+            "--transcript " + fifo +
+                " is a FIFO (named pipe), not a regular file: name the file to write");
+  EXPECT_EQ(error_of([] { check_output_path("--junit", "/dev/null"); }), "(accepted)");
+  fs::remove_all(dir);
+}
+
 TEST(IntegerList, EveryEntryIsStrictAndInRange) {
   EXPECT_EQ(parse_integer_list("--nodes", "1,2,3,4", 1, 127), (std::vector<int>{1, 2, 3, 4}));
   EXPECT_EQ(parse_integer_list("--nodes", "127", 1, 127), (std::vector<int>{127}));
@@ -184,7 +201,17 @@ TEST(ErrorLine, OneLineWithLongWordsCut) {
   EXPECT_EQ(error_line(path + ": no such mission file"), path + ": no such mission file");
   const std::string value = "'" + std::string(5000, 'x') + "'";
   EXPECT_EQ(error_line("unknown topic " + value + "; known topics: pose"),
-            "unknown topic '" + std::string(59, 'x') + "... (5002 characters); known topics: pose");
+            "unknown topic '" + std::string(29, 'x') + "..." + std::string(59, 'x') +
+                "' (5002 characters); known topics: pose");
+  // A long path keeps its head and its file name, the part that tells which file it is.
+  const std::string deep = "/srv/" + std::string(300, 'd') + "/missions/survey_north.lua";
+  EXPECT_EQ(error_line(deep + ": no such mission file"),
+            deep.substr(0, 30) + "..." + deep.substr(deep.size() - 60) + " (" +
+                std::to_string(deep.size()) + " characters): no such mission file");
+  EXPECT_NE(error_line(deep).find("/missions/survey_north.lua"), std::string::npos);
+  // Punctuation only, or a word just over the limit of mostly punctuation, is kept whole.
+  const std::string dots(250, '.');
+  EXPECT_EQ(error_line("a " + dots), "a " + dots);
 }
 
 TEST(NotEmpty, AnEmptyValueIsAnErrorNotLeftOut) {
