@@ -222,6 +222,11 @@ const CLI::Validator& not_empty() {
   return check;
 }
 
+CLI::Option* add_config_option(CLI::App* cmd, std::string* path) {
+  return cmd->add_option("--config", *path, "The robot's YAML file (default: REEL II's)")
+      ->check(not_empty());
+}
+
 const OptionNames& model_option_names() {
   static const OptionNames names = {
       {"n_links", "--links"}, {"drag", "--drag"}, {"mu_perp", "--mu-perp"}, {"mu_par", "--mu-par"}};

@@ -79,6 +79,11 @@ FaultSpec parse_fault_spec(const std::string& spec, std::string_view target_name
 /// which would fall back to a default silently (the -o "" class, issue 10).
 const CLI::Validator& not_empty();
 
+/// Adds --config FILE, the robot's YAML file, to `cmd` (refusing an empty value); `path`
+/// stays empty when it is left out (REEL II's built-in file). One declaration for every
+/// command that takes it (run, check, test, teleop, sim).
+CLI::Option* add_config_option(CLI::App* cmd, std::string* path);
+
 /// Library field name -> the option that sets it ("steps_per_period" -> "--steps").
 using OptionNames = std::map<std::string, std::string, std::less<>>;
 /// The model's fields as add_model_options names them.

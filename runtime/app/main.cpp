@@ -103,13 +103,7 @@ int main(int argc, char** argv) {
   };
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    const int code = app.exit(e);
-    return stdout_lost() != 0 ? 1 : code;
-  } catch (const CLI::CallForAllHelp& e) {
-    const int code = app.exit(e);
-    return stdout_lost() != 0 ? 1 : code;
-  } catch (const CLI::CallForVersion& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     const int code = app.exit(e);
     return stdout_lost() != 0 ? 1 : code;
   } catch (const CLI::RuntimeError& e) {  // a command's own exit code (gait solve: 3)

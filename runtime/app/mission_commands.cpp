@@ -406,8 +406,7 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("mission", a->path, "The mission file (.lua)")->required();
   cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
   cmd->add_flag("--json", a->json, "Machine-readable output");
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
-      ->check(not_empty());
+  add_config_option(cmd, &a->session.config_path);
   cmd->add_option_function<std::string>(
       "--seed", [a](const std::string& text) { a->session.seed = parse_unsigned("--seed", text); },
       "Seed of the simulated noise, 0..2^64-1");
@@ -423,8 +422,7 @@ void add_test_command(CLI::App& app) {
       "test", "Run mission tests (Lua files with test(\"name\", fn)) against the simulated driver");
   cmd->add_option("files", a->files, "Test files (.lua)")->required();
   cmd->add_option("--junit", a->junit, "Write a JUnit XML report here")->check(not_empty());
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
-      ->check(not_empty());
+  add_config_option(cmd, &a->session.config_path);
   cmd->footer(
       "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
       "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated "

@@ -51,8 +51,7 @@ void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
                 "With --sim: stepped simulated time, as fast as the CPU allows (deterministic)");
   cmd->add_option("--can", o.can_interface, "The robot's drives on this SocketCAN interface")
       ->check(not_empty());
-  cmd->add_option("--config", o.config_path, "The robot's YAML file (default: REEL II's)")
-      ->check(not_empty());
+  add_config_option(cmd, &o.config_path);
   // Checked with or without DDS: a name the bus would refuse is refused with --no-dds too.
   cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...")
       ->check(robot_name_check());

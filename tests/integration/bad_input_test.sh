@@ -311,6 +311,10 @@ cases=$((cases + 1))
 [[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 11 ]] ||
   fail_case "> /dev/full" "not every command said so: $(cat "$top/err")"
 bad "/dev/full" -- gait solve --distance 1 -o /dev/full
+# --help and --version (CLI11's Success) print and exit 0 when stdout takes them.
+cases=$((cases + 1))
+[[ $("$anguilla" --version 2>&1) == "anguilla 0.1.0" ]] || fail_case "--version" "$("$anguilla" --version 2>&1)"
+"$anguilla" run --help 2>&1 | grep -q -- "--config TEXT" || fail_case "run --help" "no --config in the help"
 # The runtime's outputs: a run that lost its transcript, plot or report did not succeed.
 # (Their runs print progress on stderr first: the error is the last line.)
 last_line_error() {  # last_line_error TEXT ARGS...: exit != 0, the last stderr line names TEXT

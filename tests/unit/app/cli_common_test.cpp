@@ -180,11 +180,16 @@ TEST(FilesApart, AnOutputMustNotBeAnInputOrAnotherOutput) {
   EXPECT_EQ(apart({{"the mission", mission}}, {{"--transcript", mission}}),
             "--transcript " + mission + " is the mission " + mission +
                 ": it would be overwritten; name another file");
-  EXPECT_NE(apart({{"the mission", link}}, {{"--log", (dir / "." / "m.lua").string()}}),
-            "(accepted)");  // a link and another spelling are the same file
+  // A link and another spelling are the same file.
+  const std::string dotted = (dir / "." / "m.lua").string();
+  EXPECT_EQ(apart({{"the mission", link}}, {{"--log", dotted}}),
+            "--log " + dotted + " is the mission " + link +
+                ": it would be overwritten; name another file");
   const std::string fresh = (dir / "new.jsonl").string();  // not there yet: by path
-  EXPECT_NE(apart({}, {{"--log", fresh}, {"--plot", (dir / "x" / ".." / "new.jsonl").string()}}),
-            "(accepted)");
+  const std::string fresh_too = (dir / "x" / ".." / "new.jsonl").string();
+  EXPECT_EQ(apart({}, {{"--log", fresh}, {"--plot", fresh_too}}),
+            "--plot " + fresh_too + " is --log " + fresh +
+                ": it would be overwritten; name another file");
   EXPECT_EQ(apart({{"--config", ""}, {"the mission", mission}}, {{"--log", fresh},
                                                                  {"--plot", ""},
                                                                  {"--transcript", "/dev/null"},
@@ -212,6 +217,20 @@ TEST(ErrorLine, OneLineWithLongWordsCut) {
   // Punctuation only, or a word just over the limit of mostly punctuation, is kept whole.
   const std::string dots(250, '.');
   EXPECT_EQ(error_line("a " + dots), "a " + dots);
+}
+
+// The one --config of every command: the file, or left out (empty: REEL II's); never "".
+TEST(ConfigOption, NamesTheRobotFileAndRefusesAnEmptyValue) {
+  std::string config;
+  CLI::App app;
+  const CLI::Option* option = add_config_option(&app, &config);
+  EXPECT_EQ(option->get_name(), "--config");
+  EXPECT_EQ(option->get_description(), "The robot's YAML file (default: REEL II's)");
+  app.parse(std::vector<std::string>{});
+  EXPECT_EQ(config, "");
+  EXPECT_THROW(app.parse(std::vector<std::string>{"", "--config"}), CLI::ValidationError);
+  app.parse(std::vector<std::string>{"r.yaml", "--config"});  // CLI11: reversed argv
+  EXPECT_EQ(config, "r.yaml");
 }
 
 TEST(NotEmpty, AnEmptyValueIsAnErrorNotLeftOut) {
