@@ -99,6 +99,12 @@ bool wait_for(const std::function<bool()>& done, std::chrono::duration<double> t
   return true;
 }
 
+bool wait_for_acknowledgments(bus::JsonTopicWriter& writer, std::chrono::duration<double> timeout,
+                              const std::string& interrupted) {
+  constexpr double kSlice_s = 0.05;
+  return wait_for([&] { return writer.wait_for_acknowledgments(kSlice_s); }, timeout, interrupted);
+}
+
 void wait_out(std::chrono::duration<double> duration, const std::string& interrupted) {
   sleep_until(std::chrono::steady_clock::now() +
                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(duration),

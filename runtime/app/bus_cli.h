@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "runtime/bus/participant.h"
+#include "runtime/bus/topic_json_io.h"
 
 namespace anguilla::app {
 
@@ -58,6 +59,13 @@ class Interrupted : public std::runtime_error {
 ///     throw std::runtime_error("no reader within 10 s");
 [[nodiscard]] bool wait_for(const std::function<bool()>& done,
                             std::chrono::duration<double> timeout, const std::string& interrupted);
+
+/// Waits until every matched reader acknowledged `writer`'s samples (true) or `timeout` passed
+/// (false), as wait_for: Fast DDS's blocking wait is asked in slices of 50 ms, so that Ctrl-C
+/// ends it (throws Interrupted(interrupted)).
+[[nodiscard]] bool wait_for_acknowledgments(bus::JsonTopicWriter& writer,
+                                            std::chrono::duration<double> timeout,
+                                            const std::string& interrupted);
 
 /// Waits the whole of `duration` (--linger, topics --wait); throws Interrupted(interrupted) as
 /// wait_for.

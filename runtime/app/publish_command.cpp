@@ -56,9 +56,6 @@ bool writer_has_header(const bus::JsonTopicWriter& writer) {
   return writer.canonical(nlohmann::ordered_json::object()).contains("header");
 }
 
-// Fast DDS's wait for acknowledgments blocks; it is asked in slices this long [s].
-constexpr double kAcknowledgmentSlice_s = 0.05;
-
 void run_publish(const PublishOptions& options) {
   bus::ParticipantOptions participant_options = options.participant;
   const bus::ResolvedTopic topic =
@@ -111,10 +108,8 @@ void run_publish(const PublishOptions& options) {
                                     i + 1, options.count));
   }
   // Reliable samples in flight need the writer alive until the matched readers have them.
-  // Fast DDS's wait blocks: asked in slices of 50 ms, so that Ctrl-C ends it.
-  if (!wait_for(
-          [&] { return writer.wait_for_acknowledgments(kAcknowledgmentSlice_s); },
-          std::chrono::duration<double>(options.timeout_s),
+  if (!wait_for_acknowledgments(
+          writer, std::chrono::duration<double>(options.timeout_s),
           fmt::format("{}: interrupted while waiting for the readers to acknowledge the samples",
                       topic.name))) {
     throw std::runtime_error(fmt::format("{}: samples not acknowledged by every reader within {} s",

@@ -112,10 +112,9 @@ int run_recover(const RecoverOptions& options) {
   writer.write({{"header", {{"stamp", {{"sec", now.sec()}, {"nanosec", now.nanosec()}}}}},
                 {"command", 4},  // MissionCommand_Constants::RECOVER
                 {"reason", options.reason}});
-  // Not acknowledged in time: the outcome's wait below says what became of it. Fast DDS's
-  // wait blocks: asked in slices, so that Ctrl-C ends it.
-  (void)wait_for([&] { return writer.wait_for_acknowledgments(0.05); }, timeout,
-                 "interrupted while waiting for the robot to acknowledge RECOVER");
+  // Not acknowledged in time: the outcome's wait below says what became of it.
+  (void)wait_for_acknowledgments(writer, timeout,
+                                 "interrupted while waiting for the robot to acknowledge RECOVER");
   if (tty)
     std::fprintf(stderr,
                  "anguilla recover: RECOVER sent; resetting faults, re-enabling drives ...\n");
