@@ -79,6 +79,11 @@ FaultSpec parse_fault_spec(const std::string& spec, std::string_view target_name
 /// which would fall back to a default silently (the -o "" class, issue 10).
 const CLI::Validator& not_empty();
 
+/// Adds --config FILE, the robot's YAML file, to `cmd` (refusing an empty value); `path`
+/// stays empty when it is left out (REEL II's built-in file). One declaration for every
+/// command that takes it (run, check, test, teleop, sim).
+CLI::Option* add_config_option(CLI::App* cmd, std::string* path);
+
 /// Library field name -> the option that sets it ("steps_per_period" -> "--steps").
 using OptionNames = std::map<std::string, std::string, std::less<>>;
 /// The model's fields as add_model_options names them.
@@ -108,15 +113,18 @@ using gait::json_error_text;
 Eigen::VectorXd parse_vector_option(const std::string& text, const std::string& option);
 
 /// Checks up front that `path` (given with `option`) names a file that can be written: not
-/// empty, not a folder, in a folder that exists and is writable. Throws std::invalid_argument
-/// ("-o /tmp is a folder: name the file to write"). The write itself is checked again.
+/// empty, not a folder, in a folder that exists and is writable, and if it exists a regular
+/// file or a character device (/dev/null), not a FIFO that would block the command for ever.
+/// Throws std::invalid_argument ("-o /tmp is a folder: name the file to write"). The write
+/// itself is checked again.
 void check_output_path(std::string_view option, const std::string& path);
 
 /// An error message as the one stderr line a command prints: line breaks and tabs become
 /// spaces, and any word (a run without spaces) longer than 200 characters, a value or name
-/// the user typed or a file held, is cut to its first 60 characters and its length, whichever
-/// message it came through (a 5 KB --do, -p, --name or topic is not echoed back whole):
-///   error_line("unknown topic 'xxx...x'")   "unknown topic 'xxx...x... (5002 characters)"
+/// the user typed or a file held, is cut to its first 30 and last 60 characters and its length
+/// (a path keeps its file name), whichever message it came through (a 5 KB --do, -p, --name or
+/// topic is not echoed back whole):
+///   error_line("unknown topic 'xxx...x'")   "unknown topic 'xxx...xxx...x' (5002 characters)"
 std::string error_line(std::string_view message);
 
 /// A file a command reads or writes, and how a message names it: an option ("--log") or a

@@ -50,14 +50,21 @@ std::map<std::string, std::string> parse_params(const std::vector<std::string>& 
 
 mission::MissionOptions mission_options(const std::string& path,
                                         const std::vector<std::string>& params, bool test_api) {
+  // One stat: its error says why a path that is not "not there" cannot be reached (a folder
+  // without permission, a loop of links), instead of "no such mission file".
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found)
+    throw std::invalid_argument(fmt::format("{}: no such mission file", path));
+  if (ec)
+    throw std::invalid_argument(
+        fmt::format("{}: cannot read the mission file: {}", path, ec.message()));
+  if (fs::is_directory(status))
     throw std::invalid_argument(fmt::format("{}: is a folder, not a mission file", path));
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+  if (!fs::is_regular_file(status))
     throw std::invalid_argument(
         fmt::format("{}: is not a regular file (a mission is a .lua file)", path));
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument(fmt::format("{}: no such mission file", path));
   mission::MissionOptions o;
   o.path = path;
   o.params = parse_params(params);
@@ -399,8 +406,7 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("mission", a->path, "The mission file (.lua)")->required();
   cmd->add_option("-p,--param", a->params, "A mission parameter name=value (repeat)");
   cmd->add_flag("--json", a->json, "Machine-readable output");
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
-      ->check(not_empty());
+  add_config_option(cmd, &a->session.config_path);
   cmd->add_option_function<std::string>(
       "--seed", [a](const std::string& text) { a->session.seed = parse_unsigned("--seed", text); },
       "Seed of the simulated noise, 0..2^64-1");
@@ -416,8 +422,7 @@ void add_test_command(CLI::App& app) {
       "test", "Run mission tests (Lua files with test(\"name\", fn)) against the simulated driver");
   cmd->add_option("files", a->files, "Test files (.lua)")->required();
   cmd->add_option("--junit", a->junit, "Write a JUnit XML report here")->check(not_empty());
-  cmd->add_option("--config", a->session.config_path, "The robot's YAML file (default: REEL II's)")
-      ->check(not_empty());
+  add_config_option(cmd, &a->session.config_path);
   cmd->footer(
       "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
       "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated "

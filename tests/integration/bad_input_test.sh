@@ -311,6 +311,10 @@ cases=$((cases + 1))
 [[ $(grep -c "cannot write the results to stdout: No space left on device" "$top/err") -eq 11 ]] ||
   fail_case "> /dev/full" "not every command said so: $(cat "$top/err")"
 bad "/dev/full" -- gait solve --distance 1 -o /dev/full
+# --help and --version (CLI11's Success) print and exit 0 when stdout takes them.
+cases=$((cases + 1))
+[[ $("$anguilla" --version 2>&1) == "anguilla 0.1.0" ]] || fail_case "--version" "$("$anguilla" --version 2>&1)"
+"$anguilla" run --help 2>&1 | grep -q -- "--config TEXT" || fail_case "run --help" "no --config in the help"
 # The runtime's outputs: a run that lost its transcript, plot or report did not succeed.
 # (Their runs print progress on stderr first: the error is the last line.)
 last_line_error() {  # last_line_error TEXT ARGS...: exit != 0, the last stderr line names TEXT
@@ -422,13 +426,13 @@ bad "cannot load DDS XML profiles from $top/bad.xml" -- topics --wait 0 --dds-pr
 avoid='json.exception' bad "the sample (JSON argument) '{\"linear\":{\"x\":1e400}}' is not JSON: number overflow" -- \
   publish eel/cmd_vel '{"linear":{"x":1e400}}'
 # Ctrl-C ends a long wait between samples (publish) or for samples (echo), and says so.
-interrupt_case() {  # interrupt_case TEXT ARGS...: SIGINT after 1 s ends it within 3 s
+interrupt_case() {  # [after=S] interrupt_case TEXT ARGS...: SIGINT after S (1) s ends it within 3 s
   cases=$((cases + 1))
   local want=$1
   shift
   "$anguilla" "$@" >/dev/null 2>"$top/err" &
   local pid=$!
-  sleep 1
+  sleep "${after:-1}"
   kill -INT "$pid"
   local waited=0
   while kill -0 "$pid" 2>/dev/null && [[ $waited -lt 30 ]]; do sleep 0.1; waited=$((waited + 1)); done
@@ -449,6 +453,18 @@ interrupt_case "rt/eel/state: interrupted after receiving 0 of 1 samples" echo e
 interrupt_case "interrupted while waiting for readers of rt/eel/cmd_vel" \
   publish eel/cmd_vel '{}' --wait-readers 1 --timeout 60
 interrupt_case "interrupted while waiting for rt/eel/safety" recover --timeout 60
+interrupt_case "rt/eel/cmd_vel: interrupted during --linger 60" publish eel/cmd_vel '{}' --linger 60
+interrupt_case "interrupted while waiting 60 s for discovery (--wait)" topics --wait 60
+# Fast DDS's blocking wait for acknowledgments: a reader stopped (SIGSTOP) once matched never
+# acknowledges (its lease, 20 s, outlasts the case), so publish waits for it until Ctrl-C.
+"$anguilla" echo eel/cmd_vel >/dev/null 2>&1 &
+stopped_reader=$!
+(sleep 3 && kill -STOP "$stopped_reader") &
+after=8 interrupt_case "rt/eel/cmd_vel: interrupted while waiting for the readers to acknowledge" \
+  publish eel/cmd_vel '{}' --wait-readers 1 --settle 4 --timeout 60
+kill -CONT "$stopped_reader" 2>/dev/null
+kill "$stopped_reader" 2>/dev/null
+wait "$stopped_reader" 2>/dev/null
 # echo's samples that cannot be written end it with an error.
 "$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 20 >/dev/null 2>&1 &
 publisher=$!
@@ -465,6 +481,10 @@ rn() { bad "$1" -- run --sim --fast --no-dds --quiet --do forward:1 "${@:2}"; }
 rn "--fixes nan" --fixes nan
 rn "--fixes -1" --fixes -1
 rn "--fixes 1x" --fixes 1x
+# Underflow: one message wherever a number is read (options, --do steps, -p parameters).
+tiny="is too small for a double (it would round to 0)"
+rn "--fixes 1e-400 $tiny" --fixes 1e-400
+bad "--do hold:1e-400: duration '1e-400' $tiny" -- run --sim --fast --no-dds --do hold:1e-400
 rn "--log-rate inf" --log-rate inf
 rn "--log-rate 0" --log-rate 0
 rn "--seed -1" --seed -1
@@ -492,12 +512,26 @@ bad "no such mission file" -- run --sim --fast --no-dds "$top/none.lua"
 bad "--transcript: the value is empty" -- run --sim --fast --no-dds "$top/none.lua" --transcript ''
 bad "--junit $top is a folder" -- test "$top/none.lua" --junit "$top"
 bad "no such mission file" -- check "$top/none.lua"
+# A long path keeps its head and its file name (the error line cuts only the middle).
+deep="$top/$(printf 'd%.0s' $(seq 250))/survey_north.lua"
+bad "/survey_north.lua (" -- check "$deep"
+# A path that cannot be reached is not "no such mission file": the system's reason is told.
+ln -s loop.lua "$top/loop.lua"
+bad "$top/loop.lua: cannot read the mission file: Too many levels of symbolic links" -- check "$top/loop.lua"
+# An output that is a FIFO would block for ever (no reader): refused before the run.
+mkfifo "$top/ff"
+limit=20 bad "--transcript $top/ff is a FIFO (named pipe), not a regular file" -- \
+  run --sim --fast --no-dds "$top/hold.lua" --transcript "$top/ff"
+limit=20 bad "--junit $top/ff is a FIFO (named pipe), not a regular file" -- \
+  test "$top/hold.lua" --junit "$top/ff"
+good -- run --sim --fast --no-dds --quiet "$top/hold.lua" --transcript /dev/null
 # Mission parameters (-p) are read as strictly as options: decimal only.
 printf 'local side = mission.param("side", 1.0, {min = 0, max = 5})\nlocal laps = mission.param("laps", 2, {min = 1, max = 9})\n' >"$top/params.lua"
 for p in side=0x1 "side= 1" "side=1 " side=1e400 side=1,5 laps=0x2 "laps= 2" laps=2.0 laps=1e1; do
   keep_stdout=1 bad "-p $p is " -- check "$top/params.lua" -p "$p"
 done
 keep_stdout=1 good -- check "$top/params.lua" -p side=+2.5e-1 -p laps=+3
+keep_stdout=1 bad "-p side=1e-400 $tiny" -- check "$top/params.lua" -p side=1e-400
 keep_stdout=1 bad "-p side=xxxxx" -- check "$top/params.lua" -p "side=$(printf 'x%.0s' $(seq 5000))"
 keep_stdout=1 bad "unknown parameter -p xxxxx" -- check "$top/params.lua" -p "$(printf 'x%.0s' $(seq 5000))=1"
 rn "--name: robot name 'a b' is not valid" --name "a b"

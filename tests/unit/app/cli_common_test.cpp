@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 namespace anguilla::app {
 namespace {
@@ -40,15 +41,18 @@ TEST(ParseReal, RefusesEverythingElseNamingOptionAndValue) {
   const auto period = [](const std::string& text) {
     return error_of([&] { parse_real("--period", text, 0.1, 1000.0); });
   };
-  expect_errors(period, {{"1e300", "--period 1e300 is out of range [0.1, 1000]"},
-                         {"1e999", "--period 1e999 is out of range [0.1, 1000]"},
-                         {"nan", "--period nan is not a finite number"},
-                         {"inf", "--period inf is not a finite number"},
-                         {"6.28x", "--period 6.28x is not a number"},  // trailing characters
-                         {"0x10", "--period 0x10 is not a number"},
-                         {" 5", "--period ' 5' is not a number"},
-                         {"", "--period '' is not a number"},
-                         {"--1", "--period --1 is not a number"}});
+  expect_errors(period,
+                {{"1e300", "--period 1e300 is out of range [0.1, 1000]"},
+                 {"1e999", "--period 1e999 is out of range [0.1, 1000]"},
+                 // Underflow: no double below 0.1 is 1e-400; say what it is.
+                 {"1e-400", "--period 1e-400 is too small for a double (it would round to 0)"},
+                 {"nan", "--period nan is not a finite number"},
+                 {"inf", "--period inf is not a finite number"},
+                 {"6.28x", "--period 6.28x is not a number"},  // trailing characters
+                 {"0x10", "--period 0x10 is not a number"},
+                 {" 5", "--period ' 5' is not a number"},
+                 {"", "--period '' is not a number"},
+                 {"--1", "--period --1 is not a number"}});
   EXPECT_EQ(error_of([] { parse_real("--x", "1", 0.0, std::numeric_limits<double>::max() / 2); }),
             "(accepted)");
   EXPECT_EQ(error_of([] { parse_real("--x", "-1", 0.0, std::numeric_limits<double>::max()); }),
@@ -108,6 +112,22 @@ TEST(OutputPath, FoldersEmptyNamesAndMissingFoldersAreRefused) {
   fs::remove_all(dir);
 }
 
+// An output that exists must take a write and return: a FIFO would block the command for
+// ever (no reader), so it is refused; character devices (/dev/null) take output.
+TEST(OutputPath, FifosAreRefusedCharacterDevicesTaken) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "anguilla_cli_output_fifo_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "ff").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of([&] { check_output_path("--transcript", fifo); }),
+            "--transcript " + fifo +
+                " is a FIFO (named pipe), not a regular file: name the file to write");
+  EXPECT_EQ(error_of([] { check_output_path("--junit", "/dev/null"); }), "(accepted)");
+  fs::remove_all(dir);
+}
+
 TEST(IntegerList, EveryEntryIsStrictAndInRange) {
   EXPECT_EQ(parse_integer_list("--nodes", "1,2,3,4", 1, 127), (std::vector<int>{1, 2, 3, 4}));
   EXPECT_EQ(parse_integer_list("--nodes", "127", 1, 127), (std::vector<int>{127}));
@@ -160,11 +180,16 @@ TEST(FilesApart, AnOutputMustNotBeAnInputOrAnotherOutput) {
   EXPECT_EQ(apart({{"the mission", mission}}, {{"--transcript", mission}}),
             "--transcript " + mission + " is the mission " + mission +
                 ": it would be overwritten; name another file");
-  EXPECT_NE(apart({{"the mission", link}}, {{"--log", (dir / "." / "m.lua").string()}}),
-            "(accepted)");  // a link and another spelling are the same file
+  // A link and another spelling are the same file.
+  const std::string dotted = (dir / "." / "m.lua").string();
+  EXPECT_EQ(apart({{"the mission", link}}, {{"--log", dotted}}),
+            "--log " + dotted + " is the mission " + link +
+                ": it would be overwritten; name another file");
   const std::string fresh = (dir / "new.jsonl").string();  // not there yet: by path
-  EXPECT_NE(apart({}, {{"--log", fresh}, {"--plot", (dir / "x" / ".." / "new.jsonl").string()}}),
-            "(accepted)");
+  const std::string fresh_too = (dir / "x" / ".." / "new.jsonl").string();
+  EXPECT_EQ(apart({}, {{"--log", fresh}, {"--plot", fresh_too}}),
+            "--plot " + fresh_too + " is --log " + fresh +
+                ": it would be overwritten; name another file");
   EXPECT_EQ(apart({{"--config", ""}, {"the mission", mission}}, {{"--log", fresh},
                                                                  {"--plot", ""},
                                                                  {"--transcript", "/dev/null"},
@@ -181,7 +206,31 @@ TEST(ErrorLine, OneLineWithLongWordsCut) {
   EXPECT_EQ(error_line(path + ": no such mission file"), path + ": no such mission file");
   const std::string value = "'" + std::string(5000, 'x') + "'";
   EXPECT_EQ(error_line("unknown topic " + value + "; known topics: pose"),
-            "unknown topic '" + std::string(59, 'x') + "... (5002 characters); known topics: pose");
+            "unknown topic '" + std::string(29, 'x') + "..." + std::string(59, 'x') +
+                "' (5002 characters); known topics: pose");
+  // A long path keeps its head and its file name, the part that tells which file it is.
+  const std::string deep = "/srv/" + std::string(300, 'd') + "/missions/survey_north.lua";
+  EXPECT_EQ(error_line(deep + ": no such mission file"),
+            deep.substr(0, 30) + "..." + deep.substr(deep.size() - 60) + " (" +
+                std::to_string(deep.size()) + " characters): no such mission file");
+  EXPECT_NE(error_line(deep).find("/missions/survey_north.lua"), std::string::npos);
+  // Punctuation only, or a word just over the limit of mostly punctuation, is kept whole.
+  const std::string dots(250, '.');
+  EXPECT_EQ(error_line("a " + dots), "a " + dots);
+}
+
+// The one --config of every command: the file, or left out (empty: REEL II's); never "".
+TEST(ConfigOption, NamesTheRobotFileAndRefusesAnEmptyValue) {
+  std::string config;
+  CLI::App app;
+  const CLI::Option* option = add_config_option(&app, &config);
+  EXPECT_EQ(option->get_name(), "--config");
+  EXPECT_EQ(option->get_description(), "The robot's YAML file (default: REEL II's)");
+  app.parse(std::vector<std::string>{});
+  EXPECT_EQ(config, "");
+  EXPECT_THROW(app.parse(std::vector<std::string>{"", "--config"}), CLI::ValidationError);
+  app.parse(std::vector<std::string>{"r.yaml", "--config"});  // CLI11: reversed argv
+  EXPECT_EQ(config, "r.yaml");
 }
 
 TEST(NotEmpty, AnEmptyValueIsAnErrorNotLeftOut) {
