@@ -249,8 +249,7 @@ void add_sim_command(CLI::App& app) {
       "drop-heartbeat:2@3\n"
       "Defaults come from the robot configuration (--config FILE, else REEL II's built-in "
       "file; the defaults shown are REEL II's); a flag given overrides it.\n");
-  cmd->add_option("--config", o->config, "robot configuration file (YAML); default: REEL II's")
-      ->check(not_empty());
+  add_config_option(cmd, &o->config);
   cmd->add_option("--can", o->interface,
                   "CAN interface (SocketCAN), e.g. vcan0 or can0; default: the config's "
                   "can.interface");

@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "runtime/model/number_text.h"
+
 namespace anguilla::config {
 
 namespace {
@@ -111,14 +113,17 @@ std::string YamlValue::plain_scalar(const char* expected) const {
 double YamlValue::number() const {
   std::string s = plain_scalar("a number");
   if (is_yaml_special_float(s)) fail("must be a finite number");
-  std::string_view digits = s;
-  if (!digits.empty() && digits[0] == '+') digits.remove_prefix(1);
   double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-  if (ec == std::errc::result_out_of_range) fail("must be a finite number");
-  if (ec != std::errc{} || ptr != digits.data() + digits.size() || digits.empty() ||
-      digits[0] == '+')
-    fail("expected a number");
+  switch (model::parse_decimal(s, &v)) {  // the one strict reader of typed numbers
+    case model::NumberText::kOk:
+      break;
+    case model::NumberText::kMalformed:
+      fail("expected a number");
+    case model::NumberText::kOutOfRange:
+      fail("must be a finite number");
+    case model::NumberText::kTooSmall:
+      fail(std::string(model::kTooSmallText));
+  }
   if (!std::isfinite(v)) fail("must be a finite number");
   return v;
 }
