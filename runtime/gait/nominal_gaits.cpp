@@ -5,7 +5,6 @@
 #include <numbers>
 
 #include "runtime/gait/gait.h"
-#include "runtime/gait/gait_file.h"
 #include "runtime/gait/primitive.h"
 #include "runtime/model/angles.h"
 
@@ -82,7 +81,7 @@ bool nominal_table_applies(const model::EelParameters& params, const FourierBasi
                            int periods) {
   return periods == 1 && basis.harmonics() == kNominalTableHarmonics &&
          std::abs(basis.period() - kPaperPeriod) < 1e-12 &&
-         model_to_json(params) == model_to_json(model::EelParameters{});
+         params == model::EelParameters{};
 }
 
 double target_amount(Primitive primitive, const Eigen::VectorXd& z0,

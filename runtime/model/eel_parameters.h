@@ -54,6 +54,9 @@ struct EelParameters {
   /// in 3..kMaxLinks, body_link -1 or a link index, half_length, mass, inertia in
   /// [kMinBodyScale, kMaxBodyScale], mu_perp, mu_par in [0, kMaxDrag].
   void validate() const;
+
+  /// Every field equal (the nominal table applies to the model it was solved for).
+  bool operator==(const EelParameters&) const = default;
 };
 
 /// Ranges of the nondimensional body parameters (REEL II: d = m = 1, J = 0.37). Beyond them

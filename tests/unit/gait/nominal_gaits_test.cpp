@@ -162,6 +162,10 @@ TEST(NominalGaits, TableAppliesOnlyWhereItWasSolved) {
   Eigen::VectorXd bent_target = t;
   bent_target[si::kR + 1] = 0.4;
   EXPECT_FALSE(nominal_warm_start(kReel, kBasis, 1, Primitive::kForward, bent, bent_target));
+  // A start shape that is not a number (maxCoeff passes over a NaN).
+  Eigen::VectorXd nan_shape = z0;
+  nan_shape[si::kR + 2] = std::nan("");
+  EXPECT_FALSE(nominal_warm_start(kReel, kBasis, 1, Primitive::kForward, nan_shape, t));
   // Another model, basis, period or number of periods.
   model::EelParameters other = kReel;
   other.mu_perp = 20.0;
