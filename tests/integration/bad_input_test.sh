@@ -457,11 +457,13 @@ interrupt_case "rt/eel/cmd_vel: interrupted during --linger 60" publish eel/cmd_
 interrupt_case "interrupted while waiting 60 s for discovery (--wait)" topics --wait 60
 # Fast DDS's blocking wait for acknowledgments: a reader stopped (SIGSTOP) once matched never
 # acknowledges (its lease, 20 s, outlasts the case), so publish waits for it until Ctrl-C.
+# Margins for a loaded machine: discovery has 5 s before the stop, and publish writes only
+# after the stop (8 s after it matched).
 "$anguilla" echo eel/cmd_vel >/dev/null 2>&1 &
 stopped_reader=$!
-(sleep 3 && kill -STOP "$stopped_reader") &
-after=8 interrupt_case "rt/eel/cmd_vel: interrupted while waiting for the readers to acknowledge" \
-  publish eel/cmd_vel '{}' --wait-readers 1 --settle 4 --timeout 60
+(sleep 5 && kill -STOP "$stopped_reader") &
+after=14 interrupt_case "rt/eel/cmd_vel: interrupted while waiting for the readers to acknowledge" \
+  publish eel/cmd_vel '{}' --wait-readers 1 --settle 8 --timeout 60
 kill -CONT "$stopped_reader" 2>/dev/null
 kill "$stopped_reader" 2>/dev/null
 wait "$stopped_reader" 2>/dev/null
