@@ -89,6 +89,8 @@ function(anguilla_add_test name)
     target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main anguilla_warnings)
     add_test(NAME ${name} COMMAND ${name})
   endif()
+  # A test that cannot run here says so and exits 77: ctest counts it skipped, never passed.
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
   if(ARG_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
   endif()

@@ -3,7 +3,7 @@ anguilla_add_library(app
           bus_cli.cpp echo_command.cpp topics_command.cpp publish_command.cpp
           recover_command.cpp
           run_command.cpp run_session.cpp run_log.cpp step_syntax.cpp python_script.cpp
-          mission_commands.cpp teleop_command.cpp
+          mission_commands.cpp test_command.cpp teleop_command.cpp
   # What the sources include, each named (not reached through another target).
   DEPS anguilla_gait anguilla_model anguilla_sim anguilla_can anguilla_clock anguilla_bus
        anguilla_config anguilla_control anguilla_estimate anguilla_mission anguilla_teleop

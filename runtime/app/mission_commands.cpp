@@ -1,4 +1,5 @@
-// Lua missions on the runtime: `anguilla run mission.lua`, `anguilla check`, `anguilla test`.
+// Lua missions on the runtime: `anguilla run mission.lua`, `anguilla check` (`anguilla test`:
+// test_command.cpp).
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -20,6 +21,7 @@
 #include "runtime/app/mission_commands.h"
 #include "runtime/app/python_script.h"
 #include "runtime/app/run_session.h"
+#include "runtime/app/session_backend.h"
 #include "runtime/mission/engine.h"
 #include "runtime/mission/executor_backend.h"
 #include "runtime/mission/test_report.h"
@@ -81,22 +83,6 @@ std::string describe(const mission::MissionOutcome& o) {
   return fmt::format("{}{}{}", o.where, o.where.empty() ? "" : ": ", o.reason);
 }
 
-/// A session and its backend, for one mission or one test.
-struct SessionBackend {
-  explicit SessionBackend(const RunSessionOptions& options, RunSessionHooks hooks = {})
-      : session(options, std::move(hooks)),
-        backend(session.executor(), [this](const std::string& level, const std::string& text) {
-          session.log_event({{"t", session.executor().now()},
-                             {"event", "log"},
-                             {"level", level},
-                             {"text", text}});
-          if (!quiet) std::fprintf(stderr, "[mission %s] %s\n", level.c_str(), text.c_str());
-        }) {}
-  RunSession session;
-  mission::ExecutorBackend backend;
-  bool quiet = false;
-};
-
 /// Records every motion (start, end, result) around another backend, for `anguilla check`.
 class RecordingBackend final : public mission::MissionBackend {
  public:
@@ -147,6 +133,11 @@ class RecordingBackend final : public mission::MissionBackend {
 mission::MissionOptions mission_file_options(const std::string& path,
                                              const std::vector<std::string>& params) {
   return mission_options(path, params, false);
+}
+
+mission::MissionOptions test_file_options(const std::string& path,
+                                          const std::vector<std::string>& params) {
+  return mission_options(path, params, true);
 }
 
 bus::MissionStatusSample mission_status_sample(const mission::EngineStatus& e, double progress) {
@@ -320,82 +311,6 @@ int run_check(const CheckArgs& a) {
   return 0;
 }
 
-struct TestArgs {
-  std::vector<std::string> files;
-  std::string junit;
-  RunSessionOptions session;
-};
-
-int run_tests(const TestArgs& a) {
-  if (!a.junit.empty()) check_output_path("--junit", a.junit);
-  std::vector<NamedFile> inputs = {{"--config", a.session.config_path}};
-  for (const std::string& file : a.files) inputs.push_back({"the test file", file});
-  check_files_apart(inputs, {{"--junit", a.junit}});
-  std::vector<mission::TestFileResult> results;
-  int passed = 0, failed = 0;
-  for (const std::string& file : a.files) {
-    mission::MissionOptions mo = mission_options(file, {}, true);
-    RunSessionOptions o = a.session;
-    o.sim = true;
-    o.fast = true;
-    o.no_dds = true;
-    o.quiet = true;
-    // Each test gets a fresh simulated eel (its own session and backend).
-    std::unique_ptr<SessionBackend> current;
-    mission::BackendFactory factory = [&]() -> std::unique_ptr<mission::MissionBackend> {
-      struct Owned final : mission::MissionBackend {
-        explicit Owned(const RunSessionOptions& o) : sb(std::make_unique<SessionBackend>(o)) {
-          sb->quiet = true;
-        }
-        std::unique_ptr<SessionBackend> sb;
-        mission::MissionBackend& b() { return sb->backend; }
-        std::uint64_t start_motion(const mission::MotionRequest& r) override {
-          return b().start_motion(r);
-        }
-        std::optional<mission::MotionResult> wait_motion(std::uint64_t id, double s) override {
-          return b().wait_motion(id, s);
-        }
-        void stop(const std::string& r) override { b().stop(r); }
-        void quick_stop(const std::string& r) override { b().quick_stop(r); }
-        void pause() override { b().pause(); }
-        void resume() override { b().resume(); }
-        mission::EelState state() override { return b().state(); }
-        double now() override { return b().now(); }
-        void log(const std::string& l, const std::string& m, const std::string& w) override {
-          b().log(l, m, w);
-        }
-        void checkpoint(const std::string& n, const std::string& w) override {
-          b().checkpoint(n, w);
-        }
-        std::optional<mission::EelState> truth() override { return b().truth(); }
-        void inject_fault(const mission::FaultRequest& f) override { b().inject_fault(f); }
-        void disturb(const mission::DisturbRequest& d) override { b().disturb(d); }
-      };
-      return std::make_unique<Owned>(o);
-    };
-    mission::TestFileResult r = mission::run_test_file(mo, factory);
-    for (const auto& c : r.cases) {
-      const bool ok = c.verdict == mission::TestVerdict::kPassed;
-      (ok ? passed : failed) += 1;
-      std::printf("%-6s %s: %s (%.1f s)%s%s\n",
-                  ok ? "PASS" : (c.verdict == mission::TestVerdict::kFailed ? "FAIL" : "ERROR"),
-                  file.c_str(), c.name.c_str(), c.seconds, c.message.empty() ? "" : "\n       ",
-                  c.message.c_str());
-    }
-    results.push_back(std::move(r));
-  }
-  std::printf("%d passed, %d failed\n", passed, failed);
-  flush_stdout();
-  if (!a.junit.empty()) {
-    try {
-      mission::write_junit_file(a.junit, results);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(fmt::format("--junit {}", e.what()));
-    }
-  }
-  return failed == 0 && passed > 0 ? 0 : 1;
-}
-
 }  // namespace
 
 void add_check_command(CLI::App& app) {
@@ -412,24 +327,6 @@ void add_check_command(CLI::App& app) {
       "Seed of the simulated noise, 0..2^64-1");
   cmd->callback([a] {
     const int code = run_check(*a);
-    if (code != 0) throw CLI::RuntimeError(code);
-  });
-}
-
-void add_test_command(CLI::App& app) {
-  auto a = std::make_shared<TestArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "test", "Run mission tests (Lua files with test(\"name\", fn)) against the simulated driver");
-  cmd->add_option("files", a->files, "Test files (.lua)")->required();
-  cmd->add_option("--junit", a->junit, "Write a JUnit XML report here")->check(not_empty());
-  add_config_option(cmd, &a->session.config_path);
-  cmd->footer(
-      "A test file gets the mission API plus expect.near(a, b, tol, what), expect.truth(),\n"
-      "sim.fault{kind=, joint=, at=} and sim.disturb{...}; each test runs on a fresh simulated "
-      "eel.\n"
-      "Exit code 0 only when every test passed.");
-  cmd->callback([a] {
-    const int code = run_tests(*a);
     if (code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -27,6 +27,9 @@ void check_transcript(const mission::Transcript* transcript);
 /// each item once and well formed); require() reads scripts/missions/lib.
 mission::MissionOptions mission_file_options(const std::string& path,
                                              const std::vector<std::string>& params);
+/// The same for a test file (`anguilla test`): the test API (test, expect, sim) is on.
+mission::MissionOptions test_file_options(const std::string& path,
+                                          const std::vector<std::string>& params);
 /// The mission status sample (rt/<name>/mission/status) of an engine status.
 bus::MissionStatusSample mission_status_sample(const mission::EngineStatus& status,
                                                double progress);

@@ -103,13 +103,7 @@ struct RunSession::Impl {
   double last_health = -1e9;
   std::string mode;
 
-  struct Fault {
-    std::string kind;
-    std::size_t joint = 0;
-    double at = 0.0;
-    bool done = false;
-  };
-  std::vector<Fault> faults;
+  std::vector<control::ScheduledInjection> faults;  ///< --fault, scheduled at bring-up
   std::int64_t stamp(double t) const { return t0_ns + static_cast<std::int64_t>(t * 1e9); }
   void log_event(json e) {
     if (log) log->write(std::move(e));
@@ -147,10 +141,13 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
   for (const std::string& spec : options.faults) {
     // KIND:JOINT@SECONDS, strictly: a known kind, a joint 1..joints, a time in [0, 1e6] s.
     const FaultSpec parsed = parse_fault_spec(spec, "joint", 1, c.model.shape_dim(), 1e6);
-    Impl::Fault f;
+    control::ScheduledInjection f;
     f.kind = parsed.kind;
-    f.joint = static_cast<std::size_t>(parsed.target - 1);
+    f.joint = static_cast<int>(parsed.target);
     f.at = parsed.seconds;
+    f.apply = [kind = f.kind, joint = f.joint](sim::SimulatedJointDriver& d) {
+      sim::apply_fault(d, static_cast<std::size_t>(joint - 1), kind);
+    };
     if (!options.can_interface.empty())
       throw std::invalid_argument("--fault needs the simulated driver (--sim)");
     s.faults.push_back(f);
@@ -187,7 +184,11 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
   planning.drag = model::DragLaw::kLinear;
   gait::SolveOptions so;
   so.tolerance = c.solver.tolerance;
-  so.time_limit_s = c.solver.time_limit_s;
+  // Stepped runs (--fast: run, check, test) are capped by work alone, so the same query gives
+  // the same gait on any host; real time keeps the wall-clock limit (the next period will not
+  // wait) as well.
+  so.max_jacobians = c.solver.max_jacobians;
+  so.time_limit_s = options.fast ? gait::kMaxTimeLimit : c.solver.time_limit_s;
   gait::GaitCacheOptions cache;
   cache.enabled = c.cache_enabled && !options.no_cache;
   cache.directory = cache.enabled ? config::expand_home(c.cache_dir) : "";
@@ -309,13 +310,6 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
       }
     }
     if (s.hooks.on_cycle) s.hooks.on_cycle(c);
-    for (Impl::Fault& f : s.faults) {
-      if (f.done || c.t < f.at) continue;
-      f.done = true;
-      s.joints->with_simulator(
-          [f](sim::SimulatedJointDriver& d) { sim::apply_fault(d, f.joint, f.kind); });
-      s.log_event({{"t", c.t}, {"event", "injected"}, {"kind", f.kind}, {"joint", f.joint + 1}});
-    }
     // The publisher writes at most dds.state_rate_hz: build a sample only when one is due
     // (not on every 200 Hz cycle, whose vectors the publisher would discard).
     if (s.publisher && c.t - s.last_publish >= s.publish_period - 1e-9) {
@@ -383,8 +377,23 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
               {"periods", r.periods},
               {"energy", r.energy}};
     if (sim_truth && r.truth) e["truth"] = pose_json(*r.truth);
+    if (!r.injections.empty()) {
+      json list = json::array();
+      for (const control::Injection& i : r.injections) {
+        json one = {{"t", i.t}, {"kind", i.kind}};
+        if (i.joint > 0) one["joint"] = i.joint;
+        list.push_back(std::move(one));
+      }
+      e["injections"] = std::move(list);
+    }
+    if (r.fault_detected_at) e["fault_detected_at"] = *r.fault_detected_at;
     s.log_event(std::move(e));
     if (s.hooks.on_step_end) s.hooks.on_step_end(r);
+  };
+  ob.on_injection = [&s](const control::Injection& i) {
+    json e = {{"t", i.t}, {"event", "injected"}, {"kind", i.kind}};
+    if (i.joint > 0) e["joint"] = i.joint;
+    s.log_event(std::move(e));
   };
   ob.on_fault = [&s](double t, const std::string& reason) {
     {
@@ -440,6 +449,9 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
                {"half_length_m", units.length_to_si(c.model.half_length)},
                {"period_s", c.gait.period_s},
                {"open_loop", options.open_loop}});
+  // Applied by the control cycle at their times, to the cycle (Executor::schedule_injection).
+  for (control::ScheduledInjection& f : s.faults) s.executor->schedule_injection(std::move(f));
+  s.faults.clear();
   s.executor->bring_up();
   if (!s.joints->stepped()) s.executor->run_realtime();
 }

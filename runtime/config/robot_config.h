@@ -81,7 +81,11 @@ struct GaitSection {
 /// `solver`: the basis solver's stopping rules.
 struct SolverSection {
   double tolerance = 1e-6;    ///< terminal error to reach (model units), (0, 1]
-  double time_limit_s = 2.0;  ///< wall-clock cap per solve, (0, 600]
+  double time_limit_s = 2.0;  ///< wall-clock cap per solve, (0, 600]; real-time runs only
+  /// Work cap per solve in end-state Jacobians (gait::SolveOptions::max_jacobians), 0..1e6,
+  /// 0 = none. Stepped runs (--fast, check, test) cap solves by it alone, so that they give
+  /// the same gaits on any host; real-time runs by it and time_limit_s.
+  int max_jacobians = 2000;
 };
 
 /// Noise densities of the estimator (state_estimator.h), in model units.

@@ -230,6 +230,7 @@ std::vector<KeySpec> robot_key_table(RobotConfig& c, ParseState& state) {
                        {
                            number("tolerance", &c.solver.tolerance, open_closed(0, 1)),
                            number("time_limit_s", &c.solver.time_limit_s, open_closed(0, 600, "s")),
+                           integer("max_jacobians", &c.solver.max_jacobians, 0, 1'000'000),
                        }),
       KeySpec::section(
           "estimator",

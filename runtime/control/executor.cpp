@@ -2,7 +2,9 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <cmath>
 #include <stdexcept>
 
@@ -299,6 +301,36 @@ void Executor::fault(const std::string& reason) {
   if (observer_.on_fault) observer_.on_fault(t_, reason);
 }
 
+void Executor::schedule_injection(ScheduledInjection injection) {
+  if (!joints_.simulated())
+    throw std::logic_error("fault injection needs the simulated driver (--sim)");
+  std::lock_guard lock(mutex_);
+  const auto at = std::upper_bound(
+      injections_.begin(), injections_.end(), injection.at,
+      [](double t, const ScheduledInjection& other) { return t < other.at; });
+  injections_.insert(at, std::move(injection));
+  injections_pending_.store(true, std::memory_order_release);
+}
+
+void Executor::apply_due_injections() {
+  std::vector<ScheduledInjection>& due = injections_due_;
+  due.clear();
+  {
+    std::lock_guard lock(mutex_);
+    auto end = injections_.begin();
+    while (end != injections_.end() && end->at <= t_) ++end;
+    std::move(injections_.begin(), end, std::back_inserter(due));
+    injections_.erase(injections_.begin(), end);
+    injections_pending_.store(!injections_.empty(), std::memory_order_release);
+  }
+  for (ScheduledInjection& i : due) {
+    joints_.with_simulator(i.apply);
+    const Injection done{t_, i.kind, i.joint};
+    if (active_) active_->injections.push_back(done);
+    if (observer_.on_injection) observer_.on_injection(done);
+  }
+}
+
 void Executor::report_safety() {
   if (!supervisor_.take_changed()) return;
   const SafetyStatus st = supervisor_.status();
@@ -391,6 +423,7 @@ void Executor::cycle() {
     commands.swap(commands_);
   }
   for (const auto& [command, reason] : commands) apply_command(command, reason);
+  if (injections_pending_.load(std::memory_order_acquire)) apply_due_injections();
 
   // 1. Feedback; a fault stops every drive before this cycle's setpoints go out.
   master_.process_received();

@@ -147,6 +147,17 @@ struct ExecutorObserver {
   std::function<void(double t, const std::string& reason)> on_fault;
   /// The safety status changed (state or reasons); also once at bring-up.
   std::function<void(double t, const SafetyStatus& status)> on_safety;
+  /// A scheduled fault or disturbance was applied (schedule_injection).
+  std::function<void(const Injection& injection)> on_injection;
+};
+
+/// A simulated fault or disturbance to apply at a run time (Executor::schedule_injection).
+struct ScheduledInjection {
+  double at = 0.0;   ///< run time [s]: applied by the first control cycle at or after it
+  std::string kind;  ///< reported as Injection::kind
+  int joint = 0;     ///< 1-based; 0 for a disturbance
+  /// What it does to the simulated driver (run between two of its servo steps).
+  std::function<void(sim::SimulatedJointDriver&)> apply;
 };
 
 /// A drive step's displacement per gait period, in the middle link's body frame at the
@@ -222,6 +233,14 @@ class Executor {
   /// a command with a non-finite component throws std::invalid_argument naming it.
   void set_drive_command(const DriveCommand& command);
   DriveCommand drive_command() const;
+  /// Simulated runs: `injection.apply` runs on the simulated driver at the first control
+  /// cycle whose run time is at or after `injection.at`, before that cycle reads the drives'
+  /// feedback: a fault strikes at the time it is scheduled for, to the control cycle, on the
+  /// stepped clock and in real time alike, whatever the host's speed. The step running then
+  /// lists it in its result (StepResult::injections); the observer hears of it. Thread-safe.
+  /// Throws std::logic_error without a simulated driver.
+  void schedule_injection(ScheduledInjection injection);
+
   /// Ends the running drive step, and any queued before this call, at once: the joints are held
   /// where they are (velocity blended to zero), the body glides; the step ends aborted with
   /// "stopped: <reason>". Steps of other kinds are not touched. Thread-safe.
@@ -256,6 +275,8 @@ class Executor {
   /// Ends every queued step (not started) with `outcome` and "not run: <reason>".
   void drop_queued(StepOutcome outcome, const std::string& reason);
   void take_requests();
+  /// Applies the scheduled injections due at t_ (cycle(), before the feedback is read).
+  void apply_due_injections();
   void begin(Active& a);
   void advance(Active& a);
   void begin_drive(Active& a, double start);
@@ -327,6 +348,10 @@ class Executor {
   std::vector<std::pair<Command, std::string>> commands_;
   /// cycle()'s copy of commands_ (both keep their capacity: no allocation per cycle).
   std::vector<std::pair<Command, std::string>> commands_taken_;
+  /// schedule_injection's queue, in the order of their times (equal times: as scheduled).
+  std::vector<ScheduledInjection> injections_;
+  std::vector<ScheduledInjection> injections_due_;  ///< cycle()'s, capacity kept
+  std::atomic<bool> injections_pending_{false};
   ExecutorStatus status_;
   ExecutorCounters counters_;
   CycleHistogram cycle_cpu_;

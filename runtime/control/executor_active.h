@@ -39,6 +39,7 @@ struct Executor::Active {
   /// body frame (dx, dy [m], dtheta [rad]); subtracted from the next targets.
   Pose2 bias{};
   double energy = 0.0;
+  std::vector<Injection> injections;  ///< applied while the step ran (StepResult::injections)
   // Drive steps (teleop): the command the pending solve was planned for.
   DriveCommand drive_planned{};
   std::uint64_t drive_planned_seq = 0;

@@ -351,6 +351,8 @@ void Executor::finish(Active& a, StepOutcome outcome, const std::string& reason)
   r.energy = a.energy;
   r.t_start = a.t_start;
   r.t_end = t_;
+  r.injections = std::move(a.injections);
+  if (faulted_ && outcome == StepOutcome::kFailed) r.fault_detected_at = t_;
   if (a.ticket) gaits_.cancel(*a.ticket);
   active_.reset();
   {

@@ -42,6 +42,8 @@ class Joints {
   /// Runs `fn` on the simulated driver between two of its servo steps (any backend with a
   /// simulator; false without one).
   virtual bool with_simulator(const std::function<void(sim::SimulatedJointDriver&)>& fn) = 0;
+  /// Whether there is a simulated driver behind the master (with_simulator() takes work).
+  virtual bool simulated() const = 0;
 };
 
 class SimulatedJoints final : public Joints {
@@ -54,6 +56,7 @@ class SimulatedJoints final : public Joints {
   std::optional<sim::BodyPose> truth() const override { return joints_.sim.body_pose(); }
   sim::SimulatedJointDriver* simulator() override { return &joints_.sim; }
   bool with_simulator(const std::function<void(sim::SimulatedJointDriver&)>& fn) override;
+  bool simulated() const override { return true; }
 
  private:
   sim::InProcessJoints joints_;
@@ -69,6 +72,7 @@ class RealtimeSimulatedJoints final : public Joints {
   bool stepped() const override { return false; }
   std::optional<sim::BodyPose> truth() const override;
   bool with_simulator(const std::function<void(sim::SimulatedJointDriver&)>& fn) override;
+  bool simulated() const override { return true; }
 
  private:
   SteadyClock clock_;
@@ -92,6 +96,7 @@ class SocketCanJoints final : public Joints {
   bool with_simulator(const std::function<void(sim::SimulatedJointDriver&)>&) override {
     return false;
   }
+  bool simulated() const override { return false; }
 
  private:
   SteadyClock clock_;

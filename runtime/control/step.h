@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace anguilla::control {
 
@@ -43,6 +44,13 @@ const char* to_string(StepOutcome outcome);
 
 using Pose2 = std::array<double, 3>;  ///< x [m], y [m], theta [rad], world frame
 
+/// A simulated fault or disturbance as the executor applied it (Executor::schedule_injection).
+struct Injection {
+  double t = 0.0;    ///< run time [s] of the control cycle that applied it
+  std::string kind;  ///< a fault kind (drivers/sim/fault_injection.h) or "disturb"
+  int joint = 0;     ///< 1-based; 0 for a disturbance
+};
+
 struct StepResult {
   std::uint64_t id = 0;
   StepRequest request;
@@ -55,6 +63,10 @@ struct StepResult {
   int periods = 0;                    ///< gait periods played
   double energy = 0.0;                ///< sum of the played gaits' |alpha|^2 (model units)
   double t_start = 0.0, t_end = 0.0;  ///< run time [s]
+  /// The simulated faults and disturbances applied while the step ran, in order.
+  std::vector<Injection> injections;
+  /// Run time [s] at which the fault that ended the step was detected (a failed step only).
+  std::optional<double> fault_detected_at;
 };
 
 }  // namespace anguilla::control

@@ -148,14 +148,14 @@ class LimitCost final : public ceres::CostFunction {
 class ProgressCallback final : public ceres::IterationCallback {
  public:
   ProgressCallback(const double* alpha, int na, double gamma, int* iterations,
-                   Clock::time_point start, double time_limit_s,
+                   Clock::time_point start, const std::function<bool()>& exhausted,
                    const std::function<void(const SolveProgress&)>& progress)
       : alpha_(alpha),
         na_(na),
         gamma_(gamma),
         iterations_(iterations),
         start_(start),
-        time_limit_s_(time_limit_s),
+        exhausted_(exhausted),
         progress_(progress) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
@@ -170,7 +170,7 @@ class ProgressCallback final : public ceres::IterationCallback {
       progress_({"penalty", gamma_, *iterations_, j, e, seconds_since(start_)});
     }
     // Keeps the last accepted iterate (update_state_every_iteration) and stops.
-    if (seconds_since(start_) >= time_limit_s_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    if (exhausted_()) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -184,7 +184,7 @@ class ProgressCallback final : public ceres::IterationCallback {
   double gamma_;
   int* iterations_;
   Clock::time_point start_;
-  double time_limit_s_;
+  const std::function<bool()>& exhausted_;
   const std::function<void(const SolveProgress&)>& progress_;
 };
 
@@ -246,6 +246,9 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
                      "the target");
   check_range("tolerance", options_.tolerance, kMinTolerance, kMaxTolerance);
   check_range("time_limit_s", options_.time_limit_s, kMinTimeLimit, kMaxTimeLimit);
+  if (options_.max_jacobians != 0)
+    check_range("max_jacobians", options_.max_jacobians, 1L, kMaxJacobians,
+                "`max_jacobians` (0 = no work budget)");
   check_range("gamma_initial", options_.gamma_initial, 1e-12, 1e12);
   check_range("gamma_max", options_.gamma_max, options_.gamma_initial, 1e20);
   check_range("gamma_factor", options_.gamma_factor, 1.0 + 1e-9, 1e6);
@@ -261,8 +264,9 @@ BasisSolver::BasisSolver(const model::EelParameters& params, const FourierBasis&
 
 void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer, int jacobian_refresh,
                                     const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                                    Clock::time_point start, const ProgressFn& progress,
-                                    SolveReport* report) {
+                                    Clock::time_point start,
+                                    const std::function<bool()>& exhausted,
+                                    const ProgressFn& progress, SolveReport* report) {
   const int na = flow_.alpha_dim();
   Eigen::VectorXd alpha = report->alpha;
   ceres::Problem::Options problem_options;
@@ -286,8 +290,8 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer, in
   so.logging_type = ceres::SILENT;
   so.update_state_every_iteration = true;
   int stage_iterations = 0;
-  ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start,
-                            options_.time_limit_s, progress);
+  ProgressCallback callback(alpha.data(), na, gamma, &stage_iterations, start, exhausted,
+                            progress);
   so.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
   {
@@ -303,8 +307,8 @@ void BasisSolver::run_penalty_stage(GaitFlow& flow, double gamma, bool steer, in
 }
 
 bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                             Clock::time_point start, const ProgressFn& progress,
-                             SolveReport* report) {
+                             Clock::time_point start, const std::function<bool()>& exhausted,
+                             const ProgressFn& progress, SolveReport* report) {
   // On failure the starting point is restored and the caller goes on with penalty stages.
   const SolveReport before = *report;
   SqpResult result;
@@ -316,8 +320,7 @@ bool BasisSolver::sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z
         {z0, z_target, options_.weights, options_.tolerance, &report->end_state,
          dense_rows_.empty() ? nullptr : &dense_rows_, &basis_, basis_.per_joint(),
          dense_samples_per_harmonic_ * basis_.harmonics()},
-        history_, report->alpha, options_.sqp,
-        [&] { return seconds_since(start) >= options_.time_limit_s; },
+        history_, report->alpha, options_.sqp, exhausted,
         [&](const Eigen::VectorXd& alpha, double constraint_error) {
           ++report->iterations;
           if (progress)
@@ -466,6 +469,14 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     throw divergence_error(params_, Gait{basis_, s, start_alpha}, options_.periods,
                            flow_.steps_per_period(), flow_.integrator());
   auto out_of_time = [&] { return seconds_since(start) >= options_.time_limit_s; };
+  auto jacobians_used = [&] {
+    return (flow_.counts().jacobians - model_before.jacobians) +
+           (coarse_flow_.counts().jacobians - coarse_before.jacobians);
+  };
+  auto out_of_work = [&] {
+    return options_.max_jacobians > 0 && jacobians_used() >= options_.max_jacobians;
+  };
+  const std::function<bool()> exhausted = [&] { return out_of_work() || out_of_time(); };
 
   // Penalty stages with warm starts; from sqp_finish_gamma on, one attempt at the SQP
   // finish. The first stage always runs: a warm start that already meets the target (the
@@ -491,15 +502,15 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
     // The steering stage did not steer: it ended far from the target or outside the joint
     // limits.
     auto did_not_steer = [&] {
-      return !out_of_time() &&
+      return !exhausted() &&
              (report.terminal_error > options_.steer_error || report.limit_excess > 0.0);
     };
     const bool broyden = coarse && options_.steer_jacobian_refresh > 1;
     std::optional<SolveReport> before_steering;
     if (broyden) before_steering = report;
     run_penalty_stage(coarse ? coarse_flow_ : flow_, gamma, coarse,
-                      broyden ? options_.steer_jacobian_refresh : 1, z0, z_target, start, progress,
-                      &report);
+                      broyden ? options_.steer_jacobian_refresh : 1, z0, z_target, start,
+                      exhausted, progress, &report);
     // On Broyden's Jacobians: again from the start with integrated ones, as if Broyden had
     // never been tried (SolveOptions::steer_jacobian_refresh); the set-aside stage stays in
     // the report's stages and iterations.
@@ -508,19 +519,21 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
       before_steering->stages = std::move(report.stages);
       report = std::move(*before_steering);
       history_.clear();
-      run_penalty_stage(coarse_flow_, gamma, true, 1, z0, z_target, start, progress, &report);
+      run_penalty_stage(coarse_flow_, gamma, true, 1, z0, z_target, start, exhausted, progress,
+                        &report);
     }
     // A short steering stage that did not steer (the SQP finish may then fall into a poor
     // basin: turns from a moving start did; and it keeps no rows for limits the gait already
     // leaves) goes on to a full stage.
     if (coarse && did_not_steer())
-      run_penalty_stage(coarse_flow_, gamma, false, 1, z0, z_target, start, progress, &report);
+      run_penalty_stage(coarse_flow_, gamma, false, 1, z0, z_target, start, exhausted, progress,
+                        &report);
     if ((report.terminal_error <= options_.tolerance && report.limit_excess <= 0.0) ||
-        out_of_time())
+        exhausted())
       break;
     if (sqp && !tried_sqp && gamma >= options_.sqp_finish_gamma) {
       tried_sqp = true;
-      if (sqp_finish(z0, z_target, start, progress, &report)) break;
+      if (sqp_finish(z0, z_target, start, exhausted, progress, &report)) break;
     }
   }
   report.time_s = seconds_since(start);
@@ -557,7 +570,10 @@ SolveReport BasisSolver::solve(const Eigen::VectorXd& z0, const Eigen::VectorXd&
           "target not reached: terminal error {:.3g} > tolerance {:.3g} after {:.2f} s and {} "
           "iterations{} (returning the best gait found, J = {:.6g})",
           report.terminal_error, options_.tolerance, report.time_s, report.iterations,
-          out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s) : "",
+          out_of_work()   ? fmt::format(", work budget of {} Jacobians hit ({} used)",
+                                        options_.max_jacobians, jacobians_used())
+          : out_of_time() ? fmt::format(", time limit {} s hit", options_.time_limit_s)
+                          : "",
           report.j);
     }
   }

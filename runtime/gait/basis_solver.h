@@ -101,6 +101,14 @@ struct SolveOptions {
   /// Where time_limit_s counts from (default: the call to solve()). A command sets its own
   /// start, so that setting up the problem counts against the limit too.
   std::optional<std::chrono::steady_clock::time_point> clock_start;
+  /// Work cap for the whole solve: end-state Jacobians of the model and the coarse model
+  /// together (SolveReport::model_work + coarse_work; 0 = none, else [1, kMaxJacobians]).
+  /// Checked where the time limit is (after every Ceres iteration and every SQP step, so a
+  /// solve may end a few Jacobians past it), and past it the best gait so far is returned with
+  /// success = false, like the time limit. Unlike the time limit it gives the same gait on
+  /// any host, loaded or not: stepped runs (`--fast`, `check`, `test`) cap solves by work
+  /// only, real-time runs by both.
+  long max_jacobians = 0;
   /// Per-component weights W (state_dim entries in [0, kMaxWeight]; empty = all ones). A
   /// zero leaves that component of the end state free; at least one pose or momentum weight
   /// must be > 0.
@@ -184,12 +192,14 @@ class BasisSolver {
 
  private:
   /// `jacobian_refresh`: PenaltyCost's (1: every Jacobian integrated).
+  /// `exhausted`: the solve's time limit or work budget is reached (solve()'s budget check).
   void run_penalty_stage(GaitFlow& flow, double gamma, bool steer, int jacobian_refresh,
                          const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                         Clock::time_point start, const ProgressFn& progress,
-                         SolveReport* report);
+                         Clock::time_point start, const std::function<bool()>& exhausted,
+                         const ProgressFn& progress, SolveReport* report);
   bool sqp_finish(const Eigen::VectorXd& z0, const Eigen::VectorXd& z_target,
-                  Clock::time_point start, const ProgressFn& progress, SolveReport* report);
+                  Clock::time_point start, const std::function<bool()>& exhausted,
+                  const ProgressFn& progress, SolveReport* report);
   /// Sets report's alpha-dependent fields (end state, errors, J) for alpha on the fine model
   /// (to the end, whatever the deadline). False (and report unchanged) if not finite.
   /// `known_end`: the model's end state at alpha, when already integrated.

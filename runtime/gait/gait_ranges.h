@@ -58,6 +58,8 @@ inline constexpr double kMinTolerance = 1e-10;
 inline constexpr double kMaxTolerance = 1.0;
 inline constexpr double kMinTimeLimit = 0.01;
 inline constexpr double kMaxTimeLimit = 86400.0;
+/// Work budget of a solve (SolveOptions::max_jacobians): end-state Jacobians, 0 = none.
+inline constexpr long kMaxJacobians = 1'000'000;
 
 /// Checks harmonics and period (fields `harmonics`, `period`).
 void check_basis(int harmonics, double period);

@@ -73,7 +73,7 @@ std::uint64_t DryRunBackend::start_motion(const MotionRequest& r) {
 }
 
 std::optional<MotionResult> DryRunBackend::wait_motion(std::uint64_t id, double) {
-  if (id + 1 != next_id_) return MotionResult{false, "unknown motion", 0, 0, 0, 0};
+  if (id + 1 != next_id_) return MotionResult{false, "unknown motion", 0, 0, 0, 0, {}, {}};
   return last_;
 }
 

@@ -122,7 +122,7 @@ Step prepare_motion(lua_State* L, MotionKind kind) noexcept {
       c.record("call", {{"fn", fn}, {"where", where}, {"in", "on_abort"}});
       c.backend.stop("on_abort: eel.stop() at " + where);
       c.delivered = {};
-      c.delivered.result = MotionResult{true, "", 0.0, 0.0, 0, 0.0};
+      c.delivered.result = MotionResult{true, "", 0.0, 0.0, 0, 0.0, {}, {}};
       return Step::kDone;
     }
     if (!may_wait_here(L, c, fn, where)) return Step::kError;

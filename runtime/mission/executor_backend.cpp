@@ -90,7 +90,6 @@ void ExecutorBackend::start_next(Motion& m) {
 }
 
 std::optional<MotionResult> ExecutorBackend::wait_motion(std::uint64_t id, double slice_s) {
-  apply_due_faults();
   auto it = motions_.find(id);
   if (it == motions_.end()) throw std::logic_error(fmt::format("wait_motion: no motion {}", id));
   Motion& m = it->second;
@@ -106,6 +105,9 @@ std::optional<MotionResult> ExecutorBackend::wait_motion(std::uint64_t id, doubl
   m.result.energy += r->energy;
   m.result.position_error = r->position_error;
   m.result.heading_error = r->heading_error;
+  for (const control::Injection& i : r->injections)
+    if (i.kind != "disturb" && !m.result.injected_at) m.result.injected_at = i.t;
+  if (r->fault_detected_at) m.result.detected_at = r->fault_detected_at;
   if (r->outcome != control::StepOutcome::kSucceeded) {
     m.result.ok = false;
     m.result.reason = r->reason;
@@ -181,39 +183,38 @@ void ExecutorBackend::inject_fault(const FaultRequest& request) {
   if (!known)
     throw std::invalid_argument(fmt::format("sim.fault: kind '{}' is not one of: {}", request.kind,
                                             sim::fault_kind_list()));
-  scheduled_faults_.push_back(request);
-  apply_due_faults();
-}
-
-void ExecutorBackend::apply_due_faults() {
-  const double t = executor_.now();
-  for (auto it = scheduled_faults_.begin(); it != scheduled_faults_.end();) {
-    if (it->at > t) {
-      ++it;
-      continue;
-    }
-    const FaultRequest f = *it;
-    const bool simulated = executor_.joints().with_simulator(
-        [f](sim::SimulatedJointDriver& d) { sim::apply_fault(d, f.joint - 1, f.kind); });
-    if (!simulated) throw std::logic_error("sim.fault needs the simulated driver (--sim)");
-    it = scheduled_faults_.erase(it);
-  }
+  if (!executor_.joints().simulated())
+    throw std::logic_error("sim.fault needs the simulated driver (--sim)");
+  // Applied by the control cycle at `at` (Executor::schedule_injection), not when the mission
+  // next looks: a stepped run may swim a whole step between two looks.
+  control::ScheduledInjection s;
+  s.at = request.at;
+  s.kind = request.kind;
+  s.joint = request.joint;
+  s.apply = [kind = request.kind, joint = request.joint](sim::SimulatedJointDriver& d) {
+    sim::apply_fault(d, static_cast<std::size_t>(joint - 1), kind);
+  };
+  executor_.schedule_injection(std::move(s));
 }
 
 void ExecutorBackend::disturb(const DisturbRequest& d) {
+  if (!executor_.joints().simulated())
+    throw std::logic_error("sim.disturb needs the simulated driver (--sim)");
   // SI (world frame) to the simulated body's model units.
-  const model::Units& u = executor_.units();
+  const model::Units u = executor_.units();
   const double momentum = u.kilograms_per_unit * u.metres_per_unit / u.seconds_per_unit;
-  const bool simulated =
-      executor_.joints().with_simulator([d, u, momentum](sim::SimulatedJointDriver& sim) {
-        sim::SimulatedEel& body = sim.body();
-        if (d.sets_current)
-          body.set_current(u.speed_from_si(d.current_x), u.speed_from_si(d.current_y));
-        if (d.push_x != 0.0 || d.push_y != 0.0 || d.push_yaw != 0.0)
-          body.push(d.push_x / momentum, d.push_y / momentum,
-                    d.push_yaw / (momentum * u.metres_per_unit));
-      });
-  if (!simulated) throw std::logic_error("sim.disturb needs the simulated driver (--sim)");
+  control::ScheduledInjection s;
+  s.at = executor_.now();  // the next control cycle
+  s.kind = "disturb";
+  s.apply = [d, u, momentum](sim::SimulatedJointDriver& sim) {
+    sim::SimulatedEel& body = sim.body();
+    if (d.sets_current)
+      body.set_current(u.speed_from_si(d.current_x), u.speed_from_si(d.current_y));
+    if (d.push_x != 0.0 || d.push_y != 0.0 || d.push_yaw != 0.0)
+      body.push(d.push_x / momentum, d.push_y / momentum,
+                d.push_yaw / (momentum * u.metres_per_unit));
+  };
+  executor_.schedule_injection(std::move(s));
 }
 
 }  // namespace anguilla::mission

@@ -59,13 +59,11 @@ class ExecutorBackend final : public MissionBackend {
     bool go_to_forward_planned = false;
   };
   void start_next(Motion& m);
-  void apply_due_faults();
 
   control::Executor& executor_;
   std::function<void(const std::string&, const std::string&)> log_sink_;
   std::map<std::uint64_t, Motion> motions_;
   std::uint64_t next_id_ = 1;
-  std::vector<FaultRequest> scheduled_faults_;
 };
 
 }  // namespace anguilla::mission

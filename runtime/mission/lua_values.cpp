@@ -123,7 +123,7 @@ void push_numbers(lua_State* L, const std::vector<double>& values) {
 }  // namespace
 
 void push_motion_result(lua_State* L, const MotionResult& r) {
-  lua_createtable(L, 0, 6);
+  lua_createtable(L, 0, 8);
   lua_pushboolean(L, r.ok ? 1 : 0);
   lua_setfield(L, -2, "ok");
   lua_pushlstring(L, r.reason.data(), r.reason.size());
@@ -133,6 +133,8 @@ void push_motion_result(lua_State* L, const MotionResult& r) {
   lua_pushinteger(L, r.periods);
   lua_setfield(L, -2, "periods");
   set_number(L, "energy", r.energy);
+  if (r.injected_at) set_number(L, "injected_at", *r.injected_at);
+  if (r.detected_at) set_number(L, "detected_at", *r.detected_at);
 }
 
 void push_eel_state(lua_State* L, const EelState& s) {
@@ -162,12 +164,15 @@ nlohmann::json number_json(double v) {
 }  // namespace
 
 nlohmann::json to_json(const MotionResult& r) {
-  return {{"ok", r.ok},
-          {"reason", r.reason},
-          {"position_error", number_json(r.position_error)},
-          {"heading_error", number_json(r.heading_error)},
-          {"periods", r.periods},
-          {"energy", number_json(r.energy)}};
+  nlohmann::json j = {{"ok", r.ok},
+                      {"reason", r.reason},
+                      {"position_error", number_json(r.position_error)},
+                      {"heading_error", number_json(r.heading_error)},
+                      {"periods", r.periods},
+                      {"energy", number_json(r.energy)}};
+  if (r.injected_at) j["injected_at"] = number_json(*r.injected_at);
+  if (r.detected_at) j["detected_at"] = number_json(*r.detected_at);
+  return j;
 }
 
 nlohmann::json to_json(const EelState& s) {

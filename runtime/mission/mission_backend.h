@@ -44,6 +44,9 @@ struct MotionResult {
   double heading_error = 0.0;    ///< [rad], wrapped to (-pi, pi]
   int periods = 0;               ///< gait periods played
   double energy = 0.0;           ///< sum of the played gaits' costs |alpha|^2 (model units)
+  /// Mission time [s] of the first simulated fault (sim.fault, --fault) applied while the
+  /// motion ran, and of the fault's detection when it ended the motion (nullopt: none).
+  std::optional<double> injected_at, detected_at;
 };
 
 /// eel.state(): {t, x, y, theta, p = {px, py, ptheta}, shape = {...}, covariance = {...}}.

@@ -10,11 +10,14 @@
 /// error case named "(load)".
 ///
 /// Example:
-///   TestFileResult r = run_test_file(options, [] { return make_sim_backend(config); });
+///   TestFileResult r = run_test_file(options, [&](const std::string&) { return make_sim_backend(config); });
 ///   for (const auto& c : r.cases) std::cout << to_string(c.verdict) << " " << c.name << "\n";
 
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "runtime/mission/mission_backend.h"
 #include "runtime/mission/mission_types.h"
@@ -23,7 +26,26 @@
 
 namespace anguilla::mission {
 
-using BackendFactory = std::function<std::unique_ptr<MissionBackend>()>;
+/// Makes the backend of one run of the file: `test_name` is the test it will run ("" for the
+/// run that lists the tests), so that a backend can be seeded from the test's name alone
+/// (`anguilla test --seed`: a test's result does not depend on which others ran).
+using BackendFactory =
+    std::function<std::unique_ptr<MissionBackend>(const std::string& test_name)>;
+
+/// The tests a file defines, in order (its top level run once), or the "(load)" error case
+/// when it does not load or defines none.
+struct TestListing {
+  std::vector<std::string> names;
+  std::optional<TestCaseResult> error;
+};
+TestListing list_tests(const MissionOptions& options, const BackendFactory& make_backend,
+                       Transcript* transcript = nullptr);
+
+/// Runs test `index` of `listing` alone (a fresh backend and Lua state). The transcript (may
+/// be null) gets its lines between "test" start and end lines.
+TestCaseResult run_test_case(const MissionOptions& options, const BackendFactory& make_backend,
+                             const TestListing& listing, std::size_t index,
+                             Transcript* transcript = nullptr);
 
 /// `options.path` names the test file; options.tests is set by the runner. The transcript
 /// (may be null) gets every test's lines between "test" start and end lines.

@@ -33,6 +33,20 @@ void Transcript::write(std::string_view kind, const nlohmann::json& fields) {
   } else if (!fields.is_null()) {
     line["value"] = fields;
   }
+  emit(line);
+}
+
+void Transcript::relay(const nlohmann::json& other) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  nlohmann::json line = nlohmann::json::object();
+  line["seq"] = ++seq_;
+  if (other.is_object())
+    for (auto it = other.begin(); it != other.end(); ++it)
+      if (it.key() != "seq") line[it.key()] = it.value();
+  emit(line);
+}
+
+void Transcript::emit(const nlohmann::json& line) {
   std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (sink_) {
     sink_(text);

@@ -44,11 +44,17 @@ class Transcript {
   /// errors: the first one is kept (error()) and later lines are still attempted.
   void write(std::string_view kind, const nlohmann::json& fields = nlohmann::json::object());
 
+  /// Writes a line another Transcript wrote (a test's own process under `anguilla test -j`):
+  /// its fields as they are, its seq replaced by this transcript's next, so the merged file
+  /// reads as if one process had written it (wall_s stays the other process's).
+  void relay(const nlohmann::json& line);
+
   std::uint64_t lines() const;
   /// "" or the first write error ("run.jsonl: No space left on device").
   std::string error() const;
 
  private:
+  void emit(const nlohmann::json& line);  ///< one line out, mutex_ held
   mutable std::mutex mutex_;
   int fd_ = -1;
   std::string path_;

@@ -129,7 +129,7 @@ Step wait_until_step(lua_State* L, bool condition) noexcept {
     const double now = c.now();
     if (condition) {
       c.delivered = {};
-      c.delivered.result = MotionResult{true, "", 0.0, 0.0, 0, 0.0};
+      c.delivered.result = MotionResult{true, "", 0.0, 0.0, 0, 0.0, {}, {}};
       c.record(
           "step_end",
           {{"fn", "eel.wait_until"}, {"where", where}, {"ok", true}, {"waited_s", now - start}});
@@ -148,7 +148,7 @@ Step wait_until_step(lua_State* L, bool condition) noexcept {
         return Step::kError;
       }
       c.delivered = {};
-      c.delivered.result = MotionResult{false, reason, 0.0, 0.0, 0, 0.0};
+      c.delivered.result = MotionResult{false, reason, 0.0, 0.0, 0, 0.0, {}, {}};
       return Step::kDone;
     }
     double slice = poll;

@@ -21,7 +21,7 @@ class InstantBackend : public MissionBackend {
  public:
   std::uint64_t start_motion(const MotionRequest&) override { return ++id_; }
   std::optional<MotionResult> wait_motion(std::uint64_t, double) override {
-    return MotionResult{true, "", 0.0, 0.0, 1, 0.0};
+    return MotionResult{true, "", 0.0, 0.0, 1, 0.0, {}, {}};
   }
   void stop(const std::string&) override {}
   void quick_stop(const std::string&) override {}

@@ -147,19 +147,21 @@ TEST_F(RuntimeCore, SetpointsStayContinuousAcrossEveryGaitChange) {
   EXPECT_GT(summary["periods"].get<int>(), 5);
 }
 
-TEST_F(RuntimeCore, ASolverStarvedOfTimeStillSwimsAndReportsEveryFallback) {
+TEST_F(RuntimeCore, ASolverStarvedOfWorkStillSwimsAndReportsEveryFallback) {
   app::RunSessionOptions o = options("starved.jsonl");
   // Six harmonics: the nominal table (solved for five) does not apply, so each solve starts
-  // from the wave and takes ~100 ms (from the table, forward 1.5 from straight takes a few ms,
-  // within even the smallest time limit).
+  // from the wave and needs tens of Jacobians; one a solve starves every one, on any host.
   o.config_path =
-      write_config("robot.yaml", "solver:\n  time_limit_s: 0.01\ngait:\n  harmonics: 6\n");
+      write_config("robot.yaml", "solver:\n  max_jacobians: 1\ngait:\n  harmonics: 6\n");
   const RunRecord r = run(o, {"forward:3.0"});
   const auto periods = r.of("period");
   ASSERT_FALSE(periods.empty());
   for (const json& p : periods) {
     EXPECT_TRUE(p["source"] == "wave" || p["source"] == "fallback") << p.dump();
     EXPECT_NE(p["note"].get<std::string>().find("solve failed"), std::string::npos) << p.dump();
+    EXPECT_NE(p["note"].get<std::string>().find("work budget of 1 Jacobians hit"),
+              std::string::npos)
+        << p.dump();
   }
   const json summary = r.of("summary").at(0);
   EXPECT_EQ(summary["fallbacks"].get<std::size_t>(), periods.size());

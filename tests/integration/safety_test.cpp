@@ -311,10 +311,11 @@ TEST_F(Safety, MissingFixesDegradeAndReturningFixesClearIt) {
 }
 
 TEST_F(Safety, FallbacksInARowDegrade) {
-  // A solver starved of time falls back every period: DEGRADED after three in a row.
+  // A solver starved of work (one Jacobian a solve: no host is fast enough to matter) falls
+  // back every period: DEGRADED after three in a row.
   app::RunSessionOptions o = options("starved.jsonl");
   o.config_path = write_config(
-      "robot.yaml", "solver:\n  time_limit_s: 0.01\nsupervisor:\n  fallback_streak: 3\n");
+      "robot.yaml", "solver:\n  max_jacobians: 1\nsupervisor:\n  fallback_streak: 3\n");
   app::RunSession session(o);
   control::Executor& x = session.executor();
   const auto id = x.start_step(app::parse_step("forward:4.0:4"));

@@ -8,7 +8,7 @@
 ///
 /// Example:
 ///   ScriptedBackend b;
-///   b.script({MotionResult{false, "timeout", 0.4, 0.1, 3, 2.0}});  // the first motion fails
+///   b.script({MotionResult{false, "timeout", 0.4, 0.1, 3, 2.0, {}, {}}});  // the first motion fails
 ///   run_mission(options, b);
 ///   EXPECT_EQ(b.motions().size(), 2u);
 
@@ -128,7 +128,7 @@ class ScriptedBackend : public MissionBackend {
       --released_;  // one release ends one motion
     }
     if (id != motions_.size()) throw std::logic_error("wait_motion: not the current motion");
-    MotionResult r{true, "", 0.01, 0.002, 2, 1.5};
+    MotionResult r{true, "", 0.01, 0.002, 2, 1.5, {}, {}};
     if (!script_.empty()) {
       r = script_.front();
       script_.pop_front();

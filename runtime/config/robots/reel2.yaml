@@ -91,7 +91,10 @@ gait:
 # The basis solver (Ceres) that computes a gait.
 solver:
   tolerance: 1.0e-6   # terminal error |z(T) - z_f| to reach [model units], (0, 1]
-  time_limit_s: 2.0   # wall-clock time allowed per solve [s], (0, 600]
+  time_limit_s: 2.0   # wall-clock time allowed per solve in real-time runs [s], (0, 600]
+  max_jacobians: 2000 # work allowed per solve, in end-state Jacobians, 0..1000000 (0 = no cap).
+                      # Stepped runs (--fast, check, test) are capped by it alone, so they give
+                      # the same gaits on any host; real-time runs by both
 
 # The state estimator: model-based propagation fused with external pose fixes.
 estimator:

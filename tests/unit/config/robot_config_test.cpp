@@ -61,6 +61,7 @@ void expect_same(const RobotConfig& a, const RobotConfig& e) {
   EXPECT_EQ(a.gait.harmonics, e.gait.harmonics);
   EXPECT_EQ(a.solver.tolerance, e.solver.tolerance);
   EXPECT_EQ(a.solver.time_limit_s, e.solver.time_limit_s);
+  EXPECT_EQ(a.solver.max_jacobians, e.solver.max_jacobians);
   EXPECT_EQ(a.estimator.pose_process_noise, e.estimator.pose_process_noise);
   EXPECT_EQ(a.estimator.momentum_process_noise, e.estimator.momentum_process_noise);
   EXPECT_EQ(a.estimator.joint_angle_std_rad, e.estimator.joint_angle_std_rad);

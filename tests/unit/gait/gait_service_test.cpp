@@ -145,17 +145,18 @@ TEST(GaitService, RepeatedAndMovedQueriesAreCacheHitsWithTheSameGait) {
 }
 
 TEST(GaitService, StarvedSolverFallsBackToTheWaveAndSaysWhy) {
+  // Starved by work (SolveOptions::max_jacobians), which no host's speed changes: a bent
+  // start (the nominal table does not apply) takes tens of Jacobians from the wave.
   SolveOptions o;
-  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h)
+  o.max_jacobians = 2;
   auto s = service(o);
-  // A bent start: the nominal table (nominal_gaits.h) does not apply, and a solve from the
-  // wave takes ~100 ms (from the table, forward 1.0 from straight takes a few).
   const Eigen::Vector4d bent(0.4, -0.4, 0.4, -0.4);
   const GaitQuery q = forward(start(0, 0, 0, Eigen::Vector3d::Zero(), bent), 1.0);
   const GaitPlan p = s->take(s->submit(q));
   EXPECT_EQ(p.source, GaitSource::kWave);
   EXPECT_TRUE(contains(p.note, "solve failed")) << p.note;
-  EXPECT_TRUE(contains(p.note, "time limit")) << p.note;
+  EXPECT_TRUE(contains(p.note, "work budget of 2 Jacobians hit")) << p.note;
+  EXPECT_FALSE(contains(p.note, "time limit")) << p.note;
   EXPECT_TRUE(contains(p.note, "forward wave")) << p.note;
   const TravellingWave wave = travelling_wave(kReel, Primitive::kForward, 5, kPaperPeriod);
   EXPECT_EQ(p.gait.alpha, wave.gait.alpha);
@@ -170,6 +171,23 @@ TEST(GaitService, StarvedSolverFallsBackToTheWaveAndSaysWhy) {
   EXPECT_EQ(st.failed, 2u);
   EXPECT_EQ(st.fallbacks, 2u);
   EXPECT_EQ(st.solved, 0u);
+  // The same query with work to spare is solved: the budget, not the target, starved it.
+  auto fed = service();
+  EXPECT_EQ(fed->take(fed->submit(q)).source, GaitSource::kSolved);
+}
+
+// The wall-clock limit (real-time runs) starves a solve the same way, and says so: a solve
+// whose clock started an hour ago is past any limit at once, on any host.
+TEST(GaitService, ASolvePastItsTimeLimitSaysTimeLimit) {
+  SolveOptions o;
+  o.time_limit_s = 1.0;
+  o.clock_start = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  auto s = service(o);
+  const Eigen::Vector4d bent(0.4, -0.4, 0.4, -0.4);
+  const GaitPlan p = s->take(s->submit(forward(start(0, 0, 0, Eigen::Vector3d::Zero(), bent), 1.0)));
+  EXPECT_EQ(p.source, GaitSource::kWave);
+  EXPECT_TRUE(contains(p.note, "time limit 1 s hit")) << p.note;
+  EXPECT_FALSE(contains(p.note, "work budget")) << p.note;
 }
 
 TEST(GaitService, FallbackPrefersTheNearestCachedGait) {
@@ -194,11 +212,11 @@ TEST(GaitService, FallbackPrefersTheNearestCachedGait) {
     EXPECT_EQ(turn.source, GaitSource::kWave);
     EXPECT_TRUE(contains(turn.note, "turn wave")) << turn.note;
   }
-  // A starved service over the same folder (neither the time limit nor the iteration caps are
-  // part of the context). Starved by iterations, not only by time: a solve from the nominal
-  // table can finish inside the smallest time limit on a fast, idle machine.
+  // A starved service over the same folder (neither the work budget nor the iteration caps are
+  // part of the context). Starved by work and iterations, never by time: a solve from the
+  // nominal table can finish inside the smallest time limit on a fast, idle machine.
   SolveOptions o;
-  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h)
+  o.max_jacobians = 1;
   o.steer_max_iterations = 0;
   o.max_iterations_per_stage = 0;
   o.sqp.max_iterations = 0;
@@ -260,8 +278,8 @@ TEST(GaitService, SolvedPlansKeepTightLimitsAndTheWaveIsNamedWhenItLeavesThem) {
   expect_reaches(p, q, {-1.0, 0.0, 0.0});
   // Starved, the fallback is the wave, and the note says it leaves the limits too.
   SolveOptions o;
-  o.time_limit_s = 0.01;  // the smallest allowed (gait_ranges.h)
-  o.steer_max_iterations = 0;  // and no iterations: starved on a fast, idle machine too
+  o.max_jacobians = 1;  // and no iterations: starved by work, on any host
+  o.steer_max_iterations = 0;
   o.max_iterations_per_stage = 0;
   o.sqp.max_iterations = 0;
   auto starved = service(o, tight);

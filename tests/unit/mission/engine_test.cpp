@@ -27,7 +27,7 @@ bool any_contains(const std::vector<std::string>& lines, const std::string& part
 
 TEST(MissionEngine, RunsMotionsInOrderAndResumesWithTheirResults) {
   ScriptedBackend b;
-  b.script({MotionResult{true, "", 0.25, -0.125, 4, 7.5}});
+  b.script({MotionResult{true, "", 0.25, -0.125, 4, 7.5, {}, {}}});
   const MissionRun run = run_source(R"(
 local r = eel.forward{distance = 1.5, periods = 3}
 assert(r.ok == true and r.reason == "" and r.position_error == 0.25)
@@ -85,8 +85,8 @@ eel.wait{seconds = 3}
 
 TEST(MissionEngine, PcallAroundAFailingMotionLetsTheMissionGoOn) {
   ScriptedBackend b;
-  b.script({MotionResult{false, "timeout", 0.4, 0.1, 3, 2.0},
-            MotionResult{false, "fault: joint 2", 0.0, 0.0, 0, 0.0}});
+  b.script({MotionResult{false, "timeout", 0.4, 0.1, 3, 2.0, {}, {}},
+            MotionResult{false, "fault: joint 2", 0.0, 0.0, 0, 0.0, {}, {}}});
   const MissionRun run = run_source(R"(local ok, err = pcall(eel.forward, {distance = 1})
 assert(not ok)
 log.info(err)
@@ -106,7 +106,7 @@ eel.forward{distance = 2}
 
 TEST(MissionEngine, OnFailReturnHandsBackTheFailedResult) {
   ScriptedBackend b;
-  b.script({MotionResult{false, "stuck joint", 0.75, 0.5, 1, 0.5}});
+  b.script({MotionResult{false, "stuck joint", 0.75, 0.5, 1, 0.5, {}, {}}});
   const MissionRun run = run_source(R"(
 local r = eel.forward{distance = 1, on_fail = "return"}
 assert(r.ok == false, "ok")
@@ -121,7 +121,8 @@ eel.turn{angle = -1}
 
 TEST(MissionEngine, AFailedMotionFailsTheMissionWithFileLineAndTraceback) {
   ScriptedBackend b;
-  b.script({MotionResult{true, "", 0, 0, 1, 0}, MotionResult{false, "timeout", 0.4, 0, 3, 2}});
+  b.script({MotionResult{true, "", 0, 0, 1, 0, {}, {}},
+            MotionResult{false, "timeout", 0.4, 0, 3, 2, {}, {}}});
   const MissionRun run = run_source(R"(local function leg(d)
   eel.forward{distance = d}
 end

@@ -32,7 +32,7 @@ class TestRunner : public ::testing::Test {
     MissionOptions o;
     o.path = path.string();
     o.wait_slice_s = 0.01;
-    return run_test_file(o, [this, simulator] {
+    return run_test_file(o, [this, simulator](const std::string&) {
       auto b = std::make_unique<ScriptedBackend>();
       if (simulator) b->enable_simulator();
       backends_.push_back(b.get());
@@ -100,7 +100,7 @@ TEST_F(TestRunner, EachTestGetsItsOwnBackendThatEndsStopped) {
                          "test('b', function() eel.turn{angle = 1} end)\n";
   MissionOptions o;
   o.path = path.string();
-  const TestFileResult r = run_test_file(o, [&] {
+  const TestFileResult r = run_test_file(o, [&](const std::string&) {
     struct Recording : ScriptedBackend {
       explicit Recording(std::vector<std::vector<std::string>>& out) : out_(out) {}
       ~Recording() override { out_.push_back(events()); }
