@@ -18,6 +18,8 @@ namespace {
 constexpr int kMaxDomainId = 232;  // bus::Participant's range (legal DDS domain ids)
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_signal(int) { g_interrupted = true; }
+}  // namespace
+
 void catch_interrupts() {
   static const bool installed = [] {
     std::signal(SIGINT, on_signal);
@@ -26,7 +28,6 @@ void catch_interrupts() {
   }();
   (void)installed;
 }
-}  // namespace
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {
   // Domain id: --domain, else ANGUILLA_DDS_DOMAIN, else ROS_DOMAIN_ID (so that the tools see

@@ -35,6 +35,7 @@ struct EchoOptions {
 };
 
 void run_echo(const EchoOptions& options) {
+  catch_interrupts();  // before the participant: a Ctrl-C then still says what it ended
   bus::ParticipantOptions participant_options = options.participant;
   const bus::ResolvedTopic topic =
       resolve_topic_argument(options.topic, participant_options, options.name->count() > 0);

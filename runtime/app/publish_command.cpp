@@ -10,6 +10,7 @@
 /// each write. --print writes each sample as sent, canonical JSON, one per line, on stdout.
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -37,6 +38,7 @@ struct PublishOptions {
   double settle_s = 0.5;
   double timeout_s = 10;
   double linger_s = 0;
+  std::string wait_file;
   bool stamp_now = false;
   bool print = false;
 };
@@ -57,6 +59,7 @@ bool writer_has_header(const bus::JsonTopicWriter& writer) {
 }
 
 void run_publish(const PublishOptions& options) {
+  catch_interrupts();  // before the participant: a Ctrl-C then still says what it ended
   bus::ParticipantOptions participant_options = options.participant;
   const bus::ResolvedTopic topic =
       resolve_topic_argument(options.topic, participant_options, options.name->count() > 0);
@@ -89,11 +92,27 @@ void run_publish(const PublishOptions& options) {
                                          writer.matched_readers(), options.wait_readers,
                                          options.timeout_s));
   }
+  if (options.wait_readers > 0) {
+    std::fprintf(stderr, "anguilla publish: %s: %d reader(s) matched\n", topic.name.c_str(),
+                 writer.matched_readers());
+    std::fflush(stderr);
+  }
   // The writer learns of a reader before the reader learns of the writer; a volatile reader
   // can miss what is written in between (Fast DDS issues #2641, #3009). Let it settle.
   if (options.wait_readers > 0 && options.settle_s > 0)
     wait_out(std::chrono::duration<double>(options.settle_s),
              fmt::format("{}: interrupted before writing", topic.name));
+  // A go signal from outside (a test that saw the reader side match, which this writer cannot
+  // see): nothing is written before the file exists.
+  if (!options.wait_file.empty()) {
+    std::error_code ec;
+    if (!wait_for([&] { return std::filesystem::exists(options.wait_file, ec); },
+                  std::chrono::duration<double>(options.timeout_s),
+                  fmt::format("{}: interrupted while waiting for --wait-file {}", topic.name,
+                              options.wait_file)))
+      throw std::runtime_error(fmt::format("{}: --wait-file {} did not appear within {} s",
+                                           topic.name, options.wait_file, options.timeout_s));
+  }
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < options.count; ++i) {
@@ -115,8 +134,10 @@ void run_publish(const PublishOptions& options) {
     throw std::runtime_error(fmt::format("{}: samples not acknowledged by every reader within {} s",
                                          topic.name, options.timeout_s));
   }
-  // Transient-local late joiners need the writer alive.
-  wait_out(std::chrono::duration<double>(options.linger_s),
+  // Transient-local late joiners need the writer alive (no wait at all without --linger: a
+  // Ctrl-C after the samples were acknowledged is no interrupted linger).
+  if (options.linger_s > 0)
+    wait_out(std::chrono::duration<double>(options.linger_s),
            fmt::format("{}: interrupted during --linger {}", topic.name, options.linger_s));
 }
 
@@ -135,6 +156,11 @@ void add_publish_command(CLI::App& app) {
   add_real_option(publish, "--rate", &options->rate_hz, 0.001, 10000.0, "samples per second");
   add_integer_option(publish, "--wait-readers", &options->wait_readers, 0, 1000,
                      "wait for N matched readers first");
+  publish
+      ->add_option("--wait-file", options->wait_file,
+                   "after --wait-readers, write only once this file exists (within --timeout): "
+                   "a script's signal that the reader side matched too")
+      ->check(not_empty());
   add_real_option(publish, "--settle", &options->settle_s, 0.0, 3600.0,
                   "seconds to wait after --wait-readers matched, before the first write");
   add_real_option(publish, "--timeout", &options->timeout_s, 0.01, kMaxWaitSeconds,

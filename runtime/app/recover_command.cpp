@@ -56,6 +56,7 @@ const char* state_name(int state) {
 }
 
 int run_recover(const RecoverOptions& options) {
+  catch_interrupts();  // before the participant: a Ctrl-C then still says what it ended
   bus::ParticipantOptions po = options.participant;
   po.name = "anguilla recover";
   bus::Participant participant(po);

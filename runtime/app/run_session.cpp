@@ -195,7 +195,9 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
   s.gaits = std::make_unique<gait::GaitService>(
       planning, gait::FourierBasis(c.gait.harmonics, c.model_period()), so, c.limits, units, cache);
 
-  // DDS.
+  // DDS. The command readers start once the log and the executor exist (their handlers use
+  // both, on Fast DDS's threads).
+  std::optional<bus::CommandHandlers> command_handlers;
   s.t0_ns = bus::now_ns();
   if (!options.no_dds) {
     bus::ParticipantOptions po = options.participant;
@@ -212,6 +214,16 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
     s.publisher = std::make_unique<bus::StatePublisher>(*s.participant, spo);
     bus::CommandHandlers handlers;
     handlers.on_cmd_vel = s.hooks.on_cmd_vel;
+    // Who is talking to the robot: each writer of an inbound topic that comes or goes, in the
+    // run log (a test waits for it before it publishes; an operator sees a teleop join).
+    handlers.on_writers_changed = [&s](const std::string& topic, int writers,
+                                       std::uint64_t total) {
+      s.log_event({{"t", s.executor ? s.executor->now() : 0.0},
+                   {"event", "bus"},
+                   {"topic", topic},
+                   {"writers", writers},
+                   {"matched_total", total}});
+    };
     handlers.on_pose_fix = [&s, units](const bus::PoseFix& f) {
       const double t = static_cast<double>(f.stamp_ns - s.t0_ns) * 1e-9;
       s.estimator->submit_fix(
@@ -245,7 +257,7 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
           break;
       }
     };
-    s.commands = std::make_unique<bus::CommandSubscriber>(*s.participant, handlers);
+    command_handlers = std::move(handlers);
     if (!options.fast)
       s.fix_writer = s.participant->create_writer(bus::find_topic(bus::kPoseFixTopic));
   }
@@ -436,6 +448,8 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
     }
   };
   s.executor = std::make_unique<control::Executor>(*s.joints, *s.estimator, *s.gaits, xo, ob);
+  if (command_handlers)
+    s.commands = std::make_unique<bus::CommandSubscriber>(*s.participant, *command_handlers);
   s.mode = !options.can_interface.empty() ? "can " + options.can_interface
            : options.fast                 ? std::string("sim fast")
                                           : std::string("sim");

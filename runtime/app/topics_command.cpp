@@ -46,6 +46,7 @@ struct TopicRow {
 };
 
 void run_topics(const TopicsOptions& options) {
+  catch_interrupts();  // before the participant: a Ctrl-C then still says what it ended
   bus::ParticipantOptions participant_options = options.participant;
   participant_options.name = "anguilla topics";
   bus::Participant participant(participant_options);

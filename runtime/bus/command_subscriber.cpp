@@ -30,6 +30,8 @@ class CommandSubscriber::Inbound : public dds::DataReaderListener {
     out.topic = topic_;
     out.accepted = accepted_.load();
     for (int i = 0; i < kRejectReasonCount; ++i) out.rejected[i] = rejected_[i].load();
+    out.writers = writers_.load();
+    out.writers_total = writers_total_.load();
     out.rejected[static_cast<int>(RejectReason::kMalformed)] +=
         participant_.malformed_samples(type_name_);
     return out;
@@ -51,9 +53,18 @@ class CommandSubscriber::Inbound : public dds::DataReaderListener {
   std::array<std::atomic<std::uint64_t>, kRejectReasonCount> rejected_{};
   std::atomic<std::uint64_t> total_rejected_{0};
   std::function<void(dds::DataReader*)> on_data_;
+  std::function<void(const std::string&, int, std::uint64_t)> on_writers_;
+  std::atomic<int> writers_{0};
+  std::atomic<std::uint64_t> writers_total_{0};
   dds::DataReader* reader_ = nullptr;
 
   void on_data_available(dds::DataReader* reader) override { on_data_(reader); }
+  void on_subscription_matched(dds::DataReader*,
+                               const dds::SubscriptionMatchedStatus& status) override {
+    writers_ = status.current_count;
+    writers_total_ = static_cast<std::uint64_t>(status.total_count);
+    if (on_writers_) on_writers_(topic_, status.current_count, writers_total_.load());
+  }
 };
 
 template <typename Msg, typename Plain, typename Validate>
@@ -62,6 +73,7 @@ std::unique_ptr<CommandSubscriber::Inbound> CommandSubscriber::make_inbound(
     Validate validate) {
   const TopicSpec& spec = find_topic(topic);
   auto inbound = std::make_unique<Inbound>(participant, spec);
+  inbound->on_writers_ = on_writers_;
   Inbound* self = inbound.get();
   inbound->on_data_ = [self, handler = std::move(handler), validate](dds::DataReader* reader) {
     Msg msg;
@@ -89,6 +101,7 @@ std::unique_ptr<CommandSubscriber::Inbound> CommandSubscriber::make_inbound(
 CommandSubscriber::CommandSubscriber(Participant& participant, CommandHandlers handlers,
                                      ValidationLimits limits)
     : participant_(participant), limits_(std::move(limits)) {
+  on_writers_ = std::move(handlers.on_writers_changed);
   using namespace geometry_msgs::msg::dds_;
   using namespace anguilla_msgs::msg::dds_;
   const ValidationLimits* l = &limits_;

@@ -42,6 +42,12 @@ struct CommandHandlers {
   std::function<void(const VelocityCommand&)> on_cmd_vel;
   std::function<void(const PoseFix&)> on_pose_fix;
   std::function<void(const MissionCommand&)> on_mission_command;
+  /// A writer of an inbound topic matched this side's reader, or went (DDS subscription
+  /// matched): `writers` matched now, `matched_total` ever matched. The reader side's own
+  /// view, which a writer cannot see: a sample written before it is counted may be lost to a
+  /// volatile reader (Fast DDS #2641), so a test waits for it instead of a fixed settle time.
+  std::function<void(const std::string& topic, int writers, std::uint64_t matched_total)>
+      on_writers_changed;
 };
 
 /// Counts of one inbound topic since construction.
@@ -49,6 +55,8 @@ struct InboundCounts {
   std::string topic;  ///< DDS name, e.g. "rt/eel/cmd_vel"
   std::uint64_t accepted = 0;
   std::array<std::uint64_t, kRejectReasonCount> rejected{};  ///< by RejectReason
+  int writers = 0;                 ///< writers matched now
+  std::uint64_t writers_total = 0;  ///< writers ever matched
   std::uint64_t rejected_total() const;
 };
 
@@ -73,6 +81,7 @@ class CommandSubscriber {
 
   Participant& participant_;
   ValidationLimits limits_;
+  std::function<void(const std::string&, int, std::uint64_t)> on_writers_;
   std::vector<std::unique_ptr<Inbound>> inbound_;
 };
 

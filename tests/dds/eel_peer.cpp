@@ -6,6 +6,8 @@
 ///     mission statuses given by --status JSON (repeatable) one after another, 0.2 s apart;
 ///   - prints one JSON line per command that passed validation and reached the handler:
 ///       {"cmd_vel":{...}} {"pose_fix":{...}} {"mission_command":{...}}
+///   - prints {"matched":{"topic":..,"writers":n,"total":k}} whenever a writer of an inbound
+///     topic matches or goes (the reader side's view: tests wait for it, not a settle time);
 ///   - prints at exit {"counts":[{"topic":..,"accepted":..,"rejected":{reason:n,...}},...]}.
 /// --print-state prints the pose/joint_states/state/odom/tf messages it publishes (as echo
 /// prints them) before it starts, so a test can compare them with what a subscriber received.
@@ -143,6 +145,9 @@ int main(int argc, char** argv) {
   };
   handlers.on_mission_command = [](const bus::MissionCommand& c) {
     print_line({{"mission_command", {{"kind", static_cast<int>(c.kind)}, {"reason", c.reason}}}});
+  };
+  handlers.on_writers_changed = [](const std::string& topic, int writers, std::uint64_t total) {
+    print_line({{"matched", {{"topic", topic}, {"writers", writers}, {"total", total}}}});
   };
   bus::CommandSubscriber commands(participant, handlers);
   {

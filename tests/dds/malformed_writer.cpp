@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include "tests/dds/writer_start.h"
 #include "runtime/bus/participant.h"
 
 namespace bus = anguilla::bus;
@@ -59,20 +60,15 @@ int main(int argc, char** argv) {
   app.add_option("--domain", options.domain_id);
   app.add_option("--count", count);
   app.add_option("--wait-readers", wait_readers);
+  std::string go_file;
+  app.add_option("--wait-file", go_file, "write once this file exists (after --wait-readers)");
   CLI11_PARSE(app, argc, argv);
 
   bus::Participant participant(options);
   fdds::DataWriter* writer =
       participant.create_writer(bus::find_topic(bus::kMissionCommandTopic),
                                 fdds::TypeSupport(new TruncatedMissionCommandType()));
-  for (int i = 0; i < 1000; ++i) {
-    fdds::PublicationMatchedStatus status;
-    writer->get_publication_matched_status(status);
-    if (status.current_count >= wait_readers) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  // As `anguilla publish --settle`: let the reader learn of this writer before writing.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  if (!anguilla::testing::start_writing(writer, wait_readers, go_file, "dds_malformed_writer")) return 1;
   Junk junk;
   for (int i = 0; i < count; ++i) {
     if (!writer->write(&junk)) {

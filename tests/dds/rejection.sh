@@ -7,9 +7,10 @@
 source "$(dirname "$0")/lib.sh"
 : "${MALFORMED:?}"
 
-"$EEL_PEER" --duration 100 >"$work/peer.out" 2>"$work/peer.err" &
+"$EEL_PEER" --duration 600 >"$work/peer.out" 2>"$work/peer.err" &
 peer=$!
-pub() { "$ANGUILLA" publish "$@" --wait-readers 1 --rate 50 --linger 0.5 >/dev/null; }
+# Each publish writes once the peer's reader has matched it (lib.sh publish_matched).
+pub() { publish_matched "$work/peer.out" "$@" --rate 50 >/dev/null; }
 
 pub rt/eel/cmd_vel '{"linear":{"x":0.25},"angular":{"z":-0.5}}' --count 2
 pub rt/eel/cmd_vel '{"linear":{"x":"nan"}}' --count 3
@@ -23,7 +24,7 @@ pub rt/eel/mission/command '{"command":1}' --count 1
 # nanosec >= 1e9: 3 s old, but 2.999 s of nanosec would make it look fresh.
 pub rt/eel/mission/command "{\"command\":1,\"header\":{\"stamp\":{\"sec\":$(($(date +%s) - 3)),\"nanosec\":2999000000}}}" --count 1
 pub rt/eel/mission/command "{\"command\":3,\"reason\":\"$(printf 'x%.0s' $(seq 300))\"}" --stamp-now --count 1
-"$MALFORMED" --count 4 --wait-readers 1
+write_matched "$work/peer.out" rt/eel/mission/command "$MALFORMED" --count 4 --wait-readers 1
 pub rt/eel/pose_fix '{"header":{"frame_id":"world"},"pose":{"position":{"x":"nan"},"orientation":{"w":1}}}' --stamp-now --count 20
 pub rt/eel/pose_fix '{"header":{"frame_id":"world"},"pose":{"position":{"x":1.5,"y":-2},"orientation":{"z":0.7071067811865476,"w":0.7071067811865476}}}' --stamp-now --count 20
 kill -TERM "$peer" 2>/dev/null || true

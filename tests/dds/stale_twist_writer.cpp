@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "idl/geometry_msgs.h"
+#include "tests/dds/writer_start.h"
 #include "runtime/bus/bus_time.h"
 #include "runtime/bus/participant.h"
 #include "runtime/bus/topics.h"
@@ -28,17 +29,13 @@ int main(int argc, char** argv) {
   app.add_option("--age", age_s);
   app.add_option("--x", x, "linear.x [m/s]");
   app.add_option("--wait-readers", wait_readers);
+  std::string go_file;
+  app.add_option("--wait-file", go_file, "write once this file exists (after --wait-readers)");
   CLI11_PARSE(app, argc, argv);
 
   bus::Participant participant(options);
   fdds::DataWriter* writer = participant.create_writer(bus::find_topic(bus::kCmdVelTopic));
-  for (int i = 0; i < 1000; ++i) {
-    fdds::PublicationMatchedStatus status;
-    writer->get_publication_matched_status(status);
-    if (status.current_count >= wait_readers) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // as `anguilla publish --settle`
+  if (!anguilla::testing::start_writing(writer, wait_readers, go_file, "dds_stale_twist_writer")) return 1;
   geometry_msgs::msg::dds_::Twist_ twist;
   twist.linear().x(x);
   for (int i = 0; i < count; ++i) {

@@ -11,6 +11,7 @@
 set -uo pipefail
 anguilla=$1
 py=/usr/bin/python3
+here=$(cd "$(dirname "$0")" && pwd)
 top=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$top"' EXIT
 work=$top/work     # the user's folder: every command runs here
@@ -426,18 +427,29 @@ bad "cannot load DDS XML profiles from $top/bad.xml" -- topics --wait 0 --dds-pr
 avoid='json.exception' bad "the sample (JSON argument) '{\"linear\":{\"x\":1e400}}' is not JSON: number overflow" -- \
   publish eel/cmd_vel '{"linear":{"x":1e400}}'
 # Ctrl-C ends a long wait between samples (publish) or for samples (echo), and says so.
-interrupt_case() {  # [after=S] interrupt_case TEXT ARGS...: SIGINT after S (1) s ends it within 3 s
+# The Ctrl-C comes once the command catches SIGINT (its SigCgt mask in /proc says so: the bus
+# tools install their handler first thing), not after a fixed time a loaded host may not give.
+catches_sigint() {  # catches_sigint PID: SIGINT (2, bit 1) is in the process's caught mask
+  local mask
+  mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null) || return 1
+  [[ -n "$mask" ]] && (( (16#$mask >> 1) & 1 ))
+}
+interrupt_case() {  # interrupt_case TEXT ARGS...: SIGINT once caught ends it within 10 s, saying TEXT
   cases=$((cases + 1))
   local want=$1
   shift
   "$anguilla" "$@" >/dev/null 2>"$top/err" &
   local pid=$!
-  sleep "${after:-1}"
-  kill -INT "$pid"
   local waited=0
-  while kill -0 "$pid" 2>/dev/null && [[ $waited -lt 30 ]]; do sleep 0.1; waited=$((waited + 1)); done
+  until catches_sigint "$pid" || ! kill -0 "$pid" 2>/dev/null || [[ $waited -ge 600 ]]; do
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  kill -INT "$pid"
+  waited=0
+  while kill -0 "$pid" 2>/dev/null && [[ $waited -lt 100 ]]; do sleep 0.1; waited=$((waited + 1)); done
   if kill -0 "$pid" 2>/dev/null; then
-    fail_case "$*" "still running 3 s after Ctrl-C"
+    fail_case "$*" "still running 10 s after Ctrl-C"
     kill -KILL "$pid"
   fi
   wait "$pid"
@@ -455,23 +467,58 @@ interrupt_case "interrupted while waiting for readers of rt/eel/cmd_vel" \
 interrupt_case "interrupted while waiting for rt/eel/safety" recover --timeout 60
 interrupt_case "rt/eel/cmd_vel: interrupted during --linger 60" publish eel/cmd_vel '{}' --linger 60
 interrupt_case "interrupted while waiting 60 s for discovery (--wait)" topics --wait 60
-# Fast DDS's blocking wait for acknowledgments: a reader stopped (SIGSTOP) once matched never
-# acknowledges (its lease, 20 s, outlasts the case), so publish waits for it until Ctrl-C.
-# Margins for a loaded machine: discovery has 5 s before the stop, and publish writes only
-# after the stop (8 s after it matched).
-"$anguilla" echo eel/cmd_vel >/dev/null 2>&1 &
+# Fast DDS's blocking wait for acknowledgments: a reader stopped (SIGSTOP) once its writer matched
+# never acknowledges, so publish waits for it until Ctrl-C. Each step waits on its event (no
+# fixed sleeps): publish says when the reader matched, then the reader is stopped, then publish
+# is let write (--wait-file), then Ctrl-C comes once the sample is out. The reader's lease is an
+# hour (a profile of its own), so its participant is never dropped while stopped, which would
+# count the sample as acknowledged.
+wait_file_for() {  # wait_file_for FILE REGEX WHAT: until FILE has a line matching REGEX (60 s)
+  local waited=0
+  until grep -q -- "$2" "$1" 2>/dev/null; do
+    [[ $waited -lt 600 ]] || { fail_case "$3" "waited 60 s for: $3"; return 1; }
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+}
+"$py" - "$here/../../runtime/bus/profiles/anguilla_profiles.xml" "$top/long_lease.xml" <<'PYEOF'
+import re, sys
+text = open(sys.argv[1]).read()
+text, n = re.subn(r"(<leaseDuration>\s*<sec>)\d+(</sec>)", r"\g<1>3600\g<2>", text)
+assert n == 1, "no leaseDuration in the profile"
+open(sys.argv[2], "w").write(text)
+PYEOF
+cases=$((cases + 1))
+ack_case="publish to a stopped reader, then Ctrl-C"
+"$anguilla" echo eel/cmd_vel --dds-profile "$top/long_lease.xml" >/dev/null 2>&1 &
 stopped_reader=$!
-(sleep 5 && kill -STOP "$stopped_reader") &
-after=14 interrupt_case "rt/eel/cmd_vel: interrupted while waiting for the readers to acknowledge" \
-  publish eel/cmd_vel '{}' --wait-readers 1 --settle 8 --timeout 60
+rm -f "$top/go"
+"$anguilla" publish eel/cmd_vel '{}' --wait-readers 1 --settle 0 --wait-file "$top/go" --print \
+  --timeout 120 >"$top/pub.out" 2>"$top/err" &
+publisher=$!
+if wait_file_for "$top/err" "reader(s) matched" "publish matching the reader"; then
+  kill -STOP "$stopped_reader"
+  touch "$top/go"
+  if wait_file_for "$top/pub.out" "linear" "publish writing its sample"; then
+    kill -INT "$publisher"
+    waited=0
+    while kill -0 "$publisher" 2>/dev/null && [[ $waited -lt 100 ]]; do sleep 0.1; waited=$((waited + 1)); done
+  fi
+fi
+kill -KILL "$publisher" 2>/dev/null && fail_case "$ack_case" "still running 10 s after Ctrl-C"
+wait "$publisher"
+status=$?
+[[ $status -ne 0 ]] || fail_case "$ack_case" "exit 0 after Ctrl-C"
+grep -q "rt/eel/cmd_vel: interrupted while waiting for the readers to acknowledge" "$top/err" ||
+  fail_case "$ack_case" "$(cat "$top/err")"
 kill -CONT "$stopped_reader" 2>/dev/null
 kill "$stopped_reader" 2>/dev/null
 wait "$stopped_reader" 2>/dev/null
 # echo's samples that cannot be written end it with an error.
-"$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 20 >/dev/null 2>&1 &
+"$anguilla" publish eel/mission/status '{"mission":"full","state":1}' --linger 120 >/dev/null 2>&1 &
 publisher=$!
 cases=$((cases + 1))
-timeout 20 "$anguilla" echo eel/mission/status -n 1 --timeout 15 >/dev/full 2>"$top/err"
+timeout 90 "$anguilla" echo eel/mission/status -n 1 --timeout 60 >/dev/full 2>"$top/err"
 rc=$?
 [[ $rc -ne 0 && $rc -ne 124 ]] || fail_case "echo > /dev/full" "exit $rc"
 grep -q "cannot write the results to stdout" "$top/err" || fail_case "echo > /dev/full" "$(cat "$top/err")"
