@@ -38,7 +38,8 @@ const OptionNames& gait_option_names() {
               {"z0", "--z0"},
               {"weights", "--weights"},
               {"tolerance", "--tolerance"},
-              {"time_limit_s", "--time-limit"}});
+              {"time_limit_s", "--time-limit"},
+              {"max_jacobians", "--max-jacobians"}});
     return n;
   }();
   return names;
@@ -127,6 +128,7 @@ struct SolveArgs : GaitShapeArgs {
   bool target_from_wave = false;
   double tolerance = 1e-6;
   double time_limit = 30.0;
+  int max_jacobians = 0;
   std::optional<std::string> z0;
   std::optional<std::string> weights;
   std::optional<std::string> output;
@@ -160,6 +162,7 @@ int run_solve(const SolveArgs& a) {
   options.integrator = integrator;
   options.tolerance = a.tolerance;
   options.time_limit_s = a.time_limit;
+  options.max_jacobians = a.max_jacobians;
   options.clock_start = started;
   options.weights = problem.weights;
   if (a.weights) {
@@ -304,6 +307,10 @@ void add_gait_command(CLI::App& app) {
                   gait::kMaxTolerance, "Terminal error to reach");
   add_real_option(solve, "--time-limit", &solve_args->time_limit, gait::kMinTimeLimit,
                   gait::kMaxTimeLimit, "Seconds before giving up");
+  add_integer_option(solve, "--max-jacobians", &solve_args->max_jacobians, 0,
+                     static_cast<int>(gait::kMaxJacobians),
+                     "Work before giving up, in end-state Jacobians (0: no cap); unlike "
+                     "--time-limit, the same result on any host");
   solve->add_option("--z0", solve_args->z0,
                     "Start state as a JSON array [x,y,theta,px,py,ptheta,phi1,phi2,phi4,phi5] "
                     "(default: at rest in the wave's initial shape)");

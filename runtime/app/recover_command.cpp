@@ -64,6 +64,7 @@ int run_recover(const RecoverOptions& options) {
       bus::topic_name(bus::find_topic(bus::kSafetyTopic), po.robot_name);
   std::mutex mutex;
   std::optional<Safety> latest;
+  bool seen_recovering = false;  // a status with `recovering` came (any, not only the latest)
   bus::JsonTopicReader reader(
       participant, bus::find_topic(bus::kSafetyTopic),
       [&](const nlohmann::ordered_json& j, const bus::SampleMeta&) {
@@ -76,6 +77,7 @@ int run_recover(const RecoverOptions& options) {
           if (r.is_string()) s.reasons += (s.reasons.empty() ? "" : "; ") + r.get<std::string>();
         std::lock_guard lock(mutex);
         latest = s;
+        if (s.recovering) seen_recovering = true;
       });
   auto current = [&] {
     std::lock_guard lock(mutex);
@@ -109,13 +111,29 @@ int run_recover(const RecoverOptions& options) {
                     bus::topic_name(bus::find_topic(bus::kMissionCommandTopic), po.robot_name),
                     options.timeout_s));
   }
-  const bus::TimeMsg now = bus::to_time_msg(bus::now_ns());
-  writer.write({{"header", {{"stamp", {{"sec", now.sec()}, {"nanosec", now.nanosec()}}}}},
-                {"command", 4},  // MissionCommand_Constants::RECOVER
-                {"reason", options.reason}});
-  // Not acknowledged in time: the outcome's wait below says what became of it.
-  (void)wait_for_acknowledgments(writer, timeout,
-                                 "interrupted while waiting for the robot to acknowledge RECOVER");
+  // RECOVER again every second until the robot shows it took it (recovering, or a recovery
+  // counted): the writer sees the robot's reader before that reader sees the writer, and a
+  // volatile reader loses what comes in between (Fast DDS #2641). The robot ignores a RECOVER
+  // while one runs or once it is no longer stopped, so a repeat is harmless.
+  auto took_it = [&] {
+    std::lock_guard lock(mutex);
+    return seen_recovering || (latest && latest->recoveries > before.recoveries);
+  };
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(timeout);
+  for (int sent = 0;; ++sent) {
+    const bus::TimeMsg now = bus::to_time_msg(bus::now_ns());
+    writer.write({{"header", {{"stamp", {{"sec", now.sec()}, {"nanosec", now.nanosec()}}}}},
+                  {"command", 4},  // MissionCommand_Constants::RECOVER
+                  {"reason", options.reason}});
+    if (wait_for(took_it, std::chrono::seconds(1),
+                 "interrupted while waiting for the robot to take RECOVER"))
+      break;
+    if (std::chrono::steady_clock::now() >= deadline) break;  // the outcome's wait says why
+    if (tty && sent == 0)
+      std::fprintf(stderr, "anguilla recover: no answer yet; sending RECOVER again ...\n");
+  }
   if (tty)
     std::fprintf(stderr,
                  "anguilla recover: RECOVER sent; resetting faults, re-enabling drives ...\n");
@@ -125,7 +143,7 @@ int run_recover(const RecoverOptions& options) {
       [&] {
         const Safety s = *current();
         if (s.recoveries > before.recoveries) return true;
-        if (s.recovering) started = true;
+        if (s.recovering || took_it()) started = true;
         return started && !s.recovering;
       },
       timeout, "interrupted while waiting for the recovery's outcome");

@@ -67,14 +67,15 @@ else
   echo "note: the slow solve took only ${slow_s} s here; progress not checked"
 fi
 
-# A stage cut by the time limit (the deadline passes inside an evaluation) keeps the progress
-# it made: the best gait so far, not the start (J and terminal error of the wave: 1.09).
+# A solve cut by its work budget keeps the progress it made: the best gait so far, not the
+# start (J and terminal error of the wave: 1.09); and it says so. (A budget of work, not of
+# time: the same cut on any host. The time limit inside an evaluation is basis_solver_test's.)
 set +e
-"$anguilla" gait solve --primitive forward --distance 1 --period 1000 --time-limit 4 --json \
+"$anguilla" gait solve --primitive forward --distance 1 --max-jacobians 6 --json \
   > "$tmp/cut.json" 2> /dev/null
 set -e
-$py -c "import json,sys; g=json.load(open(sys.argv[1])); assert g['terminal_error'] < 0.5, g['terminal_error']" "$tmp/cut.json" \
-  || fail "a solve cut by its time limit lost its progress"
+$py -c "import json,sys; g=json.load(open(sys.argv[1])); assert not g['success'] and g['terminal_error'] < 0.5 and 'work budget of 6 Jacobians hit' in g['message'], (g['terminal_error'], g['message'])" "$tmp/cut.json" \
+  || fail "a solve cut by its work budget lost its progress: $(head -c 600 "$tmp/cut.json")"
 
 # Bad input names the offending value.
 set +e

@@ -209,7 +209,8 @@ TEST_F(RuntimeCore, ADriveFaultQuickStopsEveryDriveWithinAControlPeriod) {
     app::RunSession session(o);
     control::Executor& x = session.executor();
     const auto id = x.start_step(app::parse_step("forward:3.0"));
-    while (x.now() < 4.0) ASSERT_FALSE(x.wait(id, 0.001).has_value());
+    x.wait_for(4.0 - x.now());  // the stepped clock to the cycle, not wall-time slices
+    ASSERT_FALSE(x.result(id).has_value());
     t_inject = x.now();
     ASSERT_TRUE(x.joints().with_simulator([](sim::SimulatedJointDriver& sim) {
       sim.inject_emergency(1, 0x2310, /*enter_fault=*/true);  // joint 2: over-current, fault

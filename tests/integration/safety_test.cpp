@@ -110,7 +110,10 @@ TEST_F(Safety, EveryFaultKindStopsEveryDriveInTimeAndOnlyAnExplicitRecoveryResum
       control::Executor& x = session.executor();
       EXPECT_EQ(x.status().safety.state, SafetyState::kOk);
       const auto id = x.start_step(app::parse_step("forward:3.0"));
-      while (x.now() < kInjectAt) ASSERT_FALSE(x.wait(id, 0.001).has_value());
+      // The stepped clock to the cycle (wait_for), not wall-time slices: the same phase of
+      // the gait and of the heartbeats on every host.
+      x.wait_for(kInjectAt - x.now());
+      ASSERT_FALSE(x.result(id).has_value());
       t_inject = x.now();
       ASSERT_TRUE(x.joints().with_simulator(
           [&](sim::SimulatedJointDriver& sim) { sim::apply_fault(sim, joint, fc.kind); }));
@@ -201,7 +204,8 @@ TEST_F(Safety, FaultsThatNeedNoStopDoNotStop) {
   app::RunSession session(o);
   control::Executor& x = session.executor();
   const auto id = x.start_step(app::parse_step("forward:2.0"));
-  while (x.now() < 2.0) ASSERT_FALSE(x.wait(id, 0.001).has_value());
+  x.wait_for(2.0 - x.now());
+  ASSERT_FALSE(x.result(id).has_value());
   x.joints().with_simulator(
       [](sim::SimulatedJointDriver& sim) { sim::apply_fault(sim, 2, "refuse-sdo"); });
   std::optional<control::StepResult> r;
@@ -216,7 +220,13 @@ TEST_F(Safety, AStreakOfLateControlCyclesStopsTheRobot) {
   // host, loaded or not; with supervisor.deadline_miss_streak = 1 that is a safe stop.
   app::RunSessionOptions o = options("late.jsonl");
   o.fast = false;
-  o.config_path = write_config("robot.yaml", "supervisor:\n  deadline_miss_streak: 1\n");
+  // The other supervision times are generous, so that a loaded host's late frames cannot
+  // stop the robot for another reason first (silence, a lost heartbeat).
+  o.config_path = write_config("robot.yaml",
+                               "supervisor:\n  deadline_miss_streak: 1\n"
+                               "control:\n  feedback_timeout_s: 2.0\n"
+                               "can:\n  heartbeat_timeout_s: 5.0\n"
+                               "  drive_heartbeat_consumer_time_s: 5.0\n");
   std::atomic<bool> block{false};
   app::RunSessionHooks hooks;
   hooks.on_cycle = [&block](const control::CycleSample&) {
@@ -224,11 +234,12 @@ TEST_F(Safety, AStreakOfLateControlCyclesStopsTheRobot) {
   };
   app::RunSession session(o, hooks);
   control::Executor& x = session.executor();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // (A host loaded enough to make a cycle late by itself stops it earlier, for the same
-  // reason: the test then still sees the streak's stop.)
+  // reason: the test then still sees the streak's stop.) Waits on the stop itself, bounded.
   block = true;
-  for (int k = 0; k < 300 && x.status().safety.state != SafetyState::kStopped; ++k)
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (x.status().safety.state != SafetyState::kStopped &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(x.status().safety.state, SafetyState::kStopped);
   EXPECT_NE(joined(x.status().safety).find("missed its deadline"), std::string::npos)

@@ -182,7 +182,7 @@ TEST(BasisSolver, UnreachableTargetFailsClearlyWithTheBestGait) {
   request.distance = 60.0;
   const PrimitiveProblem problem = make_primitive_problem(kReel, request);
   SolveOptions options;
-  options.time_limit_s = 5.0;
+  options.max_jacobians = 300;  // work, not time: the same failure on any host
   const SolveReport report = solve(problem, options);
   EXPECT_FALSE(report.success);
   // Either the model misses by far, or (rk8 at 64 steps can be outrun by a fast enough gait,
@@ -190,7 +190,38 @@ TEST(BasisSolver, UnreachableTargetFailsClearlyWithTheBestGait) {
   EXPECT_GT(report.terminal_error + report.model_error, 1.0);
   EXPECT_NE(report.message.find("target not reached"), std::string::npos) << report.message;
   EXPECT_TRUE(report.alpha.allFinite());
-  EXPECT_LE(report.time_s, 5.0 + 1.0);
+}
+
+// The work budget (SolveOptions::max_jacobians) ends a solve at the same gait on every run and
+// host, says so, and counts what it allowed; a budget the solve does not reach changes nothing.
+TEST(BasisSolver, AWorkBudgetCutsTheSolveTheSameWayEveryTime) {
+  const PrimitiveProblem problem = paper(Primitive::kForward);
+  SolveOptions cut;
+  cut.weights = problem.weights;
+  cut.max_jacobians = 5;
+  auto run = [&](const SolveOptions& o) {
+    BasisSolver solver(kReel, problem.wave.gait.basis, o);
+    return solver.solve(problem.z0, problem.z_target, problem.wave.gait.alpha);
+  };
+  const SolveReport a = run(cut), b = run(cut);
+  EXPECT_FALSE(a.success);
+  EXPECT_NE(a.message.find("work budget of 5 Jacobians hit"), std::string::npos) << a.message;
+  EXPECT_EQ(a.alpha, b.alpha);
+  EXPECT_EQ(a.iterations, b.iterations);
+  const long used = a.model_work.jacobians + a.coarse_work.jacobians;
+  EXPECT_GE(used, 5);
+  EXPECT_LE(used, 5 + 2) << "checked after every iteration: at most one iteration's worth over";
+  SolveOptions free = cut;
+  free.max_jacobians = 0;
+  SolveOptions roomy = cut;
+  roomy.max_jacobians = 100000;
+  const SolveReport f = run(free), r = run(roomy);
+  ASSERT_TRUE(f.success) << f.message;
+  EXPECT_EQ(f.alpha, r.alpha);
+  EXPECT_EQ(f.j, r.j);
+  SolveOptions bad = cut;
+  bad.max_jacobians = -1;
+  EXPECT_THROW(BasisSolver(kReel, problem.wave.gait.basis, bad), model::FieldError);
 }
 
 TEST(BasisSolver, RejectsMalformedInputNamingIt) {
