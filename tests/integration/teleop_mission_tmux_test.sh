@@ -35,10 +35,11 @@ wait_pane() {
   fail "the pane never showed /$1/ within $2 s"
 }
 # Supervision margins for a shared host: this tests the hand-over, not real-time performance.
-printf 'control:\n  feedback_timeout_s: 0.5\nsupervisor:\n  deadline_miss_streak: 50\n' >"$work/robot.yaml"
+# A key deadman longer than any pause of a loaded machine between two send-keys.
+printf 'control:\n  feedback_timeout_s: 0.5\nsupervisor:\n  deadline_miss_streak: 50\nteleop:\n  key_deadman_s: 4.0\n' >"$work/robot.yaml"
 cat >"$work/m.lua" <<'LUA'
 -- A long hold (the operator pauses it and drives), then a short forward.
-eel.hold{seconds = 20}
+eel.hold{seconds = 40}  -- long enough for P to come while it runs, on any host
 eel.forward{distance = 0.5, periods = 2}  -- two: the second corrects the first's model error
 LUA
 tm new-session -d -s t -x 100 -y 30 \
@@ -46,13 +47,17 @@ tm new-session -d -s t -x 100 -y 30 \
      --log '$work/log.jsonl' 2>'$work/err.txt'"
 wait_pane "MISSION RUNNING: teleop refused \(mission m.lua running; P pauses it\)" 90
 tm send-keys -t t w  # refused
-sleep 0.5
 tm send-keys -t t p
 wait_pane "control  teleop has control" 30
 grep -q "executor paused" "$work/pane.txt" || fail "the executor is not paused"
-end=$((SECONDS + 9))
-while ((SECONDS < end)); do tm send-keys -t t w; sleep 0.25; done
-wait_pane "gait     drive from" 30
+# W held until the screen shows a drive gait (bounded), not for a fixed time.
+deadline=$((SECONDS + 90))
+until pane; grep -Eq "gait     drive from" "$work/pane.txt"; do
+  ((SECONDS < deadline)) || fail "holding W for 90 s never showed a drive gait"
+  starved && fail "starved"
+  tm send-keys -t t w
+  sleep 0.25
+done
 tm send-keys -t t p
 wait_pane "MISSION RUNNING" 30
 wait_pane "teleop has control" 120  # the mission completed

@@ -50,6 +50,37 @@ hold() {
     sleep 0.25
   done
 }
+# log_holds NAME PYEXPR: PYEXPR (Python, over `ev`, the run log's events so far) is true.
+log_holds() {
+  "$PY" - "$work/$1.jsonl" "$2" <<'PYEOF'
+import json, sys
+ev = []
+for line in open(sys.argv[1]):
+    try:
+        ev.append(json.loads(line))
+    except ValueError:
+        pass  # a line being written
+sys.exit(0 if eval(sys.argv[2]) else 1)
+PYEOF
+}
+# hold_until KEY NAME PYEXPR SECONDS: the key held (repeated every 0.25 s) until the run log of
+# NAME shows PYEXPR: the condition, not a fixed time a loaded host may not give.
+hold_until() {
+  local deadline=$((SECONDS + $4))
+  until log_holds "$2" "$3"; do
+    ((SECONDS < deadline)) || fail "holding $1 for $4 s never gave: $3"
+    tm send-keys -t t "$1"
+    sleep 0.25
+  done
+}
+# wait_log NAME PYEXPR SECONDS: until the run log of NAME shows PYEXPR.
+wait_log() {
+  local deadline=$((SECONDS + $3))
+  until log_holds "$1" "$2"; do
+    ((SECONDS < deadline)) || fail "the run log of $1 never showed within $3 s: $2"
+    sleep 0.3
+  done
+}
 start() {  # start NAME [OPTION...]: teleop in a fresh 100x30 tmux session, pid in $work/NAME.pid
   local name=$1
   shift
@@ -70,14 +101,18 @@ wait_exit() {  # wait_exit NAME SECONDS: the teleop process has ended and its lo
 
 # --- 1: forward, space, resize, Esc ------------------------------------------------------
 start one
-hold w 10  # more than one gait period (6.3 s) after the first solve
+# More than one gait period (6.3 s) after the first solve, and 20 key commands.
+fw_keys='sum(1 for e in ev if e["event"] == "command" and e["command"] == "forward" and e["source"] == "keys")'
+drive_periods='sum(1 for e in ev if e["event"] == "period" and e["primitive"] == "drive")'
+hold_until w one "$drive_periods >= 2 and $fw_keys >= 20" 120
 pane
 grep -Eq "command  keys  forward \+0\.[0-9]+ m/s" "$work/pane.txt" || fail "pane shows no forward command"
 grep -Eq "gait     drive from (solved|cache|fallback|wave)" "$work/pane.txt" || fail "pane shows no drive gait"
 tm send-keys -t t Space
 wait_pane "stopped: space" 30
 grep -Eq "command  keys  forward \+0\.000" "$work/pane.txt" || fail "pane still shows a command after space"
-sleep 3  # the body glides while the joints are held
+# The body glides while the joints are held: 3 s of it (run time) in the log.
+wait_log one '[e["t"] for e in ev if e["event"] == "state"][-1] > [e["t"] for e in ev if e["event"] == "command" and e.get("reason") == "space"][0] + 3.0' 60
 tm resize-window -t t -x 50 -y 12
 wait_pane "terminal too small: 50x12" 30
 tm resize-window -t t -x 100 -y 30
@@ -158,11 +193,12 @@ wait_pane "safety   STOPPED" 60
 grep -q "EMCY 0x2310" "$work/pane.txt" || fail "the safety line does not name the fault"
 grep -q "R: recover" "$work/pane.txt" || fail "the safety line does not say how to recover"
 hold w 2  # refused while stopped
-sleep 2
-wait_pane "safety   STOPPED" 5
+wait_pane "safety   STOPPED" 30
 tm send-keys -t t r
 wait_pane "safety   OK" 60
-hold w 10
+# Two drive periods after the recovery.
+after_ok='[e for e in ev if e["event"] == "safety" and e["state"] == "OK" and e["recoveries"] == 1]'
+hold_until w three "$after_ok and sum(1 for e in ev if e['event'] == 'period' and e['primitive'] == 'drive' and e['t'] > $after_ok[0]['t']) >= 2" 120
 tm send-keys -t t Escape
 wait_exit three 60
 "$PY" - "$work/three.jsonl" <<'PYEOF' || fail "run log 3"
