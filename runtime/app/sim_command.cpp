@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,7 +62,7 @@ struct ScheduledFault {
   std::string kind;
   int node = 0;
   std::size_t joint = 0;  ///< index of `node` in --nodes
-  double at = 0.0;        ///< seconds after start
+  double at = 0.0;        ///< seconds after every drive was first operation enabled
   bool done = false;
 };
 
@@ -200,11 +201,29 @@ void run_sim(const SimOptions& o) {
   const auto start = clock.now();
   auto next_report = start;
   std::string output_error;
+  // Fault times count from the moment every drive is first operation enabled (the robot is
+  // up), not from the start: a master's bring-up takes as long as its host makes it, and a
+  // fault meant for a swimming robot must not strike a booting one.
+  std::optional<can::Nanoseconds> enabled_at;
   driver.run_realtime(g_stop, [&](can::Nanoseconds now) {
     const double t = std::chrono::duration<double>(now - start).count();
     if (o.duration > 0.0 && t >= o.duration) g_stop.store(true);
+    if (!enabled_at && !faults.empty()) {
+      bool all = true;
+      for (std::size_t k = 0; k < driver.joint_count() && all; ++k)
+        all = driver.drive(k).power_state() == can::cia402::PowerState::kOperationEnabled;
+      if (all) {
+        enabled_at = now;
+        std::fprintf(stderr,
+                     "anguilla sim: every drive operation enabled at t=%.3f s; --fault times "
+                     "count from here\n",
+                     t);
+      }
+    }
     for (ScheduledFault& f : faults) {
-      if (f.done || t < f.at) continue;
+      if (f.done || !enabled_at ||
+          std::chrono::duration<double>(now - *enabled_at).count() < f.at)
+        continue;
       f.done = true;
       apply_fault(driver, f);
     }
@@ -275,7 +294,8 @@ void add_sim_command(CLI::App& app) {
   add_real_option(cmd, "--report-period", &o->report_period, 0.0, 3600.0,
                   "seconds between pose reports on stdout (0 = off)");
   cmd->add_option("--fault", o->faults,
-                  fmt::format("schedule a fault <kind>:<node>@<seconds> (seconds in [0, 1e+06]); "
+                  fmt::format("schedule a fault <kind>:<node>@<seconds> (seconds in [0, 1e+06], counted from "
+                              "the moment every drive is operation enabled); "
                               "kinds: {}",
                               fault_kinds()));
   add_unsigned_option(cmd, "--seed", &o->seed, "seed of the encoder noise");

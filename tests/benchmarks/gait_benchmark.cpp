@@ -181,10 +181,10 @@ BENCHMARK(BM_ModelDerivativeAndJacobians)->Unit(benchmark::kNanosecond);
 // (arg 4, the default) and with every Jacobian integrated (arg 1, the loser): counted, in
 // Jacobians and integrations of the coarse model, and the sum of the optima's J.
 void BM_RunTimeTargetsWork(benchmark::State& state) {
-  long jacobians = 0, integrations = 0, failures = 0;
+  long jacobians = 0, integrations = 0, failures = 0, most = 0;
   double j_sum = 0.0;
   for (auto _ : state) {
-    jacobians = integrations = failures = 0;
+    jacobians = integrations = failures = most = 0;
     j_sum = 0.0;
     for (const testing::RunTimeTarget& t : testing::kRunTimeTargets) {
       const PrimitiveRequest request = testing::request_for(kReel, t);
@@ -195,12 +195,15 @@ void BM_RunTimeTargetsWork(benchmark::State& state) {
       const SolveReport r =
           BasisSolver(kReel, p.wave.gait.basis, options).solve(p.z0, p.z_target, p.wave.gait.alpha);
       jacobians += r.coarse_work.jacobians + r.model_work.jacobians;
+      most = std::max(most, r.coarse_work.jacobians + r.model_work.jacobians);
       integrations += r.coarse_work.end_states;
       failures += r.success ? 0 : 1;
       j_sum += r.j;
     }
   }
   state.counters["jacobians"] = static_cast<double>(jacobians);
+  // The hardest target's: what solver.max_jacobians (2000) must leave room for.
+  state.counters["jacobians_max"] = static_cast<double>(most);
   state.counters["integrations"] = static_cast<double>(integrations);
   state.counters["failures"] = static_cast<double>(failures);
   state.counters["j_sum"] = j_sum;

@@ -11,7 +11,13 @@ PY=/usr/bin/python3
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 
+# fail MESSAGE: ends the test. A script that defines fail_context (e.g. the tail of its robot's
+# stderr and log) gets it printed first, whichever check failed, a wait_until's bound included.
 fail() {
+  if [[ -z ${failing:-} ]] && declare -F fail_context >/dev/null; then
+    failing=1  # a failure inside it must not recurse
+    fail_context >&2 || true
+  fi
   echo "FAIL: $*" >&2
   exit 1
 }
@@ -24,23 +30,69 @@ require_private_netns() {
 }
 require_private_netns
 
-# stop_job PID: ends a background job of this script, which must still be running (a peer
-# that died early fails the test here), and reaps it.
+# stop_job PID [WHAT]: ends a background job of this script, which must still be running (a
+# peer that died early fails the test here, naming WHAT), and reaps it. So a peer never gets a
+# fixed lifetime (--duration 600): the script ends it once it is done with it.
 stop_job() {
-  kill "$1"
+  kill "$1" 2>/dev/null || fail "${2:-job $1} had already exited before the test was done with it"
   wait "$1" 2>/dev/null || true
 }
 
+# running PID: whether the process is alive (an exited child not reaped yet is not).
+running() {
+  local stat
+  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 1
+  stat=${stat##*) }
+  [[ ${stat%% *} != Z ]]
+}
+
+# wait_exit PID SECONDS WHAT: waits at most SECONDS for the background job PID to end (else the
+# test fails naming WHAT) and returns its exit status.
+wait_exit() {
+  wait_until "$2" "$3 to exit" not running "$1"
+  local rc=0
+  wait "$1" || rc=$?
+  return $rc
+}
+not() { ! "$@"; }
+
 # wait_until SECONDS WHAT CMD...: runs CMD every 0.2 s until it succeeds; if SECONDS pass first,
-# the test fails naming WHAT. Every wait for an event goes through it (never a bare sleep).
+# the test fails naming WHAT, with what the last try of CMD printed (stdout and stderr). Every
+# wait for an event goes through it (never a bare sleep), with a generous bound (60-120 s):
+# on a fast machine it costs nothing, on a loaded one it waits as long as the event takes.
 wait_until() {
   local seconds=$1 what=$2
   shift 2
-  local deadline=$((SECONDS + seconds))
-  until "$@"; do
-    ((SECONDS < deadline)) || fail "waited ${seconds} s for $what"
+  local deadline=$((SECONDS + seconds)) out
+  out=$(mktemp "$work/wait.XXXXXX")
+  until "$@" >"$out" 2>&1; do
+    if ((SECONDS >= deadline)); then
+      echo "--- the last check ($*) said:" >&2
+      tail -40 "$out" >&2
+      fail "waited ${seconds} s for $what"
+    fi
     sleep 0.2
   done
+  rm -f "$out"
+}
+
+# log_shows FILE PY_CONDITION: whether the JSON lines of FILE (a run log), as the list `ev`,
+# satisfy the Python condition (`json`, `math` imported); a line still being written is skipped.
+# With wait_until: wait_until 60 "a period in the log" log_shows "$log" "any(...)".
+log_shows() {
+  "$PY" - "$1" "$2" <<'PYEOF'
+import json, math, sys
+ev = []
+try:
+    for line in open(sys.argv[1]):
+        try:
+            ev.append(json.loads(line))
+        except ValueError:
+            pass
+except FileNotFoundError:
+    pass
+sys.exit(0 if eval(sys.argv[2]) else 1)
+PYEOF
 }
 
 # matched_total FILE TOPIC: how many writers of TOPIC (its DDS name) the reader side has ever
