@@ -5,43 +5,48 @@
 source "$(dirname "$0")/lib.sh"
 # Supervision margins for a loaded host (a real-time simulation in a test).
 printf 'control:\n  feedback_timeout_s: 1.0\nsupervisor:\n  deadline_miss_streak: 0\n' >"$work/robot.yaml"
+# The hold is long so that PAUSE and ABORT, sent once the status says RUNNING, always arrive
+# while it runs, however long the commands take to get through on this host (a paused hold
+# stops its clock: the first run takes the 60 s and one forward period).
 cat >"$work/m.lua" <<'LUA'
 mission.on_abort(function(why) log.warn("on_abort ran: " .. why) end)
-eel.hold{seconds = 3}
+eel.hold{seconds = 60}
 eel.forward{distance = 1.0}
 log.info("mission done")
 LUA
-status() {  # the latest mission status state (latched)
-  "$ANGUILLA" echo eel/mission/status --json -n 1 --timeout 30 2>/dev/null |
-    "$PY" -c "import json,sys; print(json.loads(sys.stdin.readline())['state'])"
+# status_is STATE: the latest mission status (latched) has state STATE (1 RUNNING, 2 PAUSED).
+status_is() {
+  local got
+  got=$("$ANGUILLA" echo eel/mission/status --json -n 1 --timeout 60 |
+    "$PY" -c "import json,sys; print(json.loads(sys.stdin.readline())['state'])") || return 1
+  echo "the mission status's state is $got"
+  [[ $got == "$1" ]]
 }
-wait_status() {  # wait_status STATE SECONDS
-  local deadline=$((SECONDS + $2)) got=""
-  while ((SECONDS < deadline)); do
-    got=$(status || true)
-    [[ $got == "$1" ]] && return 0
-    sleep 0.3
-  done
-  tail -20 "$work/err.txt" >&2
-  fail "mission status never $1 (last: $got)"
-}
-command() {  # command CODE
-  "$ANGUILLA" publish eel/mission/command "{\"command\":$1,\"reason\":\"dds test\"}" --stamp-now \
-    --wait-readers 1 --timeout 30 >/dev/null || fail "publish command $1"
+wait_status() { wait_until 120 "the mission status to be $1" status_is "$1"; }
+# command LOG CODE: the mission command CODE, written once the run's reader reported (in its
+# run log LOG) that it matched the writer (lib.sh publish_matched): it cannot be lost. PAUSE,
+# RESUME and ABORT are idempotent, one sample each is enough.
+command() {
+  publish_matched "$1" rt/eel/mission/command "{\"command\":$2,\"reason\":\"dds test\"}" \
+    --stamp-now >/dev/null || fail "publish command $2"
 }
 
 # 1. Pause and resume.
 "$ANGUILLA" run --sim --config "$work/robot.yaml" --no-cache --quiet "$work/m.lua" \
   --log "$work/run1.jsonl" >"$work/out.txt" 2>"$work/err.txt" &
 run=$!
-wait_status 1 60
-command 1
-wait_status 2 30
+fail_context() { tail -20 "$work/err.txt"; }
+wait_status 1
+command "$work/run1.jsonl" 1
+wait_status 2
+# An observation window, no synchronisation: nothing may change the state while it lasts (a
+# pause that did not hold would show RUNNING again within the 2 s on any host).
 sleep 2
-[[ $(status) == 2 ]] || fail "the mission did not stay paused"
+status_is 2 >/dev/null || fail "the mission did not stay paused"
 echo "ok: PAUSE: the mission status is PAUSED and stays so"
-command 2
-wait "$run" || { tail -20 "$work/err.txt" >&2; fail "the resumed mission did not complete (exit $?)"; }
+command "$work/run1.jsonl" 2
+# The rest of the 60 s hold and one forward period (6.3 s), in real time.
+wait_exit "$run" 240 "the resumed mission" || fail "the resumed mission did not complete (exit $?)"
 grep -q "mission done" "$work/err.txt" "$work/run1.jsonl" || fail "the mission did not reach its end"
 echo "ok: RESUME: the mission went on and completed"
 
@@ -49,10 +54,11 @@ echo "ok: RESUME: the mission went on and completed"
 "$ANGUILLA" run --sim --config "$work/robot.yaml" --no-cache --quiet "$work/m.lua" \
   --log "$work/run2.jsonl" >"$work/out2.txt" 2>"$work/err2.txt" &
 run=$!
-wait_status 1 60
-command 3
+fail_context() { tail -20 "$work/err2.txt"; }
+wait_status 1
+command "$work/run2.jsonl" 3
 rc=0
-wait "$run" || rc=$?
+wait_exit "$run" 120 "the aborted mission" || rc=$?
 [[ $rc -ne 0 ]] || fail "an aborted mission exited 0"
-grep -q "on_abort ran" "$work/err2.txt" "$work/run2.jsonl" || { tail -20 "$work/err2.txt" >&2; fail "on_abort did not run"; }
+grep -q "on_abort ran" "$work/err2.txt" "$work/run2.jsonl" || fail "on_abort did not run"
 echo "ok: ABORT: the mission ended (exit $rc) and its on_abort ran"

@@ -64,7 +64,8 @@ TEST(LatestSlot, FreesADisplacedValueOutsideTheLock) {
         (void)s->has_value();
         *read = true;
       }).detach();
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      // Bounded generously: without the bug the reader ends at once, however loaded the host.
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
       while (!*read && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
       (*read ? *outside : *inside) += 1;
       slot = nullptr;

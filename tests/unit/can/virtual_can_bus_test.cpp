@@ -112,7 +112,7 @@ TEST(VirtualCanBus, SteadyClockReceiveWaitsForAnotherThread) {
     std::this_thread::sleep_for(20ms);
     a->send(CanFrame::make(0x55, {5}));
   });
-  const auto f = b->receive(5s);
+  const auto f = b->receive(60s);  // the sender's 20 ms make it wait; 60 s bound a loaded host
   sender.join();
   ASSERT_TRUE(f);
   EXPECT_EQ(f->data[0], 5);
