@@ -5,6 +5,8 @@
 /// demand, and is the C++ API that `--do`, Lua missions and teleop call.
 ///
 /// One control cycle (cycle(), at the CiA 402 SYNC rate):
+///   0. apply the simulated faults and disturbances scheduled for this run time or before
+///      (schedule_injection: a fault strikes at its time, to the cycle, on any host);
 ///   1. drain the CAN feedback; a master event that requires a safe stop quick-stops every
 ///      drive now (before this cycle's RPDOs go out) and ends the running step failed;
 ///   2. propagate the estimator with the measured joint angles and velocities (and pose fixes);

@@ -7,13 +7,19 @@
 #  - the domain id separates buses: an eel on domain 7 is seen with --domain 7,
 #    ANGUILLA_DDS_DOMAIN=7 or ROS_DOMAIN_ID=7 only (ANGUILLA_DDS_DOMAIN wins over
 #    ROS_DOMAIN_ID); an out-of-range ROS_DOMAIN_ID is refused.
+# Discovery takes as long as it takes: a listing that must show something is taken again
+# (1 s of discovery each) until it does, within a bound; only "must not see" listings use a
+# fixed window, taken once the same bus was seen from another domain setting.
 source "$(dirname "$0")/lib.sh"
 
-"$EEL_PEER" --duration 20 --status '{"mission":"cli","state":1}' >/dev/null &
+# The peer runs until stopped (stop_job), however long the checks take here.
+"$EEL_PEER" --duration 600 --status '{"mission":"cli","state":1}' >/dev/null &
 peer=$!
-"$ANGUILLA" topics --json --wait 2.5 >"$work/topics.json"
-"$ANGUILLA" topics --wait 0.5 >"$work/topics.txt"
-"$PY" - "$work/topics.json" <<'PYEOF' || { cat "$work/topics.json" >&2; fail "topics listing"; }
+# eel_topics_listed FILE: `topics --json` into FILE; true once it is the eel's 10 topics with
+# their types and writer/reader counts.
+eel_topics_listed() {
+  "$ANGUILLA" topics --json --wait 1 >"$1" || return 1
+  "$PY" - "$1" <<'PYEOF'
 import json, sys
 rows = {r["topic"]: r for r in map(json.loads, open(sys.argv[1]))}
 want = {
@@ -31,36 +37,54 @@ want = {
 got = {t: (r["type"], r["writers"], r["readers"]) for t, r in rows.items()}
 if got != want:
     sys.exit(f"got {got}\nwant {want}")
-print("ok: topics lists the eel's 10 topics with types and writer/reader counts")
 PYEOF
-grep -q "^rt/eel/state .*1 .*0 .*anguilla_msgs::msg::dds_::BodyState_" "$work/topics.txt" ||
-  fail "topics table: $(cat "$work/topics.txt")"
+}
+wait_until 60 "anguilla topics --json to list the eel's 10 topics with types and counts" \
+  eel_topics_listed "$work/topics.json"
+echo "ok: topics lists the eel's 10 topics with types and writer/reader counts"
+# state_in_table: the table form lists rt/eel/state, 1 writer, 0 readers, its type.
+state_in_table() {
+  "$ANGUILLA" topics --wait 1 >"$work/topics.txt" || return 1
+  grep -q "^rt/eel/state .*1 .*0 .*anguilla_msgs::msg::dds_::BodyState_" "$work/topics.txt" ||
+    { cat "$work/topics.txt"; return 1; }
+}
+wait_until 60 "anguilla topics (table) to list rt/eel/state" state_in_table
 
-"$ANGUILLA" echo eel/state --count 2 --timeout 5 >"$work/echo.txt"
+"$ANGUILLA" echo eel/state --count 2 --timeout 60 >"$work/echo.txt" || fail "echo eel/state: no 2 samples"
 [[ $(grep -c '^---$' "$work/echo.txt") -eq 2 ]] || fail "echo text: expected 2 samples: $(head "$work/echo.txt")"
 grep -q '^header.frame_id: "world"$' "$work/echo.txt" || fail "echo text has no header.frame_id line"
 grep -q '^shape: \[0.5,-0.25,' "$work/echo.txt" || fail "echo text has no shape line"
 echo "ok: echo text form"
 
+# Refused before any waiting (the --timeout never runs out here).
 if "$ANGUILLA" echo eel/posse --count 1 --timeout 1 2>"$work/err.txt"; then fail "unknown topic accepted"; fi
 grep -q "unknown topic 'eel/posse'" "$work/err.txt" || fail "unclear error: $(cat "$work/err.txt")"
 if "$ANGUILLA" publish eel/cmd_vel '{"linear":{"w":1}}' 2>"$work/err.txt"; then fail "bad field accepted"; fi
 grep -q "linear: unknown field 'w'" "$work/err.txt" || fail "unclear error: $(cat "$work/err.txt")"
 echo "ok: clear errors for an unknown topic and a field the type lacks"
-stop_job "$peer"
+stop_job "$peer" "dds_eel_peer"
 
-"$EEL_PEER" --domain 7 --duration 30 >/dev/null &
+"$EEL_PEER" --domain 7 --duration 600 >/dev/null &
 peer=$!
-"$ANGUILLA" echo eel/state --domain 7 --count 1 --timeout 5 >/dev/null || fail "nothing on domain 7"
-ANGUILLA_DDS_DOMAIN=7 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics7.json"
+"$ANGUILLA" echo eel/state --domain 7 --count 1 --timeout 60 >/dev/null || fail "nothing on domain 7"
+# sees_eel FILE [VAR=value ...]: `topics --json` (in that environment) into FILE; true once it
+# lists rt/eel/state.
+sees_eel() {
+  local file=$1
+  shift
+  env "$@" "$ANGUILLA" topics --json --wait 1 >"$file" || return 1
+  grep -q '"rt/eel/state"' "$file" || { cat "$file"; return 1; }
+}
+wait_until 60 "ANGUILLA_DDS_DOMAIN=7 to see the eel of domain 7" \
+  sees_eel "$work/topics7.json" ANGUILLA_DDS_DOMAIN=7
+wait_until 60 "ROS_DOMAIN_ID=7 to see the eel of domain 7" \
+  sees_eel "$work/topics_ros7.json" ROS_DOMAIN_ID=7
+# The eel is there and found from domain 7 just now: these windows see nothing of it.
 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics0.json"
-grep -q '"rt/eel/state"' "$work/topics7.json" || fail "ANGUILLA_DDS_DOMAIN=7 does not see the eel"
 [[ ! -s "$work/topics0.json" ]] || fail "domain 0 sees the eel of domain 7: $(cat "$work/topics0.json")"
-ROS_DOMAIN_ID=7 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics_ros7.json"
 ROS_DOMAIN_ID=7 ANGUILLA_DDS_DOMAIN=0 "$ANGUILLA" topics --json --wait 1.5 >"$work/topics_ros7_anguilla0.json"
-grep -q '"rt/eel/state"' "$work/topics_ros7.json" || fail "ROS_DOMAIN_ID=7 does not see the eel"
 [[ ! -s "$work/topics_ros7_anguilla0.json" ]] ||
   fail "ROS_DOMAIN_ID took precedence over ANGUILLA_DDS_DOMAIN: $(cat "$work/topics_ros7_anguilla0.json")"
 if ROS_DOMAIN_ID=400 "$ANGUILLA" topics --wait 0.1 2>"$work/err.txt"; then fail "ROS_DOMAIN_ID=400 accepted"; fi
 echo "ok: domain id (option, ANGUILLA_DDS_DOMAIN, else ROS_DOMAIN_ID) separates buses"
-stop_job "$peer"
+stop_job "$peer" "dds_eel_peer --domain 7"

@@ -3,7 +3,10 @@
 /// Runs bus::StatePublisher and bus::CommandSubscriber for --duration seconds (or until
 /// SIGTERM/SIGINT):
 ///   - publishes a fixed EelStateSample (awkward doubles, see kState) at --rate Hz, and the
-///     mission statuses given by --status JSON (repeatable) one after another, 0.2 s apart;
+///     mission statuses given by --status JSON (repeatable) one after another, at least 0.2 s
+///     apart and each once the one before it was written (consecutive ones must differ: the
+///     publisher skips a repeat), printing {"status_written":k} when k of them were written
+///     (so a test waits for that, not for a time);
 ///   - prints one JSON line per command that passed validation and reached the handler:
 ///       {"cmd_vel":{...}} {"pose_fix":{...}} {"mission_command":{...}}
 ///   - prints {"matched":{"topic":..,"writers":n,"total":k}} whenever a writer of an inbound
@@ -154,11 +157,21 @@ int main(int argc, char** argv) {
     bus::StatePublisher publisher(participant, publisher_options);
     const auto start = std::chrono::steady_clock::now();
     const auto end = start + std::chrono::duration<double>(duration_s);
-    std::size_t next_status = 0;
+    std::size_t next_status = 0;  // statuses handed to the publisher
+    std::uint64_t reported = 0;   // statuses written, as last printed
     auto next_status_time = start;
     while (!g_stop && std::chrono::steady_clock::now() < end) {
       publisher.publish_state(state);
-      if (next_status < statuses.size() && std::chrono::steady_clock::now() >= next_status_time) {
+      // The publisher writes statuses from a one-sample mailbox (a newer one replaces one not
+      // yet written), so the next is handed over only once the one before it was written:
+      // every status is written, in order, however slow this host.
+      const std::uint64_t written = publisher.stats().status_written;
+      if (written > reported) {
+        reported = written;
+        print_line({{"status_written", written}});
+      }
+      if (next_status < statuses.size() && written == next_status &&
+          std::chrono::steady_clock::now() >= next_status_time) {
         publisher.publish_mission_status(status_from_json(json::parse(statuses[next_status++])));
         next_status_time += std::chrono::milliseconds(200);
       }

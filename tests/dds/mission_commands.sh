@@ -6,8 +6,8 @@ source "$(dirname "$0")/lib.sh"
 # Supervision margins for a loaded host (a real-time simulation in a test).
 printf 'control:\n  feedback_timeout_s: 1.0\nsupervisor:\n  deadline_miss_streak: 0\n' >"$work/robot.yaml"
 # The hold is long so that PAUSE and ABORT, sent once the status says RUNNING, always arrive
-# while it runs, however long the commands take to get through on this host (a paused hold
-# stops its clock: the first run takes the 60 s and one forward period).
+# while it runs, however long the commands take to get through on this host. It costs no time:
+# a resumed hold ends at once (the executor's kResume), an aborted one too.
 cat >"$work/m.lua" <<'LUA'
 mission.on_abort(function(why) log.warn("on_abort ran: " .. why) end)
 eel.hold{seconds = 60}
@@ -45,8 +45,8 @@ sleep 2
 status_is 2 >/dev/null || fail "the mission did not stay paused"
 echo "ok: PAUSE: the mission status is PAUSED and stays so"
 command "$work/run1.jsonl" 2
-# The rest of the 60 s hold and one forward period (6.3 s), in real time.
-wait_exit "$run" 240 "the resumed mission" || fail "the resumed mission did not complete (exit $?)"
+# The resumed hold ends at once, then one forward period (6.3 s) in real time.
+wait_exit "$run" 120 "the resumed mission" || fail "the resumed mission did not complete (exit $?)"
 grep -q "mission done" "$work/err.txt" "$work/run1.jsonl" || fail "the mission did not reach its end"
 echo "ok: RESUME: the mission went on and completed"
 

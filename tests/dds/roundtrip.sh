@@ -13,17 +13,20 @@
 #     still written, rt/eel/odom is not, and the peer logs why, naming the size.
 source "$(dirname "$0")/lib.sh"
 
+# check_topic TOPIC SAMPLE: echo takes the first sample of a publisher that writes SAMPLE
+# until it is stopped (20 Hz), so that echo's reader matching it late (a best-effort or
+# volatile reader loses what came before) costs time, never the sample.
 check_topic() {
   local topic=$1 sample=$2
   local name=${topic//\//_}
-  "$ANGUILLA" echo "$topic" --json --count 1 --timeout 10 >"$work/$name.recv" &
+  "$ANGUILLA" echo "$topic" --json --count 1 --timeout 60 >"$work/$name.recv" 2>"$work/$name.echo.err" &
   local echo_pid=$!
-  "$ANGUILLA" publish "$topic" "$sample" --print --count 40 --rate 20 --wait-readers 1 \
-    >"$work/$name.sent" &
+  "$ANGUILLA" publish "$topic" "$sample" --print --count 1000000 --rate 20 --wait-readers 1 \
+    --settle 0 --timeout 60 >"$work/$name.sent" 2>"$work/$name.pub.err" &
   local pub_pid=$!
-  wait "$echo_pid" || fail "$topic: echo received nothing"
-  kill "$pub_pid" 2>/dev/null || true
-  wait "$pub_pid" 2>/dev/null || true
+  wait "$echo_pid" ||
+    fail "$topic: echo received nothing: $(cat "$work/$name.echo.err" "$work/$name.pub.err")"
+  stop_job "$pub_pid" "the publisher of $topic"
   local sent recv
   sent=$(head -n 1 "$work/$name.sent")
   recv=$(cat "$work/$name.recv")
@@ -50,13 +53,14 @@ check_topic rt/eel/pose_fix "{$hdr,\"pose\":{\"position\":{\"x\":-12.75,\"y\":3.
 check_topic rt/eel/mission/command "{$hdr,\"command\":3,\"reason\":\"operator: stop ⏹\"}"
 
 # 2. The runtime's StatePublisher, read by another process.
-"$EEL_PEER" --print-state --rate 100 --duration 8 >"$work/peer.out" &
+# The peer runs until stopped (stop_job), however long the five echoes take.
+"$EEL_PEER" --print-state --rate 100 --duration 600 >"$work/peer.out" &
 peer=$!
 for topic in rt/eel/pose rt/eel/joint_states rt/eel/state rt/eel/odom rt/tf; do
-  "$ANGUILLA" echo "$topic" --json --count 1 --timeout 6 >"$work/peer_${topic##*/}.recv" ||
+  "$ANGUILLA" echo "$topic" --json --count 1 --timeout 60 >"$work/peer_${topic##*/}.recv" ||
     fail "$topic: nothing from the eel peer's StatePublisher"
 done
-stop_job "$peer"
+stop_job "$peer" "dds_eel_peer --print-state"
 "$PY" - "$work" <<'PYEOF' || fail "StatePublisher samples differ from what the peer published"
 import json, struct, sys
 work = sys.argv[1]
@@ -118,14 +122,19 @@ print("ok: rt/eel/odom and rt/tf equal odometry recomputed from rt/eel/state, bi
 PYEOF
 
 # 3. A bad covariance size stops the odometry only, with a message naming the size.
-"$EEL_PEER" --covariance-size 99 --duration 8 >/dev/null 2>"$work/bad.err" &
+"$EEL_PEER" --covariance-size 99 --duration 600 >/dev/null 2>"$work/bad.err" &
 peer=$!
-"$ANGUILLA" echo rt/eel/state --json --count 5 --timeout 6 >"$work/bad_state.recv" ||
+# rt/eel/odom is listened to from the start until state and tf samples came from the same
+# StatePublisher (written in the same cycles as odometry would be): a window that lasts as long
+# as this host needs for discovery and delivery, not a fixed one.
+"$ANGUILLA" echo rt/eel/odom --json >"$work/bad_odom.recv" 2>"$work/bad_odom.err" &
+odom_echo=$!
+"$ANGUILLA" echo rt/eel/state --json --count 5 --timeout 60 >"$work/bad_state.recv" ||
   fail "rt/eel/state not written for a state with a bad covariance"
-"$ANGUILLA" echo rt/eel/odom --json --timeout 2 >"$work/bad_odom.recv"
+"$ANGUILLA" echo rt/tf --json --count 1 --timeout 60 >/dev/null || fail "rt/tf not written"
+stop_job "$odom_echo" "echo rt/eel/odom"
 [[ ! -s "$work/bad_odom.recv" ]] || fail "rt/eel/odom written for a covariance of 99 entries"
-"$ANGUILLA" echo rt/tf --json --count 1 --timeout 6 >/dev/null || fail "rt/tf not written"
-stop_job "$peer"
+stop_job "$peer" "dds_eel_peer --covariance-size 99"
 grep -q "odometry not written (1 states so far): EelStateSample.covariance has 99 entries; expected 0 or (6 + 4)^2 = 100" "$work/bad.err" ||
   fail "no clear log for the bad covariance: $(head -3 "$work/bad.err")"
 echo "ok: a 99-entry covariance: state and tf written, odom not, logged: $(grep -m1 -o 'EelStateSample.*' "$work/bad.err")"

@@ -21,7 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-anguilla, source = sys.argv[1], sys.argv[2]
+anguilla, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 missions = os.path.join(source, "scripts", "missions")
 tests = os.path.join(source, "tests", "missions")
 work = tempfile.mkdtemp(prefix="anguilla_reproducible_")
@@ -135,14 +135,8 @@ for name in ["b", "warm", "j2"]:
     else:
         print(f"ok: JUnit report, run a against {name}")
 
-# 3. With --seed, a test's lines do not depend on which other tests ran (disturb_test alone
-# against after fault_timing_test in run a).
-alone = os.path.join(work, "t_alone.jsonl")
-run(["test", files[1], "--seed", "5", "-j", "1", "--transcript", alone], home("alone"),
-    expect_code=0)
-
-
 def test_lines(path, file_name):
+    """The transcript lines of one test file's runs (seq left out: it counts other files too)."""
     out, inside = [], False
     for e in lines(path):
         if e.get("kind") == "mission" and e.get("event") == "start":
@@ -152,17 +146,24 @@ def test_lines(path, file_name):
     return out
 
 
-a_lines, alone_lines = test_lines(outcomes["a"][0], "disturb_test.lua"), test_lines(alone, "disturb_test.lua")
+def disturb_alone(seed):
+    """disturb_test.lua's transcript lines when it runs alone with --seed SEED."""
+    path = os.path.join(work, f"t_alone_{seed}.jsonl")
+    run(["test", files[1], "--seed", str(seed), "-j", "1", "--transcript", path],
+        home(f"alone_{seed}"), expect_code=0)
+    return test_lines(path, "disturb_test.lua")
+
+
+# 3. With --seed, a test's lines do not depend on which other tests ran (disturb_test alone
+# against after fault_timing_test in run a).
+a_lines, alone_lines = test_lines(outcomes["a"][0], "disturb_test.lua"), disturb_alone(5)
 if not a_lines or a_lines != alone_lines:
     fail(f"disturb_test.lua's lines alone ({len(alone_lines)}) differ from among others ({len(a_lines)})")
 else:
     print(f"ok: disturb_test.lua alone and after another file ({len(a_lines)} lines the same)")
 
 # 4. Another seed gives other noise (the seed is used): the tracker's fixes move the estimate.
-other = os.path.join(work, "t_other.jsonl")
-run(["test", files[1], "--seed", "6", "-j", "1", "--transcript", other], home("other"),
-    expect_code=0)
-if test_lines(other, "disturb_test.lua") == alone_lines:
+if disturb_alone(6) == alone_lines:
     fail("--seed 6 gave the same transcript as --seed 5: the seed is not used")
 else:
     print("ok: --seed 6 differs from --seed 5")
