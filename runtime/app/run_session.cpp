@@ -191,7 +191,11 @@ RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
   so.time_limit_s = options.fast ? gait::kMaxTimeLimit : c.solver.time_limit_s;
   gait::GaitCacheOptions cache;
   cache.enabled = c.cache_enabled && !options.no_cache;
-  cache.directory = cache.enabled ? config::expand_home(c.cache_dir) : "";
+  if (cache.enabled) {
+    const config::CacheLocation where = config::cache_location(c.cache_dir);
+    if (!where.warning.empty()) spdlog::warn("{}", where.warning);
+    cache.directory = where.directory;
+  }
   s.gaits = std::make_unique<gait::GaitService>(
       planning, gait::FourierBasis(c.gait.harmonics, c.model_period()), so, c.limits, units, cache);
 

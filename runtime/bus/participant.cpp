@@ -1,6 +1,15 @@
 #include "runtime/bus/participant.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -8,6 +17,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include "runtime/bus/counting_type_support.h"
 #include "runtime/bus/fastdds_log.h"
 #include "runtime/bus/message_types.h"
@@ -50,6 +61,38 @@ void load_profiles(const std::string& profile_file) {
 }
 
 }  // namespace
+
+std::string shared_memory_problem(const std::string& folder) {
+  struct stat st {};
+  if (::stat(folder.c_str(), &st) != 0)
+    return fmt::format("{}: {} (stat)", folder, std::strerror(errno));
+  if (!S_ISDIR(st.st_mode)) return fmt::format("{} is not a folder", folder);
+  // Fast DDS makes its segments with shm_open, which lives in /dev/shm: make one ourselves.
+  static std::atomic<unsigned> probes{0};
+  const std::string name = fmt::format("/anguilla_probe_{}_{}", ::getpid(), probes++);
+  const bool standard = folder == "/dev/shm";
+  const std::string file = folder + name;
+  const int fd = standard ? ::shm_open(name.c_str(), O_CREAT | O_EXCL | O_RDWR, 0600)
+                          : ::open(file.c_str(), O_CREAT | O_EXCL | O_RDWR | O_CLOEXEC, 0600);
+  if (fd < 0)
+    return fmt::format("{}: cannot create a shared memory segment: {} ({})", folder,
+                       std::strerror(errno), standard ? "shm_open" : "open");
+  ::close(fd);
+  if (standard)
+    ::shm_unlink(name.c_str());
+  else
+    ::unlink(file.c_str());
+  // Room for the segments: a participant's port and its segment take ~1 MiB; a full tmpfs
+  // ends in SIGBUS when Fast DDS touches the pages, so less than 8 MiB free counts as none.
+  struct statvfs vfs {};
+  constexpr unsigned long long kNeeded = 8ull << 20;
+  if (::statvfs(folder.c_str(), &vfs) == 0 &&
+      static_cast<unsigned long long>(vfs.f_bavail) * vfs.f_frsize < kNeeded)
+    return fmt::format("{}: only {} KiB free (statvfs), {} MiB needed", folder,
+                       static_cast<unsigned long long>(vfs.f_bavail) * vfs.f_frsize / 1024,
+                       kNeeded >> 20);
+  return "";
+}
 
 class Participant::Listener : public dds::DomainParticipantListener {
  public:
@@ -141,6 +184,7 @@ Participant::Participant(const ParticipantOptions& options)
       throw std::runtime_error("DDS profile '" + profile_name_ + "' not found in the profiles");
     }
     qos.name(options.name);
+    use_shared_memory(qos);
     // Discovery callbacks are always delivered; no data status goes to this listener.
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain_id), qos,
                                                listener_.get(), dds::StatusMask::none());
@@ -163,6 +207,40 @@ Participant::Participant(const ParticipantOptions& options)
     throw;
   }
   spdlog::debug("DDS participant up: domain {}, profile {}", options.domain_id, profile_name_);
+}
+
+void Participant::use_shared_memory(dds::DomainParticipantQos& qos) {
+  // ANGUILLA_DDS_SHM=off: UDP on purpose (a service whose /dev/shm other users cannot share);
+  // else shared memory where /dev/shm can hold it, and UDP with one warning where it cannot
+  // (no /dev/shm, a read-only or full one: a locked-down robot computer).
+  const char* env = std::getenv("ANGUILLA_DDS_SHM");
+  const std::string setting = env != nullptr ? env : "";
+  if (!setting.empty() && setting != "on" && setting != "off")
+    throw std::invalid_argument(
+        fmt::format("ANGUILLA_DDS_SHM={} must be on or off", setting.substr(0, 60)));
+  std::string why;
+  if (setting == "off") {
+    why = "ANGUILLA_DDS_SHM=off";
+  } else {
+    why = shared_memory_problem("/dev/shm");
+    if (why.empty()) return;
+  }
+  shared_memory_ = false;
+  auto& transport = qos.transport();
+  if (transport.use_builtin_transports) {  // the network profile: UDPv4 on every interface
+    transport.use_builtin_transports = false;
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
+  std::erase_if(transport.user_transports, [](const auto& t) {
+    return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
+           nullptr;
+  });
+  const char* udp = options_.network ? "UDP" : "UDP on the loopback interface";
+  if (setting == "off")
+    spdlog::info("DDS: shared memory off ({}): the bus uses {}", why, udp);
+  else
+    spdlog::warn("DDS: shared memory unusable ({}): the bus uses {} instead", why, udp);
 }
 
 Participant::~Participant() {
@@ -208,7 +286,9 @@ dds::Topic* Participant::topic(const TopicSpec& spec) {
 
 dds::DataWriter* Participant::create_writer(const TopicSpec& spec) {
   std::lock_guard lock(mutex_);
-  dds::DataWriter* writer = publisher_->create_datawriter(topic(spec), writer_qos(spec.qos));
+  dds::DataWriterQos qos = writer_qos(spec.qos);
+  if (!shared_memory_) qos.data_sharing().off();  // data sharing lives in /dev/shm too
+  dds::DataWriter* writer = publisher_->create_datawriter(topic(spec), qos);
   if (writer == nullptr) {
     throw std::runtime_error(fmt::format("cannot create a DDS writer on {}", topic_name(spec)));
   }
@@ -231,8 +311,10 @@ dds::DataWriter* Participant::create_writer(const TopicSpec& spec, dds::TypeSupp
 dds::DataReader* Participant::create_reader(const TopicSpec& spec,
                                             dds::DataReaderListener* listener) {
   std::lock_guard lock(mutex_);
+  dds::DataReaderQos qos = reader_qos(spec.qos);
+  if (!shared_memory_) qos.data_sharing().off();
   dds::DataReader* reader = subscriber_->create_datareader(
-      topic(spec), reader_qos(spec.qos), listener,
+      topic(spec), qos, listener,
       listener != nullptr ? dds::StatusMask::all() : dds::StatusMask::none());
   if (reader == nullptr) {
     throw std::runtime_error(fmt::format("cannot create a DDS reader on {}", topic_name(spec)));

@@ -9,6 +9,14 @@
 ///     UDPv4 on every interface with multicast discovery.
 /// The profiles are loaded before any QoS is read (Fast DDS ignores a profile loaded later).
 ///
+/// Shared memory: Fast DDS's SHM transport and data sharing live in /dev/shm. Where it is
+/// missing, read-only or full (a locked-down robot computer, the UML guest), the participant
+/// leaves shared memory out and the bus runs on UDP (loopback only by default), with one
+/// warning that names the cause ("DDS: shared memory unusable (/dev/shm: No such file or
+/// directory (stat)): the bus uses UDP on the loopback interface instead");
+/// ANGUILLA_DDS_SHM=off does the same on purpose (a service whose /dev/shm other users cannot
+/// share), with an info line.
+///
 /// Types: the participant registers each Anguilla type (runtime/bus/message_types.h) on
 /// first use, wrapped in CountingPubSubType so that payloads which do not deserialize are
 /// counted (malformed_samples) instead of vanishing silently.
@@ -48,6 +56,10 @@
 #include "runtime/bus/topics.h"
 
 namespace anguilla::bus {
+
+/// Why shared memory in `folder` (Fast DDS: /dev/shm) cannot carry the bus, naming the folder,
+/// the reason and the operation ("/dev/shm: Read-only file system (shm_open)"); "" if it can.
+std::string shared_memory_problem(const std::string& folder);
 
 struct ParticipantOptions {
   /// DDS domain id, 0..232 (ROS_DOMAIN_ID's range is 0..101 on Linux; 0..232 is legal DDS).
@@ -128,6 +140,8 @@ class Participant {
   /// The DDS name of `spec` for this participant's robot, e.g. "rt/eel/pose", "rt/tf".
   std::string topic_name(const TopicSpec& spec) const;
   const std::string& profile_name() const { return profile_name_; }
+  /// Whether the bus carries data through shared memory (false: UDP only; see the class doc).
+  bool shared_memory() const { return shared_memory_; }
 
  private:
   class Listener;
@@ -136,6 +150,8 @@ class Participant {
 
   ParticipantOptions options_;
   std::string profile_name_;
+  bool shared_memory_ = true;
+  void use_shared_memory(eprosima::fastdds::dds::DomainParticipantQos& qos);
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -257,6 +257,25 @@ std::string expand_home(const std::string& path) {
   return std::string(home) + path.substr(1);
 }
 
+CacheLocation cache_location(const std::string& cache_dir) {
+  auto set = [](const char* variable) -> std::string {
+    const char* v = std::getenv(variable);
+    return v != nullptr && *v != '\0' ? std::string(v) : std::string();
+  };
+  if (cache_dir == kDefaultCacheDir) {
+    // systemd's CacheDirectory= may list several, separated by ':': the first is ours.
+    if (std::string d = set("CACHE_DIRECTORY"); !d.empty())
+      return {d.substr(0, d.find(':')) + "/gaits", ""};
+    if (std::string d = set("XDG_CACHE_HOME"); !d.empty()) return {d + "/anguilla/gaits", ""};
+  }
+  if (cache_dir.empty() || cache_dir[0] != '~' || !set("HOME").empty())
+    return {expand_home(cache_dir), ""};
+  return {"", fmt::format("gait cache: cache.dir '{}' starts with ~ but HOME is not set (nor "
+                          "CACHE_DIRECTORY or XDG_CACHE_HOME): gaits are kept in memory only "
+                          "for this run",
+                          cache_dir)};
+}
+
 can::MasterConfig master_config(const RobotConfig& config) {
   can::MasterConfig m = can::MasterConfig::with_nodes(config.can.node_ids);
   for (std::size_t k = 0; k < m.drives.size(); ++k) {

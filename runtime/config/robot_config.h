@@ -165,7 +165,7 @@ struct RobotConfig {
   SimSection sim;
   DdsSection dds;
   TeleopSection teleop;
-  std::string cache_dir = "~/.cache/anguilla/gaits";  ///< `cache.dir`; "~" is $HOME
+  std::string cache_dir = "~/.cache/anguilla/gaits";  ///< `cache.dir`; cache_location()
   bool cache_enabled = true;                          ///< `cache.enabled`
 
   /// The DDS topic namespace "rt/<name>/", e.g. topic_prefix() + "state" == "rt/eel/state".
@@ -197,6 +197,19 @@ std::vector<std::string> robot_config_keys();
 /// returned unchanged. Throws std::runtime_error naming the path if HOME is unset or empty,
 /// std::invalid_argument for "~user/..." (not supported).
 std::string expand_home(const std::string& path);
+
+/// Where the gait cache lives, and why not where the file says when it cannot: the robot
+/// file's `cache.dir` with "~" expanded; for the default (`~/.cache/anguilla/gaits`), systemd's
+/// $CACHE_DIRECTORY (CacheDirectory=anguilla: /var/cache/anguilla) comes first, then
+/// $XDG_CACHE_HOME, then $HOME. With none of them set, `directory` is empty (the cache is kept
+/// in memory only) and `warning` says why; the cache itself warns the same way when the folder
+/// cannot be created or written.
+struct CacheLocation {
+  std::string directory;
+  std::string warning;  ///< "" when the cache is where it was asked for
+};
+CacheLocation cache_location(const std::string& cache_dir);
+inline constexpr const char* kDefaultCacheDir = "~/.cache/anguilla/gaits";
 
 /// The CiA 402 master's configuration from the robot's: drive k = node_ids[k] with
 /// counts_per_radian and position limits [joints.min_angle[k], joints.max_angle[k]],

@@ -1,6 +1,10 @@
 #include "runtime/gait/gait_cache.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -129,7 +133,7 @@ void GaitCache::store(const CachedGait& gait) {
     std::lock_guard lock(mutex_);
     entries_[k] = gait;
   }
-  if (options_.directory.empty()) return;
+  if (options_.directory.empty() || read_only_) return;
   const fs::path dir(options_.directory);
   const fs::path final_path = dir / fmt::format("{:016x}.json", fnv1a(k));
   nlohmann::json j = to_json(gait.file);
@@ -149,9 +153,23 @@ void GaitCache::load_directory() {
   const fs::path dir(options_.directory);
   std::error_code ec;
   fs::create_directories(dir, ec);
+  // A folder that cannot be made or written (a read-only root, a HOME of another user) costs
+  // the cache its disk, not the run: memory only, said once.
+  std::string why;
   if (ec)
-    throw std::runtime_error(
-        fmt::format("gait cache: cannot create the folder {}: {}", dir.string(), ec.message()));
+    why = fmt::format("cannot create the folder {}: {}", dir.string(), ec.message());
+  else if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    why = fmt::format("cannot write in the folder {}: {}", dir.string(), std::strerror(errno));
+  if (!why.empty()) {
+    spdlog::warn("gait cache: {}; gaits are kept in memory only for this run", why);
+    ++disk_errors_;
+    // Still read what is there (a read-only cache filled earlier is worth having).
+    if (!fs::is_directory(dir, ec)) {
+      options_.directory.clear();
+      return;
+    }
+    read_only_ = true;
+  }
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     if (!entry.is_regular_file() || entry.path().extension() != ".json") continue;
     const std::string name = entry.path().filename().string();

@@ -68,8 +68,9 @@ class GaitCache {
  public:
   /// `context` names everything besides the query that a solution depends on (model, basis,
   /// steps, tolerance); entries with another context are never returned. Loads the directory's
-  /// entries for this context (creating the directory if needed; throws std::runtime_error
-  /// naming it if that fails).
+  /// entries for this context (creating the directory if needed). A folder that cannot be
+  /// created or written is warned about (naming it and why) and the cache keeps its gaits in
+  /// memory only (reading what a read-only folder holds): a run never fails for its cache.
   GaitCache(const GaitCacheOptions& options, std::string context);
 
   std::optional<CachedGait> find(const CanonicalQuery& q) const;
@@ -90,6 +91,7 @@ class GaitCache {
   mutable std::mutex mutex_;
   std::unordered_map<std::string, CachedGait> entries_;
   std::uint64_t disk_errors_ = 0;
+  bool read_only_ = false;  ///< the folder could be read, not written: nothing is stored there
 };
 
 }  // namespace anguilla::gait

@@ -23,12 +23,8 @@ source "$(dirname "$0")/lib.sh"
 # the other jobs), with v1 moved into it.
 unshare --net sleep 1000 &
 peer_ns_pid=$!
-for _ in $(seq 100); do
-  [[ "$(readlink /proc/$peer_ns_pid/ns/net)" != "$(readlink /proc/$$/ns/net)" ]] && break
-  sleep 0.02
-done
-[[ "$(readlink /proc/$peer_ns_pid/ns/net)" != "$(readlink /proc/$$/ns/net)" ]] ||
-  fail "the peer namespace was not created"
+own_netns() { [[ "$(readlink /proc/$peer_ns_pid/ns/net)" != "$(readlink /proc/$$/ns/net)" ]]; }
+wait_until 60 "the peer namespace to be created" own_netns
 on_peer() { nsenter --target "$peer_ns_pid" --net "$@"; }
 
 ip link add v0 type veth peer name v1
@@ -45,40 +41,68 @@ rtps='udp and udp[8:4] = 0x52545053'  # "RTPS" magic at the start of the UDP pay
 capture() {  # capture NAME: starts tcpdump on v0, waits until it listens
   tcpdump -i v0 -n -U -w "$work/$1.pcap" "$rtps" 2>"$work/$1.log" &
   echo $! >"$work/$1.pid"
-  for _ in $(seq 100); do grep -q "listening on" "$work/$1.log" && break; sleep 0.05; done
-  grep -q "listening on" "$work/$1.log" || fail "tcpdump on v0 did not start: $(cat "$work/$1.log")"
+  wait_until 60 "tcpdump on v0 to listen (its log: $work/$1.log)" grep -q "listening on" "$work/$1.log"
 }
+# packets NAME [FILTER]: RTPS packets captured so far in NAME's capture (matching FILTER).
+# tcpdump -U writes each packet as it comes, so the file can be read while it grows.
+packets() { tcpdump -r "$work/$1.pcap" -n ${2:+"$2"} 2>/dev/null | wc -l; }
+packets_from() { (($(packets "$1" "src host $2") > 0)); }
 stop_capture() {  # stop_capture NAME: sets ours / theirs to the RTPS packet counts from
   kill -INT "$(cat "$work/$1.pid")"  # 10.213.0.1 (this namespace) / 10.213.0.2 (peer host)
   wait "$(cat "$work/$1.pid")" 2>/dev/null || true
-  ours=$(tcpdump -r "$work/$1.pcap" -n "src host 10.213.0.1" 2>/dev/null | wc -l)
-  theirs=$(tcpdump -r "$work/$1.pcap" -n "src host 10.213.0.2" 2>/dev/null | wc -l)
-  all=$(tcpdump -r "$work/$1.pcap" -n 2>/dev/null | wc -l)
+  ours=$(packets "$1" "src host 10.213.0.1")
+  theirs=$(packets "$1" "src host 10.213.0.2")
+  all=$(packets "$1")
 }
-remote_peer() {  # remote_peer: 7 s of an eel and a cmd_vel publisher on the peer host
-  on_peer "$EEL_PEER" --dds-network --duration 7 --status '{"mission":"remote","state":2}' \
+# remote_peer NAME: an eel and a cmd_vel publisher on the peer host, running until
+# stop_remote_peer, and announcing: their first packet is in the capture NAME before this
+# namespace's participants start.
+remote_peer() {
+  on_peer "$EEL_PEER" --dds-network --duration 600 --status '{"mission":"remote","state":2}' \
     >/dev/null &
   remote_pids=($!)
   on_peer "$ANGUILLA" publish rt/eel/cmd_vel '{"linear":{"x":0.2}}' --dds-network \
-    --count 60 --rate 10 >/dev/null &
+    --count 100000 --rate 10 >/dev/null 2>&1 &
   remote_pids+=($!)
-  sleep 1  # the peer host is announcing before this namespace's participants start
+  wait_until 60 "an RTPS packet from the peer host (10.213.0.2) on v0" packets_from "$1" 10.213.0.2
 }
-traffic() {  # traffic [--dds-network]: 4 s of a busy bus; fails unless echo received samples
-  "$EEL_PEER" "$@" --duration 4 --status '{"mission":"leak test","state":1}' >/dev/null &
+stop_remote_peer() {
+  stop_job "${remote_pids[0]}" "the peer host's dds_eel_peer"
+  stop_job "${remote_pids[1]}" "the peer host's cmd_vel publisher"
+}
+# traffic NAME [--dds-network]: a busy bus (an eel, a cmd_vel publisher, an echo of
+# rt/eel/state), until echo received 50 samples; fails unless it did. The UDP sockets (ss) are
+# listed while all three run: once the eel's reader matched the publisher and echo received a
+# sample. With --dds-network (the control) it also waits, while they run, for their first
+# packet from 10.213.0.1 in the capture NAME, rather than trust that one came in time.
+traffic() {
+  local name=$1
+  shift
+  "$EEL_PEER" "$@" --duration 600 --status '{"mission":"leak test","state":1}' \
+    >"$work/traffic_peer.out" &
   local peer=$!
-  "$ANGUILLA" publish rt/eel/cmd_vel '{"linear":{"x":0.1}}' "$@" --count 30 --rate 10 >/dev/null &
+  "$ANGUILLA" publish rt/eel/cmd_vel '{"linear":{"x":0.1}}' "$@" --count 100000 --rate 10 \
+    >/dev/null 2>&1 &
   local pub=$!
-  (sleep 2 && ss -uanH >"$work/sockets.txt") &
-  local sockets=$!
-  "$ANGUILLA" echo rt/eel/state --json "$@" --count 50 --timeout 4 >"$work/traffic.recv" ||
+  "$ANGUILLA" echo rt/eel/state --json "$@" --count 50 --timeout 60 >"$work/traffic.recv" &
+  local echo_pid=$!
+  wait_until 60 "the eel to match the local cmd_vel publisher" \
+    matched_above "$work/traffic_peer.out" rt/eel/cmd_vel 0
+  wait_until 60 "echo's first rt/eel/state sample" grep -q . "$work/traffic.recv"
+  ss -uanH >"$work/sockets.txt"
+  wait "$echo_pid" ||
     fail "echo received too little ($(wc -l <"$work/traffic.recv") samples): the bus was not busy"
-  wait "$peer" "$pub" "$sockets" || true
+  if [[ ${1:-} == --dds-network ]]; then
+    wait_until 60 "an RTPS packet from 10.213.0.1 on v0 with --dds-network" \
+      packets_from "$name" 10.213.0.1
+  fi
+  stop_job "$pub" "the local cmd_vel publisher"
+  stop_job "$peer" "the local dds_eel_peer"
 }
 
 capture localhost
-remote_peer
-traffic
+remote_peer localhost
+traffic localhost
 stop_capture localhost
 echo "default profile: $ours RTPS packets from 10.213.0.1 on v0, $theirs from the peer host"
 [[ "$ours" -eq 0 && "$all" -eq "$theirs" ]] || {
@@ -96,12 +120,13 @@ echo "default profile: UDP sockets by local address: $(by_address)"
 [[ -s "$work/sockets.txt" ]] || fail "ss saw no UDP socket while the participants ran"
 [[ -z "$(addresses | grep -vx '127\.0\.0\.1')" ]] ||
   { cat "$work/sockets.txt" >&2; fail "a UDP socket is bound beyond 127.0.0.1"; }
-wait "${remote_pids[@]}" || true
+stop_remote_peer
 
 capture network
-remote_peer
-traffic --dds-network
+remote_peer network
+traffic network --dds-network
 stop_capture network
+stop_remote_peer
 echo "--dds-network (control): $ours RTPS packets from 10.213.0.1 on v0, $theirs from the peer host"
 [[ "$ours" -gt 0 ]] ||
   fail "control failed: no RTPS packet from 10.213.0.1 with --dds-network, so the capture proves nothing"
