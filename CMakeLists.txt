@@ -39,6 +39,16 @@ if(ANGUILLA_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
+# Installed as Debian installs it (scripts/package): /usr, /etc, /lib/systemd/system. A staging
+# install goes through DESTDIR (DESTDIR=stage cmake --install build), never --prefix: the
+# unit and the robot file have absolute homes.
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix (Debian's)" FORCE)
+endif()
+include(GNUInstallDirs)
+# Installed headers keep their source paths under include/anguilla: "runtime/model/eel_model.h".
+set(ANGUILLA_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/anguilla)
+
 # Warnings as errors on the project's own code only (third-party headers are SYSTEM).
 add_library(anguilla_warnings INTERFACE)
 target_compile_options(anguilla_warnings INTERFACE -Wall -Wextra -Werror)
@@ -50,11 +60,14 @@ function(anguilla_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   if(ARG_SOURCES)
     add_library(anguilla_${name} STATIC ${ARG_SOURCES})
-    target_include_directories(anguilla_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-    target_link_libraries(anguilla_${name} PUBLIC ${ARG_DEPS} PRIVATE anguilla_warnings)
+    target_include_directories(anguilla_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                               $<INSTALL_INTERFACE:${ANGUILLA_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(anguilla_${name} PUBLIC ${ARG_DEPS}
+                          PRIVATE $<BUILD_INTERFACE:anguilla_warnings>)
   else()
     add_library(anguilla_${name} INTERFACE)
-    target_include_directories(anguilla_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_include_directories(anguilla_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                               $<INSTALL_INTERFACE:${ANGUILLA_INSTALL_INCLUDEDIR}>)
     target_link_libraries(anguilla_${name} INTERFACE ${ARG_DEPS})
   endif()
 endfunction()
@@ -121,6 +134,9 @@ set(ANGUILLA_FOLDERS
 foreach(folder IN LISTS ANGUILLA_FOLDERS)
   add_subdirectory(${folder})
 endforeach()
+
+# Install rules, the CMake package for C++ users and the Debian packages (scripts/package).
+include(cmake/install.cmake)
 
 # tests/ holds unit, integration and uml tests and the benchmarks (tests/benchmarks).
 add_subdirectory(tests)

@@ -53,7 +53,10 @@ add_custom_command(
   VERBATIM)
 
 add_library(anguilla_idl STATIC ${generated_sources} ${generated_headers})
-target_include_directories(anguilla_idl SYSTEM PUBLIC ${generated_root})
+target_include_directories(anguilla_idl SYSTEM PUBLIC $<BUILD_INTERFACE:${generated_root}>
+                           $<INSTALL_INTERFACE:${ANGUILLA_INSTALL_INCLUDEDIR}>)
+# Installed beside the project's headers: include/anguilla/idl/<file>.h (cmake/install.cmake).
+set(ANGUILLA_IDL_HEADERS ${generated_headers} PARENT_SCOPE)
 target_link_libraries(anguilla_idl PUBLIC fastrtps fastcdr)
 # Generated code has unused parameters and the like; keep its build quiet and never -Werror.
 target_compile_options(anguilla_idl PRIVATE -w)

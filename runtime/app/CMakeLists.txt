@@ -12,5 +12,6 @@ anguilla_add_library(app
 target_compile_definitions(anguilla_app PRIVATE ANGUILLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(anguilla main.cpp)
+target_compile_definitions(anguilla PRIVATE ANGUILLA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(anguilla PRIVATE anguilla_app CLI11::CLI11 spdlog::spdlog fmt::fmt glog::glog
                                        anguilla_warnings)

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("anguilla"));
   spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug shows the debug lines
   app.require_subcommand(1);
-  app.set_version_flag("--version", "anguilla 0.1.0");
+  app.set_version_flag("--version", "anguilla " ANGUILLA_VERSION);
   anguilla::app::add_gait_command(app);
   anguilla::app::add_run_command(app);
   anguilla::app::add_check_command(app);

@@ -71,11 +71,17 @@ mission::MissionOptions mission_options(const std::string& path,
   o.path = path;
   o.params = parse_params(params);
   o.test_api = test_api;
+  // require(): the mission's own folder's lib/ first, then the installed (or source tree's)
+  // missions/lib; "" when neither can be found (require then refuses every module, saying so).
+  std::vector<std::string> folders;
+  const fs::path own = fs::absolute(fs::path(path), ec).parent_path() / "lib";
+  if (!ec && fs::is_directory(own, ec)) folders.push_back(fs::weakly_canonical(own, ec).string());
   try {
-    o.lib_dir = find_script("missions/lib").string();
+    const std::string shipped = fs::weakly_canonical(find_script("missions/lib"), ec).string();
+    if (folders.empty() || folders.front() != shipped) folders.push_back(shipped);
   } catch (const std::exception&) {
-    o.lib_dir = "";  // require() then refuses every module, saying so
   }
+  for (const std::string& f : folders) o.lib_dir += (o.lib_dir.empty() ? "" : ":") + f;
   return o;
 }
 

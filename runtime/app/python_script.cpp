@@ -68,8 +68,12 @@ fs::path find_script(const std::string& name) {
   if (const char* dir = std::getenv("ANGUILLA_SCRIPTS")) candidates.push_back(fs::path(dir) / name);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec)  // <repo>/<build>/bin/anguilla -> <repo>/scripts
+  if (!ec) {
+    // Installed: <prefix>/bin/anguilla -> <prefix>/share/anguilla (the package's /usr/share).
+    candidates.push_back(exe.parent_path().parent_path() / "share" / "anguilla" / name);
+    // A build: <repo>/<build>/bin/anguilla -> <repo>/scripts
     candidates.push_back(exe.parent_path().parent_path().parent_path() / "scripts" / name);
+  }
   candidates.push_back(fs::path(ANGUILLA_SOURCE_DIR) / "scripts" / name);
   for (const auto& c : candidates)
     if (fs::exists(c)) return c;

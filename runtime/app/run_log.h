@@ -3,7 +3,7 @@
 /// RunLog: the run log of `anguilla run` (and teleop): JSON lines, one event per line, written
 /// and flushed line by line by a thread of its own, so the control loop only queues (it never
 /// waits on a file) and a crash loses at most the lines still queued.
-/// Every line has "t" (run time [s]) and "event"; README "anguilla run" lists the events.
+/// Every line has "t" (run time [s]) and "event"; docs/cli.md "Run log" lists the events.
 ///
 ///   RunLog log("run.jsonl");                       // throws naming the path if unwritable
 ///   log.write({{"t", 1.5}, {"event", "fault"}, {"reason", "..."}});

@@ -51,6 +51,9 @@ void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
                 "With --sim: stepped simulated time, as fast as the CPU allows (deterministic)");
   cmd->add_option("--can", o.can_interface, "The robot's drives on this SocketCAN interface")
       ->check(not_empty());
+  cmd->add_flag("--robot", o.robot,
+                "The robot's drives on the CAN interface its robot file names (can.interface): "
+                "never the simulator (the service's choice)");
   add_config_option(cmd, &o.config_path);
   // Checked with or without DDS: a name the bus would refuse is refused with --no-dds too.
   cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...")
@@ -121,8 +124,25 @@ void check_session_outputs(const RunSessionOptions& o, const std::vector<NamedFi
   check_files_apart(all_inputs, all_outputs);
 }
 
-RunSession::RunSession(const RunSessionOptions& options, RunSessionHooks hooks)
+namespace {
+
+/// --robot resolved: the robot file's can.interface as --can.
+RunSessionOptions resolve_robot(const RunSessionOptions& requested) {
+  RunSessionOptions o = requested;
+  if (!o.robot) return o;
+  if (o.sim || o.fast || !o.can_interface.empty())
+    throw std::invalid_argument("--robot excludes --sim, --fast and --can (it takes can.interface)");
+  o.can_interface = (o.config_path.empty() ? config::default_robot_config()
+                                           : config::load_robot_config(o.config_path))
+                        .can.interface;
+  return o;
+}
+
+}  // namespace
+
+RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks)
     : impl_(std::make_unique<Impl>()) {
+  const RunSessionOptions options = resolve_robot(requested);
   Impl& s = *impl_;
   s.options = options;
   s.hooks = std::move(hooks);

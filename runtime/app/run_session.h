@@ -35,6 +35,7 @@ struct RunSessionOptions {
   bool sim = false;           ///< --sim (the default when --can is not given)
   bool fast = false;          ///< --fast: stepped simulation, as fast as the CPU allows
   std::string can_interface;  ///< --can IFACE
+  bool robot = false;         ///< --robot: --can with the robot file's can.interface
   std::string config_path;    ///< --config FILE ("" = REEL II's built-in file)
   std::string name;           ///< --name (overrides the config's)
   bool open_loop = false;

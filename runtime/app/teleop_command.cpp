@@ -1,5 +1,5 @@
 // `anguilla teleop`: drive the eel from the terminal (keys) and from DDS (geometry_msgs Twist
-// on rt/<name>/cmd_vel), on the simulated eel or the robot; README "Teleop".
+// on rt/<name>/cmd_vel), on the simulated eel or the robot; docs/teleop.md.
 #include <unistd.h>
 
 #include <algorithm>
@@ -169,7 +169,7 @@ int run_teleop(const TeleopArgs& args) {
   std::mutex period_mutex;
   std::optional<control::PeriodEvent> last_period;
   int periods = 0;
-  // Latency probe (README "Teleop", benchmark): from a command that starts the eel from rest
+  // Latency probe (docs/teleop.md "Speed", benchmark): from a command that starts the eel from rest
   // (a key as read, a Twist as its DDS source timestamp says it was written) to the first
   // control cycle whose joint setpoint differs from the one before.
   struct Probe {

@@ -307,7 +307,19 @@ int run_tests(const TestArgs& a) {
   std::vector<mission::MissionOptions> options;
   for (const std::string& file : a.files) options.push_back(test_file_options(file, a.params));
 
-  const int jobs = a.jobs.value_or(available_cores());
+  int jobs = a.jobs.value_or(available_cores());
+  // The tests' own processes report through files in a private temporary folder; where none
+  // can be made (a read-only root without a writable TMPDIR) they run in this process.
+  std::unique_ptr<PrivateTempDir> tmp;
+  if (jobs > 1) {
+    try {
+      tmp = std::make_unique<PrivateTempDir>();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "anguilla test: %s; running the tests in this process (-j 1)\n",
+                   e.what());
+      jobs = 1;
+    }
+  }
   const mission::BackendFactory factory = backend_factory(a);
   std::unique_ptr<mission::Transcript> transcript;
   if (!a.transcript.empty()) transcript = std::make_unique<mission::Transcript>(a.transcript);
@@ -329,7 +341,6 @@ int run_tests(const TestArgs& a) {
     // The tests of every file, listed here (in order, with the transcript's listing lines),
     // then run in batches of every jobs-th test of a file, up to `jobs` processes at a time;
     // each test is printed once it and every test before it ended.
-    PrivateTempDir tmp;
     std::vector<Slot> slots;
     std::vector<Batch> batches;
     std::vector<std::vector<json>> listing_lines(a.files.size());
@@ -352,10 +363,10 @@ int run_tests(const TestArgs& a) {
         Batch b;
         b.file = f;
         const std::string stem = fmt::format("{}.{}", f, g);
-        b.report = tmp.path() / (stem + ".report.jsonl");
-        b.out = tmp.path() / (stem + ".out");
-        b.err = tmp.path() / (stem + ".err");
-        if (transcript) b.transcript = tmp.path() / (stem + ".transcript.jsonl");
+        b.report = tmp->path() / (stem + ".report.jsonl");
+        b.out = tmp->path() / (stem + ".out");
+        b.err = tmp->path() / (stem + ".err");
+        if (transcript) b.transcript = tmp->path() / (stem + ".transcript.jsonl");
         batches.push_back(std::move(b));
       }
       for (std::size_t i = 0; i < n; ++i) {

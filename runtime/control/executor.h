@@ -85,7 +85,7 @@ struct ExecutorOptions {
   /// Real time: how much longer a step's first gait may wait for its solve, joints held,
   /// before the fallback is played (later periods never wait: they follow a moving body).
   double first_gait_wait = 2.0;
-  double position_tolerance = 0.5;  ///< [m] step success (README "Runtime core" justifies it)
+  double position_tolerance = 0.5;  ///< [m] step success (justified in docs/design.md)
   double heading_tolerance = 0.15;  ///< [rad]
   double bring_up_timeout = 5.0;    ///< [s] drives to operation enabled
   /// Consecutive SYNCs a drive may leave unanswered before it counts as silent (a safe stop).

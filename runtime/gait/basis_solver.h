@@ -88,8 +88,8 @@ struct SolveOptions {
   /// steer, and runs again from its start with integrated Jacobians (so the solve then goes
   /// the way it went without Broyden: the hard, path-dependent ones, such as the limited
   /// solves of tests/unit/gait/basis_solver_limits_test, lost their way otherwise). Measured
-  /// (tests/benchmarks/gait_benchmark.cpp, README "Speed"): the paper forward solve needs 12
-  /// Jacobians instead of 19.
+  /// (tests/benchmarks/gait_benchmark.cpp, docs/design.md "Speed"): the paper forward solve
+  /// needs 12 Jacobians instead of 19.
   int steer_jacobian_refresh = 4;
   /// Ceres' relative cost-change stop per stage. Gauss-Newton converges only linearly here
   /// (it ignores the end state's curvature times the multipliers), so a tight value costs many

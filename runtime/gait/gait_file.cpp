@@ -37,7 +37,7 @@ std::string json_error_text(const json::exception& e) {
 std::string brief(const json& value) { return model::abbreviate(value.dump(), 40); }
 
 namespace {
-// Every field a gait file may hold (README "Gait file"): another one is a typo that would be
+// Every field a gait file may hold (docs/cli.md "Gait file"): another one is a typo that would be
 // ignored silently ("peroids": 3 plays one period), so it is refused.
 void reject_unknown_fields(const json& j, std::initializer_list<std::string_view> known,
                            std::string_view prefix) {

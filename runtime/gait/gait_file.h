@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The gait file (JSON), written by `anguilla gait solve`, read by `gait simulate`/`gait plot`
-/// and the mission runtime. Fields (README "Gait file"):
+/// and the mission runtime. Fields (docs/cli.md "Gait file"):
 ///   alpha          joint-major coefficients (fourier_basis.h), 2F per joint
 ///   harmonics      F
 ///   period         T

@@ -11,7 +11,7 @@
 ///             pi/2 was used before and stays available). The wave runs head -> tail, so the
 ///             eel swims head first: towards -x of the body frame (eel_parameters.h). The paper
 ///             does not state its lag; pi/3 is the one that reproduces its forward result
-///             (README "The paper's forward wave"): the optimum of the paper's problem has
+///             (docs/design.md "The paper's forward wave"): the optimum of the paper's problem has
 ///             J = 2.90 (the paper: 2.9; at pi/2 it is 1.95), with the smaller head and tail
 ///             amplitudes the paper describes.
 /// - turn:     front half phi = (0, pi/2) runs head -> tail, rear half phi = (pi/2, 0) runs

@@ -1,9 +1,12 @@
 #include "runtime/mission/require_loader.h"
 
+#include <algorithm>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -49,33 +52,23 @@ bool is_within(const fs::path& outer, const fs::path& inner) {
 
 }  // namespace
 
-fs::path resolve_module(const std::string& lib_dir, const std::string& name) {
-  if (lib_dir.empty()) {
-    throw std::invalid_argument("require(\"" + name +
-                                "\"): require is disabled (no mission library folder is set)");
-  }
-  if (!valid_module_name(name)) {
-    throw std::invalid_argument(
-        "require(\"" + name +
-        "\"): not a module name (dot-separated identifiers such as \"geometry\" or "
-        "\"nav.legs\"; paths and \"..\" are not allowed)");
-  }
+namespace {
+
+/// The module in one library folder: its file, or nullopt when the folder has no such file.
+std::optional<fs::path> module_in(const std::string& lib_dir, const std::string& name,
+                                  const std::string& relative) {
   std::error_code ec;
   const fs::path root = fs::canonical(lib_dir, ec);
   if (ec) {
     throw std::invalid_argument("require(\"" + name + "\"): the mission library folder " + lib_dir +
                                 " cannot be opened: " + ec.message());
   }
-  std::string relative = name;
-  for (char& c : relative) {
-    if (c == '.') c = '/';
-  }
-  relative += ".lua";
   const fs::path candidate = root / relative;
+  if (!fs::exists(fs::symlink_status(candidate, ec))) return std::nullopt;
   const fs::path file = fs::canonical(candidate, ec);
   if (ec) {
-    throw std::invalid_argument("require(\"" + name + "\"): no module " + relative + " in " +
-                                root.string());
+    throw std::invalid_argument("require(\"" + name + "\"): " + candidate.string() +
+                                " cannot be opened: " + ec.message());
   }
   if (!is_within(root, file)) {
     throw std::invalid_argument("require(\"" + name + "\"): " + candidate.string() +
@@ -90,6 +83,49 @@ fs::path resolve_module(const std::string& lib_dir, const std::string& name) {
                                 " is larger than 1 MiB");
   }
   return file;
+}
+
+}  // namespace
+
+std::vector<std::string> library_folders(const std::string& lib_path) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  while (from <= lib_path.size()) {
+    const std::size_t colon = std::min(lib_path.find(':', from), lib_path.size());
+    if (colon > from) out.push_back(lib_path.substr(from, colon - from));
+    from = colon + 1;
+  }
+  return out;
+}
+
+fs::path resolve_module(const std::string& lib_path, const std::string& name) {
+  const std::vector<std::string> folders = library_folders(lib_path);
+  if (folders.empty()) {
+    throw std::invalid_argument("require(\"" + name +
+                                "\"): require is disabled (no mission library folder is set)");
+  }
+  if (!valid_module_name(name)) {
+    throw std::invalid_argument(
+        "require(\"" + name +
+        "\"): not a module name (dot-separated identifiers such as \"geometry\" or "
+        "\"nav.legs\"; paths and \"..\" are not allowed)");
+  }
+  std::string relative = name;
+  for (char& c : relative) {
+    if (c == '.') c = '/';
+  }
+  relative += ".lua";
+  std::string searched;
+  for (const std::string& folder : folders) {
+    std::error_code ec;
+    const bool there = fs::exists(folder, ec);
+    if (there)
+      if (auto file = module_in(folder, name, relative)) return *file;
+    searched += (searched.empty() ? "" : ", ") +
+                (there ? fs::canonical(folder, ec).string() : folder + " (not there)");
+  }
+  throw std::invalid_argument("require(\"" + name + "\"): no module " + relative + " in " +
+                              searched);
 }
 
 namespace {
@@ -113,7 +149,13 @@ bool read_module(const std::string& lib_dir, const std::string& name) noexcept {
     for (char& c : relative) {
       if (c == '.') c = '/';
     }
-    std::string folder = fs::path(lib_dir).lexically_normal().filename().string();
+    // "@lib/geometry.lua": the name of the library folder it was found in, then its path there.
+    fs::path folder_path = file;
+    for (std::size_t k = 0, n = static_cast<std::size_t>(
+                                std::count(relative.begin(), relative.end(), '/')) + 1;
+         k < n; ++k)
+      folder_path = folder_path.parent_path();
+    std::string folder = folder_path.filename().string();
     if (folder.empty()) folder = "lib";
     tl_chunkname = fmt::format("@{}/{}.lua", folder, relative);
     return true;

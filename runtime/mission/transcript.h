@@ -11,7 +11,7 @@
 ///   kind    mission | call | step_start | step_end | log | checkpoint | control | error |
 ///           abort_handler | expect | test | <the backend's kinds, e.g. gait>
 ///   wall_s  wall time since the transcript was opened [s]
-/// and the fields of its kind (README: "Transcript format").
+/// and the fields of its kind (docs/missions.md "Transcript").
 ///
 /// Example:
 ///   Transcript transcript("run.jsonl");

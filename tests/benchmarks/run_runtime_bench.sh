@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runtime core's speed (README "Runtime core: speed"), printed as figures:
+# The runtime core's speed (docs/design.md "Measured"), printed as figures:
 #  1. real time at 200 Hz (`anguilla run --sim`, the simulated driver in a thread of its own)
 #     while solves run on the worker: control-loop CPU per cycle (median, p99), deadline
 #     misses, and each period's solve time against the period's length, over ~60 s of steps;

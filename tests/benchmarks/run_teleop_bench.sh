@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Teleop latency (README "Teleop: speed"): from a key press, or a Twist sample on
+# Teleop latency (docs/teleop.md "Speed"): from a key press, or a Twist sample on
 # rt/eel/cmd_vel, that starts the eel from rest to the first control cycle whose joint setpoint
 # changed (the run log's "latency" events; a Twist from its DDS source timestamp, so the
 # transport is included), median and p99; and from Space to the held setpoint (the drive

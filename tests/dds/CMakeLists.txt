@@ -15,7 +15,9 @@ set(dds_test_env
   STALE_TWIST=$<TARGET_FILE:dds_stale_twist_writer>)
 
 foreach(test roundtrip late_joiner rejection no_leak cli two_robots teleop recover mission_commands)
-  # Each test has its own namespace and /dev/shm, so the tests may run in parallel.
+  # Each test has its own namespace and /dev/shm, so the tests may run in parallel. The scripts
+  # wait on events, each wait bounded (60-120 s, lib.sh wait_until) and failing with what it
+  # waited for; the timeout is above their sum, a last resort that names nothing.
   anguilla_add_test(dds_${test} SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh NETNS
-    ENVIRONMENT ${dds_test_env} LABELS dds TIMEOUT 120)
+    ENVIRONMENT ${dds_test_env} LABELS dds TIMEOUT 600)
 endforeach()

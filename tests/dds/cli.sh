@@ -15,6 +15,7 @@ source "$(dirname "$0")/lib.sh"
 # The peer runs until stopped (stop_job), however long the checks take here.
 "$EEL_PEER" --duration 600 --status '{"mission":"cli","state":1}' >/dev/null &
 peer=$!
+watch "$peer" "dds_eel_peer"
 # eel_topics_listed FILE: `topics --json` into FILE; true once it is the eel's 10 topics with
 # their types and writer/reader counts.
 eel_topics_listed() {
@@ -66,6 +67,7 @@ stop_job "$peer" "dds_eel_peer"
 
 "$EEL_PEER" --domain 7 --duration 600 >/dev/null &
 peer=$!
+watch "$peer" "dds_eel_peer --domain 7"
 "$ANGUILLA" echo eel/state --domain 7 --count 1 --timeout 60 >/dev/null || fail "nothing on domain 7"
 # sees_eel FILE [VAR=value ...]: `topics --json` (in that environment) into FILE; true once it
 # lists rt/eel/state.

@@ -10,12 +10,14 @@ s3='{"mission":"square","step":1,"primitive":"turn","progress":0.5,"state":2,"la
 # The peer runs until stopped (stop_job); it prints {"status_written":k} as its statuses go out.
 "$EEL_PEER" --duration 600 --status "$s1" --status "$s2" --status "$s3" >"$work/peer.out" &
 peer=$!
+watch "$peer" "dds_eel_peer"
 wait_until 60 "the peer to write its 3 statuses" grep -q '"status_written":3' "$work/peer.out"
 # The late joiner: listens (no --count) until its first sample came, then is stopped. Had the
 # writer kept older statuses, they would come first (one reliable writer delivers in order), so
 # a first and only sample equal to the third is the check, with no time window to guess.
 "$ANGUILLA" echo rt/eel/mission/status --json >"$work/late.recv" 2>"$work/late.err" &
 late=$!
+watch "$late" "echo rt/eel/mission/status (its stderr: $work/late.err)"
 wait_until 60 "the late joiner's first status" grep -q . "$work/late.recv"
 stop_job "$late" "echo rt/eel/mission/status"
 stop_job "$peer" "dds_eel_peer"

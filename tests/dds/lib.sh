@@ -3,6 +3,7 @@
 #   ANGUILLA     the anguilla command
 #   EEL_PEER     dds_eel_peer (the eel side: state publisher + validated commands)
 #   MALFORMED    dds_malformed_writer
+#   STALE_TWIST  dds_stale_twist_writer
 set -euo pipefail
 : "${ANGUILLA:?}" "${EEL_PEER:?}"
 # The tests choose their domain ids themselves, whatever the calling shell exports.
@@ -30,14 +31,6 @@ require_private_netns() {
 }
 require_private_netns
 
-# stop_job PID [WHAT]: ends a background job of this script, which must still be running (a
-# peer that died early fails the test here, naming WHAT), and reaps it. So a peer never gets a
-# fixed lifetime (--duration 600): the script ends it once it is done with it.
-stop_job() {
-  kill "$1" 2>/dev/null || fail "${2:-job $1} had already exited before the test was done with it"
-  wait "$1" 2>/dev/null || true
-}
-
 # running PID: whether the process is alive (an exited child not reaped yet is not).
 running() {
   local stat
@@ -45,16 +38,43 @@ running() {
   stat=${stat##*) }
   [[ ${stat%% *} != Z ]]
 }
+not() { ! "$@"; }
+
+# watch PID WHAT: the background job PID (the robot, a peer) must run until the script ends it
+# (stop_job, wait_exit): every wait_until fails at once, naming WHAT and its exit status, if it
+# exited meanwhile, instead of waiting out its bound for an event that cannot come (e.g. a
+# robot that did not start because build/bin/anguilla was being relinked).
+declare -A watched=()
+watch() { watched[$1]=$2; }
+unwatch() { unset "watched[$1]"; }
+check_watched() {  # check_watched WHAT: fails if a watched job exited (while waiting for WHAT)
+  local pid rc
+  for pid in "${!watched[@]}"; do
+    running "$pid" && continue
+    rc=0
+    wait "$pid" 2>/dev/null || rc=$?
+    fail "${watched[$pid]} exited (status $rc) while the test waited for $1"
+  done
+}
+
+# stop_job PID [WHAT]: ends a background job of this script, which must still be running (a
+# peer that died early fails the test here, naming WHAT), and reaps it. So a peer never gets a
+# fixed lifetime (--duration 600): the script ends it once it is done with it.
+stop_job() {
+  unwatch "$1"
+  kill "$1" 2>/dev/null || fail "${2:-job $1} had already exited before the test was done with it"
+  wait "$1" 2>/dev/null || true
+}
 
 # wait_exit PID SECONDS WHAT: waits at most SECONDS for the background job PID to end (else the
 # test fails naming WHAT) and returns its exit status.
 wait_exit() {
+  unwatch "$1"
   wait_until "$2" "$3 to exit" not running "$1"
   local rc=0
   wait "$1" || rc=$?
   return $rc
 }
-not() { ! "$@"; }
 
 # wait_until SECONDS WHAT CMD...: runs CMD every 0.2 s until it succeeds; if SECONDS pass first,
 # the test fails naming WHAT, with what the last try of CMD printed (stdout and stderr). Every
@@ -66,6 +86,7 @@ wait_until() {
   local deadline=$((SECONDS + seconds)) out
   out=$(mktemp "$work/wait.XXXXXX")
   until "$@" >"$out" 2>&1; do
+    check_watched "$what"
     if ((SECONDS >= deadline)); then
       echo "--- the last check ($*) said:" >&2
       tail -40 "$out" >&2
@@ -136,8 +157,10 @@ write_matched() {
   go=$(mktemp -u "$work/go.XXXXXX")
   "$@" --wait-file "$go" &
   local pid=$!
+  watch "$pid" "the writer $1 (on $topic)"
   wait_until 120 "the reader of $topic to match a new writer (reported in $file)" \
     matched_above "$file" "$topic" "$before"
+  unwatch "$pid"
   touch "$go"
   local rc=0
   wait "$pid" || rc=$?

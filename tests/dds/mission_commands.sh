@@ -35,13 +35,16 @@ command() {
 "$ANGUILLA" run --sim --config "$work/robot.yaml" --no-cache --quiet "$work/m.lua" \
   --log "$work/run1.jsonl" >"$work/out.txt" 2>"$work/err.txt" &
 run=$!
+watch "$run" "anguilla run (the first)"
 fail_context() { tail -20 "$work/err.txt"; }
 wait_status 1
 command "$work/run1.jsonl" 1
 wait_status 2
-# An observation window, no synchronisation: nothing may change the state while it lasts (a
-# pause that did not hold would show RUNNING again within the 2 s on any host).
-sleep 2
+# Stays paused: still PAUSED once 2 s of the robot's own time (its log's state lines, real
+# time) went by after it was seen paused; nothing may change it meanwhile, however slow the host.
+t_paused=$("$PY" -c "import json; print(max([e['t'] for e in map(json.loads, open('$work/run1.jsonl')) if e['event']=='state'] or [0]))")
+wait_until 60 "2 s of the paused run in its log" log_shows "$work/run1.jsonl" \
+  "any(e['event']=='state' and e['t'] >= $t_paused + 2 for e in ev)"
 status_is 2 >/dev/null || fail "the mission did not stay paused"
 echo "ok: PAUSE: the mission status is PAUSED and stays so"
 command "$work/run1.jsonl" 2
@@ -54,6 +57,7 @@ echo "ok: RESUME: the mission went on and completed"
 "$ANGUILLA" run --sim --config "$work/robot.yaml" --no-cache --quiet "$work/m.lua" \
   --log "$work/run2.jsonl" >"$work/out2.txt" 2>"$work/err2.txt" &
 run=$!
+watch "$run" "anguilla run (the second)"
 fail_context() { tail -20 "$work/err2.txt"; }
 wait_status 1
 command "$work/run2.jsonl" 3

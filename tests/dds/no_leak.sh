@@ -56,14 +56,19 @@ stop_capture() {  # stop_capture NAME: sets ours / theirs to the RTPS packet cou
 }
 # remote_peer NAME: an eel and a cmd_vel publisher on the peer host, running until
 # stop_remote_peer, and announcing: their first packet is in the capture NAME before this
-# namespace's participants start.
+# namespace's participants start. Each is started as nsenter itself (not through on_peer, a
+# function: in the background that is a subshell, and killing it would leave the program
+# running), with --no-fork, so that the job's pid is the program's and stop_job or the exit
+# trap ends it.
 remote_peer() {
-  on_peer "$EEL_PEER" --dds-network --duration 600 --status '{"mission":"remote","state":2}' \
-    >/dev/null &
+  nsenter --target "$peer_ns_pid" --net --no-fork "$EEL_PEER" --dds-network --duration 600 \
+    --status '{"mission":"remote","state":2}' >/dev/null &
   remote_pids=($!)
-  on_peer "$ANGUILLA" publish rt/eel/cmd_vel '{"linear":{"x":0.2}}' --dds-network \
-    --count 100000 --rate 10 >/dev/null 2>&1 &
+  nsenter --target "$peer_ns_pid" --net --no-fork "$ANGUILLA" publish rt/eel/cmd_vel \
+    '{"linear":{"x":0.2}}' --dds-network --count 100000 --rate 10 >/dev/null 2>&1 &
   remote_pids+=($!)
+  watch "${remote_pids[0]}" "the peer host's dds_eel_peer"
+  watch "${remote_pids[1]}" "the peer host's cmd_vel publisher"
   wait_until 60 "an RTPS packet from the peer host (10.213.0.2) on v0" packets_from "$1" 10.213.0.2
 }
 stop_remote_peer() {
@@ -71,31 +76,36 @@ stop_remote_peer() {
   stop_job "${remote_pids[1]}" "the peer host's cmd_vel publisher"
 }
 # traffic NAME [--dds-network]: a busy bus (an eel, a cmd_vel publisher, an echo of
-# rt/eel/state), until echo received 50 samples; fails unless it did. The UDP sockets (ss) are
-# listed while all three run: once the eel's reader matched the publisher and echo received a
-# sample. With --dds-network (the control) it also waits, while they run, for their first
-# packet from 10.213.0.1 in the capture NAME, rather than trust that one came in time.
+# rt/eel/state, each running until stopped), until echo received 50 samples; fails unless it
+# did. The UDP sockets (ss) are listed while all three run: once the eel's reader matched the
+# publisher and echo received a sample. With --dds-network (the control) it also waits, while
+# they run, for their first packet from 10.213.0.1 in the capture NAME, rather than trust that
+# one came in time.
 traffic() {
   local name=$1
   shift
   "$EEL_PEER" "$@" --duration 600 --status '{"mission":"leak test","state":1}' \
     >"$work/traffic_peer.out" &
   local peer=$!
+  watch "$peer" "the local dds_eel_peer"
   "$ANGUILLA" publish rt/eel/cmd_vel '{"linear":{"x":0.1}}' "$@" --count 100000 --rate 10 \
     >/dev/null 2>&1 &
   local pub=$!
-  "$ANGUILLA" echo rt/eel/state --json "$@" --count 50 --timeout 60 >"$work/traffic.recv" &
+  watch "$pub" "the local cmd_vel publisher"
+  "$ANGUILLA" echo rt/eel/state --json "$@" >"$work/traffic.recv" 2>"$work/traffic_echo.err" &
   local echo_pid=$!
+  watch "$echo_pid" "echo rt/eel/state (its stderr: $work/traffic_echo.err)"
   wait_until 60 "the eel to match the local cmd_vel publisher" \
     matched_above "$work/traffic_peer.out" rt/eel/cmd_vel 0
   wait_until 60 "echo's first rt/eel/state sample" grep -q . "$work/traffic.recv"
   ss -uanH >"$work/sockets.txt"
-  wait "$echo_pid" ||
-    fail "echo received too little ($(wc -l <"$work/traffic.recv") samples): the bus was not busy"
+  wait_until 60 "echo to receive 50 rt/eel/state samples (the bus busy)" \
+    eval '(($(wc -l <"$work/traffic.recv") >= 50))'
   if [[ ${1:-} == --dds-network ]]; then
     wait_until 60 "an RTPS packet from 10.213.0.1 on v0 with --dds-network" \
       packets_from "$name" 10.213.0.1
   fi
+  stop_job "$echo_pid" "echo rt/eel/state"
   stop_job "$pub" "the local cmd_vel publisher"
   stop_job "$peer" "the local dds_eel_peer"
 }

@@ -12,6 +12,7 @@ log="$work/teleop.jsonl"
 "$ANGUILLA" teleop --sim --fast --headless --no-cache --fault fault:2@5 --log "$log" \
   >"$work/out.txt" 2>"$work/err.txt" &
 eel=$!
+watch "$eel" "anguilla teleop"
 show() {
   echo "--- stderr:" >&2; tail -30 "$work/err.txt" >&2
   echo "--- safety, faults, step ends and bus events in the log:" >&2
@@ -43,6 +44,7 @@ wait_until 120 "rt/eel/safety to say STOPPED after the injected fault" safety_is
 echo "ok: STOPPED after the injected fault"
 # Nobody asks: still stopped 3 s of the robot's time later (an observation: nothing may
 # change it, however long the wait takes).
+wait_log 60 "any(e['event']=='safety' and e['state']=='STOPPED' for e in ev)"
 t_stop=$(log_value "min(e['t'] for e in ev if e['event']=='safety' and e['state']=='STOPPED')")
 wait_log 60 "any(e['event']=='state' and e['t'] >= $t_stop + 3 for e in ev)"
 read -r state recoveries stops <<<"$(safety)"
@@ -61,6 +63,8 @@ echo "ok: $out"
 
 # It swims again: a Twist stream (written once teleop's reader matched it) moves the simulated
 # truth; the log is complete once the deadman stopped the eel after the stream's last sample.
+back_ok="[e['state'] for e in ev if e['event']=='safety'][-1] == 'OK' and any(e['event']=='safety' and e['state']=='STOPPED' for e in ev)"
+wait_log 60 "$back_ok"
 t_rec=$(log_value "max(e['t'] for e in ev if e['event']=='safety' and e['state']=='OK')")
 publish_matched "$log" rt/eel/cmd_vel '{"linear":{"x":0.15}}' --count 120 --rate 10 >/dev/null ||
   fail "publish cmd_vel"

@@ -9,6 +9,7 @@ source "$(dirname "$0")/lib.sh"
 
 "$EEL_PEER" --duration 600 >"$work/peer.out" 2>"$work/peer.err" &
 peer=$!
+watch "$peer" "dds_eel_peer"
 # Each publish writes once the peer's reader has matched it (lib.sh publish_matched).
 pub() { publish_matched "$work/peer.out" "$@" --rate 50 >/dev/null; }
 
@@ -27,6 +28,7 @@ pub rt/eel/mission/command "{\"command\":3,\"reason\":\"$(printf 'x%.0s' $(seq 3
 write_matched "$work/peer.out" rt/eel/mission/command "$MALFORMED" --count 4 --wait-readers 1
 pub rt/eel/pose_fix '{"header":{"frame_id":"world"},"pose":{"position":{"x":"nan"},"orientation":{"w":1}}}' --stamp-now --count 20
 pub rt/eel/pose_fix '{"header":{"frame_id":"world"},"pose":{"position":{"x":1.5,"y":-2},"orientation":{"z":0.7071067811865476,"w":0.7071067811865476}}}' --stamp-now --count 20
+unwatch "$peer"
 kill -TERM "$peer" 2>/dev/null || true
 wait "$peer" 2>/dev/null || true
 grep -q '"counts"' "$work/peer.out" || fail "peer printed no counts: $(cat "$work/peer.err")"

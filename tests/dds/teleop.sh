@@ -11,6 +11,7 @@ log="$work/teleop.jsonl"
 
 "$ANGUILLA" teleop --sim --fast --headless --no-cache --log "$log" >"$work/out.txt" 2>"$work/err.txt" &
 eel=$!
+watch "$eel" "anguilla teleop"
 show() {
   echo "--- stderr:" >&2; tail -30 "$work/err.txt" >&2
   echo "--- faults, step ends and bus events in the log:" >&2
@@ -36,9 +37,11 @@ write_matched "$log" rt/eel/cmd_vel "$STALE_TWIST" --age 2 --count 4 --wait-read
 "$ANGUILLA" publish eel/cmd_vel '{"angular":{"z":0.05}}' --count 100000 --rate 10 --wait-readers 1 \
   --settle 0 --timeout 120 >/dev/null 2>"$work/turner.err" &
 turner=$!
+watch "$turner" "the turning publisher (its stderr: $work/turner.err)"
 turns="[e['t'] for e in ev if e['event']=='command' and e['command']=='cmd_vel' and e['requested'][2]==0.05]"
 # Mid-stream: 20 of its samples taken (2 s of the stream), then killed at once.
 wait_log 120 "len($turns) >= 20"
+unwatch "$turner"
 kill -KILL "$turner" 2>/dev/null || fail "the turning publisher ended by itself: $(cat "$work/turner.err")"
 wait "$turner" 2>/dev/null || true
 deadman_t="[e['t'] for e in ev if e['event']=='command' and e['command']=='deadman' and e['t'] > max($turns)]"

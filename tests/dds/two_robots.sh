@@ -15,9 +15,11 @@ source "$(dirname "$0")/lib.sh"
 # The peers run until stopped (stop_job), however long discovery takes here.
 "$EEL_PEER" --name eel --x 1.5 --duration 600 >"$work/eel.out" &
 eel=$!
+watch "$eel" "dds_eel_peer --name eel"
 "$EEL_PEER" --name eel2 --x -2.5 --odom-frame eel2/odom --base-frame eel2/base_link \
   --duration 600 >"$work/eel2.out" &
 eel2=$!
+watch "$eel2" "dds_eel_peer --name eel2"
 
 # only_x FILE X: every JSON line of FILE (at least one) has x == X (pose: pose.position.x).
 only_x() {

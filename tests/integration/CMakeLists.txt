@@ -58,3 +58,8 @@ anguilla_add_test(cycle_allocation_test
   SOURCES cycle_allocation_test.cpp
   DEPS anguilla_app
   LABELS integration)
+# Every command on a locked-down computer (no /dev/shm, read-only /dev/shm or root, HOME unset,
+# a non-root user without a terminal), each in namespaces of its own; root only (else skipped).
+anguilla_add_test(locked_down_test
+  SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/locked_down_test.sh ARGS $<TARGET_FILE:anguilla> ${CMAKE_SOURCE_DIR}
+  LABELS integration TIMEOUT 900)

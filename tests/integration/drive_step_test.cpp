@@ -276,7 +276,7 @@ TEST(DriveQuery, TargetIsTheDisplacementInTheStartsBodyFrame) {
 }
 
 TEST(WaveDisplacement, MatchesTheReadmesWaves) {
-  // README "The basis solver": forward ~1.9 m, parallel 0.84 m, turn 0.57 rad per period.
+  // docs/teleop.md "cmd_vel": forward ~1.9 m, parallel 0.84 m, turn 0.57 rad per period.
   const auto r = control::wave_displacement_per_period(model::EelParameters{},
                                                        gait::FourierBasis(5, 2 * M_PI), {});
   EXPECT_NEAR(r.sideways, 0.84, 0.02);

@@ -1,6 +1,6 @@
 // The runtime core end to end (executor, gait service, estimator, CiA 402 master and simulated
 // drives in-process, stepped): `anguilla run --sim --fast` without the DDS bus, read back
-// through its run log. Tolerances and bounds are the README's ("Runtime core"), where they are
+// through its run log. Tolerances and bounds are docs/design.md's ("Runtime core"), where they are
 // derived from the measured model error.
 #include <unistd.h>
 
@@ -25,7 +25,7 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// Step tolerances of ExecutorOptions (README: the per-period model error of the linear-drag
+// Step tolerances of ExecutorOptions (docs/design.md: the per-period model error of the linear-drag
 // plan against the quadratic-drag plant is 0.1-0.3 m; the feedforward takes most of it out).
 constexpr double kPositionTolerance = 0.5;
 constexpr double kHeadingTolerance = 0.15;

@@ -1,7 +1,7 @@
 -- Disturbances on the simulated eel (sim.disturb): a push and a water current move the body
 -- (the truth shows it), and the closed loop still brings every step to its target: the
 -- estimator sees the drift through the tracker's pose fixes and each period is re-planned
--- from the estimate. Bounds: a step within 0.5 m of its target (README "Runtime core").
+-- from the estimate. Bounds: a step within 0.5 m of its target (docs/design.md "Step tolerance").
 local function dist(a, b) return math.sqrt((a.x - b.x)^2 + (a.y - b.y)^2) end
 
 test("a push moves the resting eel and it glides to rest", function()

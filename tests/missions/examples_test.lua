@@ -1,6 +1,6 @@
 -- The example missions' patterns swum on the simulated eel (anguilla test, each test on a fresh
 -- simulated driver), checked against the simulated truth. Bounds: every step ends within
--- 0.5 m / 0.15 rad of its own target (README "Runtime core"), and a closed figure's error is
+-- 0.5 m / 0.15 rad of its own target (docs/design.md), and a closed figure's error is
 -- the sum of its steps' misses, not all in the same direction: 0.6 m for a square's 8 steps.
 local geometry = require("geometry")
 

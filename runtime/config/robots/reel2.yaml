@@ -115,7 +115,7 @@ tracker:
   heading_std_rad: 0.02   # noise on the heading [rad], [0, pi]
   latency_s: 0.1          # a fix taken at t arrives at t + latency [s], [0, 10]
 
-# The safety supervisor: OK / DEGRADED / STOPPED (README "Safety supervisor").
+# The safety supervisor: OK / DEGRADED / STOPPED (docs/safety.md).
 supervisor:
   fallback_streak: 3        # solver fallbacks in a row that make the state DEGRADED, 0..1000; 0 = never
   fix_timeout_s: 2.0        # no pose fix for longer: DEGRADED [s], [0, 3600]; 0 = never. The watch

@@ -168,7 +168,7 @@ TEST(Topics, QosMatchesRos2Profiles) {
     EXPECT_EQ(kind, dds::KEEP_LAST_HISTORY_QOS);
     EXPECT_EQ(depth, 100);
   }
-  // What the tools print (and the README's topic table says) for each kind.
+  // What the tools print (and docs/dds.md's topic table says) for each kind.
   EXPECT_EQ(to_string(QosKind::kSensorData), "best effort, volatile, keep last 5");
   EXPECT_EQ(to_string(QosKind::kCommand), "reliable, volatile, keep last 10");
   EXPECT_EQ(to_string(QosKind::kStatus), "reliable, transient local, keep last 1");

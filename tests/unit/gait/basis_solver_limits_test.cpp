@@ -95,8 +95,8 @@ struct LimitCase {
   int binding;  ///< 0 angle, 1 velocity, 2 acceleration
   /// The forward wave's lag of the warm start. The acceleration-limited forward step still
   /// ends 0.004 outside its limits from pi/3 (the SQP finish's active set does not converge
-  /// there and the penalty stages trade the limit against the terminal error: README "What is
-  /// left"), so it starts from the earlier pi/2.
+  /// there and the penalty stages trade the limit against the terminal error: docs/design.md
+  /// "The basis solver"), so it starts from the earlier pi/2.
   double phase_lag = kForwardPhaseLag;
 };
 

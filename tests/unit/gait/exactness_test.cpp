@@ -134,7 +134,7 @@ TEST(Exactness, PlainPaperMethodIsFarFromExact) {
   EXPECT_GT(BasisSolver::state_error(exact_end(g, problem.z0), wave_exact).norm(), 1e-5);
 }
 
-// Error per cost, the measurement that picked rk8 (README "Exact to the dynamics"): on the
+// Error per cost, the measurement that picked rk8 (docs/design.md "Exact to the dynamics"): on the
 // forward wave rk8 at 64 steps (768 evaluations) is >100x closer to the exact end state than
 // rk4 at 256 (1024) and than rk6 at 128 (896); rk4 at 128 steps (the earlier default) is 1e-5 off.
 TEST(Exactness, Rk8BeatsRk4AndRk6PerEvaluation) {

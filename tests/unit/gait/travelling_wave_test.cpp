@@ -29,7 +29,7 @@ TEST(TravellingWave, CostIsFourPiASquared) {
 }
 
 // The forward wave is psi_k(t) = a sin(t - (k-1) beta) in relative angles along the chain,
-// beta = pi/3 by default (the paper's, README), pi/2 (the earlier wave) on request.
+// beta = pi/3 by default (the paper's, docs/design.md), pi/2 (the earlier wave) on request.
 TEST(TravellingWave, ForwardWaveIsTheSpecifiedRelativeAngleWave) {
   for (double beta : {kPi / 3, kPi / 2}) {
     const auto wave = beta == kPi / 3
