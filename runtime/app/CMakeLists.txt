@@ -2,7 +2,7 @@ anguilla_add_library(app
   SOURCES cli_common.cpp gait_command.cpp gait_study_command.cpp sim_command.cpp
           bus_cli.cpp echo_command.cpp topics_command.cpp publish_command.cpp
           recover_command.cpp
-          run_command.cpp run_session.cpp run_log.cpp step_syntax.cpp python_script.cpp
+          run_command.cpp run_session.cpp safety_state_file.cpp run_log.cpp step_syntax.cpp python_script.cpp
           mission_commands.cpp test_command.cpp teleop_command.cpp
   # What the sources include, each named (not reached through another target).
   DEPS anguilla_gait anguilla_model anguilla_sim anguilla_can anguilla_clock anguilla_bus

@@ -1,4 +1,5 @@
 #include "runtime/app/run_session.h"
+#include "runtime/app/safety_state_file.h"
 
 #include <chrono>
 #include <cmath>
@@ -55,6 +56,10 @@ void add_session_options(CLI::App* cmd, RunSessionOptions& o) {
                 "The robot's drives on the CAN interface its robot file names (can.interface): "
                 "never the simulator (the service's choice)");
   add_config_option(cmd, &o.config_path);
+  cmd->add_option("--state-dir", o.state_dir,
+                  "Keep the safety state here, so that a safe stop survives a crash or a restart "
+                  "(default: $STATE_DIRECTORY, the service's; else not kept)")
+      ->check(not_empty());
   // Checked with or without DDS: a name the bus would refuse is refused with --no-dds too.
   cmd->add_option("--name", o.name, "Robot name: the DDS topic namespace rt/<name>/...")
       ->check(robot_name_check());
@@ -92,6 +97,7 @@ struct RunSession::Impl {
   eprosima::fastdds::dds::DataWriter* fix_writer = nullptr;
   std::unique_ptr<RunLog> log;
   std::unique_ptr<PrivateTempDir> plot_tmp;
+  std::unique_ptr<SafetyStateFile> kept;  ///< the safety state on disk (--state-dir)
   std::unique_ptr<control::Executor> executor;
   std::int64_t t0_ns = 0;  ///< bus time of run time 0
   double last_state_log = -1e9;
@@ -439,7 +445,12 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
     spdlog::error("fault at t = {:.3f} s: {}; every drive quick-stopped", t, reason);
     s.log_event({{"t", t}, {"event", "fault"}, {"reason", reason}});
   };
+  if (const std::string dir = safety_state_directory(options.state_dir); !dir.empty()) {
+    s.kept = std::make_unique<SafetyStateFile>(dir, c.name);
+    xo.start_stopped = s.kept->kept_stop();
+  }
   ob.on_safety = [&s](double t, const control::SafetyStatus& st) {
+    if (s.kept) s.kept->put(st);
     std::string reasons;
     json list = json::array();
     for (const std::string& r : st.reasons) {

@@ -36,6 +36,7 @@ struct RunSessionOptions {
   bool fast = false;          ///< --fast: stepped simulation, as fast as the CPU allows
   std::string can_interface;  ///< --can IFACE
   bool robot = false;         ///< --robot: --can with the robot file's can.interface
+  std::string state_dir;      ///< --state-dir (safety_state_file.h; "" = $STATE_DIRECTORY)
   std::string config_path;    ///< --config FILE ("" = REEL II's built-in file)
   std::string name;           ///< --name (overrides the config's)
   bool open_loop = false;

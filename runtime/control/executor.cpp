@@ -71,8 +71,16 @@ Executor::Executor(Joints& joints, estimate::StateEstimator& estimator, gait::Ga
 Executor::~Executor() { stop_realtime(); }
 
 void Executor::bring_up() {
+  const bool stay_stopped = !options_.start_stopped.empty();
   master_.start();
-  master_.enable();
+  if (!stay_stopped) master_.enable();
+  // Kept stopped: the drives stay disabled, and bring-up ends once each reported its position.
+  auto up = [&] {
+    if (!stay_stopped) return master_.all_operation_enabled();
+    for (std::size_t j = 0; j < master_.joint_count(); ++j)
+      if (!master_.joint(j).has_position) return false;
+    return true;
+  };
   const Clock& clock = joints_.clock();
   const Nanoseconds period = master_.config().control_period;
   const Nanoseconds deadline =
@@ -80,10 +88,11 @@ void Executor::bring_up() {
                         std::chrono::duration<double>(options_.bring_up_timeout));
   Nanoseconds next = clock.now();
   std::string events;
-  while (!master_.all_operation_enabled()) {
+  while (!up()) {
     if (clock.now() > deadline)
       throw std::runtime_error(
-          fmt::format("the drives did not reach operation enabled within {:g} s{}",
+          fmt::format("the drives did not reach {} within {:g} s{}",
+                      stay_stopped ? "their first position report" : "operation enabled",
                       options_.bring_up_timeout, events.empty() ? "" : ": " + events));
     if (!joints_.stepped()) {
       SteadyClock::sleep_until(next);
@@ -118,6 +127,7 @@ void Executor::bring_up() {
   supervisor_.start(0.0);
   fixes_seen_ = estimator_.counts().fixes_applied;
   report_safety();
+  if (stay_stopped) fault(options_.start_stopped);
   std::lock_guard lock(mutex_);
   latest_.t = 0.0;
   latest_.z_estimate = options_.units.state_to_si(z0);

@@ -95,6 +95,10 @@ struct ExecutorOptions {
   int max_missed_syncs = 10;
   /// Safety supervisor thresholds (supervisor.h; the robot file's `supervisor` section).
   SupervisorOptions supervisor;
+  /// A safe stop kept from before this process (the service's StateDirectory: a crash, a
+  /// restart, a reboot): bring_up() does not enable the drives (it waits only for their
+  /// feedback) and the supervisor starts STOPPED with this reason, until recover(). "" = none.
+  std::string start_stopped;
   /// SCHED_FIFO priority of the real-time control thread (realtime_priority.h).
   int realtime_priority = 80;
   bool open_loop = false;
@@ -201,7 +205,9 @@ class Executor {
 
   /// Starts the drives and cycles until every drive is operation enabled; then the estimate
   /// starts at rest at the world origin with the measured shape. Throws std::runtime_error
-  /// (with the master's events) if that takes longer than bring_up_timeout.
+  /// (with the master's events) if that takes longer than bring_up_timeout. With
+  /// ExecutorOptions::start_stopped, the drives are left disabled (every one has reported its
+  /// position) and the executor starts STOPPED.
   void bring_up();
   /// Real time: starts the control thread (cycles at the master's control period).
   void run_realtime();

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -339,6 +340,86 @@ TEST_F(Safety, FallbacksInARowDegrade) {
   ASSERT_TRUE(r);
   EXPECT_GE(r->periods, 3);
   EXPECT_TRUE(degraded);
+}
+
+// A safe stop survives the process (the service's StateDirectory, --state-dir): the next
+// session comes up STOPPED with the kept reason and its drives disabled, takes no step, and
+// only an explicit recovery enables them; after it, the kept state is OK and a third session
+// starts OK. The kept file is written by the state change itself (not at exit): what a crash
+// leaves is what this test reads.
+TEST_F(Safety, ASafeStopSurvivesARestartUntilRecovered) {
+  const std::string state_dir = (dir_ / "state").string();
+  const std::string kept_file = state_dir + "/eel.safety.json";
+  auto kept = [&] {
+    std::ifstream in(kept_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  // Until the kept file shows `state` (bounded: it is written by a thread of its own).
+  auto wait_kept = [&](const std::string& state) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (kept().find("\"state\": \"" + state + "\"") == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return kept().find("\"state\": \"" + state + "\"") != std::string::npos;
+  };
+  app::RunSessionOptions o = options("first.jsonl");
+  o.state_dir = state_dir;
+  {
+    app::RunSession session(o);
+    control::Executor& x = session.executor();
+    ASSERT_TRUE(wait_kept("OK")) << kept();
+    x.joints().with_simulator(
+        [](sim::SimulatedJointDriver& sim) { sim::apply_fault(sim, 1, "fault"); });
+    ASSERT_TRUE(run_until(x, 2.0, [&] {
+      return x.status().safety.state == SafetyState::kStopped;
+    }));
+    ASSERT_TRUE(wait_kept("STOPPED")) << kept();
+    EXPECT_NE(kept().find("EMCY 0x2310"), std::string::npos) << kept();
+  }
+  app::RunSessionOptions again = options("second.jsonl");
+  again.state_dir = state_dir;
+  {
+    app::RunSession session(again);
+    control::Executor& x = session.executor();
+    const control::SafetyStatus st = x.status().safety;
+    EXPECT_EQ(st.state, SafetyState::kStopped);
+    EXPECT_NE(joined(st).find("kept from before the restart"), std::string::npos) << joined(st);
+    EXPECT_NE(joined(st).find("EMCY 0x2310"), std::string::npos) << joined(st);
+    x.wait_for(1.0);
+    x.joints().with_simulator([&](sim::SimulatedJointDriver& sim) {
+      for (std::size_t k = 0; k < sim.joint_count(); ++k)
+        EXPECT_NE(sim.drive(k).power_state(), can::cia402::PowerState::kOperationEnabled)
+            << "joint " << k + 1 << " enabled before any recovery";
+    });
+    EXPECT_THROW(x.start_step(app::parse_step("forward:1.0")), std::runtime_error);
+    x.recover("test");
+    ASSERT_TRUE(run_until(x, 10.0, [&] {
+      return x.status().safety.state == SafetyState::kOk;
+    })) << joined(x.status().safety);
+    x.joints().with_simulator([&](sim::SimulatedJointDriver& sim) {
+      for (std::size_t k = 0; k < sim.joint_count(); ++k)
+        EXPECT_EQ(sim.drive(k).power_state(), can::cia402::PowerState::kOperationEnabled)
+            << "joint " << k + 1;
+    });
+    ASSERT_TRUE(wait_kept("OK")) << kept();
+  }
+  {
+    app::RunSessionOptions third = options("third.jsonl");
+    third.state_dir = state_dir;
+    app::RunSession session(third);
+    EXPECT_EQ(session.executor().status().safety.state, SafetyState::kOk);
+  }
+  // A kept file that is not a state reads as STOPPED (the safe reading), saying why.
+  std::ofstream(kept_file) << "{not json";
+  app::RunSessionOptions torn = options("fourth.jsonl");
+  torn.state_dir = state_dir;
+  app::RunSession session(torn);
+  const control::SafetyStatus st = session.executor().status().safety;
+  EXPECT_EQ(st.state, SafetyState::kStopped);
+  EXPECT_NE(joined(st).find("cannot be read"), std::string::npos) << joined(st);
+  EXPECT_NE(joined(st).find(kept_file), std::string::npos) << joined(st);
 }
 
 }  // namespace

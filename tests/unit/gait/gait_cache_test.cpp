@@ -335,16 +335,21 @@ TEST(GaitCache, CorruptAndForeignFilesAreSkippedAndCounted) {
   EXPECT_EQ(cache.find(q)->file.gait.alpha, entry(q, 1).file.gait.alpha);
 }
 
-TEST(GaitCache, FolderErrorsNameThePathOrAreCounted) {
+TEST(GaitCache, FolderErrorsAreCountedAndTheCacheGoesOnInMemory) {
   TempDir dir("errors");
   fs::create_directories(dir.path());
   std::ofstream(dir.path() / "plain_file") << "x";
   const std::string bad = (dir.path() / "plain_file" / "cache").string();
-  try {
+  {
+    // A folder that cannot be made costs the cache its disk, not the run: memory only,
+    // counted (and warned about, naming the folder).
     GaitCache cache(on_disk(bad), "ctx");
-    ADD_FAILURE() << "a folder under a file was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    EXPECT_EQ(cache.disk_errors(), 1u);
+    const CanonicalQuery q = query(state(0, 0, 0, 0, 0, 0), state(-1, 0, 0, 0, 0, 0));
+    cache.store(entry(q, 1));
+    EXPECT_TRUE(cache.find(q));
+    EXPECT_EQ(cache.disk_errors(), 1u) << "memory only: no write was tried";
+    EXPECT_FALSE(fs::exists(bad));
   }
   // The folder disappears under a running cache: stores count errors, memory still works.
   const std::string gone = (dir.path() / "gone").string();
