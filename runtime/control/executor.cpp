@@ -126,8 +126,12 @@ void Executor::bring_up() {
                  : nullptr;
   supervisor_.start(0.0);
   fixes_seen_ = estimator_.counts().fixes_applied;
-  report_safety();
-  if (stay_stopped) fault(options_.start_stopped);
+  // Kept stopped: STOPPED is the first state reported (never an OK before it, which the kept
+  // file would take for the truth if the process died right then).
+  if (stay_stopped)
+    fault(options_.start_stopped);
+  else
+    report_safety();
   std::lock_guard lock(mutex_);
   latest_.t = 0.0;
   latest_.z_estimate = options_.units.state_to_si(z0);

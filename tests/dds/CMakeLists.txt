@@ -14,7 +14,8 @@ set(dds_test_env
   MALFORMED=$<TARGET_FILE:dds_malformed_writer>
   STALE_TWIST=$<TARGET_FILE:dds_stale_twist_writer>)
 
-foreach(test roundtrip late_joiner rejection no_leak cli two_robots teleop recover mission_commands)
+foreach(test roundtrip late_joiner rejection no_leak cli two_robots teleop recover mission_commands
+             safety_kept)
   # Each test has its own namespace and /dev/shm, so the tests may run in parallel. The scripts
   # wait on events, each wait bounded (60-120 s, lib.sh wait_until) and failing with what it
   # waited for; the timeout is above their sum, a last resort that names nothing.

@@ -405,6 +405,11 @@ TEST_F(Safety, ASafeStopSurvivesARestartUntilRecovered) {
     });
     ASSERT_TRUE(wait_kept("OK")) << kept();
   }
+  // STOPPED is the first state the restarted session reported: never an OK before it (which
+  // the kept file would have taken for the truth, had the process died right then).
+  const auto story = of(read_log(again.log_path), "safety");
+  ASSERT_FALSE(story.empty());
+  EXPECT_EQ(story.front()["state"], "STOPPED") << json(story).dump();
   {
     app::RunSessionOptions third = options("third.jsonl");
     third.state_dir = state_dir;
