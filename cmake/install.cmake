@@ -120,9 +120,11 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME anguilla)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
-# What the command runs rather than links: Debian's python3 with matplotlib and numpy for
-# --plot; adduser-free: the system user comes from sysusers.d (systemd).
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy, systemd")
+# What the command runs rather than links: systemd (the system user from sysusers.d, the unit);
+# Debian's python3 with matplotlib and numpy for --plot.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "systemd")
+# Only --plot runs them: recommended, so a robot's computer may go without the plotting stack.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "python3, python3-matplotlib, python3-numpy")
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
     "runtime that swims the robotic eel REEL II
 Anguilla computes near-optimal gaits with the Basis Algorithm (Ceres), plays

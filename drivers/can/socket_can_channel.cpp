@@ -41,8 +41,9 @@ SocketCanChannel::SocketCanChannel(const std::string& interface_name) : interfac
   fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0)
     throw std::runtime_error(fmt::format(
-        "SocketCAN: socket(PF_CAN, CAN_RAW) failed: {} (is CAN supported by this kernel?)",
-        std::strerror(errno)));
+        "SocketCAN: socket(PF_CAN, CAN_RAW) for '{}' failed: {} (is CAN supported by this "
+        "kernel?)",
+        interface_name, std::strerror(errno)));
   const unsigned index = if_nametoindex(interface_name.c_str());
   if (index == 0) {
     const int err = errno;

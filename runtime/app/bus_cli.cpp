@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <mutex>
 #include <thread>
 
 #include <fmt/format.h>
@@ -21,12 +26,24 @@ extern "C" void on_signal(int) { g_interrupted = true; }
 }  // namespace
 
 void catch_interrupts() {
-  static const bool installed = [] {
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    return true;
-  }();
-  (void)installed;
+  // SIGINT and SIGTERM blocked in this thread, so in every thread made after it (Fast DDS's:
+  // one interrupted inside a blocking call at start-up, where a handler would run, was seen to
+  // hang the process under load), and taken by a thread of their own with sigwait.
+  // Once per process: a forked child (a test's death test) has the mask but not the thread.
+  static std::mutex mutex;
+  static pid_t installed_for = 0;
+  std::lock_guard lock(mutex);
+  if (installed_for == ::getpid()) return;
+  installed_for = ::getpid();
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int signal = 0;
+    while (sigwait(&set, &signal) == 0) on_signal(signal);
+  }).detach();
 }
 
 void add_participant_options(CLI::App* command, bus::ParticipantOptions& options) {

@@ -41,9 +41,10 @@ CLI::Option* add_robot_name_option(CLI::App* command, bus::ParticipantOptions& o
 bus::ResolvedTopic resolve_topic_argument(const std::string& argument,
                                           bus::ParticipantOptions& options, bool name_given);
 
-/// Installs the SIGINT/SIGTERM handlers the waits below act on (once per process; the waits
-/// install them too). The bus tools call it first thing, so a Ctrl-C that comes while the
-/// participant is still being made ends the command with its message, not by the signal.
+/// Takes SIGINT/SIGTERM over for the waits below (once per process; the waits do it too):
+/// blocked in the calling thread and every thread made after it, taken by a thread of its own
+/// (sigwait). The bus tools call it first thing, so a Ctrl-C that comes while the participant
+/// is still being made ends the command with its message, not by the signal.
 void catch_interrupts();
 
 /// Thrown by wait_for, wait_out and sleep_until when SIGINT or SIGTERM (Ctrl-C) arrives, with

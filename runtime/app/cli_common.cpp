@@ -345,16 +345,36 @@ namespace {
 
 namespace {
 // Whether a and b are one regular file (or would be: the same path, once made absolute).
+/// Where `path` leads: its links followed, also a link to a file not made yet (whose target
+/// weakly_canonical, which follows only existing paths, would not reach), ".." and "."
+/// resolved, absolute.
+std::filesystem::path resolved_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path p = fs::absolute(path);
+  for (int hops = 0; hops < 40; ++hops) {  // the kernel's own bound on a chain of links
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) break;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) break;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal() : c;
+}
+
 bool same_file(const std::string& a, const std::string& b) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status sa = fs::status(a, ec), sb = fs::status(b, ec);
+  std::error_code ea, eb;
+  const fs::file_status sa = fs::status(a, ea), sb = fs::status(b, eb);
   if (fs::exists(sa) && fs::exists(sb)) {
     if (!fs::is_regular_file(sa) || !fs::is_regular_file(sb)) return false;  // /dev/null twice
+    std::error_code ec;
     return fs::equivalent(a, b, ec) && !ec;
   }
-  const fs::path ca = fs::weakly_canonical(a, ec), cb = fs::weakly_canonical(b, ec);
-  return !ec && ca == cb;
+  // One or both not there yet: the same place by their resolved paths ("n.x", "./n.x",
+  // "a/../n.x" and a link to n.x are one file once written).
+  return resolved_path(a) == resolved_path(b);
 }
 }  // namespace
 

@@ -106,7 +106,11 @@ void run_publish(const PublishOptions& options) {
   // see): nothing is written before the file exists.
   if (!options.wait_file.empty()) {
     std::error_code ec;
-    if (!wait_for([&] { return std::filesystem::exists(options.wait_file, ec); },
+    // A file (of any kind but a folder) made there is the signal.
+    if (!wait_for([&] {
+          return std::filesystem::exists(options.wait_file, ec) &&
+                 !std::filesystem::is_directory(options.wait_file, ec);
+        },
                   std::chrono::duration<double>(options.timeout_s),
                   fmt::format("{}: interrupted while waiting for --wait-file {}", topic.name,
                               options.wait_file)))

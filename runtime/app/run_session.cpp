@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
 
@@ -164,6 +165,16 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
   if (options.seed) s.config.sim.seed = *options.seed;
   const config::RobotConfig& c = s.config;
   const model::Units& units = c.units;
+  // The kept safety state (safety_state_file.h): read, and its folder proven writable, before
+  // anything else is opened; no output may be it.
+  if (const std::string dir = safety_state_directory(options.state_dir); !dir.empty()) {
+    const std::string kept_path =
+        (std::filesystem::path(dir) / (c.name + ".safety.json")).string();
+    check_files_apart({}, {{"--log", options.log_path},
+                           {"--plot", options.plot_path},
+                           {"the kept safety state", kept_path}});
+    s.kept = std::make_unique<SafetyStateFile>(dir, c.name);
+  }
   for (const std::string& spec : options.faults) {
     // KIND:JOINT@SECONDS, strictly: a known kind, a joint 1..joints, a time in [0, 1e6] s.
     const FaultSpec parsed = parse_fault_spec(spec, "joint", 1, c.model.shape_dim(), 1e6);
@@ -445,10 +456,7 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
     spdlog::error("fault at t = {:.3f} s: {}; every drive quick-stopped", t, reason);
     s.log_event({{"t", t}, {"event", "fault"}, {"reason", reason}});
   };
-  if (const std::string dir = safety_state_directory(options.state_dir); !dir.empty()) {
-    s.kept = std::make_unique<SafetyStateFile>(dir, c.name);
-    xo.start_stopped = s.kept->kept_stop();
-  }
+  if (s.kept) xo.start_stopped = s.kept->kept_stop();
   ob.on_safety = [&s](double t, const control::SafetyStatus& st) {
     if (s.kept) s.kept->put(st);
     std::string reasons;

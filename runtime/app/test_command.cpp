@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -33,6 +35,7 @@
 #include "runtime/mission/test_report.h"
 #include "runtime/mission/test_runner.h"
 #include "runtime/mission/transcript.h"
+#include "runtime/model/printable_text.h"
 
 extern char** environ;
 
@@ -122,6 +125,13 @@ mission::BackendFactory backend_factory(const TestArgs& a) {
   };
 }
 
+json case_json(const mission::TestCaseResult& c);
+mission::TestCaseResult case_from_json(const json& j);
+
+mission::TestCaseResult as_reported(const mission::TestCaseResult& c) {
+  return case_from_json(json::parse(case_json(c).dump(-1, ' ', false, json::error_handler_t::replace)));
+}
+
 json case_json(const mission::TestCaseResult& c) {
   return {{"name", c.name},
           {"verdict", mission::to_string(c.verdict)},
@@ -147,14 +157,25 @@ mission::TestCaseResult case_from_json(const json& j) {
   return c;
 }
 
+/// One test's lines; names and messages printable (model/printable_text.h): a test named
+/// "x\nPASS other" prints as one line, never as a second verdict.
 void print_case(const std::string& file, const mission::TestCaseResult& c) {
   const bool ok = c.verdict == mission::TestVerdict::kPassed;
   std::printf("%-6s %s: %s (%.1f s)%s%s\n",
               ok ? "PASS" : (c.verdict == mission::TestVerdict::kFailed ? "FAIL" : "ERROR"),
-              file.c_str(), c.name.c_str(), c.seconds, c.message.empty() ? "" : "\n       ",
-              c.message.c_str());
+              model::printable(file).c_str(), model::printable(c.name).c_str(), c.seconds,
+              c.message.empty() ? "" : "\n       ", model::printable(c.message).c_str());
   std::fflush(stdout);
 }
+
+/// A result as the JSON a child of -j N hands over (invalid UTF-8 replaced), so that -j 1
+/// prints and reports exactly what -j N does.
+mission::TestCaseResult as_reported(const mission::TestCaseResult& c);
+
+// Interrupted (SIGINT, SIGTERM) while tests run: the tests' own processes are ended, what had
+// finished is printed and reported, the rest is named.
+std::atomic<int> g_test_signal{0};
+extern "C" void on_test_signal(int signal) { g_test_signal = signal; }
 
 std::string read_whole(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -330,12 +351,21 @@ int run_tests(const TestArgs& a) {
   };
 
   if (jobs == 1) {
+    // Each test printed (and flushed) as it ends: an interruption keeps what had finished.
     for (std::size_t f = 0; f < a.files.size(); ++f) {
-      results[f] = mission::run_test_file(options[f], factory, transcript.get());
-      for (const auto& c : results[f].cases) {
+      results[f].path = a.files[f];
+      const mission::TestListing listing =
+          mission::list_tests(options[f], factory, transcript.get());
+      auto take = [&](const mission::TestCaseResult& raw) {
+        const mission::TestCaseResult c = as_reported(raw);
         count(c);
         print_case(a.files[f], c);
-      }
+        results[f].cases.push_back(c);
+        results[f].seconds += c.seconds;
+      };
+      if (listing.error) take(*listing.error);
+      for (std::size_t i = 0; i < listing.names.size(); ++i)
+        take(mission::run_test_case(options[f], factory, listing, i, transcript.get()));
     }
   } else {
     // The tests of every file, listed here (in order, with the transcript's listing lines),
@@ -377,6 +407,45 @@ int run_tests(const TestArgs& a) {
     }
     std::size_t next_to_start = 0, next_to_print = 0;
     int running = 0;
+    // SIGINT / SIGTERM end the run, not this process at once: the tests' processes are ended
+    // (they would run on as orphans), what finished is printed and reported, the rest named.
+    struct sigaction action {};
+    action.sa_handler = on_test_signal;
+    sigemptyset(&action.sa_mask);  // no SA_RESTART: waitpid returns EINTR
+    struct sigaction old_int {}, old_term {};
+    sigaction(SIGINT, &action, &old_int);
+    sigaction(SIGTERM, &action, &old_term);
+    auto end_children = [&] {
+      for (Batch& b : batches)
+        if (b.pid > 0 && !b.done) ::kill(b.pid, SIGTERM);
+      for (Batch& b : batches) {
+        if (b.pid <= 0 || b.done) continue;
+        int status = 0;
+        while (::waitpid(b.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        collect(b, status, slots);
+        for (auto& [index, r] : b.results)
+          if (r.verdict == mission::TestVerdict::kError &&
+              r.message.starts_with("the test's process"))
+            r.message = fmt::format("not finished: the run was interrupted ({})",
+                                    strsignal(g_test_signal.load()));
+      }
+      running = 0;
+      for (Slot& slot : slots)  // never started: named, not run
+        if (slot.batch && !batches[*slot.batch].done) {
+          Batch& b = batches[*slot.batch];
+          for (std::size_t i : b.indices) {
+            mission::TestCaseResult r;
+            for (const Slot& t : slots)
+              if (t.file == b.file && t.index == i) r.name = t.name;
+            r.verdict = mission::TestVerdict::kError;
+            r.message = fmt::format("not run: the run was interrupted ({})",
+                                    strsignal(g_test_signal.load()));
+            b.results[i] = r;
+          }
+          b.done = true;
+        }
+    };
     auto print_ready = [&] {
       while (next_to_print < slots.size()) {
         Slot& s = slots[next_to_print];
@@ -402,6 +471,11 @@ int run_tests(const TestArgs& a) {
       }
     };
     while (next_to_print < slots.size()) {
+      if (g_test_signal.load() != 0) {
+        end_children();
+        print_ready();
+        break;
+      }
       while (running < jobs && next_to_start < batches.size()) {
         Batch& b = batches[next_to_start++];
         b.pid = spawn(child_args(a, b), b.out, b.err);
@@ -412,7 +486,7 @@ int run_tests(const TestArgs& a) {
       int status = 0;
       const pid_t pid = ::waitpid(-1, &status, 0);
       if (pid < 0) {
-        if (errno == EINTR) continue;
+        if (errno == EINTR) continue;  // a signal: the loop's top ends the run
         throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(errno)));
       }
       for (Batch& b : batches)
@@ -432,6 +506,11 @@ int run_tests(const TestArgs& a) {
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(fmt::format("--junit {}", e.what()));
     }
+  }
+  if (const int signal = g_test_signal.load(); signal != 0) {
+    std::fprintf(stderr, "anguilla test: interrupted (%s): the tests that had not ended are "
+                 "reported as not finished or not run\n", strsignal(signal));
+    return 128 + signal;
   }
   return failed == 0 && passed > 0 ? 0 : 1;
 }

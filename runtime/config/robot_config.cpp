@@ -266,7 +266,9 @@ CacheLocation cache_location(const std::string& cache_dir) {
     // systemd's CacheDirectory= may list several, separated by ':': the first is ours.
     if (std::string d = set("CACHE_DIRECTORY"); !d.empty())
       return {d.substr(0, d.find(':')) + "/gaits", ""};
-    if (std::string d = set("XDG_CACHE_HOME"); !d.empty()) return {d + "/anguilla/gaits", ""};
+    // The XDG spec: a relative XDG_CACHE_HOME is to be ignored.
+    if (std::string d = set("XDG_CACHE_HOME"); !d.empty() && d[0] == '/')
+      return {d + "/anguilla/gaits", ""};
   }
   if (cache_dir.empty() || cache_dir[0] != '~' || !set("HOME").empty())
     return {expand_home(cache_dir), ""};

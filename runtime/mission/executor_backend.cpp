@@ -69,7 +69,14 @@ std::uint64_t ExecutorBackend::start_motion(const MotionRequest& r) {
   }
   const std::uint64_t id = next_id_++;
   auto [it, inserted] = motions_.emplace(id, std::move(m));
-  start_next(it->second);
+  try {
+    start_next(it->second);
+  } catch (const std::runtime_error& e) {
+    // A stopped executor (a fault, a kept safe stop) takes no step: the motion fails with the
+    // reason, as any failed motion does, so on_fail = "return" gets its result (the
+    // invalid_argument of a malformed request, a logic_error, is still thrown: a refusal).
+    it->second.not_run = std::string("not run: ") + e.what();
+  }
   return id;
 }
 
@@ -93,9 +100,10 @@ std::optional<MotionResult> ExecutorBackend::wait_motion(std::uint64_t id, doubl
   auto it = motions_.find(id);
   if (it == motions_.end()) throw std::logic_error(fmt::format("wait_motion: no motion {}", id));
   Motion& m = it->second;
-  if (!m.step) {  // nothing to do (a go_to already there)
+  if (!m.step) {  // nothing to do (a go_to already there), or not run (stopped)
     MotionResult r;
-    r.ok = true;
+    r.ok = !m.not_run;
+    if (m.not_run) r.reason = *m.not_run;
     motions_.erase(it);
     return r;
   }
@@ -112,8 +120,13 @@ std::optional<MotionResult> ExecutorBackend::wait_motion(std::uint64_t id, doubl
     m.result.ok = false;
     m.result.reason = r->reason;
   } else if (!m.pending.empty()) {
-    start_next(m);
-    return std::nullopt;
+    try {
+      start_next(m);
+      return std::nullopt;
+    } catch (const std::runtime_error& e) {  // stopped between two legs of a go_to
+      m.result.ok = false;
+      m.result.reason = std::string("not run: ") + e.what();
+    }
   } else {
     m.result.ok = true;
   }

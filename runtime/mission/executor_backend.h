@@ -57,6 +57,7 @@ class ExecutorBackend final : public MissionBackend {
     std::optional<std::uint64_t> step;         ///< the running step
     MotionResult result;
     bool go_to_forward_planned = false;
+    std::optional<std::string> not_run;  ///< the executor was stopped: why (no step started)
   };
   void start_next(Motion& m);
 

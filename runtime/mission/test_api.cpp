@@ -242,8 +242,9 @@ bool inject_fault(lua_State* L) noexcept {
       error = fmt::format("sim.fault: joint={} is out of range: a whole number in [1, {}]",
                           format_number(joint), max_joint);
     }
-    if (error.empty() && at < 0) {
-      error = "sim.fault: at=" + format_number(at) + " must be >= 0 (mission time [s])";
+    if (error.empty() && (at < 0 || at > 1e6)) {
+      error = "sim.fault: at=" + format_number(at) +
+              " is out of range: mission time [s] in [0, 1e6] (as --fault's)";
     }
     if (!error.empty()) {
       c.error_text = where + ": " + error;

@@ -35,7 +35,11 @@ std::string try_replace_file(const std::string& path, std::string_view bytes) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (fs::exists(status) && !fs::is_regular_file(status)) {  // /dev/stdout, a pipe: directly
+  // Written in place, never renamed over: anything but a regular file (/dev/null, a pipe,
+  // /dev/full), and a symbolic link (/dev/stdout -> /proc/self/fd/1: a rename would replace
+  // the link itself with a file, in /dev; any other link would lose its target).
+  if (fs::is_symlink(fs::symlink_status(path, ec)) ||
+      (fs::exists(status) && !fs::is_regular_file(status))) {
     std::ofstream out(path, std::ios::binary);
     if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (out) out.flush();

@@ -4,7 +4,8 @@
 /// there. A regular file (or a new one) is written beside its target under a hidden temporary
 /// name and renamed over it (same folder, same file system: atomic), keeping the old file's
 /// permissions; a write that fails part way (a full disk) leaves the earlier file as it was and
-/// removes the temporary. Anything else (/dev/stdout, a pipe, /dev/full) is written directly.
+/// removes the temporary. Anything else (/dev/stdout, a pipe, /dev/full) and a symbolic link
+/// (whose target is the file meant: /dev/stdout is one) is written directly, in place.
 /// Used for every result written in one piece: gait files, JUnit reports, plots.
 ///
 ///   replace_file("gait.json", text);  // throws std::runtime_error "<path>: write failed: ..."

@@ -60,6 +60,14 @@ anguilla run /usr/share/anguilla/missions/square.lua --sim --fast >/tmp/run.out 
   fail "run square.lua: $(tail -5 /tmp/run.out)"
 [[ -z $(ls -A /tmp/empty) ]] || fail "run left files in the folder it ran in: $(ls -A /tmp/empty)"
 echo "ok: anguilla run /usr/share/anguilla/missions/square.lua --sim --fast (from an empty folder)"
+# require from anywhere: the installed lib/ for a mission without one, the mission's own first.
+mkdir -p /tmp/m1 /tmp/m2/lib
+printf 'local g = require("geometry")\nassert(g.wrap, "the installed geometry")\nlog.info("installed lib")\n' >/tmp/m1/m.lua
+printf 'return {mine = true}\n' >/tmp/m2/lib/geometry.lua
+printf 'local g = require("geometry")\nassert(g.mine, "the own lib/ first")\nlog.info("own lib")\n' >/tmp/m2/m.lua
+anguilla check /tmp/m1/m.lua >/tmp/m1.out 2>&1 || fail "require from the installed lib: $(tail -3 /tmp/m1.out)"
+anguilla check /tmp/m2/m.lua >/tmp/m2.out 2>&1 || fail "require from the mission's own lib: $(tail -3 /tmp/m2.out)"
+echo "ok: require: the installed lib/ for /tmp/m1/m.lua, the mission's own lib/ first for /tmp/m2/m.lua"
 cd /tmp
 man -w anguilla >/tmp/man.out 2>&1 || fail "man -w anguilla: $(cat /tmp/man.out)"
 grep -q "/usr/share/man/man1/anguilla.1.gz" /tmp/man.out || fail "man -w: $(cat /tmp/man.out)"

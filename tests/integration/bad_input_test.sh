@@ -426,12 +426,14 @@ bad "cannot load DDS XML profiles from $top/bad.xml" -- topics --wait 0 --dds-pr
 avoid='json.exception' bad "the sample (JSON argument) '{\"linear\":{\"x\":1e400}}' is not JSON: number overflow" -- \
   publish eel/cmd_vel '{"linear":{"x":1e400}}'
 # Ctrl-C ends a long wait between samples (publish) or for samples (echo), and says so.
-# The Ctrl-C comes once the command catches SIGINT (its SigCgt mask in /proc says so: the bus
-# tools install their handler first thing), not after a fixed time a loaded host may not give.
-catches_sigint() {  # catches_sigint PID: SIGINT (2, bit 1) is in the process's caught mask
-  local mask
-  mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null) || return 1
-  [[ -n "$mask" ]] && (( (16#$mask >> 1) & 1 ))
+# The Ctrl-C comes once the command has taken SIGINT over (its masks in /proc say so: the bus
+# tools block it for a signal thread of their own first thing), not after a fixed time a
+# loaded host may not give.
+catches_sigint() {  # catches_sigint PID: SIGINT (2, bit 1) is caught or blocked (sigwait)
+  local caught blocked
+  caught=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null) || return 1
+  blocked=$(awk '/^SigBlk:/ {print $2}' "/proc/$1/status" 2>/dev/null) || return 1
+  [[ -n "$caught" && -n "$blocked" ]] && (( ((16#$caught | 16#$blocked) >> 1) & 1 ))
 }
 interrupt_case() {  # interrupt_case TEXT ARGS...: SIGINT once caught ends it within 10 s, saying TEXT
   cases=$((cases + 1))
@@ -595,6 +597,48 @@ bad "--config: the value is empty" -- test "$top/none.lua" --config ''
 bad "--junit: the value is empty" -- test "$top/none.lua" --junit ''
 bad "--config: the value is empty" -- sim --config ''
 bad "--transcript: the value is empty" -- teleop --headless --mission "$top/none.lua" --transcript ''
+
+# Outputs that do not exist yet are still the same file under another spelling (they were
+# compared only once written: --plot replaced the log with the picture; issue 22 class 5).
+rn "--plot ./n.x is --log n.x" --log n.x --plot ./n.x
+mkdir -p "$work/a"
+rn "--plot a/../n.x is --log n.x" --log n.x --plot a/../n.x
+rmdir "$work/a"
+ln -s not_yet.jsonl "$work/dangling.jsonl"
+rn "--plot dangling.jsonl is --log not_yet.jsonl" --log not_yet.jsonl --plot dangling.jsonl
+rm -f "$work/dangling.jsonl"
+# A result written in one piece to a symbolic link writes the link's target, and the link
+# stays a link (it was renamed over: --junit /dev/stdout replaced /dev/stdout with a file).
+printf 'test("t", function() end)\n' >"$top/one_test.lua"
+printf 'earlier\n' >"$work/target.xml"
+ln -s target.xml "$work/link.xml"
+changes="target.xml" good -- test "$top/one_test.lua" --junit link.xml
+[[ -L "$work/link.xml" ]] || fail_case "--junit link.xml" "the link was replaced by a file"
+grep -q "<testsuites" "$work/target.xml" || fail_case "--junit link.xml" "the link's target has no report"
+rm -f "$work/link.xml" "$work/target.xml"
+# The kept safety state (--state-dir): never read through a FIFO or a link (it hung, or read
+# /dev/zero for ever), a folder it cannot write in is refused before anything moves, and no
+# output may be it.
+mkdir -p "$top/state"
+mkfifo "$top/state/fifo.safety.json"
+limit=30 run -- run --sim --fast --no-dds --quiet --name fifo --state-dir "$top/state" --do hold:1
+cases=$((cases + 1))
+[[ $rc -ne 124 ]] || fail_case "--state-dir with a FIFO" "hung"
+grep -q "cannot be read (it is a FIFO, not a regular file): taken as STOPPED" <<<"$err" ||
+  fail_case "--state-dir with a FIFO" "$err"
+ln -s /dev/zero "$top/state/zero.safety.json"
+limit=30 run -- run --sim --fast --no-dds --quiet --name zero --state-dir "$top/state" --do hold:1
+cases=$((cases + 1))
+grep -q "cannot be read (it is a symbolic link" <<<"$err" || fail_case "--state-dir with /dev/zero" "$err"
+[[ "$(readlink "$top/state/zero.safety.json")" != /dev/zero ]] ||
+  fail_case "--state-dir with /dev/zero" "the link was written through, not replaced"
+rn "the safety state folder /proc: cannot write in it" --state-dir /proc
+rn "the kept safety state $top/state/eel.safety.json is --log" --state-dir "$top/state" --log "$top/state/eel.safety.json"
+printf 'test("t", function() sim.fault{kind = "fault", joint = 1, at = 2e6} end)\n' >"$top/at_huge.lua"
+run -- test "$top/at_huge.lua"
+cases=$((cases + 1))
+[[ $rc -eq 1 ]] && grep -q "sim.fault: at=2000000 is out of range: mission time \[s\] in \[0, 1e6\]" <<<"$out" ||
+  fail_case "sim.fault at 2e6" "exit $rc: $out"
 
 echo "== 10. anguilla teleop: options, the terminal, the robot file's teleop section"
 bad "needs a terminal on stdin and stdout" -- teleop --sim --fast --no-dds

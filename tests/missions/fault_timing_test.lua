@@ -110,3 +110,16 @@ test("a fault scheduled after the motion does not touch it", function()
   expect.that(r.ok, "the step succeeded")
   expect.that(r.injected_at == nil and r.detected_at == nil, "and saw no fault")
 end)
+
+test("after a fault the next motion fails with its reason, and on_fail = return gets it", function()
+  sim.fault{kind = "fault", joint = 2, at = 1.0}
+  local first = eel.forward{distance = 1.0, on_fail = "return"}
+  expect.that(not first.ok, "the struck step failed")
+  local next = eel.hold{seconds = 1, on_fail = "return"}
+  expect.that(not next.ok, "the next motion is not run")
+  expect.that(next.reason:find("not run: the executor is stopped after a fault") ~= nil,
+              "and says why: " .. next.reason)
+  local ok, err = pcall(eel.forward, {distance = 1.0})
+  expect.that(not ok and tostring(err):find("not run") ~= nil,
+              "with on_fail = error it raises the same reason: " .. tostring(err))
+end)

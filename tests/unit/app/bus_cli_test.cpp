@@ -1,5 +1,8 @@
 #include "runtime/app/bus_cli.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -33,7 +36,7 @@ TEST(WaitFor, CtrlCThrowsTheCallersMessageInsteadOfReturning) {
   EXPECT_EXIT(report([] {
                 (void)wait_for(
                     [] {
-                      std::raise(SIGINT);
+                      ::kill(::getpid(), SIGINT);  // process-wide, as a Ctrl-C
                       return false;
                     },
                     0s, "interrupted while waiting for readers of rt/eel/pose");
@@ -44,7 +47,7 @@ TEST(WaitFor, CtrlCThrowsTheCallersMessageInsteadOfReturning) {
   EXPECT_EXIT(report([] {
                 (void)wait_for(
                     [] {
-                      std::raise(SIGTERM);
+                      ::kill(::getpid(), SIGTERM);
                       return false;
                     },
                     1000s, "stop");
@@ -56,7 +59,7 @@ TEST(WaitFor, DoneWinsOverACtrlCThatCameWithIt) {
   // done() true at once: no interruption to report even after SIGINT arrived before the wait.
   EXPECT_EXIT(report([] {
                 (void)wait_for([] { return false; }, 1ms, "");  // installs the handler
-                std::raise(SIGINT);
+                ::kill(::getpid(), SIGINT);  // process-wide, as a Ctrl-C
                 std::_Exit(wait_for([] { return true; }, 0s, "x") ? 4 : 5);
               }),
               testing::ExitedWithCode(4), "");
@@ -65,13 +68,13 @@ TEST(WaitFor, DoneWinsOverACtrlCThatCameWithIt) {
 TEST(WaitOut, CtrlCEndsLingerAndSleep) {
   EXPECT_EXIT(report([] {
                 (void)wait_for([] { return false; }, 1ms, "");
-                std::raise(SIGINT);
+                ::kill(::getpid(), SIGINT);  // process-wide, as a Ctrl-C
                 wait_out(1000s, "interrupted during --linger 1000");
               }),
               testing::ExitedWithCode(0), "caught: interrupted during --linger 1000");
   EXPECT_EXIT(report([] {
                 (void)wait_for([] { return false; }, 1ms, "");
-                std::raise(SIGINT);
+                ::kill(::getpid(), SIGINT);  // process-wide, as a Ctrl-C
                 sleep_until(std::chrono::steady_clock::now() + 1000s, "between samples");
               }),
               testing::ExitedWithCode(0), "caught: between samples");

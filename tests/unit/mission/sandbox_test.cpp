@@ -218,5 +218,35 @@ TEST(Require, ResolveModuleNamesTheProblem) {
   }
 }
 
+// The library path: the first folder that has the module wins (a mission's own lib/ before
+// the shipped one), folders that are not there are skipped, and a module in none is an error
+// naming every folder searched.
+TEST(Require, TheFirstFolderOfThePathThatHasTheModuleWins) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("anguilla_require_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "own");
+  std::ofstream(dir / "own" / "geometry.lua") << "return {own = true}\n";
+  const std::string shipped = ANGUILLA_SOURCE_DIR "/scripts/missions/lib";
+  const std::string own = (dir / "own").string();
+  EXPECT_EQ(library_folders(own + ":" + shipped), (std::vector<std::string>{own, shipped}));
+  EXPECT_EQ(library_folders("::a::b:"), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(resolve_module(own + ":" + shipped, "geometry"), fs::canonical(dir / "own" / "geometry.lua"));
+  EXPECT_EQ(resolve_module(shipped + ":" + own, "geometry"), fs::canonical(shipped + "/geometry.lua"));
+  // A folder that is not there is skipped (a mission without a lib/ of its own).
+  const std::string missing = (dir / "missing").string();
+  EXPECT_EQ(resolve_module(missing + ":" + shipped, "geometry"), fs::canonical(shipped + "/geometry.lua"));
+  try {
+    resolve_module(missing + ":" + own, "nav.legs");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no module nav/legs.lua in"), std::string::npos) << what;
+    EXPECT_NE(what.find(missing + " (not there)"), std::string::npos) << what;
+    EXPECT_NE(what.find(fs::canonical(own).string()), std::string::npos) << what;
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace anguilla::mission
