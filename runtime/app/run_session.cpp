@@ -190,6 +190,22 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
     s.faults.push_back(f);
   }
 
+  // The simulated drives run whole servo periods per control period: a servo period longer
+  // than the control period never advanced the stepped clock (start-up spun while memory grew
+  // by gigabytes), and one that does not divide it ran the plant slower than the clock said.
+  // (The robot's own drives have no such period: --can takes any rate the file allows.)
+  if (options.can_interface.empty()) {
+    const double control_period_s = 1.0 / c.control_rate_hz;
+    const double servo_steps = control_period_s / c.sim.servo_period_s;
+    if (!(servo_steps >= 1.0 - 1e-9 &&
+          std::abs(servo_steps - std::round(servo_steps)) <= 1e-9 * servo_steps))
+      throw std::invalid_argument(fmt::format(
+          "{}: control.rate_hz = {:g} Hz and sim.servo_period_s = {:g} s: the simulated drives "
+          "need the control period ({:g} s) to be a whole multiple (1 or more times) of the "
+          "servo period; change either key",
+          c.source, c.control_rate_hz, c.sim.servo_period_s, control_period_s));
+  }
+
   // Joints.
   can::MasterConfig master = config::master_config(c);
   sim::SimulatedJointDriverConfig simc = config::sim_driver_config(c);

@@ -132,16 +132,6 @@ void check_consistency(RobotConfig& c, const ParseState& s) {
                            c.sim.physics_period_s,
                            sim::SimulatedJointDriverConfig::kMaxServoStepsPerBodyStep,
                            c.sim.servo_period_s));
-  // The simulated drives run whole servo periods per control period: a servo period longer
-  // than the control period never advanced the stepped clock (start-up spun, memory grew by
-  // gigabytes), and one that does not divide it slowed the plant without a word.
-  const double servo_steps = control_period_s / c.sim.servo_period_s;
-  if (!(servo_steps >= 1.0 - 1e-9 && std::abs(servo_steps - std::round(servo_steps)) <=
-                                         1e-9 * servo_steps))
-    check.fail({"control.rate_hz", "sim.servo_period_s"},
-               fmt::format("the control period 1 / {:g} Hz = {:g} s must be a whole multiple (1 "
-                           "or more times) of the servo period {:g} s",
-                           c.control_rate_hz, control_period_s, c.sim.servo_period_s));
   if (!(c.dds.state_rate_hz <= c.control_rate_hz))
     check.fail({"dds.state_rate_hz", "control.rate_hz"},
                fmt::format("state rate {:g} Hz must not exceed control.rate_hz = {:g} Hz",

@@ -598,6 +598,13 @@ bad "--junit: the value is empty" -- test "$top/none.lua" --junit ''
 bad "--config: the value is empty" -- sim --config ''
 bad "--transcript: the value is empty" -- teleop --headless --mission "$top/none.lua" --transcript ''
 
+# Each in range, together impossible for the simulated drives (issue 22 class 1): a servo
+# period longer than the control period spun at start-up while memory grew by gigabytes; one
+# that does not divide it ran the plant slower than the clock.
+printf 'control:\n  rate_hz: 2000\n' >"$top/r2000.yaml"
+printf 'control:\n  rate_hz: 400\n' >"$top/r400.yaml"
+limit=30 rn "control.rate_hz = 2000 Hz and sim.servo_period_s = 0.001 s" --config "$top/r2000.yaml"
+limit=30 bad "control.rate_hz = 400 Hz and sim.servo_period_s = 0.001 s" -- check --config "$top/r400.yaml" "$here/../../scripts/missions/square.lua"
 # Outputs that do not exist yet are still the same file under another spelling (they were
 # compared only once written: --plot replaced the log with the picture; issue 22 class 5).
 rn "--plot ./n.x is --log n.x" --log n.x --plot ./n.x

@@ -323,13 +323,6 @@ INSTANTIATE_TEST_SUITE_P(
                 "sim.physics_period_s", "is too small for a double", "1e-400"},
         BadCase{"NumberTooLargeForADouble", "sim:\n  physics_period_s: 1e400\n", 2,
                 "sim.physics_period_s", "must be a finite number", "1e400"},
-        // Issue 22: each in range, together impossible (start-up spun, memory grew by GBs).
-        BadCase{"ServoPeriodLongerThanControlPeriod", "control:\n  rate_hz: 2000\n", 2,
-                "control.rate_hz", "must be a whole multiple (1 or more times) of the servo period",
-                "2000"},
-        BadCase{"ControlPeriodNotAServoMultiple",
-                "sim:\n  servo_period_s: 0.003\n  physics_period_s: 0.003\n  servo: {bandwidth_hz: 1}\n",
-                2, "sim.servo_period_s", "the control period 1 / 200 Hz = 0.005 s", "0.003"},
         BadCase{"StateFasterThanControl", "dds:\n  state_rate_hz: 500\n", 2, "dds.state_rate_hz",
                 "must not exceed control.rate_hz = 200 Hz", "500"},
         BadCase{"DeadmanZero", "teleop:\n  deadman_s: 0\n", 2, "teleop.deadman_s",
