@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -391,6 +392,19 @@ void check_files_apart(const std::vector<NamedFile>& inputs,
     };
     for (const NamedFile& in : inputs) clash(in);
     for (std::size_t j = 0; j < i; ++j) clash(outputs[j]);
+  }
+}
+
+std::string signal_name(int signal) {
+  switch (signal) {
+    case SIGINT: return "Ctrl-C";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGUSR2: return "SIGUSR2";
+    case SIGALRM: return "SIGALRM";
+    default: return fmt::format("signal {}", signal);
   }
 }
 

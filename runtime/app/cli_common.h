@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <csignal>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -140,6 +141,14 @@ struct NamedFile {
 ///   "--transcript m.lua is the mission m.lua: it would be overwritten; name another file"
 /// Empty paths are skipped (options not given).
 void check_files_apart(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
+
+/// The signals that end a command in a controlled way (run, a mission): each brings the robot
+/// to its controlled stop and the run log to its summary first (SIGHUP: an ssh connection that
+/// drops; SIGQUIT, SIGUSR1/2, SIGALRM end the process by default too).
+inline constexpr int kStoppingSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2,
+                                           SIGALRM};
+/// "Ctrl-C" for SIGINT, else "SIGHUP" and the like.
+std::string signal_name(int signal);
 
 /// Writes `text` to stdout and flushes; throws std::runtime_error if that fails (a full disk,
 /// /dev/full, a closed pipe): results that were not written are an error, not a success.

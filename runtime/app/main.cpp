@@ -1,4 +1,5 @@
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -71,6 +72,9 @@ std::string usage_error_text(const CLI::App& command, const CLI::Error& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A closed stdout (`anguilla check m.lua | head -1`) is an error the command names ("cannot
+  // write the results to stdout: Broken pipe"), not a silent death by SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   route_glog_to_spdlog();
   CLI::App app{
       "anguilla: runtime for the robotic eel REEL II (gaits, missions, CAN joints, DDS bus)",

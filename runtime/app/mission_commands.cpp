@@ -35,7 +35,12 @@ using json = nlohmann::json;
 namespace {
 
 std::atomic<int> g_mission_interrupts{0};
-extern "C" void on_mission_sigint(int) { g_mission_interrupts.fetch_add(1); }
+std::atomic<int> g_mission_signal{0};  ///< the first signal that asked for the stop
+extern "C" void on_mission_sigint(int signal) {
+  int none = 0;
+  g_mission_signal.compare_exchange_strong(none, signal);
+  g_mission_interrupts.fetch_add(1);
+}
 
 std::map<std::string, std::string> parse_params(const std::vector<std::string>& items) {
   std::map<std::string, std::string> out;
@@ -199,8 +204,8 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
   // Ctrl-C: abort with a controlled stop; a second one within a second: quick stop. The
   // handler only counts; a watcher thread acts (the engine's calls are not signal-safe).
   g_mission_interrupts = 0;
-  std::signal(SIGINT, on_mission_sigint);
-  std::signal(SIGTERM, on_mission_sigint);
+  g_mission_signal = 0;
+  for (int sig : kStoppingSignals) std::signal(sig, on_mission_sigint);
   std::atomic<bool> done{false};
   std::thread watcher([&] {
     int seen = 0;
@@ -210,9 +215,11 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
       if (n >= 1 && seen == 0) {
         seen = 1;
         first = std::chrono::steady_clock::now();
+        const std::string name = signal_name(g_mission_signal.load());
         std::fprintf(stderr,
-                     "\nanguilla run: Ctrl-C: aborting the mission (Ctrl-C again to quick-stop)\n");
-        engine.request_abort("Ctrl-C");
+                     "\nanguilla run: %s: aborting the mission (Ctrl-C again to quick-stop)\n",
+                     name.c_str());
+        engine.request_abort(name);
       }
       if (n >= 2 && seen == 1) {
         seen = 2;
@@ -226,8 +233,7 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
   live_engine = nullptr;
   done = true;
   watcher.join();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  for (int sig : kStoppingSignals) std::signal(sig, SIG_DFL);
   const bool ok = outcome.status == mission::OutcomeStatus::kCompleted;
   const std::string label = ok                                                   ? "succeeded"
                             : outcome.status == mission::OutcomeStatus::kAborted ? "aborted"
@@ -237,7 +243,10 @@ int run_mission_file(const std::string& path, const std::vector<std::string>& pa
     std::fprintf(stderr, "anguilla run: mission %s: %s\n", label.c_str(),
                  error_line(describe(outcome)).c_str());
   check_transcript(transcript.get());
-  if (!ok) return outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1;
+  if (!ok)
+    return outcome.status == mission::OutcomeStatus::kAborted && g_mission_signal.load() != 0
+               ? 128 + g_mission_signal.load()
+               : (outcome.status == mission::OutcomeStatus::kAborted ? 130 : 1);
   std::fprintf(stderr, "anguilla run: mission %s completed (%d motions)\n", path.c_str(),
                outcome.motions);
   return 0;

@@ -36,7 +36,12 @@ namespace si = model::state_index;
 namespace {
 
 std::atomic<int> g_interrupts{0};
-extern "C" void on_sigint(int) { g_interrupts.fetch_add(1); }
+std::atomic<int> g_signal{0};  ///< the first signal that asked for the stop
+extern "C" void on_sigint(int signal) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, signal);
+  g_interrupts.fetch_add(1);
+}
 
 json pose_json(const control::Pose2& p) { return json::array({p[0], p[1], p[2]}); }
 json vec_json(const Eigen::VectorXd& v) {
@@ -556,8 +561,10 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
   Impl& s = *impl_;
   control::Executor& x = *s.executor;
   g_interrupts = 0;
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);
+  g_signal = 0;
+  // Every signal that would end the process (an ssh connection that drops: SIGHUP) brings
+  // the robot to its controlled stop and the log to its summary first.
+  for (int sig : kStoppingSignals) std::signal(sig, on_sigint);
   std::vector<std::uint64_t> ids;
   for (const control::StepRequest& r : steps) ids.push_back(x.start_step(r));
   int succeeded = 0;
@@ -573,10 +580,11 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
       if (interrupts >= 1 && !aborted) {
         aborted = true;
         first_interrupt = std::chrono::steady_clock::now();
-        std::fprintf(
-            stderr,
-            "\nanguilla run: Ctrl-C: aborting (controlled stop; Ctrl-C again to quick-stop)\n");
-        x.abort("Ctrl-C");
+        std::fprintf(stderr,
+                     "\nanguilla run: %s: aborting (controlled stop; Ctrl-C again to "
+                     "quick-stop)\n",
+                     signal_name(g_signal.load()).c_str());
+        x.abort(signal_name(g_signal.load()));
       }
       if (interrupts >= 2 && !quick &&
           std::chrono::steady_clock::now() - first_interrupt < std::chrono::seconds(1)) {
@@ -631,15 +639,14 @@ int RunSession::run_steps(const std::vector<control::StepRequest>& steps) {
   // Let an abort's straightening finish before the summary.
   for (int k = 0; k < 100 && x.status().state == control::ExecutorState::kStopping; ++k)
     x.wait_for(0.05);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  for (int sig : kStoppingSignals) std::signal(sig, SIG_DFL);
   const std::string outcome = succeeded == static_cast<int>(ids.size()) ? "succeeded"
                               : aborted                                 ? "aborted"
                                                                         : "failed";
   finish(outcome, ids.size(), succeeded);
   if (!first_failure.empty())
     std::fprintf(stderr, "anguilla run: %s\n", error_line(first_failure).c_str());
-  return outcome == "succeeded" ? 0 : (aborted ? 130 : 1);
+  return outcome == "succeeded" ? 0 : (aborted ? 128 + g_signal.load() : 1);
 }
 
 void RunSession::log_event(const nlohmann::json& event) { impl_->log_event(event); }

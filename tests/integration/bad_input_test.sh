@@ -605,6 +605,30 @@ printf 'control:\n  rate_hz: 2000\n' >"$top/r2000.yaml"
 printf 'control:\n  rate_hz: 400\n' >"$top/r400.yaml"
 limit=30 rn "control.rate_hz = 2000 Hz and sim.servo_period_s = 0.001 s" --config "$top/r2000.yaml"
 limit=30 bad "control.rate_hz = 400 Hz and sim.servo_period_s = 0.001 s" -- check --config "$top/r400.yaml" "$here/../../scripts/missions/square.lua"
+# Every signal that ends a run (SIGHUP: an ssh connection that drops) brings it to its
+# controlled stop first: the log ends with the step's end and the summary (it ended mid-stream,
+# killed by the signal; issue 22 class 4). Sent once the run is up (its log has begun).
+for sig in HUP QUIT USR1; do
+  cases=$((cases + 1))
+  rm -f "$top/sig.jsonl"
+  "$anguilla" run --sim --no-dds --quiet --do hold:600 --log "$top/sig.jsonl" >/dev/null 2>"$top/sig.err" &
+  pid=$!
+  waited=0
+  until grep -q '"event":"safety"' "$top/sig.jsonl" 2>/dev/null || [[ $waited -ge 600 ]]; do
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  kill -"$sig" "$pid"
+  waited=0
+  while kill -0 "$pid" 2>/dev/null && [[ $waited -lt 300 ]]; do sleep 0.1; waited=$((waited + 1)); done
+  kill -KILL "$pid" 2>/dev/null && fail_case "run, SIG$sig" "still running 30 s after the signal"
+  wait "$pid"
+  status=$?
+  [[ $status -eq $((128 + $(kill -l "$sig"))) ]] || fail_case "run, SIG$sig" "exit $status"
+  grep -q '"event":"step_end".*"aborted: SIG'"$sig"'"' "$top/sig.jsonl" &&
+    grep -q '"event":"summary"' "$top/sig.jsonl" ||
+    fail_case "run, SIG$sig" "the log has no step_end and summary: $(tail -c 300 "$top/sig.jsonl")"
+done
 # Outputs that do not exist yet are still the same file under another spelling (they were
 # compared only once written: --plot replaced the log with the picture; issue 22 class 5).
 rn "--plot ./n.x is --log n.x" --log n.x --plot ./n.x
