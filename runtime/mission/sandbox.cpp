@@ -266,6 +266,13 @@ void open_sandbox(lua_State* L, const SandboxConfig& config) {
 }
 
 int load_mission_chunk(lua_State* L, const char* text, std::size_t size, const char* chunkname) {
+  // A UTF-8 byte order mark (editors on Windows save one) is skipped, as plain Lua's
+  // luaL_loadfile does: it was "syntax error near '<\239>'".
+  if (size >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
+    text += 3;
+    size -= 3;
+  }
   const int status = luaL_loadbufferx(L, text, size, chunkname, "t");
   if (status != LUA_OK) return status;
   push_mission_env(L);

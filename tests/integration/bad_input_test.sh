@@ -629,6 +629,12 @@ for sig in HUP QUIT USR1; do
     grep -q '"event":"summary"' "$top/sig.jsonl" ||
     fail_case "run, SIG$sig" "the log has no step_end and summary: $(tail -c 300 "$top/sig.jsonl")"
 done
+# A mission saved with a UTF-8 byte order mark runs, as plain Lua runs it (it failed with
+# "syntax error near '<\239>'"; issue 22 class 7), and so does a module required with one.
+mkdir -p "$top/bom/lib"
+printf '\xef\xbb\xbflocal m = require("bommod")\nlog.info("bom " .. m.n)\n' >"$top/bom/m.lua"
+printf '\xef\xbb\xbfreturn {n = 7}\n' >"$top/bom/lib/bommod.lua"
+good -- check "$top/bom/m.lua"  # fails if either could not be loaded, or m.n were nil
 # Outputs that do not exist yet are still the same file under another spelling (they were
 # compared only once written: --plot replaced the log with the picture; issue 22 class 5).
 rn "--plot ./n.x is --log n.x" --log n.x --plot ./n.x
