@@ -118,7 +118,6 @@ struct RunSession::Impl {
   double last_health = -1e9;
   std::string mode;
 
-  std::vector<control::ScheduledInjection> faults;  ///< --fault, scheduled at bring-up
   std::int64_t stamp(double t) const { return t0_ns + static_cast<std::int64_t>(t * 1e9); }
   void log_event(json e) {
     if (log) log->write(std::move(e));
@@ -136,25 +135,11 @@ void check_session_outputs(const RunSessionOptions& o, const std::vector<NamedFi
   check_files_apart(all_inputs, all_outputs);
 }
 
-namespace {
-
-/// --robot resolved: the robot file's can.interface as --can.
-RunSessionOptions resolve_robot(const RunSessionOptions& requested) {
-  RunSessionOptions o = requested;
-  if (!o.robot) return o;
-  if (o.sim || o.fast || !o.can_interface.empty())
-    throw std::invalid_argument("--robot excludes --sim, --fast and --can (it takes can.interface)");
-  o.can_interface = (o.config_path.empty() ? config::default_robot_config()
-                                           : config::load_robot_config(o.config_path))
-                        .can.interface;
-  return o;
-}
-
-}  // namespace
-
 RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks)
     : impl_(std::make_unique<Impl>()) {
-  const RunSessionOptions options = resolve_robot(requested);
+  RunSessionOptions options = requested;  // --robot gets its interface from the robot file
+  if (options.robot && (options.sim || options.fast || !options.can_interface.empty()))
+    throw std::invalid_argument("--robot excludes --sim, --fast and --can (it takes can.interface)");
   Impl& s = *impl_;
   s.options = options;
   s.hooks = std::move(hooks);
@@ -167,6 +152,8 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
   s.config = options.config_path.empty() ? config::default_robot_config()
                                          : config::load_robot_config(options.config_path);
   if (!options.name.empty()) s.config.name = options.name;
+  if (options.robot) options.can_interface = s.config.can.interface;
+  s.options = options;
   if (options.seed) s.config.sim.seed = *options.seed;
   const config::RobotConfig& c = s.config;
   const model::Units& units = c.units;
@@ -180,6 +167,7 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
                            {"the kept safety state", kept_path}});
     s.kept = std::make_unique<SafetyStateFile>(dir, c.name);
   }
+  std::vector<control::ScheduledInjection> faults;  // --fault, scheduled at bring-up
   for (const std::string& spec : options.faults) {
     // KIND:JOINT@SECONDS, strictly: a known kind, a joint 1..joints, a time in [0, 1e6] s.
     const FaultSpec parsed = parse_fault_spec(spec, "joint", 1, c.model.shape_dim(), 1e6);
@@ -192,7 +180,7 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
     };
     if (!options.can_interface.empty())
       throw std::invalid_argument("--fault needs the simulated driver (--sim)");
-    s.faults.push_back(f);
+    faults.push_back(std::move(f));
   }
 
   // The simulated drives run whole servo periods per control period: a servo period longer
@@ -528,8 +516,7 @@ RunSession::RunSession(const RunSessionOptions& requested, RunSessionHooks hooks
                {"period_s", c.gait.period_s},
                {"open_loop", options.open_loop}});
   // Applied by the control cycle at their times, to the cycle (Executor::schedule_injection).
-  for (control::ScheduledInjection& f : s.faults) s.executor->schedule_injection(std::move(f));
-  s.faults.clear();
+  for (control::ScheduledInjection& f : faults) s.executor->schedule_injection(std::move(f));
   s.executor->bring_up();
   if (!s.joints->stepped()) s.executor->run_realtime();
 }

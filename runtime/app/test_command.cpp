@@ -35,6 +35,7 @@
 #include "runtime/mission/test_report.h"
 #include "runtime/mission/test_runner.h"
 #include "runtime/mission/transcript.h"
+#include "runtime/model/fnv1a.h"
 #include "runtime/model/printable_text.h"
 
 extern char** environ;
@@ -73,9 +74,7 @@ int available_cores() {
 /// splitmix64), so that a test's noise does not depend on which other tests ran, or in which
 /// process.
 std::uint64_t test_seed(std::uint64_t seed, const std::string& name) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull + h;
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull + model::fnv1a(name);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
@@ -125,13 +124,6 @@ mission::BackendFactory backend_factory(const TestArgs& a) {
   };
 }
 
-json case_json(const mission::TestCaseResult& c);
-mission::TestCaseResult case_from_json(const json& j);
-
-mission::TestCaseResult as_reported(const mission::TestCaseResult& c) {
-  return case_from_json(json::parse(case_json(c).dump(-1, ' ', false, json::error_handler_t::replace)));
-}
-
 json case_json(const mission::TestCaseResult& c) {
   return {{"name", c.name},
           {"verdict", mission::to_string(c.verdict)},
@@ -157,6 +149,13 @@ mission::TestCaseResult case_from_json(const json& j) {
   return c;
 }
 
+/// A result as the JSON a child of -j N hands over (invalid UTF-8 replaced), so that -j 1
+/// prints and reports exactly what -j N does.
+mission::TestCaseResult as_reported(const mission::TestCaseResult& c) {
+  return case_from_json(
+      json::parse(case_json(c).dump(-1, ' ', false, json::error_handler_t::replace)));
+}
+
 /// One test's lines; names and messages printable (model/printable_text.h): a test named
 /// "x\nPASS other" prints as one line, never as a second verdict.
 void print_case(const std::string& file, const mission::TestCaseResult& c) {
@@ -167,10 +166,6 @@ void print_case(const std::string& file, const mission::TestCaseResult& c) {
               c.message.empty() ? "" : "\n       ", model::printable(c.message).c_str());
   std::fflush(stdout);
 }
-
-/// A result as the JSON a child of -j N hands over (invalid UTF-8 replaced), so that -j 1
-/// prints and reports exactly what -j N does.
-mission::TestCaseResult as_reported(const mission::TestCaseResult& c);
 
 // Interrupted (SIGINT, SIGTERM) while tests run: the tests' own processes are ended, what had
 // finished is printed and reported, the rest is named.

@@ -6,6 +6,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -214,10 +215,11 @@ void Participant::use_shared_memory(dds::DomainParticipantQos& qos) {
   // else shared memory where /dev/shm can hold it, and UDP with one warning where it cannot
   // (no /dev/shm, a read-only or full one: a locked-down robot computer).
   const char* env = std::getenv("ANGUILLA_DDS_SHM");
-  const std::string setting = env != nullptr ? env : "";
+  std::string setting = env != nullptr ? env : "";  // unset or empty: on
+  for (char& ch : setting) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (!setting.empty() && setting != "on" && setting != "off")
-    throw std::invalid_argument(
-        fmt::format("ANGUILLA_DDS_SHM={} must be on or off", setting.substr(0, 60)));
+    throw std::invalid_argument(fmt::format("ANGUILLA_DDS_SHM={} must be on or off (any case)",
+                                            std::string(env).substr(0, 60)));
   std::string why;
   if (setting == "off") {
     why = "ANGUILLA_DDS_SHM=off";

@@ -15,6 +15,7 @@
 
 #include "runtime/gait/basis_solver.h"
 #include "runtime/model/eel_parameters.h"
+#include "runtime/model/fnv1a.h"
 #include "runtime/model/replace_file.h"
 
 namespace anguilla::gait {
@@ -26,14 +27,9 @@ namespace {
 
 double quantise(double v, double quantum) { return std::round(v / quantum) * quantum; }
 
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+// The cache's file names have always hashed from this basis (a digit short of FNV's own):
+// kept, so that the caches already on disk keep their names.
+constexpr std::uint64_t kFileNameBasis = 1469598103934665603ull;
 
 }  // namespace
 
@@ -135,7 +131,7 @@ void GaitCache::store(const CachedGait& gait) {
   }
   if (options_.directory.empty() || read_only_) return;
   const fs::path dir(options_.directory);
-  const fs::path final_path = dir / fmt::format("{:016x}.json", fnv1a(k));
+  const fs::path final_path = dir / fmt::format("{:016x}.json", model::fnv1a(k, kFileNameBasis));
   nlohmann::json j = to_json(gait.file);
   j["primitive"] = to_string(gait.query.primitive);
   j["cache_key"] = k;

@@ -1,3 +1,4 @@
+#include "runtime/model/fnv1a.h"
 #include "runtime/gait/nominal_gaits.h"
 
 #include <cmath>
@@ -60,11 +61,11 @@ const std::vector<NominalGait>& nominal_table() {
 
 std::uint64_t nominal_table_fingerprint() {
   static const std::uint64_t hash = [] {
-    std::uint64_t h = 14695981039346656037ULL;
+    std::uint64_t h = model::kFnvOffsetBasis;
     auto add = [&](double x) {
-      unsigned char bytes[sizeof x];
+      char bytes[sizeof x];
       std::memcpy(bytes, &x, sizeof x);
-      for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+      h = model::fnv1a(std::string_view(bytes, sizeof bytes), h);
     };
     for (const TableRow& row : kTable) {
       add(static_cast<double>(row.primitive));
